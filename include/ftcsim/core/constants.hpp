@@ -1,0 +1,29 @@
+// Every numerical threshold and limit of ftcsim, in one place (docs/model.md explains each).
+#pragma once
+#include <cstdint>
+#include <cstddef>
+
+namespace ftcsim::limits {
+
+// A singular value below kRankRelTol * sigma_max counts as zero in the pseudo-inverse and the rank.
+inline constexpr double kRankRelTol = 1e-9;
+// duration / dt must be an integer within this relative tolerance.
+inline constexpr double kStepRatioRelTol = 1e-9;
+// An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
+inline constexpr double kOnsetSlack_steps = 1e-9;
+// Inside this distance of the LOS point the last LOS heading is kept [m].
+inline constexpr double kLosHoldDistance_m = 1e-3;
+// Refuse runs longer than this, before anything is allocated.
+inline constexpr std::int64_t kMaxSteps = 1'000'000'000;
+// Roller angles must satisfy |gamma| < kMaxRollerAngle_deg.
+inline constexpr double kMaxRollerAngle_deg = 90.0;
+// Largest scenario or sweep file read [bytes].
+inline constexpr std::size_t kMaxInputFileBytes = 4u * 1024u * 1024u;
+// Deepest YAML nesting accepted in a scenario or sweep file.
+inline constexpr int kMaxYamlDepth = 64;
+// Most YAML nodes accepted in one file (guards against alias expansion).
+inline constexpr std::size_t kMaxYamlNodes = 200'000;
+// Most cases in one sweep.
+inline constexpr std::size_t kMaxSweepCases = 10'000'000;
+
+}  // namespace ftcsim::limits

@@ -1,0 +1,94 @@
+// Platform kinematics: wheel layout, W (inverse kinematics), B = W^+ (eq. 3), J(psi) (eq. 5),
+// and the rank-revealing Moore-Penrose pseudo-inverse used for every allocation.
+#pragma once
+#include <array>
+#include <cmath>
+#include <string_view>
+#include <optional>
+
+#include <Eigen/SVD>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/types.hpp"
+
+namespace ftcsim {
+
+// Wheel numbers as in the paper's eq. (2); index = number - 1.
+inline constexpr std::array<std::string_view, kWheels> kWheelNames{"front_left", "rear_left", "rear_right",
+                                                                   "front_right"};
+// Parses "1".."4" or a wheel name; returns the 0-based index.
+std::optional<int> parse_wheel(std::string_view text);
+
+// Roller-angle sign patterns s_i = tan(gamma_i) of the configuration presets 1..4 (docs/model.md:
+// 1 is the paper's eq. 1; 2..4 are the project's stated assumption).
+inline constexpr std::array<std::array<double, kWheels>, 4> kConfigurationSigns{{
+    {+1, -1, +1, -1},
+    {-1, +1, -1, +1},
+    {-1, -1, +1, +1},
+    {+1, +1, -1, -1},
+}};
+
+struct Geometry {
+  double a_m{0.05};                     // wheel radius a [m]
+  double L_m{0.30};                     // half length L: wheel x offset [m]
+  double d_m{0.20};                     // half width d: wheel y offset [m]
+  std::array<double, kWheels> gamma_rad{M_PI / 4, -M_PI / 4, M_PI / 4, -M_PI / 4};  // roller angles [rad]
+};
+
+// Wheel contact point in the body frame [m]: 1 (L, d), 2 (-L, d), 3 (-L, -d), 4 (L, -d).
+Vec2 wheel_position(const Geometry& g, int wheel_index);
+
+// Inverse kinematics qdot = W xi; row i = (1/a) [1, s_i, s_i x_i - y_i], s_i = tan(gamma_i).
+Mat43 inverse_kinematics_W(const Geometry& g);
+
+// Body-to-inertial rotation J(psi) of eq. (5).
+inline Mat3 J(double psi_rad) {
+  const double c = std::cos(psi_rad), s = std::sin(psi_rad);
+  Mat3 m;
+  m << c, -s, 0, s, c, 0, 0, 0, 1;
+  return m;
+}
+
+// Moore-Penrose pseudo-inverse by SVD; singular values <= kRankRelTol * sigma_max count as zero.
+template <int R, int C>
+Eigen::Matrix<double, C, R> pinv(const Eigen::Matrix<double, R, C>& m, int* rank = nullptr) {
+  Eigen::JacobiSVD<Eigen::Matrix<double, R, C>> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  const double tol = limits::kRankRelTol * (sv.size() > 0 ? sv(0) : 0.0);
+  Eigen::Matrix<double, C, R> out = Eigen::Matrix<double, C, R>::Zero();
+  int r = 0;
+  for (int i = 0; i < sv.size(); ++i) {
+    if (sv(i) > tol && sv(i) > 0.0) {
+      out.noalias() += svd.matrixV().col(i) * (1.0 / sv(i)) * svd.matrixU().col(i).transpose();
+      ++r;
+    }
+  }
+  if (rank) *rank = r;
+  return out;
+}
+
+template <int R, int C>
+int matrix_rank(const Eigen::Matrix<double, R, C>& m) {
+  int r = 0;
+  pinv(m, &r);
+  return r;
+}
+
+// Weighted pseudo-inverse (B H)^+ of eq. (11), H = diag(lambda). Rows of dead wheels (lambda = 0) are
+// exactly zero: row w of (B H)^+ lies in range((B H)^T), whose component w is 0 when column w of B H is 0.
+inline Mat43 weighted_pinv(const Mat34& B, const Vec4& lambda, int* rank = nullptr) {
+  Mat43 X = pinv(Mat34(B * lambda.asDiagonal()), rank);
+  for (int w = 0; w < kWheels; ++w)
+    if (lambda(w) == 0.0) X.row(w).setZero();
+  return X;
+}
+
+// Forward kinematics xi = B k (eq. 3), B = W^+ (3x4). Throws ScenarioError if rank(W) < 3.
+struct Kinematics {
+  Geometry geometry;
+  Mat43 W;
+  Mat34 B;
+};
+Kinematics make_kinematics(const Geometry& g, const char* layout_key = "robot");
+
+}  // namespace ftcsim

@@ -1,0 +1,36 @@
+// Outputs are written to a temporary file in the target directory and renamed into place, so a failed
+// or interrupted run leaves no partial file and keeps earlier results.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace ftcsim::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string final_path);  // throws OutputError
+  ~AtomicFile();                                // removes the temporary unless committed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::FILE* file() { return f_; }
+  void write(std::string_view s);
+  void commit();  // flush, close, rename onto the final path; throws OutputError
+  const std::string& path() const { return final_; }
+
+ private:
+  std::string final_, tmp_;
+  std::FILE* f_{nullptr};
+  int slot_{-1};
+};
+
+// Writes every (path, content) pair to temporaries first, then renames them all.
+void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files);
+
+// SIGINT/SIGTERM remove every live temporary, then end the process as the signal would.
+void install_signal_cleanup();
+
+}  // namespace ftcsim::io

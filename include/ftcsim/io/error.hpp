@@ -1,0 +1,19 @@
+// Input errors carry a complete one-line message: "FILE:LINE:COL: KEY: what (got VALUE; expected ...)".
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace ftcsim::io {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Output could not be written (disk, permissions).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace ftcsim::io

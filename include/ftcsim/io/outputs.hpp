@@ -1,0 +1,49 @@
+// Run outputs: summary JSON/CSV, the stdout table, and the streamed time series.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "ftcsim/core/simulate.hpp"
+
+namespace ftcsim::io {
+
+struct RunReport {
+  std::string scenario_name;
+  std::string scenario_file;
+  std::string scenario_sha256;  // of the resolved scenario text
+  const Scenario* scenario{nullptr};
+  const Plan* plan{nullptr};
+  RunResult result;
+};
+
+// Ordered (column, value) pairs of the metrics, with units in the names; shared by summary.csv and sweeps.
+std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r);
+std::vector<std::string> metric_column_names();
+
+std::string summary_json(const RunReport& r);  // pretty, newline-terminated
+std::string summary_csv(const RunReport& r);   // header + one row
+std::string summary_table(const RunReport& r);  // aligned text for a terminal
+
+// RFC 4180 field quoting.
+std::string csv_field(const std::string& s);
+
+// Streams every sample to a CSV file without holding the series in memory.
+class TimeseriesWriter {
+ public:
+  static constexpr bool kWantsSamples = true;
+  explicit TimeseriesWriter(std::FILE* f);
+  ~TimeseriesWriter();
+  void sample(const Sample& s);
+  void flush();  // throws OutputError on a write error
+
+ private:
+  std::FILE* f_;
+  fmt::memory_buffer buf_;
+  bool failed_{false};
+};
+
+}  // namespace ftcsim::io

@@ -1,0 +1,33 @@
+// One scenario from file to results: load, override, validate, run, write. Used by `run` and `sweep`.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/scenario_io.hpp"
+
+namespace ftcsim::io {
+
+struct PreparedRun {
+  std::string file;
+  Scenario scenario;
+  Plan plan;
+  std::string resolved_yaml;
+  std::string sha256;                 // of resolved_yaml
+  std::vector<std::string> warnings;  // located, one line each
+};
+
+// Throws InputError with FILE:LINE:COL.
+PreparedRun prepare(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
+PreparedRun prepare_file(const std::string& path, const std::vector<std::string>& sets);
+
+struct RunOutputs {
+  std::optional<std::string> out_dir;  // write summary.json/.csv and scenario.resolved.yaml here
+  bool timeseries{false};              // also timeseries.csv (needs out_dir)
+};
+
+// Runs and writes the outputs atomically; nothing is written when the run fails numerically.
+RunReport execute(const PreparedRun& run, const RunOutputs& out);
+
+}  // namespace ftcsim::io

@@ -1,0 +1,31 @@
+// Scenario YAML <-> ftcsim::Scenario, and core validation errors mapped to file locations.
+#pragma once
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ftcsim/core/plan.hpp"
+#include "ftcsim/io/yaml_tree.hpp"
+
+namespace ftcsim::io {
+
+// Reads the scenario keys of `node` (the document root, or an inline sweep base). Throws InputError.
+Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
+// make_plan with each ScenarioError turned into an InputError at the offending key's location.
+Plan plan_scenario(const Document& doc, const Scenario& s, const std::string& key_prefix = "");
+
+// The scenario with every default explicit, as canonical YAML: running it gives the same result.
+std::string resolved_yaml(const Scenario& s, const Plan& p);
+
+// --- typed accessors shared with the sweep reader ---
+double read_number(const Document& doc, const YAML::Node& n, const std::string& key);
+long long read_integer(const Document& doc, const YAML::Node& n, const std::string& key);
+std::string read_string(const Document& doc, const YAML::Node& n, const std::string& key);
+// Checks that `node` is a mapping whose keys are all in `allowed`; suggests the closest one.
+void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
+                std::initializer_list<std::string_view> allowed);
+std::string closest(std::string_view word, std::initializer_list<std::string_view> options);
+std::string join_key(const std::string& prefix, const std::string& key);
+
+}  // namespace ftcsim::io

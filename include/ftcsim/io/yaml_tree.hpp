@@ -1,0 +1,54 @@
+// A YAML document read under limits, with duplicate-key detection, --set overrides and locations for
+// error messages.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace ftcsim::io {
+
+class Document {
+ public:
+  // Reads and parses a file; throws InputError (missing, unreadable, too large, syntax, limits).
+  static Document load_file(const std::string& path);
+  // Parses text as if it were the file named `source`.
+  static Document load_text(const std::string& text, const std::string& source);
+
+  // Applies "KEY.PATH=VALUE" (VALUE is YAML). Throws InputError.
+  void apply_set(const std::string& assignment);
+
+  const YAML::Node& root() const { return root_; }
+  YAML::Node& root() { return root_; }
+  const std::string& source() const { return source_; }
+  const std::string& text() const { return text_; }
+
+  // "FILE:LINE:COL" (1-based) of `node`, which was reached by `key` ("a.b.0.c"); --set values are
+  // reported as "--set KEY=VALUE:COL".
+  std::string where(const std::string& key, const YAML::Node& node) const;
+  // Location of the deepest existing node along `key`.
+  std::string where(const std::string& key) const;
+
+  [[noreturn]] void fail(const std::string& key, const YAML::Node& node, const std::string& problem,
+                         const std::string& got = {}, const std::string& expected = {}) const;
+
+ private:
+  struct Override {
+    std::string key;
+    std::string text;
+  };
+  YAML::Node root_;
+  std::string source_;
+  std::string text_;
+  std::vector<Override> overrides_;
+};
+
+// Checks depth, expanded node count and single-document-ness by streaming events; throws InputError.
+void check_yaml_limits(const std::string& text, const std::string& source);
+// Throws InputError at the second occurrence of a duplicated mapping key, or at a non-scalar key.
+void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key);
+
+// Text of a scalar for messages, shortened.
+std::string describe(const YAML::Node& n);
+
+}  // namespace ftcsim::io

@@ -1,0 +1,80 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "ftcsim/core/error.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/run.hpp"
+
+namespace ftcsim::cli {
+
+namespace {
+constexpr const char* kSetHelp =
+    "Override a scenario key with a YAML value, e.g. --set controller.gain=3 or "
+    "--set 'faults=[{wheel: 2, health: 0, onset: 20}]'. Lists are indexed by number (faults.0.health). Repeatable.";
+
+void print_warnings(const io::PreparedRun& r) {
+  for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+}  // namespace
+
+void setup_run(CLI::App& app, RunOptions& o) {
+  app.description(
+      "Simulate one scenario: closed-loop kinematics of a four-mecanum robot with actuator faults. Prints the RMS, "
+      "mean, max, final and steady-state tracking errors.");
+  app.add_option("scenario", o.scenario, "Scenario YAML file (docs/scenario-format.md); - reads standard input")->required();
+  app.add_option("--set", o.sets, kSetHelp)->type_name("KEY=VALUE");
+  app.add_option("--out", o.out_dir, "Write summary.json, summary.csv and scenario.resolved.yaml into DIR")
+      ->type_name("DIR");
+  app.add_flag("--timeseries", o.timeseries, "Also stream timeseries.csv (every sample) into --out DIR");
+  app.add_flag("--json", o.json, "Print the summary JSON on stdout instead of the table");
+  app.add_flag("-q,--quiet", o.quiet, "Print nothing on stdout");
+}
+
+Exit run_run(const RunOptions& o) {
+  if (o.timeseries && o.out_dir.empty()) {
+    std::fprintf(stderr, "error: --timeseries needs --out DIR to write timeseries.csv into\n");
+    return Exit::invalid;
+  }
+  const io::PreparedRun prepared = io::prepare_file(o.scenario, o.sets);
+  print_warnings(prepared);
+  io::RunOutputs outs;
+  if (!o.out_dir.empty()) outs.out_dir = o.out_dir;
+  outs.timeseries = o.timeseries;
+  const io::RunReport rep = io::execute(prepared, outs);
+  if (rep.result.status != RunStatus::ok) {
+    std::fprintf(stderr, "error: %s: the state became non-finite at step %lld (t = %s s); nothing was written\n",
+                 o.scenario.c_str(), static_cast<long long>(rep.result.fail_step),
+                 format_number(rep.result.fail_time_s).c_str());
+    return Exit::non_finite;
+  }
+  if (!o.quiet) {
+    const std::string text = o.json ? io::summary_json(rep) : io::summary_table(rep);
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  }
+  return Exit::ok;
+}
+
+void setup_validate(CLI::App& app, ValidateOptions& o) {
+  app.description("Check a scenario without running it: every key, type, range and the wheel layout's rank.");
+  app.add_option("scenario", o.scenario, "Scenario YAML file")->required();
+  app.add_option("--set", o.sets, kSetHelp)->type_name("KEY=VALUE");
+  app.add_flag("--print-resolved", o.print_resolved, "Print the scenario with every default made explicit");
+}
+
+Exit run_validate(const ValidateOptions& o) {
+  const io::PreparedRun r = io::prepare_file(o.scenario, o.sets);
+  print_warnings(r);
+  if (o.print_resolved) {
+    std::fwrite(r.resolved_yaml.data(), 1, r.resolved_yaml.size(), stdout);
+  } else {
+    std::printf("ok: %s: %lld steps of %s s, %zu health phase(s), scenario sha256 %s\n", o.scenario.c_str(),
+                static_cast<long long>(r.plan.steps), format_number(r.plan.dt_s).c_str(), r.plan.phases.size(),
+                r.sha256.c_str());
+  }
+  return Exit::ok;
+}
+
+}  // namespace ftcsim::cli

@@ -1,0 +1,40 @@
+#include "ftcsim/core/error.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace ftcsim {
+
+namespace {
+std::string compose(const std::string& key, const std::string& problem, const std::string& got,
+                    const std::string& expected) {
+  std::string m = key.empty() ? problem : key + ": " + problem;
+  if (!got.empty() || !expected.empty()) {
+    m += " (";
+    if (!got.empty()) m += "got " + got;
+    if (!got.empty() && !expected.empty()) m += "; ";
+    if (!expected.empty()) m += "expected " + expected;
+    m += ")";
+  }
+  return m;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(std::string key, std::string problem, std::string got, std::string expected)
+    : std::runtime_error(compose(key, problem, got, expected)),
+      key_(std::move(key)),
+      problem_(std::move(problem)),
+      got_(std::move(got)),
+      expected_(std::move(expected)) {}
+
+std::string ScenarioError::message() const { return what(); }
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace ftcsim

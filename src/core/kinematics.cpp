@@ -1,0 +1,43 @@
+#include "ftcsim/core/kinematics.hpp"
+
+#include <string>
+
+#include "ftcsim/core/error.hpp"
+
+namespace ftcsim {
+
+std::optional<int> parse_wheel(std::string_view text) {
+  if (text.size() == 1 && text[0] >= '1' && text[0] <= '4') return text[0] - '1';
+  for (int i = 0; i < kWheels; ++i)
+    if (text == kWheelNames[i]) return i;
+  return std::nullopt;
+}
+
+Vec2 wheel_position(const Geometry& g, int i) {
+  static constexpr double sx[kWheels] = {+1, -1, -1, +1};
+  static constexpr double sy[kWheels] = {+1, +1, -1, -1};
+  return {sx[i] * g.L_m, sy[i] * g.d_m};
+}
+
+Mat43 inverse_kinematics_W(const Geometry& g) {
+  Mat43 W;
+  for (int i = 0; i < kWheels; ++i) {
+    const double s = std::tan(g.gamma_rad[i]);
+    const Vec2 p = wheel_position(g, i);
+    W.row(i) << 1.0, s, s * p.x() - p.y();  // eqs. (1)-(2) solved for a*qdot_i
+  }
+  return W / g.a_m;
+}
+
+Kinematics make_kinematics(const Geometry& g, const char* layout_key) {
+  Kinematics k{g, inverse_kinematics_W(g), Mat34::Zero()};
+  int rank = 0;
+  k.B = pinv(k.W, &rank);
+  if (rank < 3)
+    throw ScenarioError(layout_key, "roller layout is rank-deficient: the platform cannot move in every direction",
+                        "rank(W) = " + std::to_string(rank),
+                        "rank 3 (not all rollers alike, and L != d for configuration 1)");
+  return k;
+}
+
+}  // namespace ftcsim

@@ -1,0 +1,231 @@
+#include "ftcsim/core/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "ftcsim/core/error.hpp"
+
+namespace ftcsim {
+
+const char* to_string(Allocation a) { return a == Allocation::pinv ? "pinv" : "weighted_pinv"; }
+const char* to_string(Guidance g) {
+  switch (g) {
+    case Guidance::automatic: return "auto";
+    case Guidance::none: return "none";
+    case Guidance::line_of_sight: return "line_of_sight";
+  }
+  return "?";
+}
+const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
+const char* to_string(HeadingMode h) { return h == HeadingMode::fixed ? "fixed" : "tangent"; }
+const char* trajectory_type(const Trajectory& t) {
+  static constexpr const char* names[] = {"setpoint", "circle", "line", "figure_eight"};
+  return names[t.index()];
+}
+
+namespace {
+
+using std::isfinite;
+
+void require_finite(const std::string& key, double v) {
+  if (!isfinite(v)) throw ScenarioError(key, "must be a finite number", format_number(v), "a finite number");
+}
+void require_positive(const std::string& key, double v) {
+  require_finite(key, v);
+  if (!(v > 0)) throw ScenarioError(key, "must be positive", format_number(v), "a number > 0");
+}
+void require_nonnegative(const std::string& key, double v) {
+  require_finite(key, v);
+  if (v < 0) throw ScenarioError(key, "must not be negative", format_number(v), "a number >= 0");
+}
+void require_finite(const std::string& key, const Vec2& v) {
+  for (int i = 0; i < 2; ++i) require_finite(key + "." + std::to_string(i), v(i));
+}
+
+// First sample k with k*dt >= t (within a tiny slack so that 20.0 / 0.001 lands on k = 20000).
+std::int64_t first_sample_at_or_after(double t_s, double dt_s) {
+  if (t_s <= 0) return 0;
+  return static_cast<std::int64_t>(std::ceil(t_s / dt_s - limits::kOnsetSlack_steps));
+}
+
+void validate_trajectory(const Trajectory& tr) {
+  std::visit(
+      [](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Setpoint>) {
+          for (int i = 0; i < 3; ++i) require_finite("trajectory.target." + std::to_string(i), x.target(i));
+        } else if constexpr (std::is_same_v<T, Circle>) {
+          require_finite("trajectory.center", x.center_m);
+          require_positive("trajectory.radius", x.radius_m);
+          if (x.period_s != 0)
+            require_positive("trajectory.period", x.period_s);
+          else
+            require_positive("trajectory.speed", x.speed_m_s);
+          require_finite("trajectory.phase_rad", x.phase_rad);
+          require_finite("trajectory.heading_rad", x.heading_rad);
+        } else if constexpr (std::is_same_v<T, Line>) {
+          require_finite("trajectory.start", x.start_m);
+          require_finite("trajectory.velocity", x.velocity_m_s);
+          require_finite("trajectory.heading_rad", x.heading_rad);
+          if (x.heading == HeadingMode::tangent && x.velocity_m_s.norm() == 0)
+            throw ScenarioError("trajectory.heading", "a tangent heading needs a non-zero velocity", "velocity [0, 0]",
+                                "heading: fixed, or a non-zero velocity");
+        } else {
+          require_finite("trajectory.center", x.center_m);
+          require_positive("trajectory.amplitude.0", x.amplitude_m.x());
+          require_positive("trajectory.amplitude.1", x.amplitude_m.y());
+          require_positive("trajectory.period", x.period_s);
+          require_finite("trajectory.heading_rad", x.heading_rad);
+        }
+      },
+      tr);
+}
+
+}  // namespace
+
+Plan make_plan(const Scenario& s) {
+  Plan p;
+  // Robot.
+  const RobotSpec& rb = s.robot;
+  require_positive("robot.wheel_radius", rb.wheel_radius_m);
+  require_positive("robot.half_length", rb.half_length_m);
+  require_positive("robot.half_width", rb.half_width_m);
+  Geometry g{rb.wheel_radius_m, rb.half_length_m, rb.half_width_m, {}};
+  const char* layout_key = rb.configuration == 0 ? "robot.roller_angles_deg" : "robot.configuration";
+  if (rb.configuration != 0) {
+    if (rb.configuration < 1 || rb.configuration > 4)
+      throw ScenarioError(layout_key, "unknown configuration preset", std::to_string(rb.configuration),
+                          "1, 2, 3 or 4, or robot.roller_angles_deg");
+    for (int i = 0; i < kWheels; ++i) g.gamma_rad[i] = kConfigurationSigns[rb.configuration - 1][i] * M_PI / 4;
+  } else {
+    for (int i = 0; i < kWheels; ++i) {
+      const std::string key = std::string(layout_key) + "." + std::to_string(i);
+      const double deg = rb.roller_angles_deg[i];
+      require_finite(key, deg);
+      if (!(std::abs(deg) < limits::kMaxRollerAngle_deg))
+        throw ScenarioError(key, "roller angle out of range", format_number(deg), "|gamma| < 90 degrees");
+      g.gamma_rad[i] = deg * M_PI / 180.0;
+    }
+  }
+  p.kin = make_kinematics(g, layout_key);
+
+  // Simulation.
+  const SimulationSpec& sim = s.simulation;
+  require_positive("simulation.dt", sim.dt_s);
+  require_positive("simulation.duration", sim.duration_s);
+  const double ratio = sim.duration_s / sim.dt_s;
+  if (!(ratio <= static_cast<double>(limits::kMaxSteps)))
+    throw ScenarioError("simulation.duration", "too many steps", format_number(ratio) + " steps",
+                        "duration / dt <= " + std::to_string(limits::kMaxSteps));
+  const double n_round = std::round(ratio);
+  if (n_round < 1 || std::abs(ratio - n_round) > limits::kStepRatioRelTol * std::max(1.0, ratio))
+    throw ScenarioError("simulation.dt", "duration / dt must be a whole number of steps",
+                        format_number(sim.duration_s) + " / " + format_number(sim.dt_s) + " = " + format_number(ratio),
+                        "an integer within 1e-9");
+  p.dt_s = sim.dt_s;
+  p.steps = static_cast<std::int64_t>(n_round);
+  p.integrator = sim.integrator;
+  const double window = sim.steady_window_s.value_or(0.1 * sim.duration_s);
+  require_positive("simulation.steady_window", window);
+  if (window > sim.duration_s * (1 + limits::kStepRatioRelTol))
+    throw ScenarioError("simulation.steady_window", "longer than the run", format_number(window),
+                        "at most duration = " + format_number(sim.duration_s));
+  p.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, p.steps);
+
+  // Controller.
+  const ControllerSpec& c = s.controller;
+  for (int i = 0; i < 3; ++i)
+    require_positive(c.gain_is_scalar ? std::string("controller.gain") : "controller.gain." + std::to_string(i),
+                     c.gain(i));
+  p.Kp = c.gain;
+  require_nonnegative("controller.detection_delay", c.detection_delay_s);
+  require_nonnegative("controller.lookahead", c.lookahead_s);
+  p.lookahead_s = c.lookahead_s;
+
+  // Trajectory and initial pose.
+  validate_trajectory(s.trajectory);
+  p.trajectory = s.trajectory;
+  std::visit(
+      [](auto& x) {
+        if constexpr (requires { x.derive(); }) x.derive();
+      },
+      p.trajectory);
+  if (s.initial_pose) {
+    for (int i = 0; i < 3; ++i) require_finite("initial_pose." + std::to_string(i), (*s.initial_pose)(i));
+    p.eta0 = *s.initial_pose;
+  } else {
+    p.eta0 = reference_at(p.trajectory, 0.0).eta_d;
+  }
+
+  // Faults.
+  bool seen[kWheels] = {false, false, false, false};
+  std::vector<std::int64_t> bounds{0};
+  for (std::size_t f = 0; f < s.faults.size(); ++f) {
+    const FaultSpec& fs = s.faults[f];
+    const std::string key = "faults." + std::to_string(f);
+    if (fs.wheel < 0 || fs.wheel >= kWheels)
+      throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
+                          "1..4 or front_left, rear_left, rear_right, front_right");
+    if (seen[fs.wheel])
+      throw ScenarioError(key + ".wheel", "the same wheel appears twice in faults",
+                          std::string(kWheelNames[fs.wheel]), "each wheel at most once");
+    seen[fs.wheel] = true;
+    require_finite(key + ".health", fs.health);
+    if (fs.health < 0 || fs.health > 1)
+      throw ScenarioError(key + ".health", "health out of range", format_number(fs.health), "0 <= health <= 1");
+    require_nonnegative(key + ".onset", fs.onset_s);
+    if (fs.onset_s > sim.duration_s)
+      p.warnings.push_back({key + ".onset", "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
+                                                format_number(sim.duration_s) + " s); this fault never acts"});
+    bounds.push_back(first_sample_at_or_after(fs.onset_s, p.dt_s));
+    bounds.push_back(first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s));
+  }
+  std::sort(bounds.begin(), bounds.end());
+  bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+
+  const Mat34& B = p.kin.B;
+  const Mat43 B_pinv = pinv(B);  // == W; fault-unaware allocation
+  for (std::int64_t k : bounds) {
+    if (k > p.steps) break;
+    Phase ph;
+    ph.k_begin = k;
+    ph.t_begin_s = static_cast<double>(k) * p.dt_s;
+    for (std::size_t f = 0; f < s.faults.size(); ++f) {
+      const FaultSpec& fs = s.faults[f];
+      if (k >= first_sample_at_or_after(fs.onset_s, p.dt_s)) ph.lambda(fs.wheel) = fs.health;
+      if (c.allocation == Allocation::weighted_pinv &&
+          k >= first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s))
+        ph.lambda_known(fs.wheel) = fs.health;
+    }
+    int dead = 0;
+    for (int i = 0; i < kWheels; ++i) dead += ph.lambda(i) == 0.0;
+    if (dead > 2)
+      throw ScenarioError("faults", "fewer than two working wheels from t = " + format_number(ph.t_begin_s) + " s",
+                          std::to_string(dead) + " wheels with health 0",
+                          "at most two failed wheels (three faults are outside the model's scope)");
+    const Mat34 BH = B * ph.lambda.asDiagonal();
+    if (matrix_rank(BH) < 2)
+      throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " +
+                                        format_number(ph.t_begin_s) + " s", "rank(B H) < 2", "rank(B H) >= 2");
+    if (c.allocation == Allocation::pinv) {
+      ph.A = B_pinv;
+      ph.allocation_rank = 3;
+    } else {
+      ph.A = weighted_pinv(B, ph.lambda_known, &ph.allocation_rank);
+    }
+    ph.M = BH * ph.A;
+    ph.effective_rank = matrix_rank(ph.M);
+    switch (c.guidance) {
+      case Guidance::none: ph.line_of_sight = false; break;
+      case Guidance::line_of_sight: ph.line_of_sight = true; break;
+      case Guidance::automatic:
+        ph.line_of_sight = c.allocation == Allocation::weighted_pinv && ph.allocation_rank < 3;
+        break;
+    }
+    p.phases.push_back(ph);
+  }
+  return p;
+}
+
+}  // namespace ftcsim

@@ -1,0 +1,10 @@
+#include "ftcsim/core/simulate.hpp"
+
+namespace ftcsim {
+
+RunResult simulate(const Plan& p) {
+  NullObserver none;
+  return simulate(p, none);
+}
+
+}  // namespace ftcsim

@@ -1,0 +1,71 @@
+#include "ftcsim/io/run.hpp"
+
+#include <filesystem>
+
+#include "ftcsim/io/atomic_file.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/sha256.hpp"
+
+namespace ftcsim::io {
+
+PreparedRun prepare(const Document& doc, const YAML::Node& node, const std::string& pre) {
+  PreparedRun r;
+  r.file = doc.source();
+  r.scenario = read_scenario(doc, node, pre);
+  r.plan = plan_scenario(doc, r.scenario, pre);
+  r.resolved_yaml = resolved_yaml(r.scenario, r.plan);
+  r.sha256 = sha256_hex(r.resolved_yaml);
+  for (const auto& w : r.plan.warnings) {
+    const std::string key = join_key(pre, w.key);
+    r.warnings.push_back(doc.where(key) + ": " + key + ": " + w.message);
+  }
+  return r;
+}
+
+PreparedRun prepare_file(const std::string& path, const std::vector<std::string>& sets) {
+  Document doc = Document::load_file(path);
+  for (const auto& s : sets) doc.apply_set(s);
+  return prepare(doc, doc.root());
+}
+
+RunReport execute(const PreparedRun& run, const RunOutputs& out) {
+  namespace fs = std::filesystem;
+  RunReport rep;
+  rep.scenario_name = run.scenario.name;
+  rep.scenario_file = run.file;
+  rep.scenario_sha256 = run.sha256;
+  rep.scenario = &run.scenario;
+  rep.plan = &run.plan;
+  if (out.timeseries && !out.out_dir) throw InputError("--timeseries: needs --out DIR to write timeseries.csv into");
+  if (out.out_dir) {
+    std::error_code ec;
+    fs::create_directories(*out.out_dir, ec);
+    if (!fs::is_directory(*out.out_dir))
+      throw OutputError("--out " + *out.out_dir + ": cannot create the directory" +
+                        (ec ? ": " + ec.message() : std::string(": a file of that name exists")));
+  }
+  std::optional<AtomicFile> ts;
+  if (out.timeseries) {
+    ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
+    TimeseriesWriter w(ts->file());
+    rep.result = simulate(run.plan, w);
+    w.flush();
+  } else {
+    rep.result = simulate(run.plan);
+  }
+  if (rep.result.status != RunStatus::ok || !out.out_dir) return rep;  // ts (if any) is discarded
+  const fs::path dir(*out.out_dir);
+  // Everything is written to temporaries before the first rename.
+  AtomicFile json((dir / "summary.json").string()), csv((dir / "summary.csv").string()),
+      yaml((dir / "scenario.resolved.yaml").string());
+  json.write(summary_json(rep));
+  csv.write(summary_csv(rep));
+  yaml.write(run.resolved_yaml);
+  if (ts) ts->commit();
+  json.commit();
+  csv.commit();
+  yaml.commit();
+  return rep;
+}
+
+}  // namespace ftcsim::io

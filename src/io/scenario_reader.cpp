@@ -1,0 +1,337 @@
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "ftcsim/core/error.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/scenario_io.hpp"
+
+namespace ftcsim::io {
+
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string list_of(std::initializer_list<std::string_view> options) {
+  std::string s;
+  for (auto o : options) s += (s.empty() ? "" : ", ") + std::string(o);
+  return s;
+}
+
+template <class Enum>
+Enum read_choice(const Document& doc, const YAML::Node& n, const std::string& key,
+                 std::initializer_list<std::pair<std::string_view, Enum>> options) {
+  const std::string v = read_string(doc, n, key);
+  std::string names;
+  for (const auto& [name, e] : options) {
+    if (v == name) return e;
+    names += (names.empty() ? "" : " | ") + std::string(name);
+  }
+  std::string hint;
+  std::size_t best = 3;
+  for (const auto& [name, e] : options) {
+    const std::size_t d = edit_distance(v, name);
+    if (d < best) {
+      best = d;
+      hint = "; did you mean '" + std::string(name) + "'?";
+    }
+  }
+  doc.fail(key, n, "unknown value" + hint, "'" + v + "'", names);
+}
+
+Vec3 read_vec3(const Document& doc, const YAML::Node& n, const std::string& key, const char* what) {
+  if (!n.IsSequence() || n.size() != 3) doc.fail(key, n, "wrong type or length", describe(n), what);
+  return {read_number(doc, n[0], key + ".0"), read_number(doc, n[1], key + ".1"), read_number(doc, n[2], key + ".2")};
+}
+Vec2 read_vec2(const Document& doc, const YAML::Node& n, const std::string& key, const char* what) {
+  if (!n.IsSequence() || n.size() != 2) doc.fail(key, n, "wrong type or length", describe(n), what);
+  return {read_number(doc, n[0], key + ".0"), read_number(doc, n[1], key + ".1")};
+}
+
+// A mapping's keys with typed getters.
+class Fields {
+ public:
+  Fields(const Document& doc, const YAML::Node& node, std::string key, std::initializer_list<std::string_view> allowed)
+      : doc_(doc), node_(node), key_(std::move(key)) {
+    check_keys(doc, node, key_, allowed);
+  }
+  bool has(const char* k) const { return node_.IsMap() && node_[k].IsDefined() && !node_[k].IsNull(); }
+  YAML::Node get(const char* k) const { return node_[k]; }
+  std::string key(const char* k) const { return join_key(key_, k); }
+  double number(const char* k, double def) const { return has(k) ? read_number(doc_, get(k), key(k)) : def; }
+  double required_number(const char* k, const char* expected) const {
+    require(k, expected);
+    return read_number(doc_, get(k), key(k));
+  }
+  void require(const char* k, const char* expected) const {
+    if (!has(k)) doc_.fail(key(k), node_, "missing required key '" + std::string(k) + "'", "", expected);
+  }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  const Document& doc_;
+  YAML::Node node_;
+  std::string key_;
+};
+
+HeadingMode read_heading(const Document& doc, const Fields& f, double* heading_rad) {
+  HeadingMode h = HeadingMode::fixed;
+  if (f.has("heading"))
+    h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
+                                 {{"fixed", HeadingMode::fixed}, {"tangent", HeadingMode::tangent}});
+  if (h == HeadingMode::tangent && f.has("heading_rad"))
+    doc.fail(f.key("heading_rad"), f.get("heading_rad"), "heading_rad is only used with heading: fixed",
+             describe(f.get("heading_rad")), "no heading_rad with heading: tangent");
+  *heading_rad = f.number("heading_rad", 0.0);
+  return h;
+}
+
+Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const std::string& key) {
+  if (!node.IsDefined() || node.IsNull()) doc.fail(key, node, "missing required section", "", "a trajectory mapping");
+  if (!node.IsMap()) doc.fail(key, node, "wrong type", describe(node), "a mapping with a 'type' key");
+  const YAML::Node type_node = node["type"];
+  if (!type_node.IsDefined())
+    doc.fail(join_key(key, "type"), node, "missing required key 'type'", "", "setpoint | circle | line | figure_eight");
+  enum class T { setpoint, circle, line, figure_eight };
+  const T type = read_choice<T>(doc, type_node, join_key(key, "type"),
+                                {{"setpoint", T::setpoint}, {"circle", T::circle}, {"line", T::line},
+                                 {"figure_eight", T::figure_eight}});
+  switch (type) {
+    case T::setpoint: {
+      Fields f(doc, node, key, {"type", "target"});
+      f.require("target", "target: [x m, y m, psi rad]");
+      return Setpoint{read_vec3(doc, f.get("target"), f.key("target"), "[x m, y m, psi rad]")};
+    }
+    case T::circle: {
+      Fields f(doc, node, key,
+               {"type", "center", "radius", "speed", "period", "phase_rad", "direction", "heading", "heading_rad"});
+      Circle c;
+      if (f.has("center")) c.center_m = read_vec2(doc, f.get("center"), f.key("center"), "[x m, y m]");
+      c.radius_m = f.required_number("radius", "radius [m] > 0");
+      if (f.has("speed") == f.has("period"))
+        doc.fail(f.key("speed"), node, f.has("speed") ? "give speed or period, not both" : "missing speed or period",
+                 "", "speed [m/s] > 0 or period [s] > 0");
+      if (f.has("speed")) {
+        c.speed_m_s = f.number("speed", 0);
+        c.period_s = 0;
+      } else {
+        c.period_s = f.number("period", 0);
+        if (!(c.period_s > 0))
+          doc.fail(f.key("period"), f.get("period"), "must be positive", describe(f.get("period")), "a number > 0");
+        c.speed_m_s = 0;
+      }
+      c.phase_rad = f.number("phase_rad", 0.0);
+      if (f.has("direction"))
+        c.clockwise = read_choice<bool>(doc, f.get("direction"), f.key("direction"), {{"ccw", false}, {"cw", true}});
+      c.heading = read_heading(doc, f, &c.heading_rad);
+      return c;
+    }
+    case T::line: {
+      Fields f(doc, node, key, {"type", "start", "velocity", "heading", "heading_rad"});
+      Line l;
+      if (f.has("start")) l.start_m = read_vec2(doc, f.get("start"), f.key("start"), "[x m, y m]");
+      f.require("velocity", "velocity: [vx m/s, vy m/s]");
+      l.velocity_m_s = read_vec2(doc, f.get("velocity"), f.key("velocity"), "[vx m/s, vy m/s]");
+      l.heading = read_heading(doc, f, &l.heading_rad);
+      return l;
+    }
+    case T::figure_eight: {
+      Fields f(doc, node, key, {"type", "center", "amplitude", "period", "heading", "heading_rad"});
+      FigureEight e;
+      if (f.has("center")) e.center_m = read_vec2(doc, f.get("center"), f.key("center"), "[x m, y m]");
+      f.require("amplitude", "amplitude: [ax m, ay m]");
+      e.amplitude_m = read_vec2(doc, f.get("amplitude"), f.key("amplitude"), "[ax m, ay m]");
+      e.period_s = f.required_number("period", "period [s] > 0");
+      e.heading = read_heading(doc, f, &e.heading_rad);
+      return e;
+    }
+  }
+  return Setpoint{};
+}
+
+}  // namespace
+
+std::string join_key(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+std::string closest(std::string_view word, std::initializer_list<std::string_view> options) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, word.size() / 3 + 1);
+  for (auto o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < best_d) {
+      best_d = d;
+      best = std::string(o);
+    }
+  }
+  return best;
+}
+
+void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
+                std::initializer_list<std::string_view> allowed) {
+  if (!node.IsMap()) doc.fail(key, node, "wrong type", describe(node), "a mapping");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+    const std::string guess = closest(k, allowed);
+    doc.fail(join_key(key, k), it->first, "unknown key" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"),
+             "'" + k + "'", "one of " + list_of(allowed));
+  }
+}
+
+double read_number(const Document& doc, const YAML::Node& n, const std::string& key) {
+  if (!n.IsDefined() || n.IsNull()) doc.fail(key, n, "missing value", "nothing", "a number");
+  if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), "a number");
+  if (n.Tag() == "!") doc.fail(key, n, "wrong type: a quoted string", describe(n), "a number without quotes");
+  const std::string& s = n.Scalar();
+  if (s == ".nan" || s == ".NaN" || s == ".NAN")
+    doc.fail(key, n, "not a number", s, "a finite number");
+  if (s == ".inf" || s == "+.inf" || s == "-.inf" || s == ".Inf" || s == "-.Inf" || s == ".INF" || s == "-.INF")
+    doc.fail(key, n, "infinite", s, "a finite number");
+  std::string_view v = s;
+  if (!v.empty() && v.front() == '+') v.remove_prefix(1);
+  double out = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), out, std::chars_format::general);
+  if (r.ec == std::errc::result_out_of_range)
+    doc.fail(key, n, "number out of range", s, "a finite number within +-1.8e308");
+  if (r.ec != std::errc{} || r.ptr != v.data() + v.size() || v.empty())
+    doc.fail(key, n, "wrong type", "'" + s + "'", "a number");
+  if (!std::isfinite(out)) doc.fail(key, n, "not finite", s, "a finite number");
+  return out;
+}
+
+long long read_integer(const Document& doc, const YAML::Node& n, const std::string& key) {
+  const double v = read_number(doc, n, key);
+  if (v != std::floor(v) || std::abs(v) > 1e15) doc.fail(key, n, "not an integer", describe(n), "an integer");
+  return static_cast<long long>(v);
+}
+
+std::string read_string(const Document& doc, const YAML::Node& n, const std::string& key) {
+  if (!n.IsDefined() || n.IsNull()) doc.fail(key, n, "missing value", "nothing", "a string");
+  if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), "a string");
+  return n.Scalar();
+}
+
+Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::string& pre) {
+  Scenario s;
+  Fields top(doc, root, pre, {"name", "robot", "faults", "controller", "trajectory", "initial_pose", "simulation"});
+  if (top.has("name")) s.name = read_string(doc, top.get("name"), top.key("name"));
+
+  if (top.has("robot")) {
+    Fields f(doc, top.get("robot"), top.key("robot"),
+             {"wheel_radius", "half_length", "half_width", "configuration", "roller_angles_deg"});
+    RobotSpec& r = s.robot;
+    r.wheel_radius_m = f.number("wheel_radius", r.wheel_radius_m);
+    r.half_length_m = f.number("half_length", r.half_length_m);
+    r.half_width_m = f.number("half_width", r.half_width_m);
+    if (f.has("configuration") && f.has("roller_angles_deg"))
+      doc.fail(f.key("roller_angles_deg"), f.get("roller_angles_deg"), "give configuration or roller_angles_deg, not both",
+               "", "one of them");
+    if (f.has("configuration")) {
+      const long long c = read_integer(doc, f.get("configuration"), f.key("configuration"));
+      if (c < 1 || c > 4)
+        doc.fail(f.key("configuration"), f.get("configuration"), "unknown configuration preset", describe(f.get("configuration")),
+                 "1, 2, 3 or 4, or robot.roller_angles_deg");
+      r.configuration = static_cast<int>(c);
+    } else if (f.has("roller_angles_deg")) {
+      const YAML::Node a = f.get("roller_angles_deg");
+      const std::string k = f.key("roller_angles_deg");
+      if (!a.IsSequence() || a.size() != 4)
+        doc.fail(k, a, "wrong type or length", describe(a), "a list of 4 roller angles [deg], wheels 1..4");
+      r.configuration = 0;
+      for (std::size_t i = 0; i < 4; ++i) r.roller_angles_deg[i] = read_number(doc, a[i], k + "." + std::to_string(i));
+    }
+    if (r.configuration != 0)
+      for (int i = 0; i < 4; ++i) r.roller_angles_deg[i] = 45.0 * kConfigurationSigns[r.configuration - 1][i];
+  }
+
+  if (top.has("faults")) {
+    const YAML::Node fl = top.get("faults");
+    const std::string k = top.key("faults");
+    if (!fl.IsSequence()) doc.fail(k, fl, "wrong type", describe(fl), "a list of {wheel, health, onset}");
+    for (std::size_t i = 0; i < fl.size(); ++i) {
+      const std::string ki = k + "." + std::to_string(i);
+      Fields f(doc, fl[i], ki, {"wheel", "health", "onset"});
+      f.require("wheel", "wheel: 1..4 or front_left | rear_left | rear_right | front_right");
+      const YAML::Node w = f.get("wheel");
+      const std::string wtext = read_string(doc, w, f.key("wheel"));
+      const auto idx = parse_wheel(wtext);
+      if (!idx)
+        doc.fail(f.key("wheel"), w, "no such wheel", describe(w), "1..4 or front_left, rear_left, rear_right, front_right");
+      FaultSpec fs;
+      fs.wheel = *idx;
+      fs.health = f.number("health", 0.0);
+      fs.onset_s = f.number("onset", 0.0);
+      s.faults.push_back(fs);
+    }
+  }
+
+  if (top.has("controller")) {
+    Fields f(doc, top.get("controller"), top.key("controller"),
+             {"allocation", "gain", "guidance", "detection_delay", "lookahead"});
+    ControllerSpec& c = s.controller;
+    if (f.has("allocation"))
+      c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
+                                             {{"pinv", Allocation::pinv}, {"weighted_pinv", Allocation::weighted_pinv}});
+    if (f.has("gain")) {
+      const YAML::Node g = f.get("gain");
+      if (g.IsSequence()) {
+        c.gain = read_vec3(doc, g, f.key("gain"), "a number or [kx, ky, kpsi] [1/s]");
+        c.gain_is_scalar = false;
+      } else {
+        const double kp = read_number(doc, g, f.key("gain"));
+        c.gain = Vec3::Constant(kp);
+        c.gain_is_scalar = true;
+      }
+    }
+    if (f.has("guidance"))
+      c.guidance = read_choice<Guidance>(doc, f.get("guidance"), f.key("guidance"),
+                                         {{"auto", Guidance::automatic},
+                                          {"none", Guidance::none},
+                                          {"line_of_sight", Guidance::line_of_sight}});
+    c.detection_delay_s = f.number("detection_delay", 0.0);
+    c.lookahead_s = f.number("lookahead", 0.0);
+  }
+
+  s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));
+
+  if (top.has("initial_pose"))
+    s.initial_pose = read_vec3(doc, top.get("initial_pose"), top.key("initial_pose"), "[x m, y m, psi rad]");
+
+  if (!top.has("simulation"))
+    doc.fail(top.key("simulation"), root, "missing required section 'simulation'", "", "simulation: {duration: ...}");
+  {
+    Fields f(doc, top.get("simulation"), top.key("simulation"), {"dt", "duration", "integrator", "steady_window"});
+    SimulationSpec& sim = s.simulation;
+    sim.dt_s = f.number("dt", sim.dt_s);
+    sim.duration_s = f.required_number("duration", "duration [s] > 0");
+    if (f.has("integrator"))
+      sim.integrator = read_choice<Integrator>(doc, f.get("integrator"), f.key("integrator"),
+                                               {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
+    if (f.has("steady_window")) sim.steady_window_s = f.number("steady_window", 0.0);
+  }
+  return s;
+}
+
+Plan plan_scenario(const Document& doc, const Scenario& s, const std::string& pre) {
+  try {
+    return make_plan(s);
+  } catch (const ScenarioError& e) {
+    std::string key = join_key(pre, e.key());
+    // Keys derived from speed/period point at whichever the file gave.
+    throw InputError(doc.where(key) + ": " + join_key(pre, e.message()));
+  }
+}
+
+}  // namespace ftcsim::io

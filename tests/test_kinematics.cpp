@@ -1,0 +1,118 @@
+// Kinematics against independent derivations: the paper's eqs. (1)-(2) and Modern Robotics' H(0).
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "ftcsim/core/error.hpp"
+#include "ftcsim/core/kinematics.hpp"
+
+#include <Eigen/LU>
+
+using namespace ftcsim;
+
+namespace {
+constexpr double kTol = 1e-12;
+
+Geometry preset(int c, double a = 0.05, double L = 0.3, double d = 0.2) {
+  Geometry g{a, L, d, {}};
+  for (int i = 0; i < 4; ++i) g.gamma_rad[i] = kConfigurationSigns[c - 1][i] * M_PI / 4;
+  return g;
+}
+}  // namespace
+
+TEST_CASE("B W = I3 and W B is the orthogonal projector onto range(W) for every preset") {
+  for (int c = 1; c <= 4; ++c) {
+    const Kinematics k = make_kinematics(preset(c));
+    CHECK((k.B * k.W - Mat3::Identity()).norm() < kTol);
+    const Eigen::Matrix4d P = k.W * k.B;
+    CHECK((P * P - P).norm() < kTol);
+    CHECK((P - P.transpose()).norm() < kTol);
+    CHECK(std::abs(P.trace() - 3.0) < kTol);
+  }
+}
+
+TEST_CASE("configuration 1 reproduces the paper's eqs. (1)-(2) solved by hand") {
+  const double a = 0.05, L = 0.3, d = 0.2, phi = M_PI / 4;
+  const Mat43 W = inverse_kinematics_W(preset(1, a, L, d));
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double u = U(rng), v = U(rng), r = U(rng);
+    // eq. (2): contact-point velocities.
+    const double vx[4] = {u - d * r, u - d * r, u + d * r, u + d * r};
+    const double vy[4] = {v + L * r, v - L * r, v - L * r, v + L * r};
+    // eq. (1): v_iy = -+ v_ir cos(phi) (signs -, +, -, +), v_ix = v_iw + v_ir sin(phi).
+    const double sign_y[4] = {-1, +1, -1, +1};
+    for (int i = 0; i < 4; ++i) {
+      const double vr = vy[i] / (sign_y[i] * std::cos(phi));
+      const double vw = vx[i] - vr * std::sin(phi);
+      CHECK(std::abs(a * (W.row(i) * Vec3(u, v, r))(0) - vw) < kTol);
+    }
+  }
+}
+
+TEST_CASE("the common layout (preset 2) matches Modern Robotics' H(0)") {
+  const double a = 0.05, L = 0.3, d = 0.2;
+  const Mat43 W = inverse_kinematics_W(preset(2, a, L, d));
+  // Modern Robotics eq. (13.10): rows [-(l+w), 1, -1], [l+w, 1, 1], [l+w, 1, -1], [-(l+w), 1, 1] on
+  // (omega, vx, vy) for front-left, front-right, rear-right, rear-left; reordered to (u, v, r) and wheels 1..4.
+  Mat43 expected;
+  expected << 1, -1, -(L + d),  // front_left
+      1, 1, -(L + d),           // rear_left
+      1, -1, (L + d),           // rear_right
+      1, 1, (L + d);            // front_right
+  CHECK((W - expected / a).norm() < kTol);
+}
+
+TEST_CASE("rank-deficient layouts are rejected") {
+  Geometry same = preset(1);
+  same.gamma_rad = {M_PI / 4, M_PI / 4, M_PI / 4, M_PI / 4};
+  CHECK_THROWS_WITH(make_kinematics(same), Catch::Contains("rank-deficient"));
+  CHECK_THROWS_AS(make_kinematics(preset(1, 0.05, 0.25, 0.25)), ScenarioError);
+  CHECK_NOTHROW(make_kinematics(preset(2, 0.05, 0.25, 0.25)));
+}
+
+TEST_CASE("B H (B H)^+ = I3 for every single complete fault") {
+  for (int c = 1; c <= 4; ++c) {
+    const Kinematics k = make_kinematics(preset(c));
+    for (int w = 0; w < 4; ++w) {
+      Vec4 lambda = Vec4::Ones();
+      lambda(w) = 0;
+      const Mat34 BH = k.B * lambda.asDiagonal();
+      int rank = 0;
+      const Mat43 X = weighted_pinv(k.B, lambda, &rank);
+      CHECK(rank == 3);
+      CHECK((BH * X - Mat3::Identity()).norm() < 1e-10);
+      CHECK(X.row(w).norm() == 0.0);
+    }
+  }
+}
+
+TEST_CASE("with two failed wheels (B H)^+ is the least-squares left inverse of eq. 9 on the healthy pair") {
+  for (int c = 1; c <= 4; ++c) {
+    const Kinematics k = make_kinematics(preset(c));
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        Vec4 lambda = Vec4::Zero();
+        lambda(i) = lambda(j) = 1;  // i, j healthy; the other two failed
+        int rank = 0;
+        const Mat43 X = weighted_pinv(k.B, lambda, &rank);
+        Eigen::Matrix<double, 3, 2> B2;
+        B2 << k.B.col(i), k.B.col(j);
+        const Eigen::Matrix<double, 2, 3> left = (B2.transpose() * B2).inverse() * B2.transpose();
+        CHECK(rank == 2);
+        for (int w = 0; w < 4; ++w)
+          if (w != i && w != j) CHECK(X.row(w).norm() == 0.0);
+        CHECK((X.row(i) - left.row(0)).norm() < 1e-10);
+        CHECK((X.row(j) - left.row(1)).norm() < 1e-10);
+      }
+  }
+}
+
+TEST_CASE("wheel numbers and names parse alike") {
+  CHECK(parse_wheel("1") == 0);
+  CHECK(parse_wheel("front_left") == 0);
+  CHECK(parse_wheel("rear_right") == 2);
+  CHECK(parse_wheel("4") == 3);
+  CHECK_FALSE(parse_wheel("5").has_value());
+  CHECK_FALSE(parse_wheel("left").has_value());
+}

@@ -1,0 +1,167 @@
+// Scenario loading: every default, and each kind of bad input names the key and the line.
+#include <catch2/catch.hpp>
+
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/run.hpp"
+
+using namespace ftcsim;
+using namespace ftcsim::io;
+
+namespace {
+
+PreparedRun load(const std::string& yaml) {
+  const Document d = Document::load_text(yaml, "s.yaml");
+  return prepare(d, d.root());
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load(yaml);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string kMinimal =
+    "trajectory: {type: setpoint, target: [1, 0, 0]}\n"
+    "simulation: {duration: 10}\n";
+
+const std::string kCircle =
+    "robot:\n"
+    "  configuration: 2\n"
+    "faults:\n"
+    "  - {wheel: 1, health: 0.0, onset: 20.0}\n"
+    "controller:\n"
+    "  allocation: weighted_pinv\n"
+    "  gain: 2.0\n"
+    "trajectory:\n"
+    "  type: circle\n"
+    "  radius: 2.0\n"
+    "  speed: 0.2\n"
+    "simulation:\n"
+    "  dt: 0.001\n"
+    "  duration: 65.0\n";
+
+}  // namespace
+
+TEST_CASE("the default of every key") {
+  const PreparedRun r = load(kMinimal);
+  const Scenario& s = r.scenario;
+  CHECK(s.name.empty());
+  CHECK(s.robot.wheel_radius_m == 0.05);
+  CHECK(s.robot.half_length_m == 0.30);
+  CHECK(s.robot.half_width_m == 0.20);
+  CHECK(s.robot.configuration == 1);
+  CHECK(s.faults.empty());
+  CHECK(s.controller.allocation == Allocation::weighted_pinv);
+  CHECK(s.controller.gain == Vec3(2, 2, 2));
+  CHECK(s.controller.gain_is_scalar);
+  CHECK(s.controller.guidance == Guidance::automatic);
+  CHECK(s.controller.detection_delay_s == 0.0);
+  CHECK(s.controller.lookahead_s == 0.0);
+  CHECK_FALSE(s.initial_pose.has_value());
+  CHECK(r.plan.eta0 == Vec3(1, 0, 0));  // the reference pose at t = 0
+  CHECK(s.simulation.dt_s == 0.001);
+  CHECK(s.simulation.integrator == Integrator::euler);
+  CHECK(r.plan.steps == 10000);
+  CHECK(r.plan.k_steady_begin == 9000);  // last 10 % of the duration
+
+  const PreparedRun c = load("trajectory: {type: circle, radius: 2, speed: 0.2}\nsimulation: {duration: 1}\n"
+                             "faults: [{wheel: rear_left}]\n");
+  const Circle& circ = std::get<Circle>(c.scenario.trajectory);
+  CHECK(circ.center_m == Vec2(0, 0));
+  CHECK(circ.phase_rad == 0.0);
+  CHECK_FALSE(circ.clockwise);
+  CHECK(circ.heading == HeadingMode::fixed);
+  CHECK(circ.heading_rad == 0.0);
+  CHECK(c.scenario.faults[0].wheel == 1);
+  CHECK(c.scenario.faults[0].health == 0.0);
+  CHECK(c.scenario.faults[0].onset_s == 0.0);
+  CHECK(c.plan.eta0 == Vec3(2, 0, 0));
+}
+
+TEST_CASE("the resolved scenario reads back to the same plan and the same text") {
+  const PreparedRun a = load(kCircle);
+  const PreparedRun b = load(a.resolved_yaml);
+  CHECK(b.resolved_yaml == a.resolved_yaml);
+  CHECK(b.sha256 == a.sha256);
+  CHECK(b.plan.eta0 == a.plan.eta0);
+  CHECK(b.plan.steps == a.plan.steps);
+  CHECK(std::get<Circle>(b.plan.trajectory).omega_rad_s == std::get<Circle>(a.plan.trajectory).omega_rad_s);
+}
+
+TEST_CASE("bad input names the file and line and key and value and what was expected") {
+  using Catch::Contains;
+  CHECK_THAT(error_of("controler: {gain: 2}\n" + kMinimal),
+             Contains("s.yaml:1:1: controler: unknown key; did you mean 'controller'?") && Contains("got 'controler'"));
+  CHECK_THAT(error_of(kMinimal + "controller:\n  gain: fast\n"),
+             Contains("s.yaml:4:9: controller.gain: wrong type") && Contains("got 'fast'; expected a number"));
+  CHECK_THAT(error_of(kMinimal + "controller: {gain: [1, 2]}\n"),
+             Contains("s.yaml:3:") && Contains("controller.gain: wrong type or length"));
+  CHECK_THAT(error_of(kMinimal + "controller: {gain: '2'}\n"), Contains("controller.gain: wrong type: a quoted string"));
+  CHECK_THAT(error_of(kMinimal + "controller: {gain: -1}\n"),
+             Contains("s.yaml:3:20: controller.gain: must be positive (got -1; expected a number > 0)"));
+  CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: 2, health: 1.5}\n"),
+             Contains("s.yaml:4:") && Contains("faults.0.health: health out of range (got 1.5; expected 0 <= health <= 1)"));
+  CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: 7}\n"),
+             Contains("s.yaml:4:13: faults.0.wheel: no such wheel (got 7;"));
+  CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: frontleft}\n"), Contains("faults.0.wheel: no such wheel"));
+  CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: 2}\n  - {wheel: rear_left}\n"),
+             Contains("s.yaml:5:") && Contains("faults.1.wheel: the same wheel appears twice"));
+  CHECK_THAT(error_of("trajectory: {type: setpoint, target: [1, 0, 0]}\nsimulation: {duration: 10, dt: 0.003}\n"),
+             Contains("s.yaml:2:") && Contains("simulation.dt: duration / dt must be a whole number of steps"));
+  CHECK_THAT(error_of(kMinimal + "robot: {roller_angles_deg: [45, 45, 45, 45]}\n"),
+             Contains("s.yaml:3:") && Contains("robot.roller_angles_deg: roller layout is rank-deficient"));
+  CHECK_THAT(error_of(kMinimal + "robot: {configuration: 1, half_length: 0.2, half_width: 0.2}\n"),
+             Contains("robot.configuration: roller layout is rank-deficient"));
+  CHECK_THAT(error_of(kMinimal + "faults: [{wheel: 1}, {wheel: 2}, {wheel: 3}]\n"),
+             Contains("s.yaml:3:") && Contains("faults: fewer than two working wheels"));
+  CHECK_THAT(error_of(kMinimal + "simulation: {duration: 5}\n"), Contains("s.yaml:3:1: simulation: duplicate key"));
+  CHECK_THAT(error_of(kMinimal + "controller: {gain: .nan}\n"), Contains("controller.gain: not a number"));
+  CHECK_THAT(error_of(kMinimal + "controller: {gain: 1e999}\n"), Contains("controller.gain: number out of range"));
+  CHECK_THAT(error_of(kMinimal + "controller: {allocation: weighted}\n"),
+             Contains("controller.allocation: unknown value") && Contains("pinv | weighted_pinv"));
+  CHECK_THAT(error_of("trajectory: {type: circle, radius: 1}\nsimulation: {duration: 1}\n"),
+             Contains("trajectory.speed: missing speed or period"));
+  CHECK_THAT(error_of("simulation: {duration: 1}\n"), Contains("trajectory: missing required section"));
+  CHECK_THAT(error_of("trajectory: {type: setpoint, target: [1, 0, 0]}\n"),
+             Contains("simulation: missing required section"));
+  CHECK_THAT(error_of(""), Contains("s.yaml:1:1: the file is empty"));
+  CHECK_THAT(error_of("- 1\n- 2\n"), Contains("the top level is not a mapping"));
+  CHECK_THAT(error_of("a: [1, 2\n"), Contains("s.yaml:") && Contains("YAML syntax error"));
+  CHECK_THAT(error_of(kMinimal + "simulation2: 1\n"), Contains("did you mean 'simulation'?"));
+}
+
+TEST_CASE("set overrides keys and list elements and whole sections") {
+  Document d = Document::load_text(kCircle, "s.yaml");
+  d.apply_set("controller.gain=[1, 2, 3]");
+  d.apply_set("faults.0.wheel=rear_right");
+  d.apply_set("robot.half_width=0.25");
+  d.apply_set("initial_pose=[2.1, 0, 0]");
+  const PreparedRun r = prepare(d, d.root());
+  CHECK(r.scenario.controller.gain == Vec3(1, 2, 3));
+  CHECK(r.scenario.faults[0].wheel == 2);
+  CHECK(r.scenario.robot.half_width_m == 0.25);
+  CHECK(r.plan.eta0 == Vec3(2.1, 0, 0));
+
+  Document e = Document::load_text(kCircle, "s.yaml");
+  e.apply_set("faults=[{wheel: 2, health: 2}]");
+  try {
+    prepare(e, e.root());
+    FAIL("no error");
+  } catch (const InputError& err) {
+    CHECK_THAT(err.what(), Catch::Contains("--set faults=[{wheel: 2, health: 2}]:1:") &&
+                               Catch::Contains("faults.0.health: health out of range"));
+  }
+  Document f = Document::load_text(kCircle, "s.yaml");
+  CHECK_THROWS_WITH(f.apply_set("faults.3.health=1"), Catch::Contains("no such list element"));
+  CHECK_THROWS_WITH(f.apply_set("nonsense"), Catch::Contains("expected KEY.PATH=VALUE"));
+}
+
+TEST_CASE("an onset after the end is a warning and not an error") {
+  const PreparedRun r = load(kMinimal + "faults: [{wheel: 1, onset: 50}]\n");
+  REQUIRE(r.warnings.size() == 1);
+  CHECK_THAT(r.warnings[0], Catch::Contains("s.yaml:3:") && Catch::Contains("faults.0.onset") &&
+                                Catch::Contains("after the end of the run"));
+}
