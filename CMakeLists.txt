@@ -54,12 +54,13 @@ add_library(ftcsim_io
   src/io/atomic_file.cpp
   src/io/sha256.cpp
   src/io/run.cpp
+  src/io/sweep.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
 target_link_libraries(ftcsim_io PUBLIC ftcsim_core fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads ftcsim_warnings)
 
 # Layer 3: the thin CLI.
-add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp)
+add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_sweep.cpp)
 target_link_libraries(ftcsim PRIVATE ftcsim_io CLI11::CLI11 ftcsim_warnings)
 
 if(FTCSIM_BUILD_TESTS)

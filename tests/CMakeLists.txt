@@ -7,10 +7,14 @@ add_executable(ftcsim_tests
   test_closed_loop.cpp
   test_scenario.cpp
   test_io.cpp
-  test_cli.cpp)
+  test_cli.cpp
+  test_sweep.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim_io ftcsim_core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"
   FTCSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(ftcsim_tests ftcsim)
 catch_discover_tests(ftcsim_tests)
+
+add_test(NAME sweep_shard_scripts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_scripts.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})

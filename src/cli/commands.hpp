@@ -35,3 +35,28 @@ void setup_validate(CLI::App& app, ValidateOptions& o);
 Exit run_validate(const ValidateOptions& o);
 
 }  // namespace ftcsim::cli
+
+namespace ftcsim::cli {
+
+struct SweepOptions {
+  std::string sweep;
+  std::vector<std::string> sets;
+  unsigned jobs{0};  // 0: all cores
+  std::string shard{"1/1"};
+  bool dry_run{false};
+  std::string out_dir;
+  bool per_run{false};
+  bool timeseries{false};
+  bool quiet{false};
+};
+void setup_sweep(CLI::App& app, SweepOptions& o);
+Exit run_sweep(const SweepOptions& o);
+
+struct MergeOptions {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+};
+void setup_merge(CLI::App& app, MergeOptions& o);
+Exit run_merge(const MergeOptions& o);
+
+}  // namespace ftcsim::cli

@@ -22,8 +22,14 @@ int main(int argc, char** argv) {
   ftcsim::cli::ValidateOptions validate_opts;
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario and print its error table");
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it");
+  ftcsim::cli::SweepOptions sweep_opts;
+  ftcsim::cli::MergeOptions merge_opts;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run every case of a sweep grid in parallel, optionally one shard");
+  CLI::App* merge = app.add_subcommand("merge", "Join sharded sweep outputs into one runs.csv and runs.json");
   ftcsim::cli::setup_run(*run, run_opts);
   ftcsim::cli::setup_validate(*validate, validate_opts);
+  ftcsim::cli::setup_sweep(*sweep, sweep_opts);
+  ftcsim::cli::setup_merge(*merge, merge_opts);
 
   try {
     app.parse(argc, argv);
@@ -38,6 +44,8 @@ int main(int argc, char** argv) {
     Exit code = Exit::ok;
     if (*run) code = ftcsim::cli::run_run(run_opts);
     if (*validate) code = ftcsim::cli::run_validate(validate_opts);
+    if (*sweep) code = ftcsim::cli::run_sweep(sweep_opts);
+    if (*merge) code = ftcsim::cli::run_merge(merge_opts);
     return static_cast<int>(code);
   } catch (const ftcsim::io::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

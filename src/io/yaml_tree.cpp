@@ -196,7 +196,7 @@ void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& k = it->first;
+      const YAML::Node k = it->first;
       if (!k.IsScalar()) doc.fail(key, k, "mapping keys must be plain names", describe(k), "a name");
       const std::string child = key.empty() ? k.Scalar() : key + "." + k.Scalar();
       if (!seen.insert(k.Scalar()).second)
@@ -210,14 +210,15 @@ void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std
   }
 }
 
-void Document::apply_set(const std::string& assignment) {
+void Document::apply_set(const std::string& assignment, const std::string& prefix) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(compose("--set " + assignment, "", "expected KEY.PATH=VALUE", assignment,
                              "for example controller.gain=3"));
-  const std::string key = assignment.substr(0, eq);
+  const std::string user_key = assignment.substr(0, eq);
+  const std::string key = prefix.empty() ? user_key : prefix + "." + user_key;
   const std::string text = assignment.substr(eq + 1);
-  const std::string src = "--set " + key;
+  const std::string src = "--set " + user_key;
   check_yaml_limits(text, src);
   YAML::Node value;
   try {
@@ -225,9 +226,23 @@ void Document::apply_set(const std::string& assignment) {
   } catch (const YAML::ParserException& e) {
     throw InputError(compose(fmt::format("{}={}:1:{}", src, text, e.mark.column + 1), key, "YAML syntax error: " + e.msg, "", ""));
   }
-  overrides_.push_back({key, text});
+  overrides_.push_back({key, text, fmt::format("--set {}={}:1:1", user_key, text)});
   check_duplicate_keys(*this, value, key);
+  assign(key, value, src);
+}
 
+void Document::apply_value(const std::string& key, const std::string& value_text, const std::string& location) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(value_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(compose(location, key, "YAML syntax error: " + e.msg, "", ""));
+  }
+  overrides_.push_back({key, "", location});
+  assign(key, value, location);
+}
+
+void Document::assign(const std::string& key, const YAML::Node& value, const std::string& src) {
   const auto parts = split_key(key);
   YAML::Node cur = root_;
   std::string path;
@@ -270,11 +285,19 @@ std::string Document::where(const std::string& key, const YAML::Node& node) cons
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
     const std::string& k = it->key;
     if (key == k || (key.size() > k.size() && key.compare(0, k.size(), k) == 0 && key[k.size()] == '.')) {
+      if (it->text.empty()) return it->location;  // a sweep grid value: its place in the sweep file
       const int col = node.IsDefined() ? node.Mark().column : 0;
-      return fmt::format("--set {}={}:1:{}", k, it->text, (col >= 0 ? col : 0) + 1);
+      const std::string head = it->location.substr(0, it->location.size() - 4);  // strip ":1:1"
+      return fmt::format("{}:1:{}", head, (col >= 0 ? col : 0) + 1);
     }
   }
-  if (!node.IsDefined() || node.Mark().line < 0) return source_ + ":1:1";
+  // A key that an override created on its way down (e.g. "controler" of --set controler.gain=2).
+  if (!node.IsDefined() || node.Mark().line < 0) {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+      if (it->key.size() > key.size() && it->key.compare(0, key.size(), key) == 0 && it->key[key.size()] == '.')
+        return it->location;
+    return source_ + ":1:1";
+  }
   return at(source_, node.Mark().line, node.Mark().column);
 }
 

@@ -15,8 +15,11 @@ class Document {
   // Parses text as if it were the file named `source`.
   static Document load_text(const std::string& text, const std::string& source);
 
-  // Applies "KEY.PATH=VALUE" (VALUE is YAML). Throws InputError.
-  void apply_set(const std::string& assignment);
+  // Applies "KEY.PATH=VALUE" (VALUE is YAML) to the node at `prefix` (empty: the root). Throws InputError.
+  void apply_set(const std::string& assignment, const std::string& prefix = "");
+  // Sets KEY.PATH to the YAML `value_text`; errors under KEY are reported at `location` (e.g. the grid
+  // value's FILE:LINE:COL in a sweep file).
+  void apply_value(const std::string& key, const std::string& value_text, const std::string& location);
 
   const YAML::Node& root() const { return root_; }
   YAML::Node& root() { return root_; }
@@ -35,8 +38,10 @@ class Document {
  private:
   struct Override {
     std::string key;
-    std::string text;
+    std::string text;      // --set value text; empty when `location` is fixed
+    std::string location;  // fixed location for every node under key, or empty
   };
+  void assign(const std::string& key, const YAML::Node& value, const std::string& src);
   YAML::Node root_;
   std::string source_;
   std::string text_;

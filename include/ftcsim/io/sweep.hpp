@@ -1,0 +1,95 @@
+// Sweeps: a base scenario and a grid of key paths to value lists; the cases are the Cartesian product.
+// Format: docs/sweep-format.md.
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftcsim/io/run.hpp"
+
+namespace ftcsim::io {
+
+// The named double-fault sets, in the order of the paper's Tables 3-4. Names are the paper's row labels,
+// which name the pair of wheels that stays *active*; the other two fail.
+struct NamedPair {
+  const char* name;
+  int active[2];  // 0-based wheel indices
+};
+inline constexpr NamedPair kNamedPairs[6] = {
+    {"front", {0, 3}}, {"rear", {1, 2}}, {"left", {0, 1}},
+    {"right", {2, 3}}, {"primary_diagonal", {0, 2}}, {"secondary_diagonal", {1, 3}},
+};
+// Failed-wheel sets (0-based) of a named fault set: none (1 empty set), single (4), double (6), all (11).
+std::optional<std::vector<std::vector<int>>> named_fault_set(const std::string& name);
+// Name of the active pair when exactly the complement of `failed` works, else "".
+std::string active_pair_name(const std::vector<int>& failed);
+
+struct GridOverride {
+  std::string key;       // scenario key path, e.g. "controller.allocation"
+  std::string yaml;      // value as YAML text
+  std::string location;  // FILE:LINE:COL of the value in the sweep file
+  std::string label;     // readable value for the output column
+};
+
+struct SweepCase {
+  std::size_t index{0};  // 0-based position in grid order
+  std::vector<GridOverride> overrides;
+};
+
+struct Sweep {
+  std::string file, sha256;            // the sweep file and the SHA-256 of its bytes
+  std::string name;
+  std::string base_file, base_sha256;  // base scenario file (empty when inline)
+  std::string base_text, base_source;  // text parsed for every case, and its name for messages
+  std::string base_prefix;             // "base" when the base is inline in the sweep file
+  std::vector<std::string> sets;       // --set on every case's base
+  std::vector<std::string> extra_columns;  // grid keys shown as their own columns
+  std::vector<SweepCase> cases;
+};
+
+// Reads and checks the sweep file and expands the grid. Throws InputError.
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets);
+
+struct Shard {
+  std::size_t index{1};  // 1-based
+  std::size_t count{1};
+};
+// Parses "I/N" with 1 <= I <= N. Throws InputError.
+Shard parse_shard(const std::string& text);
+std::vector<std::size_t> shard_cases(std::size_t total, Shard s);
+
+struct CaseOutcome {
+  std::size_t index{0};
+  std::string status;  // ok | invalid | non_finite
+  std::string error;   // one line, empty when ok
+  std::string csv_row;
+  std::string json_row;  // one compact JSON object
+};
+
+struct SweepOptions {
+  Shard shard;
+  unsigned jobs{1};
+  std::optional<std::string> per_run_dir;  // write each case's outputs into DIR/cases/NNNNNN
+  bool timeseries{false};
+  std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
+};
+
+// Prepares every case of the shard (serially: an unreadable case is an InputError for the whole sweep),
+// then runs them on `jobs` threads. Outcomes are in case order.
+std::vector<CaseOutcome> run_sweep(const Sweep& sweep, const SweepOptions& opt);
+
+std::string runs_csv_header(const Sweep& sweep);
+// runs.csv and runs.json of the given outcomes (a whole sweep or one shard).
+std::string runs_csv(const Sweep& sweep, const std::vector<CaseOutcome>& outcomes);
+std::string runs_json(const Sweep& sweep, Shard shard, const std::vector<CaseOutcome>& outcomes);
+
+// The case list of a shard without running it (CSV: case, the varied parameters, status).
+std::string dry_run_listing(const Sweep& sweep, Shard shard);
+
+// Joins shard directories into the files an unsharded run writes; returns {failed cases, total cases}.
+// Throws InputError.
+std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace ftcsim::io

@@ -1,0 +1,636 @@
+#include "ftcsim/io/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/error.hpp"
+#include "ftcsim/io/atomic_file.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/version.hpp"
+
+namespace ftcsim::io {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace {
+
+// Columns every sweep has, before the grid's own columns.
+const std::vector<std::string> kDescriptorColumns = {
+    "configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health", "onset_s",
+    "allocation"};
+
+std::string loc(const std::string& file, const YAML::Node& n) {
+  return fmt::format("{}:{}:{}", file, n.Mark().line + 1, n.Mark().column + 1);
+}
+
+std::string flow_yaml(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetSeqFormat(YAML::Flow);
+  e.SetMapFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string faults_yaml(const std::vector<int>& wheels, double health, double onset) {
+  std::vector<std::string> items;
+  for (int w : wheels)
+    items.push_back(fmt::format("{{wheel: {}, health: {}, onset: {}}}", w + 1, format_number(health), format_number(onset)));
+  return "[" + join(items, ", ") + "]";
+}
+
+std::string wheel_set_label(const std::vector<int>& wheels) {
+  if (wheels.empty()) return "none";
+  const std::string pair = active_pair_name(wheels);
+  if (!pair.empty()) return pair;
+  std::vector<std::string> n;
+  for (int w : wheels) n.push_back(std::to_string(w + 1));
+  return join(n, ";");
+}
+
+// One wheel-set item of the faults grid: a named set, a wheel, or a list of wheels.
+std::vector<std::vector<int>> read_wheel_item(const Document& doc, const YAML::Node& item, const std::string& key) {
+  if (item.IsScalar()) {
+    if (auto named = named_fault_set(item.Scalar())) return *named;
+    if (auto w = parse_wheel(item.Scalar())) return {{*w}};
+    doc.fail(key, item, "unknown fault set or wheel", describe(item),
+             "none | single | double | all, a wheel 1..4 or its name, or a list of wheels");
+  }
+  if (item.IsSequence()) {
+    std::vector<int> ws;
+    for (std::size_t i = 0; i < item.size(); ++i) {
+      const std::string k = key + "." + std::to_string(i);
+      const std::string t = read_string(doc, item[i], k);
+      const auto w = parse_wheel(t);
+      if (!w) doc.fail(k, item[i], "no such wheel", describe(item[i]), "1..4 or front_left, rear_left, rear_right, front_right");
+      if (std::find(ws.begin(), ws.end(), *w) != ws.end())
+        doc.fail(k, item[i], "the same wheel appears twice", describe(item[i]), "each wheel at most once");
+      ws.push_back(*w);
+    }
+    return {ws};
+  }
+  doc.fail(key, item, "wrong type", describe(item), "a fault set name, a wheel, or a list of wheels");
+}
+
+std::vector<double> read_number_list(const Document& doc, const YAML::Node& n, const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0) doc.fail(key, n, "wrong type", describe(n), "a non-empty list of numbers");
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n.size(); ++i) v.push_back(read_number(doc, n[i], key + "." + std::to_string(i)));
+  return v;
+}
+
+// The faults axis: sequence of wheel-set items, or {wheels: [...], health: [...], onset: [...]}.
+std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
+  YAML::Node wheels = n;
+  std::vector<double> health{0.0}, onset{0.0};
+  std::string wkey = key;
+  if (n.IsMap()) {
+    check_keys(doc, n, key, {"wheels", "health", "onset"});
+    if (!n["wheels"].IsDefined()) doc.fail(key + ".wheels", n, "missing required key 'wheels'", "", "a list of fault sets");
+    wheels.reset(n["wheels"]);
+    wkey = key + ".wheels";
+    if (n["health"].IsDefined()) health = read_number_list(doc, n["health"], key + ".health");
+    if (n["onset"].IsDefined()) onset = read_number_list(doc, n["onset"], key + ".onset");
+  }
+  if (!wheels.IsSequence() || wheels.size() == 0)
+    doc.fail(wkey, wheels, "wrong type", describe(wheels), "a non-empty list, e.g. [single, double]");
+  std::vector<GridOverride> axis;
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    const std::string ki = wkey + "." + std::to_string(i);
+    for (const auto& ws : read_wheel_item(doc, wheels[i], ki))
+      for (double h : health)
+        for (double o : onset) {
+          std::string label = wheel_set_label(ws);
+          axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), label});
+        }
+  }
+  return axis;
+}
+
+bool key_overlaps(const std::string& a, const std::string& b) {
+  auto prefix = [](const std::string& p, const std::string& k) {
+    return k == p || (k.size() > p.size() && k.compare(0, p.size(), p) == 0 && k[p.size()] == '.');
+  };
+  return prefix(a, b) || prefix(b, a);
+}
+
+struct Prepared {
+  std::optional<PreparedRun> run;
+  Scenario scenario;  // read even when the plan is invalid, for the descriptor columns
+  std::string error;
+};
+
+Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
+  Document doc = Document::load_text(sw.base_text, sw.base_source);
+  for (const auto& s : sw.sets) doc.apply_set(s, sw.base_prefix);
+  for (const auto& o : c.overrides) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
+  YAML::Node base = doc.root();
+  if (!sw.base_prefix.empty()) base.reset(doc.root()[sw.base_prefix]);
+  Prepared p;
+  p.scenario = read_scenario(doc, base, sw.base_prefix);  // an unreadable case is a malformed sweep
+  try {
+    PreparedRun r;
+    r.file = doc.source();
+    r.scenario = p.scenario;
+    r.plan = plan_scenario(doc, p.scenario, sw.base_prefix);
+    r.resolved_yaml = resolved_yaml(r.scenario, r.plan);
+    r.sha256 = sha256_hex(r.resolved_yaml);
+    p.run = std::move(r);
+  } catch (const InputError& e) {
+    p.error = e.what();
+  }
+  return p;
+}
+
+std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, const SweepCase& c, const Scenario& s) {
+  std::vector<std::pair<std::string, ordered_json>> d;
+  if (s.robot.configuration != 0) {
+    d.emplace_back("configuration", s.robot.configuration);
+  } else {
+    std::vector<std::string> a;
+    for (double x : s.robot.roller_angles_deg) a.push_back(format_number(x));
+    d.emplace_back("configuration", "angles " + join(a, ";"));
+  }
+  std::vector<int> failed;
+  ordered_json wheels = ordered_json::array(), names = ordered_json::array(), health = ordered_json::array(),
+               onset = ordered_json::array();
+  for (const auto& f : s.faults) {
+    failed.push_back(f.wheel);
+    wheels.push_back(f.wheel + 1);
+    names.push_back(std::string(kWheelNames[f.wheel]));
+    health.push_back(f.health);
+    onset.push_back(f.onset_s);
+  }
+  d.emplace_back("fault_count", static_cast<int>(s.faults.size()));
+  d.emplace_back("failed_wheels", wheels);
+  d.emplace_back("failed_wheel_names", names);
+  const std::string pair = active_pair_name(failed);
+  d.emplace_back("active_pair", pair.empty() ? ordered_json(nullptr) : ordered_json(pair));
+  d.emplace_back("health", health);
+  d.emplace_back("onset_s", onset);
+  d.emplace_back("allocation", to_string(s.controller.allocation));
+  for (const auto& col : sw.extra_columns) {
+    std::string v;
+    for (const auto& o : c.overrides)
+      if (o.key == col) v = o.label;
+    d.emplace_back(col, v);
+  }
+  return d;
+}
+
+std::string csv_value(const ordered_json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return csv_field(v.get<std::string>());
+  if (v.is_array()) {
+    std::vector<std::string> parts;
+    for (const auto& x : v) parts.push_back(x.is_string() ? x.get<std::string>() : x.is_number_float() ? format_number(x.get<double>()) : x.dump());
+    return csv_field(join(parts, ";"));
+  }
+  if (v.is_number_float()) return format_number(v.get<double>());
+  return v.dump();
+}
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  return s;
+}
+
+ordered_json metrics_json(const RunResult& r) {
+  static constexpr const char* comps[4] = {"x", "y", "psi", "pos"};
+  const ErrorStats& m = r.metrics;
+  const std::pair<const char*, const Vec4*> stats[5] = {
+      {"rms", &m.rms}, {"mean", &m.mean}, {"max_abs", &m.max_abs}, {"final", &m.final}, {"steady_state", &m.steady_state}};
+  ordered_json j;
+  for (const auto& [name, v] : stats) {
+    ordered_json row;
+    for (int c = 0; c < 4; ++c) row[comps[c]] = (*v)(c);
+    j[name] = row;
+  }
+  return j;
+}
+
+CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep) {
+  CaseOutcome o;
+  o.index = c.index;
+  const auto desc = descriptors(sw, c, p.scenario);
+  ordered_json j;
+  j["case"] = c.index;
+  std::string row = std::to_string(c.index);
+  for (const auto& [k, v] : desc) {
+    j[k] = v;
+    row += "," + csv_value(v);
+  }
+  if (!p.run) {
+    o.status = "invalid";
+    o.error = one_line(p.error);
+  } else if (rep->result.status != RunStatus::ok) {
+    o.status = "non_finite";
+    o.error = fmt::format("the state became non-finite at step {} (t = {} s)", rep->result.fail_step,
+                          format_number(rep->result.fail_time_s));
+  } else {
+    o.status = "ok";
+  }
+  j["status"] = o.status;
+  j["error"] = o.error.empty() ? ordered_json(nullptr) : ordered_json(o.error);
+  row += "," + o.status + "," + csv_field(o.error);
+  const std::size_t n_metric = metric_column_names().size();
+  if (o.status == "ok") {
+    for (const auto& [k, v] : metric_columns(*rep)) row += "," + v;
+    row += "," + p.run->sha256;
+    j["metrics"] = metrics_json(rep->result);
+    ordered_json peaks;
+    for (int w = 0; w < 4; ++w) peaks[std::string(kWheelNames[w])] = rep->result.peak_qdot_rad_s(w);
+    j["peak_wheel_speed_rad_s"] = peaks;
+    int min_rank = 3;
+    bool los = false;
+    for (const auto& ph : p.run->plan.phases) {
+      min_rank = std::min(min_rank, ph.allocation_rank);
+      los = los || ph.line_of_sight;
+    }
+    j["min_allocation_rank"] = min_rank;
+    j["line_of_sight_used"] = los;
+    j["scenario_sha256"] = p.run->sha256;
+  } else {
+    row += std::string(n_metric + 1, ',');
+    j["metrics"] = nullptr;
+  }
+  o.csv_row = row;
+  o.json_row = j.dump();
+  return o;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(p.string() + ": cannot read (expected a shard output directory with runs.csv and runs.json)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string compose_runs_json(const ordered_json& sweep_meta, Shard shard, const std::vector<std::string>& rows,
+                              std::size_t failed, const std::vector<std::string>& columns) {
+  ordered_json j;
+  j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
+  j["sweep"] = sweep_meta;
+  j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", rows.size()}};
+  j["failed"] = failed;
+  j["columns"] = columns;
+  ordered_json runs = ordered_json::array();
+  for (const auto& r : rows) runs.push_back(ordered_json::parse(r));
+  j["runs"] = runs;
+  return j.dump(1) + "\n";
+}
+
+std::vector<std::string> csv_columns(const Sweep& sw) {
+  std::vector<std::string> cols{"case"};
+  for (const auto& c : kDescriptorColumns) cols.push_back(c);
+  for (const auto& c : sw.extra_columns) cols.push_back(c);
+  cols.push_back("status");
+  cols.push_back("error");
+  for (const auto& c : metric_column_names()) cols.push_back(c);
+  cols.push_back("scenario_sha256");
+  return cols;
+}
+
+ordered_json sweep_meta(const Sweep& sw) {
+  return {{"name", sw.name},       {"file", sw.file}, {"sha256", sw.sha256}, {"base_file", sw.base_file},
+          {"base_sha256", sw.base_sha256}, {"cases_total", sw.cases.size()}};
+}
+
+}  // namespace
+
+std::optional<std::vector<std::vector<int>>> named_fault_set(const std::string& name) {
+  std::vector<std::vector<int>> none{{}}, single{{0}, {1}, {2}, {3}}, dbl;
+  for (const auto& p : kNamedPairs) {
+    std::vector<int> failed;
+    for (int w = 0; w < 4; ++w)
+      if (w != p.active[0] && w != p.active[1]) failed.push_back(w);
+    dbl.push_back(failed);
+  }
+  if (name == "none") return none;
+  if (name == "single") return single;
+  if (name == "double") return dbl;
+  if (name == "all") {
+    std::vector<std::vector<int>> all = none;
+    all.insert(all.end(), single.begin(), single.end());
+    all.insert(all.end(), dbl.begin(), dbl.end());
+    return all;
+  }
+  return std::nullopt;
+}
+
+std::string active_pair_name(const std::vector<int>& failed) {
+  if (failed.size() != 2) return "";
+  for (const auto& p : kNamedPairs) {
+    const bool a = std::find(failed.begin(), failed.end(), p.active[0]) != failed.end();
+    const bool b = std::find(failed.begin(), failed.end(), p.active[1]) != failed.end();
+    if (!a && !b) return p.name;
+  }
+  return "";
+}
+
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
+  const Document doc = Document::load_file(path);
+  Sweep sw;
+  sw.file = path;
+  sw.sha256 = sha256_hex(doc.text());
+  sw.sets = sets;
+  const YAML::Node& root = doc.root();
+  check_keys(doc, root, "", {"name", "base", "grid"});
+  if (root["name"].IsDefined()) sw.name = read_string(doc, root["name"], "name");
+  const YAML::Node base = root["base"];
+  if (!base.IsDefined() || base.IsNull())
+    doc.fail("base", root, "missing required key 'base'", "", "a scenario file path or an inline scenario mapping");
+  if (base.IsScalar()) {
+    const fs::path rel = base.Scalar();
+    const fs::path p = rel.is_absolute() ? rel : fs::path(path).parent_path() / rel;
+    sw.base_file = p.lexically_normal().string();
+    Document bdoc = [&] {
+      try {
+        return Document::load_file(sw.base_file);
+      } catch (const InputError& e) {
+        doc.fail("base", base, "cannot use the base scenario", describe(base), std::string("a readable scenario: ") + e.what());
+      }
+    }();
+    sw.base_text = bdoc.text();
+    sw.base_source = sw.base_file;
+    sw.base_sha256 = sha256_hex(bdoc.text());
+  } else if (base.IsMap()) {
+    sw.base_text = doc.text();
+    sw.base_source = path;
+    sw.base_prefix = "base";
+  } else {
+    doc.fail("base", base, "wrong type", describe(base), "a scenario file path or an inline scenario mapping");
+  }
+
+  // Each grid key is one axis; the cases are their Cartesian product, the first key outermost.
+  std::vector<std::vector<GridOverride>> axes;
+  const YAML::Node grid = root["grid"];
+  if (grid.IsDefined() && !grid.IsNull()) {
+    if (!grid.IsMap()) doc.fail("grid", grid, "wrong type", describe(grid), "a mapping of key paths to value lists");
+    for (auto it = grid.begin(); it != grid.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      const std::string gk = "grid." + k;
+      const YAML::Node v = it->second;
+      for (const auto& s : sets) {
+        const std::string sk = s.substr(0, s.find('='));
+        if (key_overlaps(sk, k))
+          throw InputError("--set " + s + ": " + sk + ": the grid also varies " + k + " (" + loc(path, it->first) +
+                           "); change the grid instead");
+      }
+      if (k == "faults") {
+        axes.push_back(read_faults_axis(doc, v, gk));
+        continue;
+      }
+      if (!v.IsSequence() || v.size() == 0)
+        doc.fail(gk, v, "wrong type", describe(v), "a non-empty list of values for " + k);
+      std::vector<GridOverride> axis;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const std::string text = flow_yaml(v[i]);
+        axis.push_back({k, text, loc(path, v[i]), v[i].IsScalar() ? v[i].Scalar() : text});
+      }
+      axes.push_back(std::move(axis));
+      if (k != "robot.configuration" && k != "controller.allocation") sw.extra_columns.push_back(k);
+    }
+  }
+  std::size_t total = 1;
+  for (const auto& a : axes) {
+    if (total > limits::kMaxSweepCases / a.size())
+      doc.fail("grid", grid, "too many cases", "more than " + std::to_string(limits::kMaxSweepCases),
+               "at most " + std::to_string(limits::kMaxSweepCases) + " cases");
+    total *= a.size();
+  }
+  sw.cases.resize(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    sw.cases[i].index = i;
+    std::size_t rem = i;
+    std::vector<GridOverride> ov(axes.size());
+    for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
+      ov[a] = axes[a][rem % axes[a].size()];
+      rem /= axes[a].size();
+    }
+    sw.cases[i].overrides = std::move(ov);
+  }
+  // Every axis value is read once now, so a malformed value fails before anything runs.
+  std::vector<std::size_t> probe;
+  std::size_t stride = 1;
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    for (std::size_t v = 0; v < axes[a].size(); ++v) probe.push_back(v * stride);
+    stride *= axes[a].size();
+  }
+  if (probe.empty()) probe.push_back(0);
+  for (std::size_t i : probe) prepare_case(sw, sw.cases[i]);
+  return sw;
+}
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  Shard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t pos = 0;
+    s.index = std::stoul(text.substr(0, slash), &pos);
+    if (pos != slash) throw std::invalid_argument("index");
+    const std::string n = text.substr(slash + 1);
+    s.count = std::stoul(n, &pos);
+    if (pos != n.size()) throw std::invalid_argument("count");
+  } catch (const std::exception&) {
+    throw InputError("--shard: expected I/N with 1 <= I <= N (got '" + text + "')");
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count)
+    throw InputError("--shard: expected I/N with 1 <= I <= N (got '" + text + "')");
+  return s;
+}
+
+std::vector<std::size_t> shard_cases(std::size_t total, Shard s) {
+  std::vector<std::size_t> v;
+  for (std::size_t i = s.index - 1; i < total; i += s.count) v.push_back(i);
+  return v;
+}
+
+std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
+  const std::vector<std::size_t> ids = shard_cases(sw.cases.size(), opt.shard);
+  std::vector<Prepared> prepared;
+  prepared.reserve(ids.size());
+  for (std::size_t i : ids) prepared.push_back(prepare_case(sw, sw.cases[i]));
+
+  std::vector<CaseOutcome> out(ids.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (std::size_t n; (n = next.fetch_add(1)) < ids.size();) {
+      try {
+        const SweepCase& c = sw.cases[ids[n]];
+        const Prepared& p = prepared[n];
+        if (!p.run) {
+          out[n] = outcome_of(sw, c, p, nullptr);
+        } else {
+          RunOutputs ro;
+          if (opt.per_run_dir) {
+            ro.out_dir = (fs::path(*opt.per_run_dir) / "cases" / fmt::format("{:06}", c.index)).string();
+            ro.timeseries = opt.timeseries;
+          }
+          const RunReport rep = execute(*p.run, ro);
+          out[n] = outcome_of(sw, c, p, &rep);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next.store(ids.size());
+      }
+      const std::size_t d = ++done;
+      if (opt.progress) opt.progress(d, ids.size());
+    }
+  };
+  const unsigned jobs = std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(ids.size(), 1))));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+std::string runs_csv_header(const Sweep& sw) {
+  std::string h;
+  for (const auto& c : csv_columns(sw)) h += (h.empty() ? "" : ",") + csv_field(c);
+  return h + "\n";
+}
+
+std::string runs_csv(const Sweep& sw, const std::vector<CaseOutcome>& outcomes) {
+  std::string s = runs_csv_header(sw);
+  for (const auto& o : outcomes) s += o.csv_row + "\n";
+  return s;
+}
+
+std::string runs_json(const Sweep& sw, Shard shard, const std::vector<CaseOutcome>& outcomes) {
+  std::vector<std::string> rows;
+  std::size_t failed = 0;
+  for (const auto& o : outcomes) {
+    rows.push_back(o.json_row);
+    failed += o.status != "ok";
+  }
+  return compose_runs_json(sweep_meta(sw), shard, rows, failed, csv_columns(sw));
+}
+
+std::string dry_run_listing(const Sweep& sw, Shard shard) {
+  std::string s = "case";
+  for (const auto& c : kDescriptorColumns) s += "," + c;
+  for (const auto& c : sw.extra_columns) s += "," + csv_field(c);
+  s += ",status,error\n";
+  for (std::size_t i : shard_cases(sw.cases.size(), shard)) {
+    const Prepared p = prepare_case(sw, sw.cases[i]);
+    s += std::to_string(i);
+    for (const auto& [k, v] : descriptors(sw, sw.cases[i], p.scenario)) s += "," + csv_value(v);
+    s += p.run ? ",ready," : ",invalid," + csv_field(one_line(p.error));
+    s += "\n";
+  }
+  return s;
+}
+
+std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge: expected at least one shard directory");
+  struct Part {
+    ordered_json meta;
+    std::string header;
+    std::vector<std::pair<std::size_t, std::string>> csv_rows;
+    std::vector<std::pair<std::size_t, std::string>> json_rows;
+  };
+  std::vector<Part> parts;
+  std::set<std::size_t> shard_ids;
+  std::size_t shard_count = 0;
+  for (const auto& d : dirs) {
+    const fs::path dir(d);
+    Part part;
+    const std::string jtext = read_text(dir / "runs.json");
+    try {
+      part.meta = ordered_json::parse(jtext);
+    } catch (const std::exception& e) {
+      throw InputError((dir / "runs.json").string() + ": not valid JSON: " + e.what());
+    }
+    const std::string ctext = read_text(dir / "runs.csv");
+    std::istringstream lines(ctext);
+    std::string line;
+    std::getline(lines, part.header);
+    while (std::getline(lines, line)) {
+      if (line.empty()) continue;
+      part.csv_rows.emplace_back(std::stoul(line.substr(0, line.find(','))), line);
+    }
+    try {
+      for (const auto& r : part.meta.at("runs")) part.json_rows.emplace_back(r.at("case").get<std::size_t>(), r.dump());
+      const std::size_t idx = part.meta.at("shard").at("index").get<std::size_t>();
+      const std::size_t cnt = part.meta.at("shard").at("count").get<std::size_t>();
+      if (shard_count == 0) shard_count = cnt;
+      if (cnt != shard_count)
+        throw InputError(d + ": shard " + std::to_string(idx) + "/" + std::to_string(cnt) + " does not belong with " +
+                         std::to_string(shard_count) + " shards");
+      if (!shard_ids.insert(idx).second) throw InputError(d + ": shard " + std::to_string(idx) + " given twice");
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError((dir / "runs.json").string() + ": not a ftcsim sweep output: " + e.what());
+    }
+    if (!parts.empty()) {
+      if (part.meta["sweep"] != parts[0].meta["sweep"])
+        throw InputError(d + ": from a different sweep (sweep file, hash or base differ from " + dirs[0] + ")");
+      if (part.meta["ftcsim"] != parts[0].meta["ftcsim"])
+        throw InputError(d + ": written by another ftcsim build (" + part.meta["ftcsim"].dump() + " vs " +
+                         parts[0].meta["ftcsim"].dump() + ")");
+      if (part.header != parts[0].header) throw InputError(d + ": runs.csv columns differ from " + dirs[0]);
+    }
+    parts.push_back(std::move(part));
+  }
+  if (shard_ids.size() != shard_count)
+    throw InputError("merge: got " + std::to_string(shard_ids.size()) + " of " + std::to_string(shard_count) +
+                     " shards; every shard 1.." + std::to_string(shard_count) + " is needed");
+  std::map<std::size_t, std::string> csv_rows, json_rows;
+  for (const auto& p : parts) {
+    for (const auto& [i, r] : p.csv_rows) csv_rows[i] = r;
+    for (const auto& [i, r] : p.json_rows) json_rows[i] = r;
+  }
+  const std::size_t total = parts[0].meta["sweep"]["cases_total"].get<std::size_t>();
+  if (csv_rows.size() != total || json_rows.size() != total)
+    throw InputError("merge: the shards hold " + std::to_string(json_rows.size()) + " of " + std::to_string(total) +
+                     " cases");
+  std::string csv = parts[0].header + "\n";
+  std::vector<std::string> rows;
+  std::size_t failed = 0;
+  for (const auto& [i, r] : csv_rows) csv += r + "\n";
+  for (const auto& [i, r] : json_rows) {
+    rows.push_back(r);
+    failed += ordered_json::parse(r)["status"] != "ok";
+  }
+  const ordered_json& m = parts[0].meta;
+  std::vector<std::string> columns = m["columns"].get<std::vector<std::string>>();
+  // Rebuild with this build's version header, exactly as an unsharded run writes it.
+  if (m["ftcsim"]["commit"] != git_commit() || m["ftcsim"]["version"] != version())
+    throw InputError("merge: the shards were written by ftcsim " + m["ftcsim"].dump() + ", this is " + version() + " (" +
+                     git_commit() + ")");
+  const std::string json = compose_runs_json(m["sweep"], Shard{1, 1}, rows, failed, columns);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  write_files_atomic({{(fs::path(out_dir) / "runs.csv").string(), csv}, {(fs::path(out_dir) / "runs.json").string(), json}});
+  return {failed, total};
+}
+
+}  // namespace ftcsim::io

@@ -1,0 +1,178 @@
+// Sweep expansion, order, determinism, shards, failures; the built binary for the CLI parts.
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/sweep.hpp"
+
+using namespace ftcsim::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path dir_for(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ftcsim_sweep_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+int sh(const std::string& cmd) {
+  const int s = std::system(cmd.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+const std::string kBin = FTCSIM_BIN;
+const std::string kSrc = FTCSIM_SOURCE_DIR;
+
+const std::string kSmallBase =
+    "base:\n"
+    "  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n"
+    "  initial_pose: [1.1, 0, 0]\n"
+    "  simulation: {dt: 0.01, duration: 10}\n";
+
+}  // namespace
+
+TEST_CASE("named fault sets have 1 and 4 and 6 and 11 cases") {
+  CHECK(named_fault_set("none")->size() == 1);
+  CHECK(named_fault_set("single")->size() == 4);
+  CHECK(named_fault_set("double")->size() == 6);
+  CHECK(named_fault_set("all")->size() == 11);
+  CHECK_FALSE(named_fault_set("triple").has_value());
+  // Pair names are the paper's row labels: the pair that stays active.
+  const auto dbl = *named_fault_set("double");
+  CHECK(dbl[0] == std::vector<int>{1, 2});  // front (1, 4) active: rear wheels 2, 3 fail
+  CHECK(active_pair_name({1, 2}) == "front");
+  CHECK(active_pair_name({0, 3}) == "rear");
+  CHECK(active_pair_name({2, 3}) == "left");
+  CHECK(active_pair_name({0, 1}) == "right");
+  CHECK(active_pair_name({1, 3}) == "primary_diagonal");
+  CHECK(active_pair_name({0, 2}) == "secondary_diagonal");
+}
+
+TEST_CASE("the grid is the Cartesian product with the first key outermost") {
+  const fs::path d = dir_for("order");
+  const fs::path f = write(d / "s.yaml", kSmallBase +
+                                             "grid:\n"
+                                             "  robot.configuration: [1, 2]\n"
+                                             "  faults: {wheels: [none, 3], health: [0, 0.5]}\n"
+                                             "  controller.gain: [1, 2, 3]\n");
+  const Sweep sw = load_sweep(f.string(), {});
+  REQUIRE(sw.cases.size() == 2 * 4 * 3);
+  auto value = [&](std::size_t i, const char* key) {
+    for (const auto& o : sw.cases[i].overrides)
+      if (o.key == key) return o.yaml;
+    return std::string();
+  };
+  CHECK(value(0, "robot.configuration") == "1");
+  CHECK(value(12, "robot.configuration") == "2");
+  CHECK(value(0, "controller.gain") == "1");
+  CHECK(value(1, "controller.gain") == "2");
+  CHECK(value(3, "controller.gain") == "1");
+  CHECK(value(0, "faults") == "[]");
+  CHECK(value(3, "faults") == "[]");  // none x health 0.5: still no fault
+  CHECK(value(6, "faults") == "[{wheel: 3, health: 0, onset: 0}]");
+  CHECK(value(9, "faults") == "[{wheel: 3, health: 0.5, onset: 0}]");
+  CHECK(shard_cases(24, Shard{2, 3}) == std::vector<std::size_t>{1, 4, 7, 10, 13, 16, 19, 22});
+  CHECK_THROWS_AS(parse_shard("0/3"), InputError);
+  CHECK_THROWS_AS(parse_shard("4/3"), InputError);
+  CHECK_THROWS_AS(parse_shard("x"), InputError);
+}
+
+TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {
+  const fs::path d = dir_for("bytes");
+  const std::string sweep = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml";
+  REQUIRE(sh(kBin + " sweep " + sweep + " -q --jobs 1 --out " + (d / "j1").string()) == 0);
+  REQUIRE(sh(kBin + " sweep " + sweep + " -q --jobs 2 --out " + (d / "j2").string()) == 0);
+  CHECK(slurp(d / "j1/runs.csv") == slurp(d / "j2/runs.csv"));
+  CHECK(slurp(d / "j1/runs.json") == slurp(d / "j2/runs.json"));
+  std::string shards;
+  for (int i = 1; i <= 3; ++i) {
+    const fs::path s = d / ("s" + std::to_string(i));
+    REQUIRE(sh(kBin + " sweep " + sweep + " -q --shard " + std::to_string(i) + "/3 --out " + s.string()) == 0);
+    shards += " " + s.string();
+  }
+  REQUIRE(sh(kBin + " merge" + shards + " --out " + (d / "m").string()) == 0);
+  CHECK(slurp(d / "m/runs.csv") == slurp(d / "j1/runs.csv"));
+  CHECK(slurp(d / "m/runs.json") == slurp(d / "j1/runs.json"));
+  CHECK(sh(kBin + " merge " + (d / "s1").string() + " " + (d / "s2").string() + " --out " + (d / "m2").string() +
+           " 2>/dev/null") == 2);
+  // 88 rows: 4 configurations x 11 fault sets x 2 allocations, plus the header.
+  const std::string csv = slurp(d / "j1/runs.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 89);
+}
+
+TEST_CASE("a failing case records its error and the sweep exits 4") {
+  const fs::path d = dir_for("fail");
+  const fs::path f = write(d / "s.yaml", kSmallBase +
+                                             "grid:\n"
+                                             "  faults: [[1, 2, 3], none]\n");
+  const int rc = sh(kBin + " sweep " + f.string() + " --out " + (d / "o").string() + " 2>" + (d / "err").string());
+  CHECK(rc == 4);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("1 of 2 cases failed"));
+  const std::string csv = slurp(d / "o/runs.csv");
+  CHECK_THAT(csv, Catch::Contains("\n0,1,3,1;2;3,front_left;rear_left;rear_right,,0;0;0,0;0;0,weighted_pinv,invalid,") &&
+                      Catch::Contains("fewer than two working wheels"));
+  CHECK_THAT(csv, Catch::Contains("\n1,1,0,,,,,,weighted_pinv,ok,,"));
+}
+
+TEST_CASE("set on a sweep changes every case and may not fight the grid") {
+  const fs::path d = dir_for("set");
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.allocation: [pinv, weighted_pinv]\n");
+  REQUIRE(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "a").string()) == 0);
+  REQUIRE(sh(kBin + " sweep " + f.string() + " -q --set initial_pose=[1.3,0,0] --out " + (d / "b").string()) == 0);
+  const auto a = nlohmann::json::parse(slurp(d / "a/runs.json")), b = nlohmann::json::parse(slurp(d / "b/runs.json"));
+  // The reference starts at (1, 0): the initial x error is 0.1 m, and 0.3 m with the override.
+  for (int i = 0; i < 2; ++i) {
+    CHECK(a["runs"][i]["metrics"]["max_abs"]["x"].get<double>() == Approx(0.1).epsilon(1e-12));
+    CHECK(b["runs"][i]["metrics"]["max_abs"]["x"].get<double>() == Approx(0.3).epsilon(1e-12));
+  }
+  CHECK(sh(kBin + " sweep " + f.string() + " --set controller.allocation=pinv --out " + (d / "c").string() +
+           " 2>" + (d / "err").string()) == 2);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("the grid also varies controller.allocation"));
+}
+
+TEST_CASE("a malformed sweep file exits 2 with FILE:LINE:COL and the key and writes nothing") {
+  const fs::path d = dir_for("bad");
+  const fs::path f1 = write(d / "a.yaml", kSmallBase + "grid:\n  controller.allocation: [pinv, weigthed]\n");
+  CHECK(sh(kBin + " sweep " + f1.string() + " --out " + (d / "o1").string() + " 2>" + (d / "e1").string()) == 2);
+  CHECK_THAT(slurp(d / "e1"), Catch::StartsWith("error: " + f1.string() + ":6:33: base.controller.allocation: unknown value"));
+  CHECK_FALSE(fs::exists(d / "o1/runs.csv"));
+  const fs::path f2 = write(d / "b.yaml", kSmallBase + "grid:\n  faults: [singel]\n");
+  CHECK(sh(kBin + " sweep " + f2.string() + " --out " + (d / "o2").string() + " 2>" + (d / "e2").string()) == 2);
+  CHECK_THAT(slurp(d / "e2"), Catch::StartsWith("error: " + f2.string() + ":6:12: grid.faults.0: unknown fault set"));
+  const fs::path f3 = write(d / "c.yaml", kSmallBase + "grd:\n  a: [1]\n");
+  CHECK(sh(kBin + " sweep " + f3.string() + " --out " + (d / "o3").string() + " 2>" + (d / "e3").string()) == 2);
+  CHECK_THAT(slurp(d / "e3"), Catch::StartsWith("error: " + f3.string() + ":5:1: grd: unknown key; did you mean 'grid'?"));
+  const fs::path f4 = write(d / "d.yaml", kSmallBase + "grid:\n  controller.gain: 3\n");
+  CHECK(sh(kBin + " sweep " + f4.string() + " --out " + (d / "o4").string() + " 2>" + (d / "e4").string()) == 2);
+  CHECK_THAT(slurp(d / "e4"), Catch::StartsWith("error: " + f4.string() + ":6:20: grid.controller.gain: wrong type"));
+}
+
+TEST_CASE("dry run lists the cases without running them") {
+  const fs::path d = dir_for("dry");
+  const std::string out = (d / "list.csv").string();
+  REQUIRE(sh(kBin + " sweep " + kSrc + "/scenarios/sweeps/partial_faults.yaml --dry-run > " + out) == 0);
+  const std::string s = slurp(out);
+  CHECK(std::count(s.begin(), s.end(), '\n') == 1 + 4 * 4 * 2);
+  CHECK_THAT(s, Catch::StartsWith("case,configuration,fault_count,failed_wheels,failed_wheel_names,active_pair,health,"
+                                  "onset_s,allocation,status,error\n0,4,1,1,front_left,,0,20,pinv,ready,\n"));
+}
