@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2
   libbenchmark-dev
   parallel
+  python3
 )
 missing=()
 for p in "${packages[@]}"; do

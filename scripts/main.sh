@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs the shipped one-fault example.
+# The main job: installs what is missing, builds, and regenerates the paper's Tables 1-4 with the
+# comparison against the published values (results/paper/, docs/paper-reproduction.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh >/dev/null
-build/ftcsim run scenarios/examples/circle_one_fault_weighted.yaml
+scripts/reproduce-paper.sh
+echo "wrote results/paper/table1.csv .. table4.csv, tables.json, comparison.csv, comparison.md"

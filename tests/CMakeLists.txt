@@ -18,3 +18,6 @@ catch_discover_tests(ftcsim_tests)
 
 add_test(NAME sweep_shard_scripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_scripts.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+
+add_test(NAME paper_tables_match_committed_results
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/paper_tables.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
