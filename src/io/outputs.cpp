@@ -1,5 +1,8 @@
 #include "ftcsim/io/outputs.hpp"
 
+#include <charconv>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "ftcsim/core/error.hpp"
@@ -162,6 +165,20 @@ std::string summary_table(const RunReport& r) {
   return o;
 }
 
+namespace {
+// Shortest round-trip text of v appended at p (health values and exact zeros are the common short cases).
+inline char* put(char* p, char* end, double v) {
+  if (v == 0.0 && !std::signbit(v)) {
+    *p++ = '0';
+  } else if (v == 1.0) {
+    *p++ = '1';
+  } else {
+    p = std::to_chars(p, end, v).ptr;
+  }
+  return p;
+}
+}  // namespace
+
 TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
@@ -173,11 +190,21 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
 TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
-  auto out = std::back_inserter(buf_);
-  fmt::format_to(out, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.t_s, s.eta(0), s.eta(1),
-                 s.eta(2), s.eta_d(0), s.eta_d(1), s.eta_d(2), s.e(0), s.e(1), s.e(2), s.e_pos_m, s.psi_c_rad,
-                 s.qdot_cmd(0), s.qdot_cmd(1), s.qdot_cmd(2), s.qdot_cmd(3), s.lambda(0), s.lambda(1), s.lambda(2),
-                 s.lambda(3));
+  constexpr std::size_t kRowMax = 20 * 25;  // 20 values of at most 24 characters, separators
+  const std::size_t used = buf_.size();
+  buf_.resize(used + kRowMax);
+  char* const begin = buf_.data() + used;
+  char* const end = begin + kRowMax;
+  char* p = begin;
+  const double v[20] = {s.t_s,         s.eta(0),    s.eta(1),      s.eta(2),      s.eta_d(0),
+                        s.eta_d(1),    s.eta_d(2),  s.e(0),        s.e(1),        s.e(2),
+                        s.e_pos_m,     s.psi_c_rad, s.qdot_cmd(0), s.qdot_cmd(1), s.qdot_cmd(2),
+                        s.qdot_cmd(3), s.lambda(0), s.lambda(1),   s.lambda(2),   s.lambda(3)};
+  for (int i = 0; i < 20; ++i) {
+    p = put(p, end, v[i]);
+    *p++ = i == 19 ? '\n' : ',';
+  }
+  buf_.resize(used + static_cast<std::size_t>(p - begin));
   if (buf_.size() > (1u << 20)) flush();
 }
 

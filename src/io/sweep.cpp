@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -471,19 +470,17 @@ std::vector<std::size_t> shard_cases(std::size_t total, Shard s) {
 
 std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
   const std::vector<std::size_t> ids = shard_cases(sw.cases.size(), opt.shard);
-  std::vector<Prepared> prepared;
-  prepared.reserve(ids.size());
-  for (std::size_t i : ids) prepared.push_back(prepare_case(sw, sw.cases[i]));
-
   std::vector<CaseOutcome> out(ids.size());
+  // Each case parses its own copy of the texts, so preparation runs on the workers too. Errors are kept per
+  // case; the one of the lowest case number is rethrown, so the message does not depend on --jobs.
+  std::vector<std::exception_ptr> errors(ids.size());
   std::atomic<std::size_t> next{0}, done{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
+  std::atomic<bool> stop{false};
   auto worker = [&] {
-    for (std::size_t n; (n = next.fetch_add(1)) < ids.size();) {
+    for (std::size_t n; !stop && (n = next.fetch_add(1)) < ids.size();) {
       try {
         const SweepCase& c = sw.cases[ids[n]];
-        const Prepared& p = prepared[n];
+        const Prepared p = prepare_case(sw, c);
         if (!p.run) {
           out[n] = outcome_of(sw, c, p, nullptr);
         } else {
@@ -496,9 +493,8 @@ std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
           out[n] = outcome_of(sw, c, p, &rep);
         }
       } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next.store(ids.size());
+        errors[n] = std::current_exception();
+        stop = true;
       }
       const std::size_t d = ++done;
       if (opt.progress) opt.progress(d, ids.size());
@@ -509,7 +505,8 @@ std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
   for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

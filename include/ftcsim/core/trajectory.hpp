@@ -98,6 +98,7 @@ inline Reference reference_at(const Trajectory& tr, double t) {
 
 // Wraps an angle to (-pi, pi].
 inline double wrap_angle(double a) {
+  if (a > -M_PI && a <= M_PI) return a;    // the common case, without a libm call
   double w = std::remainder(a, 2 * M_PI);  // [-pi, pi]
   if (w <= -M_PI) w += 2 * M_PI;
   return w;

@@ -76,8 +76,8 @@ struct SweepOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
 };
 
-// Prepares every case of the shard (serially: an unreadable case is an InputError for the whole sweep),
-// then runs them on `jobs` threads. Outcomes are in case order.
+// Prepares and runs every case of the shard on `jobs` threads; outcomes are in case order. An unreadable case
+// is an InputError for the whole sweep (the lowest case number's, whatever --jobs).
 std::vector<CaseOutcome> run_sweep(const Sweep& sweep, const SweepOptions& opt);
 
 std::string runs_csv_header(const Sweep& sweep);

@@ -1,0 +1,164 @@
+// Step-loop benchmarks on Table 1's setup: circle, one complete fault at 20 s, weighted_pinv, Euler, summary
+// only. The baseline is a hand-written fixed-size Eigen loop of the same model computing the same metrics;
+// main() checks that both give the same metrics before anything is timed.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "ftcsim/core/simulate.hpp"
+
+using namespace ftcsim;
+
+namespace {
+
+constexpr double kDuration_s = 65.0;
+constexpr std::int64_t kSteps = 1'000'000;
+
+Scenario table1(Integrator in = Integrator::euler) {
+  Scenario s;
+  s.robot.configuration = 4;
+  s.robot.half_length_m = 0.25;
+  s.robot.half_width_m = 0.10;
+  s.faults = {{0, 0.0, 20.0}};
+  s.controller.allocation = Allocation::weighted_pinv;
+  Circle c;
+  c.radius_m = 13.0 / (2 * M_PI);
+  c.speed_m_s = 0.2;
+  s.trajectory = c;
+  s.initial_pose = Vec3(c.radius_m + 0.09, -0.12, 0.1);
+  s.simulation.dt_s = kDuration_s / static_cast<double>(kSteps);
+  s.simulation.duration_s = kDuration_s;
+  s.simulation.integrator = in;
+  return s;
+}
+
+struct Baseline {
+  double sum[4]{}, sumsq[4]{}, maxabs[4]{}, ss[4]{}, last[4]{}, peak[4]{};
+  std::int64_t n{0}, ss_n{0};
+};
+
+// The same model written out by hand: per-phase matrices precomputed, fixed-size Eigen, no branches on modes.
+Baseline handwritten(const Plan& p) {
+  const Circle& c = std::get<Circle>(p.trajectory);
+  const Mat43 A0 = p.phases[0].A, A1 = p.phases[1].A;
+  const Mat3 M0 = p.phases[0].M, M1 = p.phases[1].M;
+  const std::int64_t k_fault = p.phases[1].k_begin;
+  Baseline b;
+  Vec3 eta = p.eta0;
+  const double dt = p.dt_s, w = c.omega_rad_s, R = c.radius_m;
+  for (std::int64_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const bool faulted = k >= k_fault;
+    const double th = c.phase_rad + w * t;
+    const double cth = std::cos(th), sth = std::sin(th);
+    const double ex = c.center_m.x() + R * cth - eta(0), ey = c.center_m.y() + R * sth - eta(1);
+    const double epsi = wrap_angle(c.heading_rad - eta(2));
+    const double e[4] = {ex, ey, epsi, std::sqrt(ex * ex + ey * ey)};
+    const bool steady = k >= p.k_steady_begin;
+    for (int i = 0; i < 4; ++i) {
+      const double a = std::abs(e[i]);
+      b.sum[i] += e[i];
+      b.sumsq[i] += e[i] * e[i];
+      b.maxabs[i] = std::max(b.maxabs[i], a);
+      if (steady) b.ss[i] += a;
+      b.last[i] = e[i];
+    }
+    b.ss_n += steady;
+    ++b.n;
+    const double cp = std::cos(eta(2)), sp = std::sin(eta(2));
+    const double v0 = -R * w * sth + p.Kp(0) * ex, v1 = R * w * cth + p.Kp(1) * ey, v2 = p.Kp(2) * epsi;
+    const Vec3 xi_c(cp * v0 + sp * v1, -sp * v0 + cp * v1, v2);
+    const Vec4 q = (faulted ? A1 : A0) * xi_c;
+    for (int i = 0; i < 4; ++i) b.peak[i] = std::max(b.peak[i], std::abs(q(i)));
+    if (k == p.steps) break;
+    const Vec3 xi = (faulted ? M1 : M0) * xi_c;
+    eta += dt * Vec3(cp * xi(0) - sp * xi(1), sp * xi(0) + cp * xi(1), xi(2));
+  }
+  return b;
+}
+
+// A direct port of a MATLAB loop: the pseudo-inverse of B H recomputed at every step.
+double naive(const Plan& p) {
+  const Circle& c = std::get<Circle>(p.trajectory);
+  const std::int64_t k_fault = p.phases[1].k_begin;
+  Vec3 eta = p.eta0;
+  double sumsq = 0;
+  for (std::int64_t k = 0; k <= p.steps; ++k) {
+    const double t = static_cast<double>(k) * p.dt_s;
+    Vec4 lambda = Vec4::Ones();
+    if (k >= k_fault) lambda(0) = 0.0;
+    const Mat34 BH = p.kin.B * lambda.asDiagonal();
+    const Mat43 A = pinv(BH);
+    const Reference r = c.at(t);
+    Vec3 e = r.eta_d - eta;
+    e(2) = wrap_angle(e(2));
+    sumsq += e(0) * e(0);
+    const Vec3 xi_c = J(eta(2)).transpose() * (r.eta_d_dot + p.Kp.cwiseProduct(e));
+    const Vec3 xi = BH * (A * xi_c);
+    if (k < p.steps) eta += p.dt_s * J(eta(2)) * xi;
+  }
+  return std::sqrt(sumsq / static_cast<double>(p.steps + 1));
+}
+
+void BM_ftcsim_euler(benchmark::State& st) {
+  const Plan p = make_plan(table1());
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+void BM_handwritten_euler(benchmark::State& st) {
+  const Plan p = make_plan(table1());
+  for (auto _ : st) benchmark::DoNotOptimize(handwritten(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+void BM_ftcsim_rk4(benchmark::State& st) {
+  const Plan p = make_plan(table1(Integrator::rk4));
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+void BM_naive_pinv_every_step(benchmark::State& st) {
+  Scenario s = table1();
+  s.simulation.dt_s = kDuration_s / 100'000.0;  // 1e5 steps: the naive loop is slow
+  const Plan p = make_plan(s);
+  for (auto _ : st) benchmark::DoNotOptimize(naive(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_naive_pinv_every_step)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The baseline must compute what ftcsim computes, or the comparison means nothing.
+bool same_metrics() {
+  const Plan p = make_plan(table1());
+  const RunResult r = simulate(p);
+  const Baseline b = handwritten(p);
+  const double n = static_cast<double>(b.n);
+  bool ok = b.n == r.samples;
+  for (int i = 0; i < 4; ++i) {
+    auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
+    ok = ok && near(std::sqrt(b.sumsq[i] / n), r.metrics.rms(i)) && near(b.sum[i] / n, r.metrics.mean(i)) &&
+         near(b.maxabs[i], r.metrics.max_abs(i)) && near(b.peak[i], r.peak_qdot_rad_s(i)) &&
+         near(b.ss[i] / static_cast<double>(b.ss_n), r.metrics.steady_state(i));
+  }
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!same_metrics()) {
+    std::fprintf(stderr, "bench: the hand-written baseline disagrees with ftcsim; refusing to compare\n");
+    return 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Prints every performance figure of docs/performance.md in one run. Release build, this machine.
+# Usage: scripts/bench.sh [REPORT_FILE]   (the report is also printed; default bench/last-run.txt, not committed)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+report=${1:-bench/last-run.txt}
+need=()
+command -v hyperfine >/dev/null || need+=(hyperfine)
+[[ -x /usr/bin/time ]] || need+=(time)
+if ((${#need[@]})); then
+  SUDO=""; [[ $(id -u) -eq 0 ]] || SUDO=sudo
+  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+scripts/install-deps.sh
+scripts/build.sh -DFTCSIM_BUILD_BENCH=ON >/dev/null
+bin=build/ftcsim
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+exec > >(tee "$report")
+
+echo "# ftcsim benchmarks, $(date -u +%Y-%m-%dT%H:%MZ), commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(free -g | awk '/Mem:/{print $2}') GiB"
+echo
+echo "## Step loop (Google Benchmark, 1e6 steps, one core, median of 9)"
+build/bench/ftcsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
+  --benchmark_format=json >"$tmp/gb.json" 2>/dev/null
+python3 - "$tmp/gb.json" <<'PY'
+import json, sys
+b = {r["run_name"]: r for r in json.load(open(sys.argv[1]))["benchmarks"] if r.get("aggregate_name") == "median"}
+rate = {k.split("/")[0]: v["steps_per_s"] for k, v in b.items()}
+f, h, r, n = (rate[k] for k in ("BM_ftcsim_euler", "BM_handwritten_euler", "BM_ftcsim_rk4", "BM_naive_pinv_every_step"))
+print(f"ftcsim Euler:                    {f / 1e6:7.2f} M steps/s")
+print(f"hand-written Eigen loop:         {h / 1e6:7.2f} M steps/s")
+print(f"ratio ftcsim / hand-written:     {f / h:7.3f}   (target >= 0.8)")
+print(f"ftcsim RK4:                      {r / 1e6:7.2f} M steps/s; RK4 / Euler cost per step {f / r:.2f}x (target <= 4.5)")
+print(f"naive (pinv every step):         {n / 1e6:7.2f} M steps/s; ftcsim is {f / n:.1f}x faster")
+PY
+echo
+echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
+base=scenarios/paper/table12_base.yaml
+hyperfine -N -w 1 -r 5 --export-json "$tmp/big.json" "$bin run $base -q --set simulation.dt=6.5e-06" >/dev/null 2>&1
+hyperfine -N -w 3 -r 30 --export-json "$tmp/small.json" "$bin run $base -q --set simulation.dt=6.5" >/dev/null 2>&1
+python3 - "$tmp/big.json" "$tmp/small.json" <<'PY'
+import json, sys
+big = json.load(open(sys.argv[1]))["results"][0]["median"]
+small = json.load(open(sys.argv[2]))["results"][0]["median"]
+print(f"10,000,000 steps: {big:.3f} s ({1e7 / big / 1e6:.1f} M steps/s end to end)")
+print(f"10 steps (start-up, parsing, output): {small * 1e3:.2f} ms = {100 * small / big:.2f} % of the 10M-step run (target < 5 %)")
+PY
+echo
+echo "## Memory: peak RSS, summary only"
+for dt in 0.00065 6.5e-06; do
+  /usr/bin/time -f "%M" -o "$tmp/rss" "$bin" run "$base" -q --set simulation.dt=$dt
+  echo "$dt $(cat "$tmp/rss")" >>"$tmp/rss.txt"
+done
+python3 - "$tmp/rss.txt" <<'PY'
+import sys
+(d1, r1), (d2, r2) = [l.split() for l in open(sys.argv[1])]
+print(f"1e5 steps: {int(r1)} KiB; 1e7 steps: {int(r2)} KiB; difference {abs(int(r2) - int(r1))} KiB (target < 1024)")
+PY
+echo
+echo "## Time series: streamed rows per second (1e6 steps, difference of medians with and without --timeseries)"
+hyperfine -N -w 1 -r 5 --export-json "$tmp/ts.json" \
+  "$bin run $base -q --set simulation.dt=6.5e-05" \
+  "$bin run $base -q --set simulation.dt=6.5e-05 --timeseries --out $tmp/ts" >/dev/null 2>&1
+python3 - "$tmp/ts.json" "$tmp/ts/timeseries.csv" <<'PY'
+import json, os, sys
+a, b = (r["median"] for r in json.load(open(sys.argv[1]))["results"])
+print(f"without {a:.3f} s, with {b:.3f} s: {1e6 / (b - a) / 1e6:.2f} M rows/s (target >= 2); file {os.path.getsize(sys.argv[2]) / 2**20:.0f} MiB")
+PY
+echo
+echo "## Sweeps (wall time, hyperfine median)"
+hyperfine -N -w 1 -r 5 --export-json "$tmp/paper.json" \
+  "bash -c '$bin sweep scenarios/paper/table12.yaml -q --out $tmp/p12 && $bin sweep scenarios/paper/table3.yaml -q --out $tmp/p3 && $bin sweep scenarios/paper/table4.yaml -q --out $tmp/p4'" >/dev/null 2>&1
+hyperfine -N -w 1 -r 5 --export-json "$tmp/jobs.json" \
+  "$bin sweep bench/sweep_200.yaml -q --jobs 1 --out $tmp/j1" "$bin sweep bench/sweep_200.yaml -q --jobs 2 --out $tmp/j2" >/dev/null 2>&1
+python3 - "$tmp/paper.json" "$tmp/jobs.json" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))["results"][0]["median"]
+j1, j2 = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
+print(f"paper's four tables (3 sweeps, 56 cases): {p:.3f} s (target < 1 s)")
+print(f"200 cases x 65,000 steps: --jobs 1 {j1:.3f} s, --jobs 2 {j2:.3f} s: {j1 / j2:.2f}x (target >= 1.8)")
+PY
+cmp "$tmp/j1/runs.csv" "$tmp/j2/runs.csv" && echo "--jobs 1 and --jobs 2 outputs byte-identical"
+/usr/bin/time -f "%e %M" -o "$tmp/10k" "$bin" sweep bench/sweep_10k.yaml -q --out "$tmp/s10k"
+read -r wall rss <"$tmp/10k"
+echo "$(($(wc -l <"$tmp/s10k/runs.csv") - 1))-case sweep (6,500 steps each, all cores): ${wall} s wall, peak RSS $((rss / 1024)) MiB"
