@@ -7,6 +7,7 @@ packages=(
   libbenchmark-dev
   parallel
   python3
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -21,3 +21,14 @@ add_test(NAME sweep_shard_scripts
 
 add_test(NAME paper_tables_match_committed_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/paper_tables.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+
+add_test(NAME bad_and_good_input_files
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bad_inputs.sh $<TARGET_FILE:ftcsim> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_test(NAME interrupt_leaves_no_partial_file
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/interrupt.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(interrupt_leaves_no_partial_file PROPERTIES RUN_SERIAL TRUE)
+
+add_test(NAME figures_are_valid_png_and_svg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/figures.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(figures_are_valid_png_and_svg PROPERTIES SKIP_RETURN_CODE 77)

@@ -115,7 +115,7 @@ std::string summary_json(const RunReport& r) {
   ordered_json warnings = ordered_json::array();
   for (const auto& w : p.warnings) warnings.push_back(w.key + ": " + w.message);
   j["warnings"] = warnings;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string summary_csv(const RunReport& r) {

@@ -217,9 +217,27 @@ long long read_integer(const Document& doc, const YAML::Node& n, const std::stri
   return static_cast<long long>(v);
 }
 
+namespace {
+// Position of the first byte that is not part of valid UTF-8, or npos.
+std::size_t invalid_utf8_at(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (len == 0 || i + len > s.size() || (len == 2 && c < 0xc2)) return i;
+    for (std::size_t k = 1; k < len; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+}  // namespace
+
 std::string read_string(const Document& doc, const YAML::Node& n, const std::string& key) {
   if (!n.IsDefined() || n.IsNull()) doc.fail(key, n, "missing value", "nothing", "a string");
   if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), "a string");
+  const std::size_t bad = invalid_utf8_at(n.Scalar());
+  if (bad != std::string::npos)
+    doc.fail(key, n, "not valid UTF-8", "byte " + std::to_string(bad + 1) + " of the value", "UTF-8 text");
   return n.Scalar();
 }
 

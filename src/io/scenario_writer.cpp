@@ -20,7 +20,7 @@ std::string resolved_yaml(const Scenario& s, const Plan& p) {
   std::string o;
   auto line = [&o](const std::string& l) { o += l + "\n"; };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
-  line("name: " + nlohmann::json(s.name).dump());
+  line("name: " + nlohmann::json(s.name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   line("robot:");
   line("  wheel_radius: " + num(s.robot.wheel_radius_m) + "  # a [m]");
   line("  half_length: " + num(s.robot.half_length_m) + "  # L [m]");

@@ -275,7 +275,7 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     j["metrics"] = nullptr;
   }
   o.csv_row = row;
-  o.json_row = j.dump();
+  o.json_row = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return o;
 }
 
@@ -298,7 +298,7 @@ std::string compose_runs_json(const ordered_json& sweep_meta, Shard shard, const
   ordered_json runs = ordered_json::array();
   for (const auto& r : rows) runs.push_back(ordered_json::parse(r));
   j["runs"] = runs;
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::vector<std::string> csv_columns(const Sweep& sw) {
@@ -576,7 +576,7 @@ std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>&
       part.csv_rows.emplace_back(std::stoul(line.substr(0, line.find(','))), line);
     }
     try {
-      for (const auto& r : part.meta.at("runs")) part.json_rows.emplace_back(r.at("case").get<std::size_t>(), r.dump());
+      for (const auto& r : part.meta.at("runs")) part.json_rows.emplace_back(r.at("case").get<std::size_t>(), r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
       const std::size_t idx = part.meta.at("shard").at("index").get<std::size_t>();
       const std::size_t cnt = part.meta.at("shard").at("count").get<std::size_t>();
       if (shard_count == 0) shard_count = cnt;

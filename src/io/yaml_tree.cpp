@@ -133,7 +133,13 @@ void check_yaml_limits(const std::string& text, const std::string& source) {
 std::string describe(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
   if (n.IsScalar()) {
-    std::string s = n.Scalar();
+    std::string s;
+    for (unsigned char c : n.Scalar()) {
+      if (c < 0x20 || c == 0x7f)
+        s += fmt::format("\\x{:02x}", c);  // keep the message on one printable line
+      else
+        s += static_cast<char>(c);
+    }
     if (s.size() > 60) s = s.substr(0, 57) + "...";
     return n.Tag() == "!" ? "'" + s + "'" : s;
   }

@@ -7,5 +7,5 @@ src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$src"
-FTCSIM=$bin bash scripts/reproduce-paper.sh "$work" >/dev/null
+FTCSIM=$bin FTCSIM_NO_FIGURES=1 bash scripts/reproduce-paper.sh "$work" >/dev/null
 python3 scripts/paper/paper.py check results/paper "$work"

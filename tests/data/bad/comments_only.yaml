@@ -1,0 +1,1 @@
+# expect: comments_only.yaml:1:1: the file is empty

@@ -1,0 +1,5 @@
+# expect: more than one YAML document
+trajectory: {type: circle, radius: 2.0, speed: 0.2}
+simulation: {duration: 10, dt: 0.01}
+---
+name: second

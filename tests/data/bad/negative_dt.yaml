@@ -1,0 +1,3 @@
+# expect: simulation.dt: must be positive (got -0.01
+trajectory: {type: circle, radius: 2.0, speed: 0.2}
+simulation: {duration: 10, dt: -0.01}

@@ -1,0 +1,3 @@
+# expect: the top level is not a mapping
+- 1
+- 2

@@ -1,0 +1,2 @@
+# expect: the top level is not a mapping
+just a string

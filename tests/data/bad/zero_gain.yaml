@@ -1,0 +1,4 @@
+# expect: controller.gain: must be positive (got 0
+trajectory: {type: circle, radius: 2.0, speed: 0.2}
+simulation: {duration: 10, dt: 0.01}
+controller: {gain: 0}

@@ -1,0 +1,3 @@
+name: "Größe — ünïcode ok"
+trajectory: {type: circle, radius: 2.0, speed: 0.2}
+simulation: {duration: 10, dt: 0.01}

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Every file in tests/data/bad/ gives exit 2, exactly one line on stderr ("error: ..."), the expected fragment
+# (its "# expect:" line, or NAME.expect), nothing on stdout, and no file written. Every file in
+# tests/data/good/ validates and runs with exit 0 (and its "# warn:" fragment, if any, as a warning).
+set -uo pipefail
+bin=$1
+data=$2
+work=$(mktemp -d)
+trap 'chmod -R u+rwx "$work"; rm -rf "$work"' EXIT
+fail=0
+pass=0
+
+expect_bad() {  # FILE FRAGMENT [ARGS...]
+  local f=$1 frag=$2
+  shift 2
+  for cmd in validate run; do
+    local out=$work/out.$cmd
+    rm -rf "$out"
+    mkdir -p "$out"
+    local args=("$cmd" "$f" "$@")
+    [[ $cmd == run ]] && args+=(--out "$out/o")
+    "$bin" "${args[@]}" >"$work/stdout" 2>"$work/stderr"
+    local rc=$?
+    local lines
+    lines=$(wc -l <"$work/stderr")
+    if [[ $rc -ne 2 || $lines -ne 1 || -s $work/stdout ]] || ! grep -q '^error: ' "$work/stderr" ||
+      ! grep -qF -- "$frag" "$work/stderr" || [[ -e $out/o ]]; then
+      echo "FAIL $cmd $(basename "$f"): rc=$rc, $lines stderr line(s), want fragment: $frag"
+      sed 's/^/    stderr: /' "$work/stderr" | head -3
+      fail=$((fail + 1))
+    else
+      pass=$((pass + 1))
+    fi
+  done
+}
+
+for f in "$data"/bad/*.yaml; do
+  if [[ -f $f.expect ]]; then
+    frag=$(cat "$f.expect")
+  else
+    frag=$(sed -n '1s/^# expect: //p' "$f")
+  fi
+  [[ -n $frag ]] || { echo "FAIL $(basename "$f"): no '# expect:' line"; fail=$((fail + 1)); continue; }
+  expect_bad "$f" "$frag"
+done
+
+# Inputs that cannot live in the repository as files.
+expect_bad "$work/missing.yaml" "missing.yaml: cannot open file (got no such file"
+mkdir -p "$work/a_directory.yaml"
+expect_bad "$work/a_directory.yaml" "a_directory.yaml: is a directory"
+head -c $((4 * 1024 * 1024 + 1)) /dev/zero | tr '\0' '#' >"$work/huge.yaml"
+expect_bad "$work/huge.yaml" "huge.yaml: file too large (got 4194305 bytes; expected at most 4194304 bytes)"
+if [[ $(id -u) -ne 0 ]]; then  # root reads mode-000 files anyway
+  cp "$data/good/unicode_name.yaml" "$work/locked.yaml"
+  chmod 000 "$work/locked.yaml"
+  expect_bad "$work/locked.yaml" "locked.yaml: cannot read file"
+else
+  echo "skip: unreadable-file case (running as root, which can read mode-000 files)"
+fi
+expect_bad "$data/good/unicode_name.yaml" "--set controller.gain=[1, 2]:1:1: controller.gain: wrong type or length" \
+  --set "controller.gain=[1, 2]"
+expect_bad "$data/good/unicode_name.yaml" "--set faults=[{wheel: 9}]:1:10: faults.0.wheel: no such wheel" \
+  --set "faults=[{wheel: 9}]"
+
+for f in "$data"/good/*.yaml; do
+  warn=$(sed -n '1s/^# warn: //p' "$f")
+  "$bin" run "$f" -q --out "$work/good" >"$work/stdout" 2>"$work/stderr"
+  rc=$?
+  if [[ $rc -ne 0 ]] || { [[ -n $warn ]] && ! grep -qF -- "warning: " "$work/stderr"; } ||
+    { [[ -n $warn ]] && ! grep -qF -- "$warn" "$work/stderr"; } || { [[ -z $warn ]] && [[ -s $work/stderr ]]; }; then
+    echo "FAIL good $(basename "$f"): rc=$rc"
+    sed 's/^/    stderr: /' "$work/stderr" | head -3
+    fail=$((fail + 1))
+  else
+    pass=$((pass + 1))
+  fi
+done
+echo "bad/good inputs: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]
