@@ -134,6 +134,19 @@ TEST_CASE("a failing case records its error and the sweep exits 4") {
   CHECK_THAT(csv, Catch::Contains("\n1,1,0,,,,,,weighted_pinv,ok,,"));
 }
 
+TEST_CASE("a case whose state becomes non-finite gets a non_finite row and the sweep exits 4") {
+  const fs::path d = dir_for("nonfinite");
+  // Kp dt = 1e4: explicit Euler diverges from the 0.1 m initial offset.
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.gain: [2, 1.0e6]\n");
+  CHECK(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "o").string() + " 2>/dev/null") == 4);
+  const auto j = nlohmann::json::parse(slurp(d / "o/runs.json"));
+  CHECK(j["failed"] == 1);
+  CHECK(j["runs"][0]["status"] == "ok");
+  CHECK(j["runs"][1]["status"] == "non_finite");
+  CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the state became non-finite at step "));
+  CHECK(j["runs"][1]["metrics"].is_null());
+}
+
 TEST_CASE("set on a sweep changes every case and may not fight the grid") {
   const fs::path d = dir_for("set");
   const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.allocation: [pinv, weighted_pinv]\n");

@@ -75,8 +75,8 @@ Exit run_sweep(const SweepOptions& o) {
   std::size_t failed = 0;
   for (const auto& c : outcomes) failed += c.status != "ok";
   if (tty)
-    std::fprintf(stderr, "\r%zu cases in %.3f s on %u threads; %zu failed; wrote %s/runs.csv\n", outcomes.size(), wall,
-                 opt.jobs, failed, o.out_dir.c_str());
+    std::fprintf(stderr, "\r%zu cases in %.3f s on %u thread%s; %zu failed; wrote %s/runs.csv\n", outcomes.size(), wall,
+                 opt.jobs, opt.jobs == 1 ? "" : "s", failed, o.out_dir.c_str());
   if (failed) {
     std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s\n", failed,
                  outcomes.size(), (dir / "runs.csv").string().c_str());
