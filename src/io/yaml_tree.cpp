@@ -49,6 +49,10 @@ class LimitChecker : public YAML::EventHandler {
   void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { leaf(m, a); }
   void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { leaf(m, a); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t a) override {
+    for (const Open& o : stack_)
+      if (o.anchor == a)
+        throw InputError(compose(at(source_, m.line, m.column), "", "an alias refers to a node that contains it",
+                                 "a cycle", "aliases only to complete nodes"));
     auto it = sizes_.find(a);
     add(m, it == sizes_.end() ? 1 : it->second);
   }
@@ -198,7 +202,10 @@ Document Document::load_file(const std::string& path) {
   return load_text(text, name);
 }
 
-void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key) {
+void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key, int depth) {
+  if (depth > limits::kMaxYamlDepth)  // the event check refuses this first; a bound for the recursion anyway
+    doc.fail(key, node, "YAML nested too deeply", "depth " + std::to_string(depth),
+             "at most " + std::to_string(limits::kMaxYamlDepth) + " levels");
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -208,11 +215,11 @@ void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std
       if (!seen.insert(k.Scalar()).second)
         throw InputError(compose(doc.where(child, k), child, "duplicate key", k.Scalar() + " given twice",
                                  "each key once per mapping"));
-      check_duplicate_keys(doc, it->second, child);
+      check_duplicate_keys(doc, it->second, child, depth + 1);
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      check_duplicate_keys(doc, node[i], key.empty() ? std::to_string(i) : key + "." + std::to_string(i));
+      check_duplicate_keys(doc, node[i], key.empty() ? std::to_string(i) : key + "." + std::to_string(i), depth + 1);
   }
 }
 

@@ -51,7 +51,7 @@ class Document {
 // Checks depth, expanded node count and single-document-ness by streaming events; throws InputError.
 void check_yaml_limits(const std::string& text, const std::string& source);
 // Throws InputError at the second occurrence of a duplicated mapping key, or at a non-scalar key.
-void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key);
+void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key, int depth = 0);
 
 // Text of a scalar for messages, shortened.
 std::string describe(const YAML::Node& n);
