@@ -61,7 +61,7 @@ def ts(run_dir):
 
 def onset_line(t):
     return "" if t is None else f"set arrow from {t}, graph 0 to {t}, graph 1 nohead dt 2 lc rgb 'gray30'\n" \
-                                f"set label 'fault onset' at {t}, graph 0.96 offset 0.5,0 textcolor rgb 'gray30'\n"
+                                f"set label 'fault onset' at {t}, graph 0.04 offset 0.5,0 textcolor rgb 'gray30'\n"
 
 
 def path_figure(runs, labels, out_base, title):
