@@ -204,3 +204,31 @@ TEST_CASE("a diverging run stops with non_finite at the failing step") {
   CHECK(r.fail_step > 0);
   CHECK(r.fail_step < 10000);
 }
+
+TEST_CASE("a run whose state grows past 1e100 stops as diverged instead of reporting infinite statistics") {
+  // Euler with Kp dt = 2.02: the error grows as 1.02^k and passes 1e100 m near k = 11,600 of 20,000, long
+  // before the pose itself overflows; its square would overflow the RMS accumulators. Found by fuzzing.
+  Scenario s;
+  Circle c;
+  c.radius_m = 2.0;
+  c.speed_m_s = 0.2;
+  s.trajectory = c;
+  s.initial_pose = Vec3(2.1, 0, 0);
+  s.simulation.dt_s = 1.01;
+  s.simulation.duration_s = 20200;
+  const RunResult r = simulate(make_plan(s));
+  CHECK(r.status == RunStatus::non_finite);
+  CHECK(r.fail_step > 11000);
+  CHECK(r.fail_step < 12500);
+}
+
+TEST_CASE("duration over dt may differ from an integer only by the rounding of the division") {
+  Scenario s;
+  s.trajectory = Setpoint{Vec3(1, 0, 0)};
+  s.simulation.duration_s = 65.0;
+  s.simulation.dt_s = 6.5e-6;  // 1e7 steps; the quotient is 1e7 + 2e-9 in floating point
+  CHECK(make_plan(s).steps == 10'000'000);
+  s.simulation.duration_s = 1e8;
+  s.simulation.dt_s = 1.01;  // 99,009,900.99 steps: a fraction of a step, refused (found by fuzzing)
+  CHECK_THROWS_WITH(make_plan(s), Catch::Contains("simulation.dt: duration / dt must be a whole number"));
+}

@@ -143,7 +143,7 @@ TEST_CASE("a case whose state becomes non-finite gets a non_finite row and the s
   CHECK(j["failed"] == 1);
   CHECK(j["runs"][0]["status"] == "ok");
   CHECK(j["runs"][1]["status"] == "non_finite");
-  CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the state became non-finite at step "));
+  CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the state diverged (non-finite, or beyond 1e100) at step "));
   CHECK(j["runs"][1]["metrics"].is_null());
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "ftcsim/core/error.hpp"
@@ -119,16 +120,18 @@ Plan make_plan(const Scenario& s) {
     throw ScenarioError("simulation.duration", "too many steps", format_number(ratio) + " steps",
                         "duration / dt <= " + std::to_string(limits::kMaxSteps));
   const double n_round = std::round(ratio);
-  if (n_round < 1 || std::abs(ratio - n_round) > limits::kStepRatioRelTol * std::max(1.0, ratio))
+  const double step_tol =
+      std::max(limits::kStepRatioAbsTol, limits::kStepRatioUlps * std::numeric_limits<double>::epsilon() * ratio);
+  if (n_round < 1 || std::abs(ratio - n_round) > step_tol)
     throw ScenarioError("simulation.dt", "duration / dt must be a whole number of steps",
                         format_number(sim.duration_s) + " / " + format_number(sim.dt_s) + " = " + format_number(ratio),
-                        "an integer within 1e-9");
+                        "an integer, up to the rounding of the division");
   p.dt_s = sim.dt_s;
   p.steps = static_cast<std::int64_t>(n_round);
   p.integrator = sim.integrator;
   const double window = sim.steady_window_s.value_or(0.1 * sim.duration_s);
   require_positive("simulation.steady_window", window);
-  if (window > sim.duration_s * (1 + limits::kStepRatioRelTol))
+  if (window > sim.duration_s * (1 + limits::kStepRatioAbsTol))
     throw ScenarioError("simulation.steady_window", "longer than the run", format_number(window),
                         "at most duration = " + format_number(sim.duration_s));
   p.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, p.steps);

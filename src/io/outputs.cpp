@@ -160,7 +160,7 @@ std::string summary_table(const RunReport& r) {
     o += fmt::format("phase from t = {} s: health {}; allocation rank {}{}\n", format_number(ph.t_begin_s),
                      health_text(ph.lambda), ph.allocation_rank, ph.line_of_sight ? "; line-of-sight heading" : "");
   if (r.result.status != RunStatus::ok)
-    o += fmt::format("FAILED: state became non-finite at step {} (t = {} s)\n", r.result.fail_step,
+    o += fmt::format("FAILED: the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)\n", r.result.fail_step,
                      format_number(r.result.fail_time_s));
   return o;
 }

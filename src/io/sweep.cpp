@@ -245,7 +245,7 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     o.error = one_line(p.error);
   } else if (rep->result.status != RunStatus::ok) {
     o.status = "non_finite";
-    o.error = fmt::format("the state became non-finite at step {} (t = {} s)", rep->result.fail_step,
+    o.error = fmt::format("the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)", rep->result.fail_step,
                           format_number(rep->result.fail_time_s));
   } else {
     o.status = "ok";

@@ -7,8 +7,13 @@ namespace ftcsim::limits {
 
 // A singular value below kRankRelTol * sigma_max counts as zero in the pseudo-inverse and the rank.
 inline constexpr double kRankRelTol = 1e-9;
-// duration / dt must be an integer within this relative tolerance.
-inline constexpr double kStepRatioRelTol = 1e-9;
+// duration / dt must be an integer within max(kStepRatioAbsTol, kStepRatioUlps * eps * duration / dt):
+// the rounding of the division itself, never a fraction of a step.
+inline constexpr double kStepRatioAbsTol = 1e-9;
+inline constexpr double kStepRatioUlps = 4.0;
+// A pose component beyond this magnitude counts as diverged, like a non-finite one: squared errors of
+// such a state would overflow the statistics [m or rad].
+inline constexpr double kDivergedState = 1e100;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
 // Inside this distance of the LOS point the last LOS heading is kept [m].

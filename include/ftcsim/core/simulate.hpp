@@ -21,7 +21,7 @@ struct ErrorStats {
 
 struct RunResult {
   RunStatus status{RunStatus::ok};
-  std::int64_t fail_step{-1};  // step at which the state became non-finite
+  std::int64_t fail_step{-1};  // step at which the state became non-finite or diverged (> kDivergedState)
   double fail_time_s{0.0};
   std::int64_t samples{0};  // N + 1 when the run completes
   ErrorStats metrics;
@@ -171,7 +171,8 @@ RunResult run_loop(const Plan& p, const Traj& traj, Observer& obs) {
       const Vec3 k4 = closed_loop_rate(p, traj, *ph, t + dt, eta + dt * k3, los);
       eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
-    if (!std::isfinite(eta(0) + eta(1) + eta(2))) {
+    // Also catches NaN; beyond kDivergedState the squared errors would overflow the statistics.
+    if (!(std::abs(eta(0)) + std::abs(eta(1)) + std::abs(eta(2)) <= limits::kDivergedState)) {
       res.status = RunStatus::non_finite;
       res.fail_step = k + 1;
       res.fail_time_s = static_cast<double>(k + 1) * dt;
