@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite through ctest: once on the Release build,
 # then once more with AddressSanitizer and UndefinedBehaviorSanitizer (-DFTCSIM_SANITIZE=ON, build-asan/).
+# Prints how long each part took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+part() { echo "test.sh: $1: $((SECONDS - start)) s"; start=$SECONDS; }
+start=$SECONDS
 scripts/install-deps.sh
+part "install"
 scripts/build.sh
+part "Release build"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+part "tests (Release)"
 cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan -j"$(nproc)"
+part "ASan+UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+part "tests (ASan+UBSan)"
