@@ -9,9 +9,13 @@
 namespace ftcsim::io {
 
 PreparedRun prepare(const Document& doc, const YAML::Node& node, const std::string& pre) {
+  return prepare_plan(doc, read_scenario(doc, node, pre), pre);
+}
+
+PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::string& pre) {
   PreparedRun r;
   r.file = doc.source();
-  r.scenario = read_scenario(doc, node, pre);
+  r.scenario = std::move(scenario);
   r.plan = plan_scenario(doc, r.scenario, pre);
   r.resolved_yaml = resolved_yaml(r.scenario, r.plan);
   r.sha256 = sha256_hex(r.resolved_yaml);

@@ -148,13 +148,7 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
   Prepared p;
   p.scenario = read_scenario(doc, base, sw.base_prefix);  // an unreadable case is a malformed sweep
   try {
-    PreparedRun r;
-    r.file = doc.source();
-    r.scenario = p.scenario;
-    r.plan = plan_scenario(doc, p.scenario, sw.base_prefix);
-    r.resolved_yaml = resolved_yaml(r.scenario, r.plan);
-    r.sha256 = sha256_hex(r.resolved_yaml);
-    p.run = std::move(r);
+    p.run = prepare_plan(doc, p.scenario, sw.base_prefix);
   } catch (const InputError& e) {
     p.error = e.what();
   }

@@ -239,7 +239,7 @@ void Document::apply_set(const std::string& assignment, const std::string& prefi
   } catch (const YAML::ParserException& e) {
     throw InputError(compose(fmt::format("{}={}:1:{}", src, text, e.mark.column + 1), key, "YAML syntax error: " + e.msg, "", ""));
   }
-  overrides_.push_back({key, text, fmt::format("--set {}={}:1:1", user_key, text)});
+  overrides_.push_back({key, fmt::format("--set {}={}", user_key, text), true});
   check_duplicate_keys(*this, value, key);
   assign(key, value, src);
 }
@@ -251,7 +251,7 @@ void Document::apply_value(const std::string& key, const std::string& value_text
   } catch (const YAML::ParserException& e) {
     throw InputError(compose(location, key, "YAML syntax error: " + e.msg, "", ""));
   }
-  overrides_.push_back({key, "", location});
+  overrides_.push_back({key, location, false});
   assign(key, value, location);
 }
 
@@ -298,17 +298,16 @@ std::string Document::where(const std::string& key, const YAML::Node& node) cons
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
     const std::string& k = it->key;
     if (key == k || (key.size() > k.size() && key.compare(0, k.size(), k) == 0 && key[k.size()] == '.')) {
-      if (it->text.empty()) return it->location;  // a sweep grid value: its place in the sweep file
+      if (!it->from_cli) return it->label;  // a sweep grid value: its place in the sweep file
       const int col = node.IsDefined() ? node.Mark().column : 0;
-      const std::string head = it->location.substr(0, it->location.size() - 4);  // strip ":1:1"
-      return fmt::format("{}:1:{}", head, (col >= 0 ? col : 0) + 1);
+      return fmt::format("{}:1:{}", it->label, (col >= 0 ? col : 0) + 1);
     }
   }
   // A key that an override created on its way down (e.g. "controler" of --set controler.gain=2).
   if (!node.IsDefined() || node.Mark().line < 0) {
     for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
       if (it->key.size() > key.size() && it->key.compare(0, key.size(), key) == 0 && it->key[key.size()] == '.')
-        return it->location;
+        return it->from_cli ? it->label + ":1:1" : it->label;
     return source_ + ":1:1";
   }
   return at(source_, node.Mark().line, node.Mark().column);

@@ -20,6 +20,8 @@ struct PreparedRun {
 
 // Throws InputError with FILE:LINE:COL.
 PreparedRun prepare(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
+// The second half of prepare(): validate a scenario already read from `doc`, resolve it and hash it.
+PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::string& key_prefix = "");
 PreparedRun prepare_file(const std::string& path, const std::vector<std::string>& sets);
 
 struct RunOutputs {

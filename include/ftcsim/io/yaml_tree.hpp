@@ -38,8 +38,8 @@ class Document {
  private:
   struct Override {
     std::string key;
-    std::string text;      // --set value text; empty when `location` is fixed
-    std::string location;  // fixed location for every node under key, or empty
+    std::string label;  // "--set KEY=VALUE" (a column is appended per node), or a fixed FILE:LINE:COL
+    bool from_cli{false};
   };
   void assign(const std::string& key, const YAML::Node& value, const std::string& src);
   YAML::Node root_;
