@@ -39,8 +39,14 @@ add_custom_target(ftcsim_version_info
 # Layer 1: the core model. Eigen only, no I/O.
 add_library(ftcsim_core
   src/core/kinematics.cpp
-  src/core/plan.cpp
+  src/core/model.cpp
+  src/core/metrics.cpp
   src/core/simulate.cpp
+  src/core/allocation/problem.cpp
+  src/core/allocation/cgi.cpp
+  src/core/allocation/wls.cpp
+  src/core/allocation/direct.cpp
+  src/core/number_text.cpp
   src/core/error.cpp)
 target_include_directories(ftcsim_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE ftcsim_warnings)
@@ -57,7 +63,7 @@ add_library(ftcsim_io
   src/io/sweep.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
-target_link_libraries(ftcsim_io PUBLIC ftcsim_core fmt::fmt PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads ftcsim_warnings)
+target_link_libraries(ftcsim_io PUBLIC ftcsim_core fmt::fmt nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads ftcsim_warnings)
 
 # Layer 3: the thin CLI.
 add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_sweep.cpp)

@@ -23,7 +23,7 @@ Scenario table1(Integrator in = Integrator::euler) {
   s.faults = {{0, 0.0, 20.0}};
   s.controller.allocation = Allocation::weighted_pinv;
   Circle c;
-  c.radius_m = 13.0 / (2 * M_PI);
+  c.radius_m = 13.0 / (2 * kPi);
   c.speed_m_s = 0.2;
   s.trajectory = c;
   s.initial_pose = Vec3(c.radius_m + 0.09, -0.12, 0.1);
@@ -39,9 +39,9 @@ struct Baseline {
 };
 
 // The same model written out by hand: per-phase matrices precomputed, fixed-size Eigen, no branches on modes.
-Baseline handwritten(const Plan& p) {
+Baseline handwritten(const Model& p) {
   const Circle& c = std::get<Circle>(p.trajectory);
-  const Mat43 A0 = p.phases[0].A, A1 = p.phases[1].A;
+  const Mat43 A0 = p.phases[0].alloc.A, A1 = p.phases[1].alloc.A;
   const Mat3 M0 = p.phases[0].M, M1 = p.phases[1].M;
   const std::int64_t k_fault = p.phases[1].k_begin;
   Baseline b;
@@ -79,7 +79,7 @@ Baseline handwritten(const Plan& p) {
 }
 
 // A direct port of a MATLAB loop: the pseudo-inverse of B H recomputed at every step.
-double naive(const Plan& p) {
+double naive(const Model& p) {
   const Circle& c = std::get<Circle>(p.trajectory);
   const std::int64_t k_fault = p.phases[1].k_begin;
   Vec3 eta = p.eta0;
@@ -102,19 +102,19 @@ double naive(const Plan& p) {
 }
 
 void BM_ftcsim_euler(benchmark::State& st) {
-  const Plan p = make_plan(table1());
+  const Model p = make_model(table1());
   for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
   st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_handwritten_euler(benchmark::State& st) {
-  const Plan p = make_plan(table1());
+  const Model p = make_model(table1());
   for (auto _ : st) benchmark::DoNotOptimize(handwritten(p));
   st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_ftcsim_rk4(benchmark::State& st) {
-  const Plan p = make_plan(table1(Integrator::rk4));
+  const Model p = make_model(table1(Integrator::rk4));
   for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
   st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
@@ -122,7 +122,7 @@ void BM_ftcsim_rk4(benchmark::State& st) {
 void BM_naive_pinv_every_step(benchmark::State& st) {
   Scenario s = table1();
   s.simulation.dt_s = kDuration_s / 100'000.0;  // 1e5 steps: the naive loop is slow
-  const Plan p = make_plan(s);
+  const Model p = make_model(s);
   for (auto _ : st) benchmark::DoNotOptimize(naive(p));
   st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
@@ -135,7 +135,7 @@ BENCHMARK(BM_naive_pinv_every_step)->Unit(benchmark::kMillisecond)->UseRealTime(
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {
-  const Plan p = make_plan(table1());
+  const Model p = make_model(table1());
   const RunResult r = simulate(p);
   const Baseline b = handwritten(p);
   const double n = static_cast<double>(b.n);
@@ -143,7 +143,7 @@ bool same_metrics() {
   for (int i = 0; i < 4; ++i) {
     auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
     ok = ok && near(std::sqrt(b.sumsq[i] / n), r.metrics.rms(i)) && near(b.sum[i] / n, r.metrics.mean(i)) &&
-         near(b.maxabs[i], r.metrics.max_abs(i)) && near(b.peak[i], r.peak_qdot_rad_s(i)) &&
+         near(b.maxabs[i], r.metrics.max_abs(i)) && near(b.peak[i], r.actuation.peak_commanded_rad_s(i)) &&
          near(b.ss[i] / static_cast<double>(b.ss_n), r.metrics.steady_state(i));
   }
   return ok;

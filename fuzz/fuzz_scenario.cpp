@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                    rerun.resolved_yaml.c_str());
       std::abort();
     }
-    ftcsim::Plan plan = run.plan;
+    ftcsim::Model plan = run.model;
     if (plan.steps > kMaxFuzzSteps) {
       plan.steps = kMaxFuzzSteps;
       plan.k_steady_begin = std::min(plan.k_steady_begin, plan.steps);

@@ -4,7 +4,7 @@ include(Catch)
 add_executable(ftcsim_tests
   test_main.cpp
   test_kinematics.cpp
-  test_closed_loop.cpp
+  test_simulate.cpp
   test_scenario.cpp
   test_io.cpp
   test_cli.cpp

@@ -14,7 +14,7 @@ constexpr double kTol = 1e-12;
 
 Geometry preset(int c, double a = 0.05, double L = 0.3, double d = 0.2) {
   Geometry g{a, L, d, {}};
-  for (int i = 0; i < 4; ++i) g.gamma_rad[i] = kConfigurationSigns[c - 1][i] * M_PI / 4;
+  for (int i = 0; i < 4; ++i) g.gamma_rad[i] = kConfigurationSigns[c - 1][i] * kPi / 4;
   return g;
 }
 }  // namespace
@@ -31,7 +31,7 @@ TEST_CASE("B W = I3 and W B is the orthogonal projector onto range(W) for every 
 }
 
 TEST_CASE("configuration 1 reproduces the paper's eqs. (1)-(2) solved by hand") {
-  const double a = 0.05, L = 0.3, d = 0.2, phi = M_PI / 4;
+  const double a = 0.05, L = 0.3, d = 0.2, phi = kPi / 4;
   const Mat43 W = inverse_kinematics_W(preset(1, a, L, d));
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> U(-1, 1);
@@ -65,7 +65,7 @@ TEST_CASE("the common layout (preset 2) matches Modern Robotics' H(0)") {
 
 TEST_CASE("rank-deficient layouts are rejected") {
   Geometry same = preset(1);
-  same.gamma_rad = {M_PI / 4, M_PI / 4, M_PI / 4, M_PI / 4};
+  same.gamma_rad = {kPi / 4, kPi / 4, kPi / 4, kPi / 4};
   CHECK_THROWS_WITH(make_kinematics(same), Catch::Contains("rank-deficient"));
   CHECK_THROWS_AS(make_kinematics(preset(1, 0.05, 0.25, 0.25)), ScenarioError);
   CHECK_NOTHROW(make_kinematics(preset(2, 0.05, 0.25, 0.25)));

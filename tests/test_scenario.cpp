@@ -61,11 +61,11 @@ TEST_CASE("the default of every key") {
   CHECK(s.controller.detection_delay_s == 0.0);
   CHECK(s.controller.lookahead_s == 0.0);
   CHECK_FALSE(s.initial_pose.has_value());
-  CHECK(r.plan.eta0 == Vec3(1, 0, 0));  // the reference pose at t = 0
+  CHECK(r.model.eta0 == Vec3(1, 0, 0));  // the reference pose at t = 0
   CHECK(s.simulation.dt_s == 0.001);
   CHECK(s.simulation.integrator == Integrator::euler);
-  CHECK(r.plan.steps == 10000);
-  CHECK(r.plan.k_steady_begin == 9000);  // last 10 % of the duration
+  CHECK(r.model.steps == 10000);
+  CHECK(r.model.k_steady_begin == 9000);  // last 10 % of the duration
 
   const PreparedRun c = load("trajectory: {type: circle, radius: 2, speed: 0.2}\nsimulation: {duration: 1}\n"
                              "faults: [{wheel: rear_left}]\n");
@@ -78,7 +78,7 @@ TEST_CASE("the default of every key") {
   CHECK(c.scenario.faults[0].wheel == 1);
   CHECK(c.scenario.faults[0].health == 0.0);
   CHECK(c.scenario.faults[0].onset_s == 0.0);
-  CHECK(c.plan.eta0 == Vec3(2, 0, 0));
+  CHECK(c.model.eta0 == Vec3(2, 0, 0));
 }
 
 TEST_CASE("the resolved scenario reads back to the same plan and the same text") {
@@ -86,9 +86,9 @@ TEST_CASE("the resolved scenario reads back to the same plan and the same text")
   const PreparedRun b = load(a.resolved_yaml);
   CHECK(b.resolved_yaml == a.resolved_yaml);
   CHECK(b.sha256 == a.sha256);
-  CHECK(b.plan.eta0 == a.plan.eta0);
-  CHECK(b.plan.steps == a.plan.steps);
-  CHECK(std::get<Circle>(b.plan.trajectory).omega_rad_s == std::get<Circle>(a.plan.trajectory).omega_rad_s);
+  CHECK(b.model.eta0 == a.model.eta0);
+  CHECK(b.model.steps == a.model.steps);
+  CHECK(std::get<Circle>(b.model.trajectory).omega_rad_s == std::get<Circle>(a.model.trajectory).omega_rad_s);
 }
 
 TEST_CASE("bad input names the file and line and key and value and what was expected") {
@@ -143,7 +143,7 @@ TEST_CASE("set overrides keys and list elements and whole sections") {
   CHECK(r.scenario.controller.gain == Vec3(1, 2, 3));
   CHECK(r.scenario.faults[0].wheel == 2);
   CHECK(r.scenario.robot.half_width_m == 0.25);
-  CHECK(r.plan.eta0 == Vec3(2.1, 0, 0));
+  CHECK(r.model.eta0 == Vec3(2.1, 0, 0));
 
   Document e = Document::load_text(kCircle, "s.yaml");
   e.apply_set("faults=[{wheel: 2, health: 2}]");

@@ -129,12 +129,12 @@ TEST_CASE("a failing case records its error and the sweep exits 4") {
   CHECK(rc == 4);
   CHECK_THAT(slurp(d / "err"), Catch::Contains("1 of 2 cases failed"));
   const std::string csv = slurp(d / "o/runs.csv");
-  CHECK_THAT(csv, Catch::Contains("\n0,1,3,1;2;3,front_left;rear_left;rear_right,,0;0;0,0;0;0,weighted_pinv,invalid,") &&
+  CHECK_THAT(csv, Catch::Contains("\n0,1,3,1;2;3,front_left;rear_left;rear_right,,0;0;0,0;0;0,weighted_pinv,none,invalid,") &&
                       Catch::Contains("fewer than two working wheels"));
-  CHECK_THAT(csv, Catch::Contains("\n1,1,0,,,,,,weighted_pinv,ok,,"));
+  CHECK_THAT(csv, Catch::Contains("\n1,1,0,,,,,,weighted_pinv,none,ok,,"));
 }
 
-TEST_CASE("a case whose state becomes non-finite gets a non_finite row and the sweep exits 4") {
+TEST_CASE("a case whose state becomes non-finite gets a diverged row and the sweep exits 4") {
   const fs::path d = dir_for("nonfinite");
   // Kp dt = 1e4: explicit Euler diverges from the 0.1 m initial offset.
   const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.gain: [2, 1.0e6]\n");
@@ -142,7 +142,7 @@ TEST_CASE("a case whose state becomes non-finite gets a non_finite row and the s
   const auto j = nlohmann::json::parse(slurp(d / "o/runs.json"));
   CHECK(j["failed"] == 1);
   CHECK(j["runs"][0]["status"] == "ok");
-  CHECK(j["runs"][1]["status"] == "non_finite");
+  CHECK(j["runs"][1]["status"] == "diverged");
   CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the state diverged (non-finite, or beyond 1e100) at step "));
   CHECK(j["runs"][1]["metrics"].is_null());
 }
@@ -187,5 +187,5 @@ TEST_CASE("dry run lists the cases without running them") {
   const std::string s = slurp(out);
   CHECK(std::count(s.begin(), s.end(), '\n') == 1 + 4 * 4 * 2);
   CHECK_THAT(s, Catch::StartsWith("case,configuration,fault_count,failed_wheels,failed_wheel_names,active_pair,health,"
-                                  "onset_s,allocation,status,error\n0,4,1,1,front_left,,0,20,pinv,ready,\n"));
+                                  "onset_s,allocation,desaturation,status,error\n0,4,1,1,front_left,,0,20,pinv,none,ready,\n"));
 }

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/error.hpp"
 #include "ftcsim/io/run.hpp"
 
@@ -48,7 +49,7 @@ Exit run_run(const RunOptions& o) {
     std::fprintf(stderr, "error: %s: the state diverged (non-finite, or beyond 1e100) at step %lld (t = %s s); nothing was written\n",
                  o.scenario.c_str(), static_cast<long long>(rep.result.fail_step),
                  format_number(rep.result.fail_time_s).c_str());
-    return Exit::non_finite;
+    return Exit::diverged;
   }
   if (!o.quiet) {
     const std::string text = o.json ? io::summary_json(rep) : io::summary_table(rep);
@@ -71,7 +72,7 @@ Exit run_validate(const ValidateOptions& o) {
     std::fwrite(r.resolved_yaml.data(), 1, r.resolved_yaml.size(), stdout);
   } else {
     std::printf("ok: %s: %lld steps of %s s, %zu health phase(s), scenario sha256 %s\n", o.scenario.c_str(),
-                static_cast<long long>(r.plan.steps), format_number(r.plan.dt_s).c_str(), r.plan.phases.size(),
+                static_cast<long long>(r.model.steps), format_number(r.model.dt_s).c_str(), r.model.phases.size(),
                 r.sha256.c_str());
   }
   return Exit::ok;

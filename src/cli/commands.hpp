@@ -11,7 +11,7 @@ enum class Exit : int {
   ok = 0,
   failure = 1,       // could not write outputs, internal error
   invalid = 2,       // invalid usage, scenario or sweep
-  non_finite = 3,    // the run failed numerically
+  diverged = 3,      // the run failed numerically (non-finite state, or beyond 1e100)
   cases_failed = 4,  // a sweep finished, but some cases failed
 };
 

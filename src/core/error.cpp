@@ -1,7 +1,5 @@
 #include "ftcsim/core/error.hpp"
 
-#include <charconv>
-#include <cmath>
 
 namespace ftcsim {
 
@@ -28,13 +26,5 @@ ScenarioError::ScenarioError(std::string key, std::string problem, std::string g
       expected_(std::move(expected)) {}
 
 std::string ScenarioError::message() const { return what(); }
-
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 }  // namespace ftcsim

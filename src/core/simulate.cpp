@@ -2,7 +2,7 @@
 
 namespace ftcsim {
 
-RunResult simulate(const Plan& p) {
+RunResult simulate(const Model& p) {
   NullObserver none;
   return simulate(p, none);
 }

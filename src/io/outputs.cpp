@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/error.hpp"
 #include "ftcsim/io/version.hpp"
 
@@ -27,7 +28,6 @@ const Vec4& stat(const ErrorStats& m, int i) {
   }
 }
 
-const char* status_text(RunStatus s) { return s == RunStatus::ok ? "ok" : "non_finite"; }
 
 std::string health_text(const Vec4& l) {
   std::string s;
@@ -36,7 +36,7 @@ std::string health_text(const Vec4& l) {
   return s.empty() ? "healthy" : s;
 }
 
-int min_rank(const Plan& p) {
+int min_rank(const Model& p) {
   int r = 3;
   for (const auto& ph : p.phases) r = std::min(r, ph.allocation_rank);
   return r;
@@ -58,30 +58,95 @@ std::vector<std::string> metric_column_names() {
   for (int w = 0; w < 4; ++w) names.push_back(fmt::format("peak_qdot_{}_rad_s", kWheelNames[w]));
   names.push_back("min_allocation_rank");
   names.push_back("line_of_sight_used");
+  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("peak_delivered_{}_rad_s", kWheelNames[w]));
+  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("saturated_time_{}_s", kWheelNames[w]));
+  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("rate_limited_time_{}_s", kWheelNames[w]));
+  for (const char* n : {"twist_shortfall_rms", "twist_shortfall_max", "twist_shortfall_rms_u_m_s",
+                        "twist_shortfall_rms_v_m_s", "twist_shortfall_rms_r_rad_s", "allocation_fallbacks",
+                        "wls_mean_iterations"})
+    names.push_back(n);
   return names;
 }
 
+namespace {
+bool line_of_sight_used(const Model& p) {
+  for (const auto& ph : p.phases)
+    if (ph.line_of_sight) return true;
+  return false;
+}
+double wls_mean_iterations(const RunResult& r) {
+  return r.wls_solves > 0 ? static_cast<double>(r.wls_iterations) / static_cast<double>(r.wls_solves) : 0.0;
+}
+}  // namespace
+
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r) {
   const auto names = metric_column_names();
+  const ActuationStats& a = r.result.actuation;
   std::vector<std::pair<std::string, std::string>> out;
   std::size_t i = 0;
+  auto add = [&](std::string v) { out.emplace_back(names[i++], std::move(v)); };
   for (int s = 0; s < 5; ++s)
-    for (int c = 0; c < 4; ++c) out.emplace_back(names[i++], format_number(stat(r.result.metrics, s)(c)));
-  for (int w = 0; w < 4; ++w) out.emplace_back(names[i++], format_number(r.result.peak_qdot_rad_s(w)));
-  bool los = false;
-  for (const auto& ph : r.plan->phases) los = los || ph.line_of_sight;
-  out.emplace_back(names[i++], std::to_string(min_rank(*r.plan)));
-  out.emplace_back(names[i++], los ? "true" : "false");
+    for (int c = 0; c < 4; ++c) add(format_number(stat(r.result.metrics, s)(c)));
+  for (int w = 0; w < 4; ++w) add(format_number(a.peak_commanded_rad_s(w)));
+  add(std::to_string(min_rank(*r.model)));
+  add(line_of_sight_used(*r.model) ? "true" : "false");
+  for (int w = 0; w < 4; ++w) add(format_number(a.peak_delivered_rad_s(w)));
+  for (int w = 0; w < 4; ++w) add(format_number(a.saturated_time_s(w)));
+  for (int w = 0; w < 4; ++w) add(format_number(a.rate_limited_time_s(w)));
+  add(format_number(a.shortfall_rms));
+  add(format_number(a.shortfall_max));
+  for (int c = 0; c < 3; ++c) add(format_number(a.shortfall_rms_components(c)));
+  add(std::to_string(r.result.allocation_fallbacks));
+  add(format_number(wls_mean_iterations(r.result)));
   return out;
+}
+
+nlohmann::ordered_json run_figures_json(const RunReport& r) {
+  using nlohmann::ordered_json;
+  const ActuationStats& a = r.result.actuation;
+  ordered_json j;
+  ordered_json m;
+  for (int s = 0; s < 5; ++s) {
+    ordered_json row;
+    for (int c = 0; c < 4; ++c) row[kComponents[c]] = stat(r.result.metrics, s)(c);
+    m[kStatNames[s]] = row;
+  }
+  j["metrics"] = m;
+  ordered_json peaks, wheels;
+  for (int w = 0; w < 4; ++w) {
+    const std::string name(kWheelNames[w]);
+    peaks[name] = a.peak_commanded_rad_s(w);
+    wheels[name] = {{"peak_commanded_rad_s", a.peak_commanded_rad_s(w)},
+                    {"peak_delivered_rad_s", a.peak_delivered_rad_s(w)},
+                    {"saturated_time_s", a.saturated_time_s(w)},
+                    {"rate_limited_time_s", a.rate_limited_time_s(w)}};
+  }
+  j["peak_wheel_speed_rad_s"] = peaks;
+  j["wheels"] = wheels;
+  j["twist_shortfall"] = {{"rms", a.shortfall_rms},
+                          {"max", a.shortfall_max},
+                          {"rms_u_m_s", a.shortfall_rms_components(0)},
+                          {"rms_v_m_s", a.shortfall_rms_components(1)},
+                          {"rms_r_rad_s", a.shortfall_rms_components(2)}};
+  const Scenario& s = *r.scenario;
+  j["allocator"] = {{"method", to_string(s.controller.allocation)},
+                     {"desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
+                                                                          : ordered_json(to_string(s.controller.desaturation))},
+                     {"fallbacks", r.result.allocation_fallbacks},
+                     {"wls_solves", r.result.wls_solves},
+                     {"wls_mean_iterations", wls_mean_iterations(r.result)}};
+  j["min_allocation_rank"] = min_rank(*r.model);
+  j["line_of_sight_used"] = line_of_sight_used(*r.model);
+  return j;
 }
 
 std::string summary_json(const RunReport& r) {
   using nlohmann::ordered_json;
-  const Plan& p = *r.plan;
+  const Model& p = *r.model;
   ordered_json j;
   j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
   j["scenario"] = {{"name", r.scenario_name}, {"file", r.scenario_file}, {"sha256", r.scenario_sha256}};
-  j["status"] = status_text(r.result.status);
+  j["status"] = to_string(r.result.status);
   if (r.result.status != RunStatus::ok) {
     j["failure"] = {{"step", r.result.fail_step}, {"t_s", r.result.fail_time_s}};
   }
@@ -90,17 +155,24 @@ std::string summary_json(const RunReport& r) {
   j["dt_s"] = p.dt_s;
   j["duration_s"] = static_cast<double>(p.steps) * p.dt_s;
   j["steady_window_begin_s"] = static_cast<double>(p.k_steady_begin) * p.dt_s;
-  j["units"] = {{"x", "m"}, {"y", "m"}, {"psi", "rad"}, {"pos", "m"}, {"peak_wheel_speed", "rad/s"}};
-  ordered_json m;
-  for (int s = 0; s < 5; ++s) {
-    ordered_json row;
-    for (int c = 0; c < 4; ++c) row[kComponents[c]] = stat(r.result.metrics, s)(c);
-    m[kStatNames[s]] = row;
-  }
-  j["metrics"] = m;
-  ordered_json peaks;
-  for (int w = 0; w < 4; ++w) peaks[std::string(kWheelNames[w])] = r.result.peak_qdot_rad_s(w);
-  j["peak_wheel_speed_rad_s"] = peaks;
+  j["units"] = {{"x", "m"},
+                {"y", "m"},
+                {"psi", "rad"},
+                {"pos", "m"},
+                {"peak_wheel_speed", "rad/s"},
+                {"twist_shortfall", "norm of [m/s, m/s, rad/s], body frame"}};
+  const ActuatorModel& act = p.actuators;
+  auto limits_json = [](const Vec4& v, bool finite_means_set) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (int w = 0; w < 4; ++w) a.push_back(std::isinf(v(w)) || !finite_means_set ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v(w)));
+    return a;
+  };
+  j["actuators"] = {{"ideal", act.ideal()},
+                    {"max_wheel_speed_rad_s", limits_json(act.max_speed_rad_s, act.speed_limited)},
+                    {"max_wheel_acceleration_rad_s2", limits_json(act.max_accel_rad_s2, act.accel_limited)},
+                    {"motor_time_constant_s", {act.time_constant_s(0), act.time_constant_s(1), act.time_constant_s(2), act.time_constant_s(3)}}};
+  const ordered_json figures = run_figures_json(r);
+  for (const auto& [k, v] : figures.items()) j[k] = v;
   ordered_json phases = ordered_json::array();
   for (const auto& ph : p.phases) {
     phases.push_back({{"t_begin_s", ph.t_begin_s},
@@ -121,9 +193,9 @@ std::string summary_json(const RunReport& r) {
 std::string summary_csv(const RunReport& r) {
   std::vector<std::pair<std::string, std::string>> cols = {
       {"name", r.scenario_name},
-      {"status", status_text(r.result.status)},
-      {"steps", std::to_string(r.plan->steps)},
-      {"dt_s", format_number(r.plan->dt_s)},
+      {"status", to_string(r.result.status)},
+      {"steps", std::to_string(r.model->steps)},
+      {"dt_s", format_number(r.model->dt_s)},
   };
   for (auto& c : metric_columns(r)) cols.push_back(std::move(c));
   cols.emplace_back("scenario_sha256", r.scenario_sha256);
@@ -138,7 +210,7 @@ std::string summary_csv(const RunReport& r) {
 }
 
 std::string summary_table(const RunReport& r) {
-  const Plan& p = *r.plan;
+  const Model& p = *r.model;
   const Scenario& s = *r.scenario;
   std::string o;
   o += fmt::format("{} | {} | {} | {} | {} steps of {} s\n", r.scenario_name.empty() ? r.scenario_file : r.scenario_name,
@@ -153,9 +225,30 @@ std::string summary_table(const RunReport& r) {
   o += fmt::format("steady window: last {} s (from t = {} s)\n",
                    format_number(static_cast<double>(p.steps - p.k_steady_begin) * p.dt_s),
                    format_number(static_cast<double>(p.k_steady_begin) * p.dt_s));
+  const ActuationStats& a = r.result.actuation;
   o += "peak |qdot| [rad/s]:";
-  for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], r.result.peak_qdot_rad_s(w));
+  for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_commanded_rad_s(w));
   o += "\n";
+  if (!p.actuators.ideal()) {
+    o += "peak delivered [rad/s]:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_delivered_rad_s(w));
+    o += "\n";
+  }
+  if (p.actuators.speed_limited) {
+    o += "saturated [s]:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.saturated_time_s(w));
+    o += fmt::format("; twist shortfall rms {:.4g}, max {:.4g} (norm of [m/s, m/s, rad/s])\n", a.shortfall_rms,
+                     a.shortfall_max);
+  }
+  if (p.actuators.accel_limited) {
+    o += "acceleration-limited [s]:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.rate_limited_time_s(w));
+    o += "\n";
+  }
+  if (r.result.wls_solves > 0)
+    o += fmt::format("wls: {:.3g} iterations per step on average, {} fallback(s) to weighted_pinv + scale\n",
+                     static_cast<double>(r.result.wls_iterations) / static_cast<double>(r.result.wls_solves),
+                     r.result.allocation_fallbacks);
   for (const auto& ph : p.phases)
     o += fmt::format("phase from t = {} s: health {}; allocation rank {}{}\n", format_number(ph.t_begin_s),
                      health_text(ph.lambda), ph.allocation_rank, ph.line_of_sight ? "; line-of-sight heading" : "");
@@ -184,25 +277,34 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_{}_{}", w + 1, kWheelNames[w]);
-  buf_.push_back('\n');
+  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_{}_{}_rad_s", w + 1, kWheelNames[w]);
+  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_known_{}_{}", w + 1, kWheelNames[w]);
+  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",saturated_{}_{}", w + 1, kWheelNames[w]);
+  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight\n");
 }
 
 TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
-  constexpr std::size_t kRowMax = 20 * 25;  // 20 values of at most 24 characters, separators
+  constexpr int kValues = 36;
+  constexpr std::size_t kRowMax = kValues * 25;  // at most 24 characters per value, and a separator
   const std::size_t used = buf_.size();
   buf_.resize(used + kRowMax);
   char* const begin = buf_.data() + used;
   char* const end = begin + kRowMax;
   char* p = begin;
-  const double v[20] = {s.t_s,         s.eta(0),    s.eta(1),      s.eta(2),      s.eta_d(0),
-                        s.eta_d(1),    s.eta_d(2),  s.e(0),        s.e(1),        s.e(2),
-                        s.e_pos_m,     s.psi_c_rad, s.qdot_cmd(0), s.qdot_cmd(1), s.qdot_cmd(2),
-                        s.qdot_cmd(3), s.lambda(0), s.lambda(1),   s.lambda(2),   s.lambda(3)};
-  for (int i = 0; i < 20; ++i) {
+  const double v[kValues] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
+                             s.eta_d(1),      s.eta_d(2),      s.e(0),          s.e(1),          s.e(2),
+                             s.e_pos_m,       s.psi_c_rad,     s.qdot_cmd(0),   s.qdot_cmd(1),   s.qdot_cmd(2),
+                             s.qdot_cmd(3),   s.lambda(0),     s.lambda(1),     s.lambda(2),     s.lambda(3),
+                             s.omega(0),      s.omega(1),      s.omega(2),      s.omega(3),      s.lambda_known(0),
+                             s.lambda_known(1), s.lambda_known(2), s.lambda_known(3),
+                             static_cast<double>(s.saturated & 1u), static_cast<double>((s.saturated >> 1) & 1u),
+                             static_cast<double>((s.saturated >> 2) & 1u), static_cast<double>((s.saturated >> 3) & 1u),
+                             s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0};
+  for (int i = 0; i < kValues; ++i) {
     p = put(p, end, v[i]);
-    *p++ = i == 19 ? '\n' : ',';
+    *p++ = i == kValues - 1 ? '\n' : ',';
   }
   buf_.resize(used + static_cast<std::size_t>(p - begin));
   if (buf_.size() > (1u << 20)) flush();

@@ -16,10 +16,10 @@ PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::stri
   PreparedRun r;
   r.file = doc.source();
   r.scenario = std::move(scenario);
-  r.plan = plan_scenario(doc, r.scenario, pre);
-  r.resolved_yaml = resolved_yaml(r.scenario, r.plan);
+  r.model = plan_scenario(doc, r.scenario, pre);
+  r.resolved_yaml = resolved_yaml(r.scenario, r.model);
   r.sha256 = sha256_hex(r.resolved_yaml);
-  for (const auto& w : r.plan.warnings) {
+  for (const auto& w : r.model.warnings) {
     const std::string key = join_key(pre, w.key);
     r.warnings.push_back(doc.where(key) + ": " + key + ": " + w.message);
   }
@@ -39,7 +39,7 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
   rep.scenario_file = run.file;
   rep.scenario_sha256 = run.sha256;
   rep.scenario = &run.scenario;
-  rep.plan = &run.plan;
+  rep.model = &run.model;
   if (out.timeseries && !out.out_dir) throw InputError("--timeseries: needs --out DIR to write timeseries.csv into");
   if (out.out_dir) {
     std::error_code ec;
@@ -52,10 +52,10 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
   if (out.timeseries) {
     ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
     TimeseriesWriter w(ts->file());
-    rep.result = simulate(run.plan, w);
+    rep.result = simulate(run.model, w);
     w.flush();
   } else {
-    rep.result = simulate(run.plan);
+    rep.result = simulate(run.model);
   }
   if (rep.result.status != RunStatus::ok || !out.out_dir) return rep;  // ts (if any) is discarded
   const fs::path dir(*out.out_dir);

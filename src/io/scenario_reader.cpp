@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/error.hpp"
 #include "ftcsim/io/scenario_io.hpp"
 
@@ -83,6 +85,33 @@ class Fields {
   YAML::Node node_;
   std::string key_;
 };
+
+// A per-wheel actuator parameter: a number, a list of 4 numbers (wheels 1..4), or, when `unlimited_ok`, the
+// word `unlimited` (= absent).
+PerWheel read_per_wheel(const Document& doc, const YAML::Node& n, const std::string& key, const char* unit,
+                        bool unlimited_ok) {
+  const std::string expected = std::string("a number [") + unit + "] or a list of 4 (wheels 1..4)" +
+                               (unlimited_ok ? ", or unlimited" : "");
+  PerWheel v;
+  if (n.IsSequence()) {
+    if (n.size() != 4) doc.fail(key, n, "wrong length", describe(n), expected);
+    v.per_wheel = true;
+    for (std::size_t i = 0; i < 4; ++i) v.value(static_cast<int>(i)) = read_number(doc, n[i], key + "." + std::to_string(i));
+    return v;
+  }
+  if (unlimited_ok && n.IsScalar() && n.Tag() != "!" && n.Scalar() == "unlimited") {
+    v.value = Vec4::Constant(kUnlimited);
+    return v;
+  }
+  if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), expected);
+  const std::string& t = n.Scalar();
+  if (n.Tag() != "!" && !t.empty() && std::isalpha(static_cast<unsigned char>(t[0])) && t != ".inf") {
+    const bool close = unlimited_ok && edit_distance(t, "unlimited") <= 3;
+    doc.fail(key, n, std::string("wrong type") + (close ? "; did you mean 'unlimited'?" : ""), "'" + t + "'", expected);
+  }
+  v.value = Vec4::Constant(read_number(doc, n, key));
+  return v;
+}
 
 HeadingMode read_heading(const Document& doc, const Fields& f, double* heading_rad) {
   HeadingMode h = HeadingMode::fixed;
@@ -248,7 +277,8 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
 
   if (top.has("robot")) {
     Fields f(doc, top.get("robot"), top.key("robot"),
-             {"wheel_radius", "half_length", "half_width", "configuration", "roller_angles_deg"});
+             {"wheel_radius", "half_length", "half_width", "configuration", "roller_angles_deg", "max_wheel_speed",
+              "max_wheel_acceleration", "motor_time_constant"});
     RobotSpec& r = s.robot;
     r.wheel_radius_m = f.number("wheel_radius", r.wheel_radius_m);
     r.half_length_m = f.number("half_length", r.half_length_m);
@@ -270,8 +300,14 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       r.configuration = 0;
       for (std::size_t i = 0; i < 4; ++i) r.roller_angles_deg[i] = read_number(doc, a[i], k + "." + std::to_string(i));
     }
-    if (r.configuration != 0)
-      for (int i = 0; i < 4; ++i) r.roller_angles_deg[i] = 45.0 * kConfigurationSigns[r.configuration - 1][i];
+    if (r.configuration != 0) r.roller_angles_deg = preset_roller_angles_deg(r.configuration);
+    if (f.has("max_wheel_speed"))
+      r.max_wheel_speed_rad_s = read_per_wheel(doc, f.get("max_wheel_speed"), f.key("max_wheel_speed"), "rad/s", true);
+    if (f.has("max_wheel_acceleration"))
+      r.max_wheel_acceleration_rad_s2 =
+          read_per_wheel(doc, f.get("max_wheel_acceleration"), f.key("max_wheel_acceleration"), "rad/s^2", true);
+    if (f.has("motor_time_constant"))
+      r.motor_time_constant_s = read_per_wheel(doc, f.get("motor_time_constant"), f.key("motor_time_constant"), "s", false);
   }
 
   if (top.has("faults")) {
@@ -297,11 +333,40 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
 
   if (top.has("controller")) {
     Fields f(doc, top.get("controller"), top.key("controller"),
-             {"allocation", "gain", "guidance", "detection_delay", "lookahead"});
+             {"allocation", "desaturation", "wls", "gain", "guidance", "detection_delay", "lookahead"});
     ControllerSpec& c = s.controller;
     if (f.has("allocation"))
       c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
-                                             {{"pinv", Allocation::pinv}, {"weighted_pinv", Allocation::weighted_pinv}});
+                                             {{"pinv", Allocation::pinv},
+                                              {"weighted_pinv", Allocation::weighted_pinv},
+                                              {"cgi", Allocation::cgi},
+                                              {"wls", Allocation::wls},
+                                              {"direct", Allocation::direct}});
+    if (f.has("desaturation")) {
+      c.desaturation = read_choice<Desaturation>(doc, f.get("desaturation"), f.key("desaturation"),
+                                                 {{"none", Desaturation::none}, {"scale", Desaturation::scale}});
+      if (limit_aware(c.allocation))
+        doc.fail(f.key("desaturation"), f.get("desaturation"),
+                 std::string("desaturation applies to pinv and weighted_pinv only; ") + to_string(c.allocation) +
+                     " respects the limits itself",
+                 describe(f.get("desaturation")), "no desaturation key with allocation " + std::string(to_string(c.allocation)));
+    }
+    if (f.has("wls")) {
+      if (c.allocation != Allocation::wls)
+        doc.fail(f.key("wls"), f.get("wls"), "wls settings given, but the allocation is not wls", "allocation " + std::string(to_string(c.allocation)),
+                 "allocation: wls, or no wls key");
+      Fields w(doc, f.get("wls"), f.key("wls"), {"gamma", "twist_weight", "max_iterations"});
+      c.wls.gamma = w.number("gamma", c.wls.gamma);
+      if (w.has("twist_weight"))
+        c.wls.twist_weight = read_vec3(doc, w.get("twist_weight"), w.key("twist_weight"), "[w_u s/m, w_v s/m, w_r s/rad]");
+      if (w.has("max_iterations")) {
+        const long long it = read_integer(doc, w.get("max_iterations"), w.key("max_iterations"));
+        if (it < 1 || it > limits::kWlsMaxIterationsLimit)
+          doc.fail(w.key("max_iterations"), w.get("max_iterations"), "out of range", describe(w.get("max_iterations")),
+                   "an integer 1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
+        c.wls.max_iterations = static_cast<int>(it);
+      }
+    }
     if (f.has("gain")) {
       const YAML::Node g = f.get("gain");
       if (g.IsSequence()) {
@@ -342,9 +407,9 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
   return s;
 }
 
-Plan plan_scenario(const Document& doc, const Scenario& s, const std::string& pre) {
+Model plan_scenario(const Document& doc, const Scenario& s, const std::string& pre) {
   try {
-    return make_plan(s);
+    return make_model(s);
   } catch (const ScenarioError& e) {
     std::string key = join_key(pre, e.key());
     // Keys derived from speed/period point at whichever the file gave.

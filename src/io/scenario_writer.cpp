@@ -1,8 +1,11 @@
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/scenario_io.hpp"
 
 namespace ftcsim::io {
@@ -14,9 +17,16 @@ std::string vec(const double* v, int n) {
   for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
   return s + "]";
 }
+std::string limit(double v) { return std::isinf(v) ? std::string("unlimited") : num(v); }
+std::string per_wheel(const PerWheel& p) {
+  if (!p.per_wheel) return limit(p.value(0));
+  std::string s = "[";
+  for (int i = 0; i < 4; ++i) s += (i ? ", " : "") + limit(p.value(i));
+  return s + "]";
+}
 }  // namespace
 
-std::string resolved_yaml(const Scenario& s, const Plan& p) {
+std::string resolved_yaml(const Scenario& s, const Model& p) {
   std::string o;
   auto line = [&o](const std::string& l) { o += l + "\n"; };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
@@ -30,6 +40,9 @@ std::string resolved_yaml(const Scenario& s, const Plan& p) {
          vec(s.robot.roller_angles_deg.data(), 4));
   else
     line("  roller_angles_deg: " + vec(s.robot.roller_angles_deg.data(), 4));
+  line("  max_wheel_speed: " + per_wheel(s.robot.max_wheel_speed_rad_s) + "  # omega_max [rad/s]");
+  line("  max_wheel_acceleration: " + per_wheel(s.robot.max_wheel_acceleration_rad_s2) + "  # [rad/s^2]");
+  line("  motor_time_constant: " + per_wheel(s.robot.motor_time_constant_s) + "  # tau [s]; 0: no lag");
   if (s.faults.empty()) {
     line("faults: []");
   } else {
@@ -41,6 +54,13 @@ std::string resolved_yaml(const Scenario& s, const Plan& p) {
   const ControllerSpec& c = s.controller;
   line("controller:");
   line(std::string("  allocation: ") + to_string(c.allocation));
+  if (limit_aware(c.allocation)) {
+    if (c.allocation == Allocation::wls)
+      line("  wls: {gamma: " + num(c.wls.gamma) + ", twist_weight: " + vec(c.wls.twist_weight.data(), 3) +
+           ", max_iterations: " + std::to_string(c.wls.max_iterations) + "}");
+  } else {
+    line(std::string("  desaturation: ") + to_string(c.desaturation));
+  }
   line("  gain: " + (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)) + "  # Kp [1/s]");
   line(std::string("  guidance: ") + to_string(c.guidance));
   line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
@@ -83,7 +103,7 @@ std::string resolved_yaml(const Scenario& s, const Plan& p) {
   line("  dt: " + num(s.simulation.dt_s) + "  # [s]");
   line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(p.steps) + " steps");
   line(std::string("  integrator: ") + to_string(s.simulation.integrator));
-  line("  steady_window: " + num(s.simulation.steady_window_s.value_or(0.1 * s.simulation.duration_s)) + "  # [s]");
+  line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }
 

@@ -16,6 +16,7 @@
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/atomic_file.hpp"
 #include "ftcsim/io/error.hpp"
 #include "ftcsim/io/sha256.hpp"
@@ -31,7 +32,7 @@ namespace {
 // Columns every sweep has, before the grid's own columns.
 const std::vector<std::string> kDescriptorColumns = {
     "configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health", "onset_s",
-    "allocation"};
+    "allocation", "desaturation"};
 
 std::string loc(const std::string& file, const YAML::Node& n) {
   return fmt::format("{}:{}:{}", file, n.Mark().line + 1, n.Mark().column + 1);
@@ -182,6 +183,8 @@ std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, c
   d.emplace_back("health", health);
   d.emplace_back("onset_s", onset);
   d.emplace_back("allocation", to_string(s.controller.allocation));
+  d.emplace_back("desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
+                                                                      : ordered_json(to_string(s.controller.desaturation)));
   for (const auto& col : sw.extra_columns) {
     std::string v;
     for (const auto& o : c.overrides)
@@ -209,20 +212,6 @@ std::string one_line(std::string s) {
   return s;
 }
 
-ordered_json metrics_json(const RunResult& r) {
-  static constexpr const char* comps[4] = {"x", "y", "psi", "pos"};
-  const ErrorStats& m = r.metrics;
-  const std::pair<const char*, const Vec4*> stats[5] = {
-      {"rms", &m.rms}, {"mean", &m.mean}, {"max_abs", &m.max_abs}, {"final", &m.final}, {"steady_state", &m.steady_state}};
-  ordered_json j;
-  for (const auto& [name, v] : stats) {
-    ordered_json row;
-    for (int c = 0; c < 4; ++c) row[comps[c]] = (*v)(c);
-    j[name] = row;
-  }
-  return j;
-}
-
 CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep) {
   CaseOutcome o;
   o.index = c.index;
@@ -238,7 +227,7 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     o.status = "invalid";
     o.error = one_line(p.error);
   } else if (rep->result.status != RunStatus::ok) {
-    o.status = "non_finite";
+    o.status = to_string(rep->result.status);
     o.error = fmt::format("the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)", rep->result.fail_step,
                           format_number(rep->result.fail_time_s));
   } else {
@@ -251,18 +240,8 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   if (o.status == "ok") {
     for (const auto& [k, v] : metric_columns(*rep)) row += "," + v;
     row += "," + p.run->sha256;
-    j["metrics"] = metrics_json(rep->result);
-    ordered_json peaks;
-    for (int w = 0; w < 4; ++w) peaks[std::string(kWheelNames[w])] = rep->result.peak_qdot_rad_s(w);
-    j["peak_wheel_speed_rad_s"] = peaks;
-    int min_rank = 3;
-    bool los = false;
-    for (const auto& ph : p.run->plan.phases) {
-      min_rank = std::min(min_rank, ph.allocation_rank);
-      los = los || ph.line_of_sight;
-    }
-    j["min_allocation_rank"] = min_rank;
-    j["line_of_sight_used"] = los;
+    const ordered_json figures = run_figures_json(*rep);
+    for (const auto& [k, v] : figures.items()) j[k] = v;
     j["scenario_sha256"] = p.run->sha256;
   } else {
     row += std::string(n_metric + 1, ',');

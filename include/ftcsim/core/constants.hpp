@@ -31,4 +31,26 @@ inline constexpr std::size_t kMaxYamlNodes = 200'000;
 // Most cases in one sweep.
 inline constexpr std::size_t kMaxSweepCases = 10'000'000;
 
+// --- defaults written once ---
+// Steady-state window when simulation.steady_window is absent: this fraction of the duration.
+inline constexpr double kDefaultSteadyWindowFraction = 0.1;
+// |gamma| of every configuration preset [deg]; the presets differ only in the signs.
+inline constexpr double kPresetRollerAngle_deg = 45.0;
+
+// --- actuators and allocation (docs/allocation.md) ---
+// A wheel whose motor speed is within this relative distance of omega_max counts as saturated.
+inline constexpr double kSaturationRelTol = 1e-9;
+// cgi: each pass fixes at least one wheel, so four passes always finish.
+inline constexpr int kCgiMaxIterations = 4;
+// wls: a step is feasible up to this relative overshoot of a bound (then clipped onto it).
+inline constexpr double kWlsBoundTol = 1e-12;
+// wls: a Lagrange multiplier above -kWlsMultiplierTol * max(1, |h|_inf) counts as non-negative.
+inline constexpr double kWlsMultiplierTol = 1e-12;
+// wls: the largest max_iterations a scenario may set.
+inline constexpr int kWlsMaxIterationsLimit = 10'000;
+// direct: null-direction components and line determinants below this (relative) count as zero.
+inline constexpr double kDirectNullTol = 1e-12;
+// direct: a vertex is feasible up to this relative overshoot of a bound.
+inline constexpr double kDirectFeasibilityTol = 1e-12;
+
 }  // namespace ftcsim::limits

@@ -22,7 +22,4 @@ class ScenarioError : public std::runtime_error {
   std::string key_, problem_, got_, expected_;
 };
 
-// Shortest text that reads back as the same double.
-std::string format_number(double v);
-
 }  // namespace ftcsim

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
@@ -28,11 +29,18 @@ inline constexpr std::array<std::array<double, kWheels>, 4> kConfigurationSigns{
     {+1, +1, -1, -1},
 }};
 
+// Roller angles of preset c (1..4) [deg]: s_i * kPresetRollerAngle_deg.
+inline std::array<double, kWheels> preset_roller_angles_deg(int c) {
+  std::array<double, kWheels> deg{};
+  for (int i = 0; i < kWheels; ++i) deg[i] = kConfigurationSigns[c - 1][i] * limits::kPresetRollerAngle_deg;
+  return deg;
+}
+
 struct Geometry {
   double a_m{0.05};                     // wheel radius a [m]
   double L_m{0.30};                     // half length L: wheel x offset [m]
   double d_m{0.20};                     // half width d: wheel y offset [m]
-  std::array<double, kWheels> gamma_rad{M_PI / 4, -M_PI / 4, M_PI / 4, -M_PI / 4};  // roller angles [rad]
+  std::array<double, kWheels> gamma_rad{kPi / 4, -kPi / 4, kPi / 4, -kPi / 4};  // roller angles [rad]
 };
 
 // Wheel contact point in the body frame [m]: 1 (L, d), 2 (-L, d), 3 (-L, -d), 4 (L, -d).

@@ -5,14 +5,21 @@
 #include <string>
 #include <vector>
 
-#include "ftcsim/core/trajectory.hpp"
+#include "ftcsim/core/allocation/allocator.hpp"
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/guidance.hpp"
+#include "ftcsim/core/integrator.hpp"
+#include "ftcsim/core/kinematics.hpp"
+#include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
 
-enum class Allocation { pinv, weighted_pinv };
-enum class Guidance { automatic, none, line_of_sight };
-enum class Integrator { euler, rk4 };
+// A per-wheel actuator parameter given as one number or as a list of four.
+struct PerWheel {
+  Vec4 value;
+  bool per_wheel{false};  // written as a list of 4
+};
 
 struct RobotSpec {
   double wheel_radius_m{0.05};  // a
@@ -20,7 +27,10 @@ struct RobotSpec {
   double half_width_m{0.20};    // d
   // Either a preset 1..4 or explicit roller angles; configuration == 0 means the angles are used.
   int configuration{1};
-  std::array<double, 4> roller_angles_deg{45, -45, 45, -45};
+  std::array<double, 4> roller_angles_deg{preset_roller_angles_deg(1)};
+  PerWheel max_wheel_speed_rad_s{Vec4::Constant(kUnlimited)};          // omega_max; inf: unlimited
+  PerWheel max_wheel_acceleration_rad_s2{Vec4::Constant(kUnlimited)};  // |m'| limit; inf: unlimited
+  PerWheel motor_time_constant_s{Vec4::Zero()};                        // tau; 0: no lag
 };
 
 struct FaultSpec {
@@ -31,6 +41,8 @@ struct FaultSpec {
 
 struct ControllerSpec {
   Allocation allocation{Allocation::weighted_pinv};
+  Desaturation desaturation{Desaturation::none};
+  WlsParams wls;
   Vec3 gain{2, 2, 2};  // diagonal of Kp [1/s]
   bool gain_is_scalar{true};
   Guidance guidance{Guidance::automatic};
@@ -42,7 +54,10 @@ struct SimulationSpec {
   double dt_s{0.001};
   double duration_s{0.0};
   Integrator integrator{Integrator::euler};
-  std::optional<double> steady_window_s;  // default: 10 % of duration
+  std::optional<double> steady_window_s;  // default: kDefaultSteadyWindowFraction of the duration
+  double steady_window_or_default() const {
+    return steady_window_s.value_or(limits::kDefaultSteadyWindowFraction * duration_s);
+  }
 };
 
 struct Scenario {
@@ -54,11 +69,5 @@ struct Scenario {
   std::optional<Vec3> initial_pose;  // default: reference pose at t = 0
   SimulationSpec simulation;
 };
-
-const char* to_string(Allocation a);
-const char* to_string(Guidance g);
-const char* to_string(Integrator i);
-const char* to_string(HeadingMode h);
-const char* trajectory_type(const Trajectory& t);
 
 }  // namespace ftcsim

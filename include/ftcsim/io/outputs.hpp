@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "ftcsim/core/simulate.hpp"
 
 namespace ftcsim::io {
@@ -16,13 +18,16 @@ struct RunReport {
   std::string scenario_file;
   std::string scenario_sha256;  // of the resolved scenario text
   const Scenario* scenario{nullptr};
-  const Plan* plan{nullptr};
+  const Model* model{nullptr};
   RunResult result;
 };
 
 // Ordered (column, value) pairs of the metrics, with units in the names; shared by summary.csv and sweeps.
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r);
 std::vector<std::string> metric_column_names();
+// The run's figures (metrics, wheels, twist shortfall, allocation counters) as JSON members; shared by
+// summary.json and the sweep's runs.json rows, so that the two never disagree.
+nlohmann::ordered_json run_figures_json(const RunReport& r);
 
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
 std::string summary_csv(const RunReport& r);   // header + one row

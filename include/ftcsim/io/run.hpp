@@ -12,7 +12,7 @@ namespace ftcsim::io {
 struct PreparedRun {
   std::string file;
   Scenario scenario;
-  Plan plan;
+  Model model;
   std::string resolved_yaml;
   std::string sha256;                 // of resolved_yaml
   std::vector<std::string> warnings;  // located, one line each

@@ -5,18 +5,18 @@
 #include <string_view>
 #include <vector>
 
-#include "ftcsim/core/plan.hpp"
+#include "ftcsim/core/model.hpp"
 #include "ftcsim/io/yaml_tree.hpp"
 
 namespace ftcsim::io {
 
 // Reads the scenario keys of `node` (the document root, or an inline sweep base). Throws InputError.
 Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
-// make_plan with each ScenarioError turned into an InputError at the offending key's location.
-Plan plan_scenario(const Document& doc, const Scenario& s, const std::string& key_prefix = "");
+// make_model with each ScenarioError turned into an InputError at the offending key's location.
+Model plan_scenario(const Document& doc, const Scenario& s, const std::string& key_prefix = "");
 
 // The scenario with every default explicit, as canonical YAML: running it gives the same result.
-std::string resolved_yaml(const Scenario& s, const Plan& p);
+std::string resolved_yaml(const Scenario& s, const Model& p);
 
 // --- typed accessors shared with the sweep reader ---
 double read_number(const Document& doc, const YAML::Node& n, const std::string& key);

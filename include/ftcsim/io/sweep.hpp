@@ -62,7 +62,7 @@ std::vector<std::size_t> shard_cases(std::size_t total, Shard s);
 
 struct CaseOutcome {
   std::size_t index{0};
-  std::string status;  // ok | invalid | non_finite
+  std::string status;  // ok | invalid | diverged
   std::string error;   // one line, empty when ok
   std::string csv_row;
   std::string json_row;  // one compact JSON object

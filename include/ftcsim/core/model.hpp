@@ -1,10 +1,12 @@
-// A validated, immutable run plan: everything the step loop needs, with the allocation matrices of
-// each health phase computed once.
+// The model: a validated, immutable description of one run (as MuJoCo's mjModel). Everything the step loop
+// needs, with the allocation problem of each health phase computed once.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "ftcsim/core/actuators.hpp"
+#include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/kinematics.hpp"
 #include "ftcsim/core/scenario.hpp"
 
@@ -16,9 +18,9 @@ struct Phase {
   double t_begin_s{0.0};
   Vec4 lambda{Vec4::Ones()};        // true health, diag of H (eq. 10)
   Vec4 lambda_known{Vec4::Ones()};  // health the controller knows, diag of Hhat
-  Mat43 A{Mat43::Zero()};           // allocation k = A xi_c: B^+ (pinv) or (B Hhat)^+ (weighted_pinv, eq. 11)
-  Mat3 M{Mat3::Identity()};         // achieved body twist xi = B H A xi_c
-  int allocation_rank{3};           // rank of B (pinv) or of B Hhat (weighted_pinv)
+  AllocationProblem alloc;          // allocation for Hhat and the speed limits; alloc.A is the linear map
+  Mat3 M{Mat3::Identity()};         // fast path: achieved body twist xi = B H A xi_c
+  int allocation_rank{3};           // rank of B (pinv) or of B Hhat (the other methods)
   int effective_rank{3};            // rank of B H A
   bool line_of_sight{false};        // LOS heading guidance active
 };
@@ -29,7 +31,7 @@ struct Warning {
   std::string message;
 };
 
-struct Plan {
+struct Model {
   Kinematics kin;
   Trajectory trajectory;
   Vec3 Kp{2, 2, 2};  // diagonal gain [1/s]
@@ -39,11 +41,15 @@ struct Plan {
   std::int64_t k_steady_begin{0};  // first sample of the steady-state window
   double lookahead_s{0.0};
   Vec3 eta0{Vec3::Zero()};
-  std::vector<Phase> phases;   // sorted by k_begin, phases[0].k_begin == 0
+  ActuatorModel actuators;    // ideal unless a limit or a lag is set
+  AllocationSpec allocation;  // as the scenario asks; each phase's alloc.method is the one in effect
+  // Ideal actuators: every method is a fixed linear map per phase, and the precomputed loop runs.
+  bool fast_path{true};
+  std::vector<Phase> phases;  // sorted by k_begin, phases[0].k_begin == 0
   std::vector<Warning> warnings;
 };
 
-// Validates the scenario (throws ScenarioError naming the key) and builds the plan.
-Plan make_plan(const Scenario& s);
+// Validates the scenario (throws ScenarioError naming the key) and builds the model.
+Model make_model(const Scenario& s);
 
 }  // namespace ftcsim

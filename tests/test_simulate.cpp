@@ -50,7 +50,7 @@ TEST_CASE("no fault with a set-point and Euler gives e_k = e0 (1 - kp dt)^k per 
       s.controller.gain_is_scalar = false;
       s.simulation.duration_s = 2.5;
     }
-    const Plan p = make_plan(s);
+    const Model p = make_model(s);
     Recorder rec;
     REQUIRE(simulate(p, rec).status == RunStatus::ok);
     REQUIRE(rec.e.size() == static_cast<std::size_t>(std::lround(s.simulation.duration_s / s.simulation.dt_s)) + 1);
@@ -81,7 +81,7 @@ TEST_CASE("RK4 converges with dt^4 and Euler with dt against a fine-step solutio
     x.simulation.integrator = in;
     x.simulation.dt_s = dt;
     Recorder rec;
-    simulate(make_plan(x), rec);
+    simulate(make_model(x), rec);
     return rec.eta.back();
   };
   const Vec3 ref = final_pose(Integrator::rk4, 1e-4);
@@ -101,9 +101,9 @@ TEST_CASE("weighted_pinv gives identical errors whichever wheel fails and pinv g
   for (int w = 0; w < 4; ++w) {
     s.faults = {{w, 0.0, 20.0}};
     s.controller.allocation = Allocation::weighted_pinv;
-    weighted.push_back(simulate(make_plan(s)).metrics);
+    weighted.push_back(simulate(make_model(s)).metrics);
     s.controller.allocation = Allocation::pinv;
-    plain.push_back(simulate(make_plan(s)).metrics);
+    plain.push_back(simulate(make_model(s)).metrics);
   }
   for (int w = 1; w < 4; ++w)
     for (int c = 0; c < 4; ++c) {
@@ -123,7 +123,7 @@ TEST_CASE("weighted_pinv before detection behaves like pinv and recovers after i
   Scenario s = circle_base();
   s.faults = {{1, 0.0, 20.0}};
   s.controller.detection_delay_s = 5.0;
-  const Plan p = make_plan(s);
+  const Model p = make_model(s);
   REQUIRE(p.phases.size() == 3);
   CHECK(p.phases[1].k_begin == 20000);
   CHECK(p.phases[2].k_begin == 25000);
@@ -145,7 +145,7 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       s.faults = {{i, 0.0, 0.0}, {j, 0.0, 0.0}};
-      const Plan p = make_plan(s);
+      const Model p = make_model(s);
       REQUIRE(p.phases.size() == 1);
       CHECK(p.phases[0].allocation_rank == 2);
       CHECK(p.phases[0].line_of_sight);
@@ -165,42 +165,42 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
 TEST_CASE("guidance auto uses LOS only when weighted_pinv knows two wheels are dead") {
   Scenario s = circle_base();
   s.faults = {{0, 0.0, 10.0}, {2, 0.0, 10.0}};
-  Plan p = make_plan(s);
+  Model p = make_model(s);
   REQUIRE(p.phases.size() == 2);
   CHECK_FALSE(p.phases[0].line_of_sight);
   CHECK(p.phases[1].line_of_sight);
   s.controller.allocation = Allocation::pinv;
-  p = make_plan(s);
+  p = make_model(s);
   CHECK_FALSE(p.phases[1].line_of_sight);
   s.controller.guidance = Guidance::line_of_sight;
-  p = make_plan(s);
+  p = make_model(s);
   CHECK(p.phases[0].line_of_sight);
 }
 
 TEST_CASE("more than two dead wheels is refused") {
   Scenario s = circle_base();
   s.faults = {{0, 0.0, 1.0}, {1, 0.0, 2.0}, {2, 0.0, 3.0}};
-  CHECK_THROWS_WITH(make_plan(s), Catch::Contains("fewer than two working wheels"));
+  CHECK_THROWS_WITH(make_model(s), Catch::Contains("fewer than two working wheels"));
   s.faults[2].health = 0.5;  // three faults, one partial: still controllable
-  CHECK_NOTHROW(make_plan(s));
+  CHECK_NOTHROW(make_model(s));
 }
 
 TEST_CASE("the heading error is wrapped to the half-open interval from -pi to pi") {
-  CHECK(wrap_angle(M_PI) == Approx(M_PI));
-  CHECK(wrap_angle(-M_PI) == Approx(M_PI));
-  CHECK(wrap_angle(3 * M_PI / 2) == Approx(-M_PI / 2));
-  CHECK(wrap_angle(-7.0) == Approx(-7.0 + 2 * M_PI));
+  CHECK(wrap_angle(kPi) == Approx(kPi));
+  CHECK(wrap_angle(-kPi) == Approx(kPi));
+  CHECK(wrap_angle(3 * kPi / 2) == Approx(-kPi / 2));
+  CHECK(wrap_angle(-7.0) == Approx(-7.0 + 2 * kPi));
 }
 
-TEST_CASE("a diverging run stops with non_finite at the failing step") {
+TEST_CASE("a diverging run stops with diverged at the failing step") {
   Scenario s;
   s.trajectory = Setpoint{Vec3(1, 0, 0)};
   s.initial_pose = Vec3(0, 0, 0);
   s.controller.gain = Vec3::Constant(1e6);  // kp dt = 1000: Euler blows up
   s.simulation.dt_s = 0.001;
   s.simulation.duration_s = 10.0;
-  const RunResult r = simulate(make_plan(s));
-  CHECK(r.status == RunStatus::non_finite);
+  const RunResult r = simulate(make_model(s));
+  CHECK(r.status == RunStatus::diverged);
   CHECK(r.fail_step > 0);
   CHECK(r.fail_step < 10000);
 }
@@ -216,8 +216,8 @@ TEST_CASE("a run whose state grows past 1e100 stops as diverged instead of repor
   s.initial_pose = Vec3(2.1, 0, 0);
   s.simulation.dt_s = 1.01;
   s.simulation.duration_s = 20200;
-  const RunResult r = simulate(make_plan(s));
-  CHECK(r.status == RunStatus::non_finite);
+  const RunResult r = simulate(make_model(s));
+  CHECK(r.status == RunStatus::diverged);
   CHECK(r.fail_step > 11000);
   CHECK(r.fail_step < 12500);
 }
@@ -227,8 +227,8 @@ TEST_CASE("duration over dt may differ from an integer only by the rounding of t
   s.trajectory = Setpoint{Vec3(1, 0, 0)};
   s.simulation.duration_s = 65.0;
   s.simulation.dt_s = 6.5e-6;  // 1e7 steps; the quotient is 1e7 + 2e-9 in floating point
-  CHECK(make_plan(s).steps == 10'000'000);
+  CHECK(make_model(s).steps == 10'000'000);
   s.simulation.duration_s = 1e8;
   s.simulation.dt_s = 1.01;  // 99,009,900.99 steps: a fraction of a step, refused (found by fuzzing)
-  CHECK_THROWS_WITH(make_plan(s), Catch::Contains("simulation.dt: duration / dt must be a whole number"));
+  CHECK_THROWS_WITH(make_model(s), Catch::Contains("simulation.dt: duration / dt must be a whole number"));
 }

@@ -1,6 +1,7 @@
-// Reference trajectories with analytic pose eta_d(t) and velocity eta_d_dot(t).
+// Stage 1, the reference: trajectories with analytic pose eta_d(t) and velocity eta_d_dot(t).
 #pragma once
 #include <cmath>
+#include <numbers>
 #include <variant>
 
 #include "ftcsim/core/types.hpp"
@@ -8,6 +9,9 @@
 namespace ftcsim {
 
 enum class HeadingMode { fixed, tangent };
+inline constexpr const char* to_string(HeadingMode h) { return h == HeadingMode::fixed ? "fixed" : "tangent"; }
+
+inline constexpr double kPi = std::numbers::pi;
 
 struct Reference {
   Vec3 eta_d;      // desired pose [m, m, rad]
@@ -31,7 +35,7 @@ struct Circle {
   double omega_rad_s{0.2};  // derived by derive(): + ccw, - cw
 
   void derive() {
-    const double w = period_s > 0 ? 2 * M_PI / period_s : speed_m_s / radius_m;
+    const double w = period_s > 0 ? 2 * kPi / period_s : speed_m_s / radius_m;
     omega_rad_s = clockwise ? -w : w;
   }
 
@@ -40,7 +44,7 @@ struct Circle {
     const double c = std::cos(th), s = std::sin(th);
     Reference r;
     r.eta_d << center_m.x() + radius_m * c, center_m.y() + radius_m * s,
-        heading == HeadingMode::tangent ? th + std::copysign(M_PI / 2, omega_rad_s) : heading_rad;
+        heading == HeadingMode::tangent ? th + std::copysign(kPi / 2, omega_rad_s) : heading_rad;
     r.eta_d_dot << -radius_m * omega_rad_s * s, radius_m * omega_rad_s * c,
         heading == HeadingMode::tangent ? omega_rad_s : 0.0;
     return r;
@@ -69,9 +73,9 @@ struct FigureEight {
   double period_s{60.0};
   HeadingMode heading{HeadingMode::fixed};
   double heading_rad{0.0};
-  double omega_rad_s{2 * M_PI / 60.0};  // derived by derive()
+  double omega_rad_s{2 * kPi / 60.0};  // derived by derive()
 
-  void derive() { omega_rad_s = 2 * M_PI / period_s; }
+  void derive() { omega_rad_s = 2 * kPi / period_s; }
 
   Reference at(double t) const {
     const double w = omega_rad_s;
@@ -92,15 +96,19 @@ struct FigureEight {
 
 using Trajectory = std::variant<Setpoint, Circle, Line, FigureEight>;
 
+// The scenario's `type` of each alternative, in variant order.
+inline constexpr const char* kTrajectoryTypes[] = {"setpoint", "circle", "line", "figure_eight"};
+inline const char* trajectory_type(const Trajectory& t) { return kTrajectoryTypes[t.index()]; }
+
 inline Reference reference_at(const Trajectory& tr, double t) {
   return std::visit([t](const auto& x) { return x.at(t); }, tr);
 }
 
 // Wraps an angle to (-pi, pi].
 inline double wrap_angle(double a) {
-  if (a > -M_PI && a <= M_PI) return a;    // the common case, without a libm call
-  double w = std::remainder(a, 2 * M_PI);  // [-pi, pi]
-  if (w <= -M_PI) w += 2 * M_PI;
+  if (a > -kPi && a <= kPi) return a;    // the common case, without a libm call
+  double w = std::remainder(a, 2 * kPi);  // [-pi, pi]
+  if (w <= -kPi) w += 2 * kPi;
   return w;
 }
 

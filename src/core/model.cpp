@@ -1,4 +1,4 @@
-#include "ftcsim/core/plan.hpp"
+#include "ftcsim/core/model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,24 +6,9 @@
 #include <string>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 
 namespace ftcsim {
-
-const char* to_string(Allocation a) { return a == Allocation::pinv ? "pinv" : "weighted_pinv"; }
-const char* to_string(Guidance g) {
-  switch (g) {
-    case Guidance::automatic: return "auto";
-    case Guidance::none: return "none";
-    case Guidance::line_of_sight: return "line_of_sight";
-  }
-  return "?";
-}
-const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
-const char* to_string(HeadingMode h) { return h == HeadingMode::fixed ? "fixed" : "tangent"; }
-const char* trajectory_type(const Trajectory& t) {
-  static constexpr const char* names[] = {"setpoint", "circle", "line", "figure_eight"};
-  return names[t.index()];
-}
 
 namespace {
 
@@ -83,10 +68,52 @@ void validate_trajectory(const Trajectory& tr) {
       tr);
 }
 
+// A per-wheel parameter: every entry must satisfy `check`; the key names the entry when it was a list.
+template <class Check>
+void require_per_wheel(const std::string& key, const PerWheel& v, Check check) {
+  for (int w = 0; w < kWheels; ++w) check(v.per_wheel ? key + "." + std::to_string(w) : key, v.value(w));
+}
+
+ActuatorModel make_actuators(const RobotSpec& rb, double dt_s) {
+  ActuatorModel a;
+  auto positive_or_unlimited = [](const std::string& key, double v) {
+    if (std::isnan(v) || !(v > 0))
+      throw ScenarioError(key, "must be positive", format_number(v), "a number > 0 [per wheel], or unlimited");
+  };
+  require_per_wheel("robot.max_wheel_speed", rb.max_wheel_speed_rad_s, positive_or_unlimited);
+  require_per_wheel("robot.max_wheel_acceleration", rb.max_wheel_acceleration_rad_s2, positive_or_unlimited);
+  require_per_wheel("robot.motor_time_constant", rb.motor_time_constant_s, require_nonnegative);
+  a.max_speed_rad_s = rb.max_wheel_speed_rad_s.value;
+  a.max_accel_rad_s2 = rb.max_wheel_acceleration_rad_s2.value;
+  a.time_constant_s = rb.motor_time_constant_s.value;
+  a.speed_limited = (a.max_speed_rad_s.array() < kUnlimited).any();
+  a.accel_limited = (a.max_accel_rad_s2.array() < kUnlimited).any();
+  a.lagged = (a.time_constant_s.array() > 0).any();
+  for (int w = 0; w < kWheels; ++w)
+    a.lag_gain(w) = a.time_constant_s(w) > 0 ? -std::expm1(-dt_s / a.time_constant_s(w)) : 1.0;  // 1 - e^(-dt/tau)
+  return a;
+}
+
+void validate_allocation(const ControllerSpec& c) {
+  if (limit_aware(c.allocation) && c.desaturation != Desaturation::none)
+    throw ScenarioError("controller.desaturation", "desaturation applies to pinv and weighted_pinv only",
+                        std::string(to_string(c.desaturation)) + " with allocation " + to_string(c.allocation),
+                        "no desaturation key: " + std::string(to_string(c.allocation)) + " respects the limits itself");
+  const WlsParams& w = c.wls;
+  require_positive("controller.wls.gamma", w.gamma);
+  for (int i = 0; i < 3; ++i) require_nonnegative("controller.wls.twist_weight." + std::to_string(i), w.twist_weight(i));
+  if (w.twist_weight.maxCoeff() == 0.0)
+    throw ScenarioError("controller.wls.twist_weight", "all twist weights are zero: wls would command nothing",
+                        "[0, 0, 0]", "at least one weight > 0");
+  if (w.max_iterations < 1 || w.max_iterations > limits::kWlsMaxIterationsLimit)
+    throw ScenarioError("controller.wls.max_iterations", "out of range", std::to_string(w.max_iterations),
+                        "1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
+}
+
 }  // namespace
 
-Plan make_plan(const Scenario& s) {
-  Plan p;
+Model make_model(const Scenario& s) {
+  Model p;
   // Robot.
   const RobotSpec& rb = s.robot;
   require_positive("robot.wheel_radius", rb.wheel_radius_m);
@@ -98,7 +125,8 @@ Plan make_plan(const Scenario& s) {
     if (rb.configuration < 1 || rb.configuration > 4)
       throw ScenarioError(layout_key, "unknown configuration preset", std::to_string(rb.configuration),
                           "1, 2, 3 or 4, or robot.roller_angles_deg");
-    for (int i = 0; i < kWheels; ++i) g.gamma_rad[i] = kConfigurationSigns[rb.configuration - 1][i] * M_PI / 4;
+    const auto deg = preset_roller_angles_deg(rb.configuration);
+    for (int i = 0; i < kWheels; ++i) g.gamma_rad[i] = deg[i] * kPi / 180.0;
   } else {
     for (int i = 0; i < kWheels; ++i) {
       const std::string key = std::string(layout_key) + "." + std::to_string(i);
@@ -106,7 +134,7 @@ Plan make_plan(const Scenario& s) {
       require_finite(key, deg);
       if (!(std::abs(deg) < limits::kMaxRollerAngle_deg))
         throw ScenarioError(key, "roller angle out of range", format_number(deg), "|gamma| < 90 degrees");
-      g.gamma_rad[i] = deg * M_PI / 180.0;
+      g.gamma_rad[i] = deg * kPi / 180.0;
     }
   }
   p.kin = make_kinematics(g, layout_key);
@@ -129,7 +157,7 @@ Plan make_plan(const Scenario& s) {
   p.dt_s = sim.dt_s;
   p.steps = static_cast<std::int64_t>(n_round);
   p.integrator = sim.integrator;
-  const double window = sim.steady_window_s.value_or(0.1 * sim.duration_s);
+  const double window = sim.steady_window_or_default();
   require_positive("simulation.steady_window", window);
   if (window > sim.duration_s * (1 + limits::kStepRatioAbsTol))
     throw ScenarioError("simulation.steady_window", "longer than the run", format_number(window),
@@ -145,6 +173,12 @@ Plan make_plan(const Scenario& s) {
   require_nonnegative("controller.detection_delay", c.detection_delay_s);
   require_nonnegative("controller.lookahead", c.lookahead_s);
   p.lookahead_s = c.lookahead_s;
+  validate_allocation(c);
+  p.allocation = {c.allocation, c.desaturation, c.wls};
+
+  // Actuators.
+  p.actuators = make_actuators(rb, p.dt_s);
+  p.fast_path = p.actuators.ideal();
 
   // Trajectory and initial pose.
   validate_trajectory(s.trajectory);
@@ -188,7 +222,6 @@ Plan make_plan(const Scenario& s) {
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
 
   const Mat34& B = p.kin.B;
-  const Mat43 B_pinv = pinv(B);  // == W; fault-unaware allocation
   for (std::int64_t k : bounds) {
     if (k > p.steps) break;
     Phase ph;
@@ -197,8 +230,7 @@ Plan make_plan(const Scenario& s) {
     for (std::size_t f = 0; f < s.faults.size(); ++f) {
       const FaultSpec& fs = s.faults[f];
       if (k >= first_sample_at_or_after(fs.onset_s, p.dt_s)) ph.lambda(fs.wheel) = fs.health;
-      if (c.allocation == Allocation::weighted_pinv &&
-          k >= first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s))
+      if (knows_health(c.allocation) && k >= first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s))
         ph.lambda_known(fs.wheel) = fs.health;
     }
     int dead = 0;
@@ -211,20 +243,14 @@ Plan make_plan(const Scenario& s) {
     if (matrix_rank(BH) < 2)
       throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " +
                                         format_number(ph.t_begin_s) + " s", "rank(B H) < 2", "rank(B H) >= 2");
-    if (c.allocation == Allocation::pinv) {
-      ph.A = B_pinv;
-      ph.allocation_rank = 3;
-    } else {
-      ph.A = weighted_pinv(B, ph.lambda_known, &ph.allocation_rank);
-    }
-    ph.M = BH * ph.A;
+    ph.alloc = make_allocation_problem(p.allocation, B, ph.lambda_known, p.actuators.max_speed_rad_s);
+    ph.allocation_rank = knows_health(c.allocation) ? matrix_rank(Mat34(B * ph.lambda_known.asDiagonal())) : 3;
+    ph.M = BH * ph.alloc.A;
     ph.effective_rank = matrix_rank(ph.M);
     switch (c.guidance) {
       case Guidance::none: ph.line_of_sight = false; break;
       case Guidance::line_of_sight: ph.line_of_sight = true; break;
-      case Guidance::automatic:
-        ph.line_of_sight = c.allocation == Allocation::weighted_pinv && ph.allocation_rank < 3;
-        break;
+      case Guidance::automatic: ph.line_of_sight = knows_health(c.allocation) && ph.allocation_rank < 3; break;
     }
     p.phases.push_back(ph);
   }

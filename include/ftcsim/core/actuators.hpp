@@ -1,0 +1,55 @@
+// Stage 5, the actuators: per wheel, the command k goes through a first-order motor lag, an acceleration
+// limit and a speed clip; the wheel then delivers omega = lambda m (docs/model.md, "Actuators").
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/types.hpp"
+
+namespace ftcsim {
+
+// Validated motor parameters, fixed for the run.
+struct ActuatorModel {
+  Vec4 max_speed_rad_s{Vec4::Constant(kUnlimited)};   // omega_max per wheel [rad/s]
+  Vec4 max_accel_rad_s2{Vec4::Constant(kUnlimited)};  // |m'| limit per wheel [rad/s^2]
+  Vec4 time_constant_s{Vec4::Zero()};                 // tau per wheel [s]; 0 = no lag
+  Vec4 lag_gain{Vec4::Ones()};                        // 1 - exp(-dt/tau), the exact step of the lag [-]
+  bool speed_limited{false};
+  bool accel_limited{false};
+  bool lagged{false};
+  bool ideal() const { return !speed_limited && !accel_limited && !lagged; }
+};
+
+// What the actuators did in one step; bit w is wheel w.
+struct ActuatorFlags {
+  unsigned saturated{0};     // |m| at omega_max (within kSaturationRelTol)
+  unsigned rate_limited{0};  // the acceleration limit acted
+};
+
+// Advances the motor speeds m [rad/s] over one step of dt_s under the command k [rad/s] held over the step,
+// and returns the delivered wheel speeds omega = lambda m [rad/s].
+inline Vec4 actuate(const ActuatorModel& a, double dt_s, const Vec4& k, const Vec4& lambda, Vec4& m,
+                    ActuatorFlags& flags) {
+  flags = {};
+  Vec4 omega;
+  for (int w = 0; w < kWheels; ++w) {
+    double target = a.lagged ? m(w) + a.lag_gain(w) * (k(w) - m(w)) : k(w);  // m += (1 - e^(-dt/tau)) (k - m)
+    if (a.accel_limited) {
+      const double dm_max = a.max_accel_rad_s2(w) * dt_s;
+      const double dm = target - m(w);
+      if (std::abs(dm) > dm_max) {
+        target = m(w) + std::copysign(dm_max, dm);
+        flags.rate_limited |= 1u << w;
+      }
+    }
+    const double lim = a.max_speed_rad_s(w);
+    target = std::clamp(target, -lim, lim);
+    if (a.speed_limited && std::abs(target) >= lim * (1.0 - limits::kSaturationRelTol)) flags.saturated |= 1u << w;
+    m(w) = target;
+    omega(w) = lambda(w) * target;
+  }
+  return omega;
+}
+
+}  // namespace ftcsim

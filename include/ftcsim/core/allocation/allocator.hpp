@@ -1,0 +1,111 @@
+// Stage 4, the allocator: wheel commands k from the body twist command xi_c, knowing the health Hhat and the
+// wheel-speed limits. One problem per health phase is precomputed at plan time; the per-step solve is
+// allocate(). Methods and equations: docs/allocation.md.
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "ftcsim/core/types.hpp"
+
+namespace ftcsim {
+
+enum class Allocation { pinv, weighted_pinv, cgi, wls, direct };
+inline constexpr const char* to_string(Allocation a) {
+  switch (a) {
+    case Allocation::pinv: return "pinv";
+    case Allocation::weighted_pinv: return "weighted_pinv";
+    case Allocation::cgi: return "cgi";
+    case Allocation::wls: return "wls";
+    case Allocation::direct: return "direct";
+  }
+  return "?";
+}
+// True for the methods that allocate with the known health Hhat (all but the fault-unaware pinv).
+inline constexpr bool knows_health(Allocation a) { return a != Allocation::pinv; }
+// True for the methods that enforce the speed limits themselves.
+inline constexpr bool limit_aware(Allocation a) {
+  return a == Allocation::cgi || a == Allocation::wls || a == Allocation::direct;
+}
+
+// Post-processing of the linear methods (pinv, weighted_pinv).
+enum class Desaturation { none, scale };
+inline constexpr const char* to_string(Desaturation d) { return d == Desaturation::none ? "none" : "scale"; }
+
+// Härkegård's weighted least squares: min |Wu (u - ud)|^2 + gamma |Wv (B Hhat u - xi_c)|^2 with Wu = I, ud = 0.
+struct WlsParams {
+  double gamma{1e6};                 // weight of the twist error [-]
+  Vec3 twist_weight{1.0, 1.0, 1.0};  // diag of Wv: u [s/m], v [s/m], r [s/rad]
+  int max_iterations{100};           // active-set iterations per step before the fallback
+};
+
+struct AllocationSpec {
+  Allocation method{Allocation::weighted_pinv};
+  Desaturation desaturation{Desaturation::none};
+  WlsParams wls;
+};
+
+// One health phase's allocation problem, fixed for the phase.
+struct AllocationProblem {
+  Allocation method{Allocation::weighted_pinv};  // the method in effect (a limit-aware one without limits: weighted_pinv)
+  Desaturation desaturation{Desaturation::none};
+  Mat34 BH{Mat34::Zero()};      // B Hhat: the twist the controller believes each wheel speed makes
+  Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv) or (B Hhat)^+ (eq. 11)
+  Vec4 u_max{Vec4::Zero()};     // |k_i| <= u_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
+  unsigned locked{0};           // bit w: wheel w known dead (bounds 0/0, column zero)
+  std::array<Mat43, 16> A_subset{};  // cgi: (B Hhat restricted to the wheel subset of the index bits)^+
+  Mat4 G{Mat4::Identity()};     // wls: gamma BH^T Wv^2 BH + I (the Hessian)
+  Mat43 G_xi{Mat43::Zero()};    // wls: gamma BH^T Wv^2, so that the linear term is G_xi xi_c
+  int wls_max_iterations{100};
+  Vec4 null_dir{Vec4::Zero()};  // direct: unit vector spanning {u : B Hhat u = 0, u_locked = 0}, if any
+  bool has_null{false};
+};
+
+// Per-run allocator state and counters.
+struct AllocatorState {
+  Vec4 u{Vec4::Zero()};                      // wls warm start: the previous solution [rad/s]
+  std::array<std::int8_t, kWheels> active{};  // wls working set: -1 at -u_max, +1 at +u_max, 0 free
+  std::int64_t solves{0};                    // wls solves
+  std::int64_t iterations{0};                // wls active-set iterations, summed
+  std::int64_t fallbacks{0};                 // wls solves that hit max_iterations (then weighted_pinv + scale)
+};
+
+// Builds the phase's problem. B: forward kinematics; lambda_known: diag of Hhat (ones for pinv);
+// omega_max: speed limits [rad/s] (inf: none).
+AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat34& B, const Vec4& lambda_known,
+                                          const Vec4& omega_max);
+
+// u <- u / max_i(|u_i| / u_max_i) when that ratio exceeds 1 (WPILib's desaturate): the direction is kept.
+Vec4 scale_to_limits(const Vec4& u, const Vec4& u_max);
+// Cascaded generalized inverse (QCAT cgi_alloc): solve, clip and fix the saturated wheels, re-solve the rest.
+Vec4 allocate_cgi(const AllocationProblem& P, const Vec3& xi_c);
+// Active-set WLS (QCAT wls_alloc); warm-started from st; returns false when max_iterations was reached.
+bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& u);
+// Durham's direct allocation: the largest a with B Hhat u = a xi_c (its least-squares projection when rank 2)
+// within the bounds, a capped at 1.
+Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c);
+
+// The wheel commands k [rad/s] for the twist command xi_c.
+inline Vec4 allocate(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st) {
+  switch (P.method) {
+    case Allocation::pinv:
+    case Allocation::weighted_pinv: {
+      const Vec4 u = P.A * xi_c;
+      return P.desaturation == Desaturation::scale ? scale_to_limits(u, P.u_max) : u;
+    }
+    case Allocation::cgi: return allocate_cgi(P, xi_c);
+    case Allocation::wls: {
+      Vec4 u;
+      if (!allocate_wls(P, xi_c, st, u)) {
+        ++st.fallbacks;
+        u = scale_to_limits(P.A * xi_c, P.u_max);
+        st.u = u;
+        st.active.fill(0);
+      }
+      return u;
+    }
+    case Allocation::direct: return allocate_direct(P, xi_c);
+  }
+  return Vec4::Zero();
+}
+
+}  // namespace ftcsim

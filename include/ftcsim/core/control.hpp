@@ -1,0 +1,23 @@
+// Stage 3, the control law of eq. (12): xi_c = J(psi)^T [eta_d_dot + Kp (eta_d - eta)], heading error wrapped.
+#pragma once
+#include "ftcsim/core/guidance.hpp"
+#include "ftcsim/core/reference.hpp"
+
+namespace ftcsim {
+
+// Body-frame twist command xi_c [m/s, m/s, rad/s]. cpsi/spsi are cos/sin of eta(2).
+inline Vec3 control_law(const Vec3& Kp, const Reference& r, const HeadingReference& h, const Vec3& eta, double cpsi,
+                        double spsi) {
+  Vec3 v;
+  if (h.feed_forward) {
+    v = r.eta_d_dot;
+    v(2) += Kp(2) * wrap_angle(h.psi_c_rad - eta(2));
+  } else {
+    v << r.eta_d_dot(0), r.eta_d_dot(1), Kp(2) * wrap_angle(h.psi_c_rad - eta(2));  // heading feed-forward 0
+  }
+  v(0) += Kp(0) * (r.eta_d(0) - eta(0));
+  v(1) += Kp(1) * (r.eta_d(1) - eta(1));
+  return {cpsi * v(0) + spsi * v(1), -spsi * v(0) + cpsi * v(1), v(2)};  // J(psi)^T v
+}
+
+}  // namespace ftcsim

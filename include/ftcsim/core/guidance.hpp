@@ -1,0 +1,53 @@
+// Stage 2, guidance: the heading reference that eq. (12) tracks. Either the trajectory's heading, or the
+// line-of-sight (LOS) heading toward the aim point when the platform is under-actuated (docs/model.md).
+#pragma once
+#include <cmath>
+#include <type_traits>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/reference.hpp"
+
+namespace ftcsim {
+
+enum class Guidance { automatic, none, line_of_sight };
+inline constexpr const char* to_string(Guidance g) {
+  switch (g) {
+    case Guidance::automatic: return "auto";
+    case Guidance::none: return "none";
+    case Guidance::line_of_sight: return "line_of_sight";
+  }
+  return "?";
+}
+
+// Guidance state that persists between samples.
+struct LosState {
+  double held_rad{0.0};  // last LOS heading, kept inside kLosHoldDistance_m of the aim point [rad]
+};
+
+struct HeadingReference {
+  double psi_c_rad;   // heading the control law tracks [rad]
+  bool feed_forward;  // add the trajectory's heading rate (off under LOS)
+};
+
+// psi_LOS = atan2(y_aim - y, x_aim - x), aimed at the reference at t + lookahead_s.
+// update_hold: only at samples, never inside RK4 stages.
+template <class Traj>
+inline HeadingReference heading_reference(bool line_of_sight, const Traj& traj, const Reference& r, double t,
+                                          double lookahead_s, const Vec3& eta, LosState& los, bool update_hold) {
+  if (!line_of_sight) return {r.eta_d(2), true};
+  Vec2 aim = r.eta_d.template head<2>();
+  if constexpr (!std::is_same_v<Traj, Setpoint>) {
+    if (lookahead_s > 0) aim = traj.at(t + lookahead_s).eta_d.template head<2>();
+  }
+  const double dx = aim.x() - eta(0), dy = aim.y() - eta(1);
+  double psi_c;
+  if (dx * dx + dy * dy > limits::kLosHoldDistance_m * limits::kLosHoldDistance_m) {
+    psi_c = std::atan2(dy, dx);
+    if (update_hold) los.held_rad = psi_c;
+  } else {
+    psi_c = los.held_rad;
+  }
+  return {psi_c, false};
+}
+
+}  // namespace ftcsim

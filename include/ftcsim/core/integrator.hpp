@@ -1,0 +1,29 @@
+// Stage 7, the integrator: one fixed step of eta_dot = J(psi) xi. With an actuator model the controller is
+// sampled, so the delivered twist xi is held over the step (zero-order hold; docs/model.md).
+#pragma once
+#include <cmath>
+
+#include "ftcsim/core/plant.hpp"
+
+namespace ftcsim {
+
+enum class Integrator { euler, rk4 };
+inline constexpr const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
+
+// eta after one step of dt_s under the body twist xi held constant.
+template <Integrator kIntegrator>
+inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s) {
+  const Vec3 k1 = pose_rate(xi, std::cos(eta(2)), std::sin(eta(2)));
+  if constexpr (kIntegrator == Integrator::euler) {
+    return eta + dt_s * k1;
+  } else {
+    // Only the heading changes the rate: psi(t) = psi + r t. Classical RK4 on that ODE.
+    const double r = xi(2);
+    const double p2 = eta(2) + 0.5 * dt_s * r, p4 = eta(2) + dt_s * r;
+    const Vec3 k2 = pose_rate(xi, std::cos(p2), std::sin(p2));
+    const Vec3 k4 = pose_rate(xi, std::cos(p4), std::sin(p4));
+    return eta + (dt_s / 6.0) * (k1 + 4.0 * k2 + k4);  // k3 == k2: the rate does not depend on x, y
+  }
+}
+
+}  // namespace ftcsim

@@ -1,0 +1,34 @@
+// Cascaded generalized inverse, or redistributed pseudo-inverse (QCAT's cgi_alloc; Bordignon 1996):
+// allocate with the pseudo-inverse of the free wheels, clip and fix the wheels beyond their limits, and
+// re-solve the remaining demand with the wheels still free.
+#include <algorithm>
+
+#include "ftcsim/core/allocation/allocator.hpp"
+#include "ftcsim/core/constants.hpp"
+
+namespace ftcsim {
+
+Vec4 allocate_cgi(const AllocationProblem& P, const Vec3& xi_c) {
+  unsigned fixed = P.locked;
+  Vec4 u_fixed = Vec4::Zero();  // wheels fixed at their limits (locked ones at 0)
+  Vec4 u = Vec4::Zero();
+  // Each pass fixes at least one more wheel, so kCgiMaxIterations = kWheels passes always suffice.
+  for (int it = 0; it < limits::kCgiMaxIterations; ++it) {
+    const unsigned free = ~fixed & 0xFu;
+    if (free == 0) break;
+    const Vec3 demand = xi_c - P.BH * u_fixed;
+    const Vec4 u_free = P.A_subset[free] * demand;  // rows of the other wheels are exactly zero
+    u = u_fixed + u_free;
+    unsigned violated = 0;
+    for (int w = 0; w < kWheels; ++w)
+      if ((free >> w) & 1u && std::abs(u(w)) > P.u_max(w)) violated |= 1u << w;
+    if (violated == 0) return u;
+    for (int w = 0; w < kWheels; ++w)
+      if ((violated >> w) & 1u) u_fixed(w) = std::clamp(u(w), -P.u_max(w), P.u_max(w));
+    fixed |= violated;
+    u = u_fixed;
+  }
+  return u;
+}
+
+}  // namespace ftcsim

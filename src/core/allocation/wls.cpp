@@ -1,0 +1,108 @@
+// Härkegård's active-set weighted least squares (QCAT wls_alloc; Härkegård 2002), on the normal equations:
+//   min_u  u^T G u / 2 - u^T h,   G = gamma BH^T Wv^2 BH + I,  h = gamma BH^T Wv^2 xi_c,  -u_max <= u <= u_max,
+// which is |u|^2 + gamma |Wv (BH u - xi_c)|^2 up to a constant and a factor 2. G is positive definite (the
+// identity term), so the minimiser is unique. Wheels known to be dead are locked at 0 and never freed.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "ftcsim/core/allocation/allocator.hpp"
+#include "ftcsim/core/constants.hpp"
+
+namespace ftcsim {
+
+namespace {
+using SubMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+using SubVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+}  // namespace
+
+bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& u) {
+  const Vec4 h = P.G_xi * xi_c;
+  const double tol_u = limits::kWlsBoundTol;
+  const double tol_lambda = limits::kWlsMultiplierTol * std::max(1.0, h.cwiseAbs().maxCoeff());
+  // Warm start: the previous solution and working set, made feasible for this phase's bounds.
+  std::array<std::int8_t, kWheels> W = st.active;
+  u = st.u;
+  for (int w = 0; w < kWheels; ++w) {
+    if ((P.locked >> w) & 1u) {
+      u(w) = 0.0;
+      W[w] = 0;
+    } else if (W[w] != 0) {
+      u(w) = W[w] * P.u_max(w);
+    } else {
+      u(w) = std::clamp(u(w), -P.u_max(w), P.u_max(w));
+    }
+  }
+  ++st.solves;
+  for (int iter = 1; iter <= P.wls_max_iterations; ++iter) {
+    ++st.iterations;
+    int idx[kWheels];
+    int nf = 0;
+    for (int w = 0; w < kWheels; ++w)
+      if (!((P.locked >> w) & 1u) && W[w] == 0) idx[nf++] = w;
+    // Optimal step p over the free wheels, the others held: G_ff p_f = (h - G u)_f.
+    const Vec4 g = h - P.G * u;
+    Vec4 p = Vec4::Zero();
+    if (nf > 0) {
+      SubMat Gf(nf, nf);
+      SubVec gf(nf);
+      for (int i = 0; i < nf; ++i) {
+        gf(i) = g(idx[i]);
+        for (int j = 0; j < nf; ++j) Gf(i, j) = P.G(idx[i], idx[j]);
+      }
+      const SubVec pf = Gf.llt().solve(gf);
+      for (int i = 0; i < nf; ++i) p(idx[i]) = pf(i);
+    }
+    bool feasible = true;
+    for (int i = 0; i < nf; ++i) {
+      const int w = idx[i];
+      if (std::abs(u(w) + p(w)) > P.u_max(w) * (1.0 + tol_u)) feasible = false;
+    }
+    if (feasible) {
+      for (int i = 0; i < nf; ++i) u(idx[i]) = std::clamp(u(idx[i]) + p(idx[i]), -P.u_max(idx[i]), P.u_max(idx[i]));
+      // Lagrange multipliers of the active bounds: W_i (h - G u)_i >= 0 at the optimum.
+      const Vec4 g_opt = h - P.G * u;
+      int worst = -1;
+      double worst_lambda = -tol_lambda;
+      for (int w = 0; w < kWheels; ++w) {
+        if (W[w] == 0 || ((P.locked >> w) & 1u)) continue;
+        const double lambda = W[w] * g_opt(w);
+        if (lambda < worst_lambda) {
+          worst_lambda = lambda;
+          worst = w;
+        }
+      }
+      if (worst < 0) {
+        st.u = u;
+        st.active = W;
+        return true;
+      }
+      W[worst] = 0;
+    } else {
+      // Step as far as the first bound met, and add that bound to the working set.
+      double alpha = 1.0;
+      int blocking = -1;
+      for (int i = 0; i < nf; ++i) {
+        const int w = idx[i];
+        if (p(w) == 0.0) continue;
+        const double bound = p(w) > 0 ? P.u_max(w) : -P.u_max(w);
+        const double a = (bound - u(w)) / p(w);
+        if (a < alpha) {
+          alpha = a;
+          blocking = w;
+        }
+      }
+      alpha = std::max(alpha, 0.0);
+      for (int i = 0; i < nf; ++i) u(idx[i]) += alpha * p(idx[i]);
+      if (blocking >= 0) {
+        W[blocking] = p(blocking) > 0 ? 1 : -1;
+        u(blocking) = W[blocking] * P.u_max(blocking);
+      }
+      for (int i = 0; i < nf; ++i) u(idx[i]) = std::clamp(u(idx[i]), -P.u_max(idx[i]), P.u_max(idx[i]));
+    }
+  }
+  return false;
+}
+
+}  // namespace ftcsim
