@@ -5,6 +5,14 @@ add_executable(ftcsim_tests
   test_main.cpp
   test_kinematics.cpp
   test_simulate.cpp
+  test_allocation.cpp
+  test_reference.cpp
+  test_guidance.cpp
+  test_control.cpp
+  test_plant.cpp
+  test_actuators.cpp
+  test_integrator.cpp
+  test_metrics.cpp
   test_scenario.cpp
   test_io.cpp
   test_cli.cpp
