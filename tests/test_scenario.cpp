@@ -165,3 +165,39 @@ TEST_CASE("an onset after the end is a warning and not an error") {
   CHECK_THAT(r.warnings[0], Catch::Contains("s.yaml:3:") && Catch::Contains("faults.0.onset") &&
                                 Catch::Contains("after the end of the run"));
 }
+
+namespace {
+const std::string kCircleOnly =
+    "faults: [{wheel: 1, health: 0.0, onset: 2.0}]\n"
+    "trajectory: {type: circle, radius: 2.0, speed: 0.2}\n"
+    "initial_pose: [2.1, -0.1, 0.1]\n"
+    "simulation: {dt: 0.001, duration: 10.0}\n";
+}  // namespace
+
+TEST_CASE("actuator limits and allocation settings are read, resolved and read back unchanged") {
+  const std::string yaml = kCircleOnly +
+                           "robot: {max_wheel_speed: [10, 12, unlimited, 12], max_wheel_acceleration: 200, "
+                           "motor_time_constant: 0.05}\n"
+                           "controller: {allocation: wls, wls: {gamma: 1e7, twist_weight: [1, 1, 0.5]}}\n";
+  const PreparedRun a = load(yaml);
+  const ActuatorModel& act = a.model.actuators;
+  CHECK(act.max_speed_rad_s == Vec4(10, 12, kUnlimited, 12));
+  CHECK(act.max_accel_rad_s2 == Vec4::Constant(200));
+  CHECK(act.lag_gain(0) == Approx(1 - std::exp(-a.model.dt_s / 0.05)));
+  CHECK_FALSE(a.model.fast_path);
+  CHECK(a.scenario.controller.wls.gamma == 1e7);
+  CHECK(a.scenario.controller.wls.max_iterations == 100);  // the default
+  const PreparedRun b = load(a.resolved_yaml);
+  CHECK(b.resolved_yaml == a.resolved_yaml);
+  CHECK(b.model.actuators.max_speed_rad_s == act.max_speed_rad_s);
+  CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
+}
+
+TEST_CASE("no actuator key means ideal wheels and the fast path; unlimited means the same") {
+  const PreparedRun a = load(kCircleOnly);
+  CHECK(a.model.fast_path);
+  CHECK(a.model.actuators.ideal());
+  const PreparedRun b = load(kCircleOnly + "robot: {max_wheel_speed: unlimited, motor_time_constant: 0}\n");
+  CHECK(b.model.fast_path);
+  CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
+}

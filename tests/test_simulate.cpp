@@ -232,3 +232,108 @@ TEST_CASE("duration over dt may differ from an integer only by the rounding of t
   s.simulation.dt_s = 1.01;  // 99,009,900.99 steps: a fraction of a step, refused (found by fuzzing)
   CHECK_THROWS_WITH(make_model(s), Catch::Contains("simulation.dt: duration / dt must be a whole number"));
 }
+
+namespace {
+
+struct WheelCheck {
+  static constexpr bool kWantsSamples = true;
+  const Model* model{nullptr};
+  double worst_over{-1e300};     // max over samples and wheels of |omega_i| - omega_max_i [rad/s]
+  double worst_direction{0.0};   // max |xi - (xi . xi_c / |xi_c|^2) xi_c| / |xi_c|
+  std::int64_t saturated_samples{0};
+  void sample(const Sample& s) {
+    for (int w = 0; w < 4; ++w) worst_over = std::max(worst_over, std::abs(s.omega(w)) - model->actuators.max_speed_rad_s(w));
+    const Vec3 xi = model->kin.B * s.omega;
+    if (s.xi_c.norm() > 1e-9)
+      worst_direction = std::max(worst_direction, (xi - xi.dot(s.xi_c) / s.xi_c.squaredNorm() * s.xi_c).norm() / s.xi_c.norm());
+    saturated_samples += s.saturated != 0;
+  }
+};
+
+Scenario limited(Allocation a, Desaturation d, double omega_max) {
+  Scenario s = circle_base();
+  s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(omega_max);
+  s.controller.allocation = a;
+  s.controller.desaturation = d;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("with limits far above every command the sampled loop equals the fast path (Euler)") {
+  for (Allocation a : {Allocation::pinv, Allocation::weighted_pinv, Allocation::cgi, Allocation::direct}) {
+    Scenario s = limited(a, Desaturation::none, 1e9);
+    s.faults = {{2, 0.0, 20.0}};
+    const Model general = make_model(s);
+    REQUIRE_FALSE(general.fast_path);
+    s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(kUnlimited);
+    const Model fast = make_model(s);
+    REQUIRE(fast.fast_path);
+    const RunResult g = simulate(general), f = simulate(fast);
+    INFO(to_string(a));
+    for (int c = 0; c < 4; ++c) {
+      CHECK(g.metrics.rms(c) == Approx(f.metrics.rms(c)).epsilon(1e-9));
+      CHECK(g.metrics.max_abs(c) == Approx(f.metrics.max_abs(c)).epsilon(1e-9));
+    }
+    CHECK((g.actuation.peak_commanded_rad_s - f.actuation.peak_commanded_rad_s).norm() <= 1e-9);
+    CHECK(g.actuation.saturated_time_s.isZero());
+  }
+}
+
+TEST_CASE("no delivered wheel speed exceeds its limit, for every method, limit and fault pattern") {
+  const std::vector<std::vector<FaultSpec>> faults = {{}, {{0, 0.0, 20.0}}, {{1, 0.3, 10.0}}, {{0, 0.0, 20.0}, {2, 0.0, 20.0}}};
+  const std::pair<Allocation, Desaturation> methods[] = {
+      {Allocation::pinv, Desaturation::none},          {Allocation::pinv, Desaturation::scale},
+      {Allocation::weighted_pinv, Desaturation::none}, {Allocation::weighted_pinv, Desaturation::scale},
+      {Allocation::cgi, Desaturation::none},           {Allocation::wls, Desaturation::none},
+      {Allocation::direct, Desaturation::none}};
+  for (double lim : {20.0, 10.0, 4.0})
+    for (const auto& [a, d] : methods)
+      for (const auto& f : faults) {
+        Scenario s = limited(a, d, lim);
+        s.faults = f;
+        s.simulation.duration_s = 30.0;
+        const Model m = make_model(s);
+        WheelCheck chk;
+        chk.model = &m;
+        const RunResult r = simulate(m, chk);
+        INFO(to_string(a) << " " << to_string(d) << " limit " << lim << " faults " << f.size());
+        REQUIRE(r.status == RunStatus::ok);
+        CHECK(chk.worst_over <= 0.0);
+        CHECK((r.actuation.peak_delivered_rad_s.array() <= lim).all());
+        if (lim == 4.0) CHECK(chk.saturated_samples > 0);  // 4 rad/s is below what the start needs
+      }
+}
+
+TEST_CASE("scale keeps the delivered twist parallel to xi_c in the closed loop, and the wheels within limits") {
+  // One dead wheel that the controller knows at once: B H (B H)^+ = I, so xi = c xi_c exactly.
+  Scenario s = limited(Allocation::weighted_pinv, Desaturation::scale, 6.0);
+  s.faults = {{0, 0.0, 20.0}};
+  const Model m = make_model(s);
+  WheelCheck chk;
+  chk.model = &m;
+  const RunResult r = simulate(m, chk);
+  CHECK(chk.worst_direction <= 1e-12);
+  CHECK(chk.saturated_samples > 0);
+  CHECK(chk.worst_over <= 0.0);
+  CHECK(r.actuation.shortfall_max > 0.0);  // it did have to shorten the twist
+  // Without scaling, the plant's clip bends the direction.
+  Scenario n = s;
+  n.controller.desaturation = Desaturation::none;
+  const Model mn = make_model(n);
+  WheelCheck chn;
+  chn.model = &mn;
+  simulate(mn, chn);
+  CHECK(chn.worst_direction > 1e-3);
+}
+
+TEST_CASE("a lagging motor delays the response: larger transient error, the same steady state") {
+  Scenario s = circle_base();
+  s.simulation.duration_s = 30.0;
+  const RunResult ideal = simulate(make_model(s));
+  s.robot.motor_time_constant_s.value = Vec4::Constant(0.05);
+  const RunResult lag = simulate(make_model(s));
+  CHECK(lag.metrics.max_abs(3) >= ideal.metrics.max_abs(3));
+  CHECK(lag.metrics.rms(3) > ideal.metrics.rms(3));
+  CHECK(lag.metrics.steady_state(3) < 1e-3);
+}

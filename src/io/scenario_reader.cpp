@@ -96,7 +96,11 @@ PerWheel read_per_wheel(const Document& doc, const YAML::Node& n, const std::str
   if (n.IsSequence()) {
     if (n.size() != 4) doc.fail(key, n, "wrong length", describe(n), expected);
     v.per_wheel = true;
-    for (std::size_t i = 0; i < 4; ++i) v.value(static_cast<int>(i)) = read_number(doc, n[i], key + "." + std::to_string(i));
+    for (std::size_t i = 0; i < 4; ++i) {
+      const YAML::Node e = n[i];
+      const bool unlimited = unlimited_ok && e.IsScalar() && e.Tag() != "!" && e.Scalar() == "unlimited";
+      v.value(static_cast<int>(i)) = unlimited ? kUnlimited : read_number(doc, e, key + "." + std::to_string(i));
+    }
     return v;
   }
   if (unlimited_ok && n.IsScalar() && n.Tag() != "!" && n.Scalar() == "unlimited") {
