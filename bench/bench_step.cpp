@@ -1,4 +1,5 @@
-// Step-loop benchmarks on Table 1's setup: circle, one complete fault at 20 s, weighted_pinv, Euler, summary
+// Step-loop benchmarks on Table 1's setup (the fast path), and the same setup under 10 rad/s wheel limits for each
+// allocation method (the sampled loop). On Table 1's setup: circle, one complete fault at 20 s, weighted_pinv, Euler, summary
 // only. The baseline is a hand-written fixed-size Eigen loop of the same model computing the same metrics;
 // main() checks that both give the same metrics before anything is timed.
 #include <benchmark/benchmark.h>
@@ -15,13 +16,16 @@ namespace {
 constexpr double kDuration_s = 65.0;
 constexpr std::int64_t kSteps = 1'000'000;
 
-Scenario table1(Integrator in = Integrator::euler) {
+Scenario table1(Integrator in = Integrator::euler, Allocation alloc = Allocation::weighted_pinv,
+                Desaturation desat = Desaturation::none, double omega_max = kUnlimited) {
   Scenario s;
   s.robot.configuration = 4;
   s.robot.half_length_m = 0.25;
   s.robot.half_width_m = 0.10;
   s.faults = {{0, 0.0, 20.0}};
-  s.controller.allocation = Allocation::weighted_pinv;
+  s.controller.allocation = alloc;
+  s.controller.desaturation = desat;
+  s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(omega_max);
   Circle c;
   c.radius_m = 13.0 / (2 * kPi);
   c.speed_m_s = 0.2;
@@ -128,10 +132,33 @@ void BM_naive_pinv_every_step(benchmark::State& st) {
                                                   benchmark::Counter::kIsRate);
 }
 
+// The sampled loop with wheel-speed limits of 10 rad/s (about 20 % of the run at a limit), per method.
+constexpr double kLimit_rad_s = 10.0;
+void run_limited(benchmark::State& st, Allocation a, Desaturation d) {
+  const Model p = make_model(table1(Integrator::euler, a, d, kLimit_rad_s));
+  RunResult r;
+  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+  st.counters["saturated_s"] = r.actuation.saturated_time_s.sum();
+  if (r.wls_solves > 0)
+    st.counters["wls_iterations_per_step"] = static_cast<double>(r.wls_iterations) / static_cast<double>(r.wls_solves);
+}
+void BM_limited_weighted_pinv(benchmark::State& st) { run_limited(st, Allocation::weighted_pinv, Desaturation::none); }
+void BM_limited_scale(benchmark::State& st) { run_limited(st, Allocation::weighted_pinv, Desaturation::scale); }
+void BM_limited_cgi(benchmark::State& st) { run_limited(st, Allocation::cgi, Desaturation::none); }
+void BM_limited_wls(benchmark::State& st) { run_limited(st, Allocation::wls, Desaturation::none); }
+void BM_limited_direct(benchmark::State& st) { run_limited(st, Allocation::direct, Desaturation::none); }
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_naive_pinv_every_step)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_limited_weighted_pinv)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_limited_scale)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_limited_cgi)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_limited_wls)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_limited_direct)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {

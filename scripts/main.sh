@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and regenerates the paper's Tables 1-4 with the
-# comparison against the published values (results/paper/, docs/paper-reproduction.md).
+# comparison against the published values (results/paper/, docs/paper-reproduction.md), and the allocation-
+# under-limits tables (results/allocation_under_limits/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh >/dev/null
 scripts/reproduce-paper.sh
 echo "wrote results/paper/table1.csv .. table4.csv, tables.json, comparison.csv, comparison.md"
+scripts/allocation-under-limits.sh
+echo "wrote results/allocation_under_limits/runs.csv, table.csv, table.md"

@@ -246,6 +246,7 @@ Model make_model(const Scenario& s) {
     ph.alloc = make_allocation_problem(p.allocation, B, ph.lambda_known, p.actuators.max_speed_rad_s);
     ph.allocation_rank = knows_health(c.allocation) ? matrix_rank(Mat34(B * ph.lambda_known.asDiagonal())) : 3;
     ph.M = BH * ph.alloc.A;
+    ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
     ph.effective_rank = matrix_rank(ph.M);
     switch (c.guidance) {
       case Guidance::none: ph.line_of_sight = false; break;

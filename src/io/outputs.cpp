@@ -246,7 +246,7 @@ std::string summary_table(const RunReport& r) {
     o += "\n";
   }
   if (r.result.wls_solves > 0)
-    o += fmt::format("wls: {:.3g} iterations per step on average, {} fallback(s) to weighted_pinv + scale\n",
+    o += fmt::format("wls: {:.3f} iterations per step on average, {} fallback(s) to weighted_pinv + scale\n",
                      static_cast<double>(r.result.wls_iterations) / static_cast<double>(r.result.wls_solves),
                      r.result.allocation_fallbacks);
   for (const auto& ph : p.phases)

@@ -40,6 +40,9 @@ inline constexpr double kPresetRollerAngle_deg = 45.0;
 // --- actuators and allocation (docs/allocation.md) ---
 // A wheel whose motor speed is within this relative distance of omega_max counts as saturated.
 inline constexpr double kSaturationRelTol = 1e-9;
+// A phase whose delivered map B H A is within this of I (entrywise) delivers xi_c exactly, up to rounding: the
+// fast path counts its twist shortfall as 0 instead of summing rounding noise.
+inline constexpr double kExactTwistTol = 1e-12;
 // cgi: each pass fixes at least one wheel, so four passes always finish.
 inline constexpr int kCgiMaxIterations = 4;
 // wls: a step is feasible up to this relative overshoot of a bound (then clipped onto it).

@@ -10,10 +10,10 @@ namespace ftcsim {
 enum class Integrator { euler, rk4 };
 inline constexpr const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
 
-// eta after one step of dt_s under the body twist xi held constant.
+// eta after one step of dt_s under the body twist xi held constant; cpsi/spsi are cos/sin of eta(2).
 template <Integrator kIntegrator>
-inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s) {
-  const Vec3 k1 = pose_rate(xi, std::cos(eta(2)), std::sin(eta(2)));
+inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s, double cpsi, double spsi) {
+  const Vec3 k1 = pose_rate(xi, cpsi, spsi);
   if constexpr (kIntegrator == Integrator::euler) {
     return eta + dt_s * k1;
   } else {
@@ -24,6 +24,11 @@ inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s) {
     const Vec3 k4 = pose_rate(xi, std::cos(p4), std::sin(p4));
     return eta + (dt_s / 6.0) * (k1 + 4.0 * k2 + k4);  // k3 == k2: the rate does not depend on x, y
   }
+}
+
+template <Integrator kIntegrator>
+inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s) {
+  return step_held_twist<kIntegrator>(eta, xi, dt_s, std::cos(eta(2)), std::sin(eta(2)));
 }
 
 }  // namespace ftcsim

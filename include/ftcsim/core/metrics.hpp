@@ -63,10 +63,18 @@ struct ActuationAccumulator {
   void add(const Vec4& k, const Vec4& omega, const Vec3& shortfall) {
     peak_cmd = peak_cmd.max(k.array().abs());
     peak_del = peak_del.max(omega.array().abs());
+    add_shortfall(shortfall);
+    ++n;
+  }
+  void add_shortfall(const Vec3& shortfall) {
     const Eigen::Array3d sq = shortfall.array().square();
     sf_sumsq += sq;
     sf_max_sq = std::max(sf_max_sq, sq.sum());
-    ++n;
+  }
+  // The fast path keeps the peak |k| per phase; omega = lambda k with lambda fixed over the phase.
+  void fold_phase(const Eigen::Array4d& phase_peak_cmd, const Vec4& lambda) {
+    peak_cmd = peak_cmd.max(phase_peak_cmd);
+    peak_del = peak_del.max(phase_peak_cmd * lambda.array().abs());
   }
   // One step's actuator flags (bit w = wheel w).
   void add_flags(unsigned saturated, unsigned rate_limited) {

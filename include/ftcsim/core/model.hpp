@@ -20,6 +20,7 @@ struct Phase {
   Vec4 lambda_known{Vec4::Ones()};  // health the controller knows, diag of Hhat
   AllocationProblem alloc;          // allocation for Hhat and the speed limits; alloc.A is the linear map
   Mat3 M{Mat3::Identity()};         // fast path: achieved body twist xi = B H A xi_c
+  bool delivers_exactly{true};      // |M - I| <= kExactTwistTol: xi = xi_c, the shortfall is 0 (fast path)
   int allocation_rank{3};           // rank of B (pinv) or of B Hhat (the other methods)
   int effective_rank{3};            // rank of B H A
   bool line_of_sight{false};        // LOS heading guidance active

@@ -80,8 +80,13 @@ inline Vec3 closed_loop_rate(const Model& p, const Traj& traj, const Phase& ph, 
 template <class Traj, Integrator kIntegrator, class Observer>
 RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
   RunResult res;
-  State st = initial_state(p);
-  Vec3& eta = st.eta;
+  // The accumulators are locals, not State members, so that they stay in registers.
+  ErrorAccumulator acc;
+  ActuationAccumulator act;
+  Eigen::Array4d phase_peak = Eigen::Array4d::Zero();  // peak |k| in the current phase
+  Vec3 eta = p.eta0;
+  LosState los{eta(2)};
+  std::size_t iph = 0;
   const Phase* ph = &p.phases[0];
   std::int64_t next_k = p.phases.size() > 1 ? p.phases[1].k_begin : std::numeric_limits<std::int64_t>::max();
   const double dt = p.dt_s;
@@ -90,33 +95,38 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
   for (std::int64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (k == next_k) {
-      ph = &p.phases[++st.phase];
-      next_k = st.phase + 1 < p.phases.size() ? p.phases[st.phase + 1].k_begin : std::numeric_limits<std::int64_t>::max();
+      act.fold_phase(phase_peak, ph->lambda);
+      phase_peak.setZero();
+      ph = &p.phases[++iph];
+      next_k = iph + 1 < p.phases.size() ? p.phases[iph + 1].k_begin : std::numeric_limits<std::int64_t>::max();
     }
     const Reference r = traj.at(t);
     Vec3 e;
     const Eigen::Array4d e4 = tracking_error(r, eta, e);
-    st.errors.add(e4, k >= p.k_steady_begin);
+    acc.add(e4, k >= p.k_steady_begin);
 
     const double c = std::cos(eta(2)), s = std::sin(eta(2));
-    const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, eta, st.los, true);
+    const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, eta, los, true);
     const Vec3 xi_c = control_law(p.Kp, r, h, eta, c, s);
     const Vec4 q = ph->alloc.A * xi_c;
     const Vec3 xi = ph->M * xi_c;
-    const Vec4 omega = ph->lambda.cwiseProduct(q);
-    st.actuation.add(q, omega, xi_c - xi);
-    if constexpr (Observer::kWantsSamples)
+    phase_peak = phase_peak.max(q.array().abs());
+    if (!ph->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
+      act.add_shortfall(xi_c - xi);
+    if constexpr (Observer::kWantsSamples) {
+      const Vec4 omega = ph->lambda.cwiseProduct(q);
       obs.sample(Sample{k, t, eta, r.eta_d, e, e4(3), h.psi_c_rad, xi_c, q, omega, ph->lambda, ph->lambda_known, 0u,
                         ph->line_of_sight});
+    }
     if (k == N) break;
 
     const Vec3 k1 = pose_rate(xi, c, s);
     if constexpr (kIntegrator == Integrator::euler) {
       eta += dt * k1;  // explicit Euler, as the paper's MATLAB loop
     } else {
-      const Vec3 k2 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k1, st.los);
-      const Vec3 k3 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k2, st.los);
-      const Vec3 k4 = closed_loop_rate(p, traj, *ph, t + dt, eta + dt * k3, st.los);
+      const Vec3 k2 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k1, los);
+      const Vec3 k3 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k2, los);
+      const Vec3 k4 = closed_loop_rate(p, traj, *ph, t + dt, eta + dt * k3, los);
       eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     if (diverged(eta)) {
@@ -126,9 +136,11 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
       break;
     }
   }
-  res.samples = st.errors.n;
-  res.metrics = st.errors.stats();
-  res.actuation = st.actuation.stats(dt);
+  act.fold_phase(phase_peak, ph->lambda);
+  act.n = acc.n;
+  res.samples = acc.n;
+  res.metrics = acc.stats();
+  res.actuation = act.stats(dt);
   return res;
 }
 
@@ -163,7 +175,7 @@ inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs, Run
   if (k == p.steps) return false;
   st.actuation.add_flags(flags.saturated, flags.rate_limited);
 
-  st.eta = step_held_twist<kIntegrator>(st.eta, xi, p.dt_s);
+  st.eta = step_held_twist<kIntegrator>(st.eta, xi, p.dt_s, c, s);
   ++st.k;
   if (detail::diverged(st.eta)) {
     res.status = RunStatus::diverged;

@@ -1,4 +1,5 @@
 // Plan-time part of every allocation method: the matrices each one needs for a health phase.
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
 #include "ftcsim/core/allocation/allocator.hpp"
@@ -33,6 +34,19 @@ AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat3
       P.G_xi = spec.wls.gamma * P.BH.transpose() * wv2.asDiagonal();
       P.G = P.G_xi * P.BH + Mat4::Identity();
       P.wls_max_iterations = spec.wls.max_iterations;
+      // The step of every working set, once per phase: G_FF p_F = g_F becomes p = G_free_inv[F] g.
+      for (unsigned f = 0; f < 16; ++f) {
+        int idx[kWheels], n = 0;
+        for (int w = 0; w < kWheels; ++w)
+          if ((f >> w) & 1u) idx[n++] = w;
+        Eigen::MatrixXd Gf(n, n);
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) Gf(i, j) = P.G(idx[i], idx[j]);
+        const Eigen::MatrixXd inv = n > 0 ? Eigen::MatrixXd(Gf.llt().solve(Eigen::MatrixXd::Identity(n, n))) : Gf;
+        P.G_free_inv[f].setZero();
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j) P.G_free_inv[f](idx[i], idx[j]) = inv(i, j);
+      }
       break;
     }
     case Allocation::direct: {

@@ -5,17 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
-
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
 
 namespace ftcsim {
-
-namespace {
-using SubMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-using SubVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-}  // namespace
 
 bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& u) {
   const Vec4 h = P.G_xi * xi_c;
@@ -39,21 +32,14 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
     ++st.iterations;
     int idx[kWheels];
     int nf = 0;
+    unsigned free = 0;
     for (int w = 0; w < kWheels; ++w)
-      if (!((P.locked >> w) & 1u) && W[w] == 0) idx[nf++] = w;
-    // Optimal step p over the free wheels, the others held: G_ff p_f = (h - G u)_f.
-    const Vec4 g = h - P.G * u;
-    Vec4 p = Vec4::Zero();
-    if (nf > 0) {
-      SubMat Gf(nf, nf);
-      SubVec gf(nf);
-      for (int i = 0; i < nf; ++i) {
-        gf(i) = g(idx[i]);
-        for (int j = 0; j < nf; ++j) Gf(i, j) = P.G(idx[i], idx[j]);
+      if (!((P.locked >> w) & 1u) && W[w] == 0) {
+        idx[nf++] = w;
+        free |= 1u << w;
       }
-      const SubVec pf = Gf.llt().solve(gf);
-      for (int i = 0; i < nf; ++i) p(idx[i]) = pf(i);
-    }
+    // Optimal step p over the free wheels, the others held: G_ff p_f = (h - G u)_f, factorised per phase.
+    const Vec4 p = P.G_free_inv[free] * (h - P.G * u);
     bool feasible = true;
     for (int i = 0; i < nf; ++i) {
       const int w = idx[i];

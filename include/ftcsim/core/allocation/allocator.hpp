@@ -55,6 +55,7 @@ struct AllocationProblem {
   std::array<Mat43, 16> A_subset{};  // cgi: (B Hhat restricted to the wheel subset of the index bits)^+
   Mat4 G{Mat4::Identity()};     // wls: gamma BH^T Wv^2 BH + I (the Hessian)
   Mat43 G_xi{Mat43::Zero()};    // wls: gamma BH^T Wv^2, so that the linear term is G_xi xi_c
+  std::array<Mat4, 16> G_free_inv{};  // wls: (G restricted to the free wheels of the index bits)^-1, zero elsewhere
   int wls_max_iterations{100};
   Vec4 null_dir{Vec4::Zero()};  // direct: unit vector spanning {u : B Hhat u = 0, u_locked = 0}, if any
   bool has_null{false};
