@@ -34,6 +34,19 @@ print(f"hand-written Eigen loop:         {h / 1e6:7.2f} M steps/s")
 print(f"ratio ftcsim / hand-written:     {f / h:7.3f}   (target >= 0.8)")
 print(f"ftcsim RK4:                      {r / 1e6:7.2f} M steps/s; RK4 / Euler cost per step {f / r:.2f}x (target <= 4.5)")
 print(f"naive (pinv every step):         {n / 1e6:7.2f} M steps/s; ftcsim is {f / n:.1f}x faster")
+print()
+print("## Allocation under 10 rad/s wheel limits (the sampled loop, same setup, median of 9)")
+lim = {k[len("BM_limited_"):]: v for k, v in rate.items() if k.startswith("BM_limited_")}
+wp = lim["weighted_pinv"]
+print(f"weighted_pinv, plant clips:      {wp / 1e6:7.2f} M steps/s ({f / wp:.2f}x the fast path's cost per step)")
+for m, target in (("scale", 1.3), ("cgi", None), ("wls", 5.0), ("direct", None)):
+    extra = ""
+    if m == "wls":
+        it = b["BM_limited_wls/real_time"]["wls_iterations_per_step"]
+        extra = f"; {it:.4f} active-set iterations per step"
+    t = f" (target <= {target})" if target else ""
+    print(f"{m + ':':32} {lim[m] / 1e6:7.2f} M steps/s; cost per step {wp / lim[m]:.2f}x weighted_pinv under the same "
+          f"limits{t}, {f / lim[m]:.2f}x the unlimited fast path{extra}")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"

@@ -17,7 +17,7 @@ fi
 out=build-fuzz
 mkdir -p "$out/corpus" "$out/findings"
 cmake -DSRC="$PWD" -DOUT="$out/version.cpp" -DVERSION=fuzz -P cmake/version.cmake
-srcs=(src/core/*.cpp src/io/*.cpp "$out/version.cpp" fuzz/fuzz_scenario.cpp)
+srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*.cpp "$out/version.cpp" fuzz/fuzz_scenario.cpp)
 if [[ ! -x $out/fuzz_scenario ]] || [[ -n $(find src include fuzz -newer "$out/fuzz_scenario" -print -quit) ]]; then
   echo "fuzz: building $out/fuzz_scenario" >&2
   clang++-14 -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \

@@ -33,6 +33,7 @@ struct Sample {
 Sample random_sample(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(0, 1);
   Sample s;
+  // Presets 2..4 (1 is drawn as 2): configuration 1 yaws with +-(L - d), ill-conditioned when L is near d.
   const int cfg = 1 + static_cast<int>(U(rng) * 4) % 4;
   s.B = B_of(cfg == 1 ? 2 : cfg, 0.03 + 0.05 * U(rng), 0.15 + 0.3 * U(rng), 0.1 + 0.1 * U(rng));
   for (int w = 0; w < 4; ++w) {

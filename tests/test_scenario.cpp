@@ -201,3 +201,18 @@ TEST_CASE("no actuator key means ideal wheels and the fast path; unlimited means
   CHECK(b.model.fast_path);
   CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
 }
+
+TEST_CASE("settings that cannot act are refused or warned about, at their key") {
+  using Catch::Contains;
+  CHECK_THAT(error_of(kCircleOnly + "controller: {allocation: direct, desaturation: scale}\n"),
+             Contains("s.yaml:5:48: controller.desaturation: desaturation applies to pinv and weighted_pinv only"));
+  CHECK_THAT(error_of(kCircleOnly + "controller: {allocation: weighted_pinv, wls: {gamma: 1e7}}\n"),
+             Contains("controller.wls: wls settings given, but the allocation is not wls"));
+  const PreparedRun a = load(kCircleOnly + "controller: {allocation: wls}\n");
+  REQUIRE(a.warnings.size() == 1);
+  CHECK_THAT(a.warnings[0], Contains("controller.allocation: wls without robot.max_wheel_speed is the weighted pseudo-inverse"));
+  CHECK(a.model.phases[0].alloc.method == Allocation::weighted_pinv);
+  const PreparedRun b = load(kCircleOnly + "robot: {max_wheel_speed: 8}\ncontroller: {allocation: wls}\n");
+  CHECK(b.warnings.empty());
+  CHECK(b.model.phases[0].alloc.method == Allocation::wls);
+}

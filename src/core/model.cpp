@@ -96,9 +96,13 @@ ActuatorModel make_actuators(const RobotSpec& rb, double dt_s) {
 
 void validate_allocation(const ControllerSpec& c) {
   if (limit_aware(c.allocation) && c.desaturation != Desaturation::none)
-    throw ScenarioError("controller.desaturation", "desaturation applies to pinv and weighted_pinv only",
-                        std::string(to_string(c.desaturation)) + " with allocation " + to_string(c.allocation),
-                        "no desaturation key: " + std::string(to_string(c.allocation)) + " respects the limits itself");
+    throw ScenarioError("controller.desaturation",
+                        std::string("desaturation applies to pinv and weighted_pinv only; ") + to_string(c.allocation) +
+                            " respects the limits itself",
+                        to_string(c.desaturation), "no desaturation key with allocation " + std::string(to_string(c.allocation)));
+  if (c.wls_given && c.allocation != Allocation::wls)
+    throw ScenarioError("controller.wls", "wls settings given, but the allocation is not wls",
+                        std::string("allocation ") + to_string(c.allocation), "allocation: wls, or no wls key");
   const WlsParams& w = c.wls;
   require_positive("controller.wls.gamma", w.gamma);
   for (int i = 0; i < 3; ++i) require_nonnegative("controller.wls.twist_weight." + std::to_string(i), w.twist_weight(i));
@@ -179,6 +183,12 @@ Model make_model(const Scenario& s) {
   // Actuators.
   p.actuators = make_actuators(rb, p.dt_s);
   p.fast_path = p.actuators.ideal();
+  if (!p.actuators.speed_limited && c.desaturation != Desaturation::none)
+    p.warnings.push_back({"controller.desaturation", "has no effect without robot.max_wheel_speed (the wheels are unlimited)"});
+  if (!p.actuators.speed_limited && limit_aware(c.allocation))
+    p.warnings.push_back({"controller.allocation", std::string(to_string(c.allocation)) +
+                                                       " without robot.max_wheel_speed is the weighted pseudo-inverse "
+                                                       "(no limit to respect)"});
 
   // Trajectory and initial pose.
   validate_trajectory(s.trajectory);

@@ -346,19 +346,11 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
                                               {"cgi", Allocation::cgi},
                                               {"wls", Allocation::wls},
                                               {"direct", Allocation::direct}});
-    if (f.has("desaturation")) {
+    if (f.has("desaturation"))
       c.desaturation = read_choice<Desaturation>(doc, f.get("desaturation"), f.key("desaturation"),
                                                  {{"none", Desaturation::none}, {"scale", Desaturation::scale}});
-      if (limit_aware(c.allocation))
-        doc.fail(f.key("desaturation"), f.get("desaturation"),
-                 std::string("desaturation applies to pinv and weighted_pinv only; ") + to_string(c.allocation) +
-                     " respects the limits itself",
-                 describe(f.get("desaturation")), "no desaturation key with allocation " + std::string(to_string(c.allocation)));
-    }
     if (f.has("wls")) {
-      if (c.allocation != Allocation::wls)
-        doc.fail(f.key("wls"), f.get("wls"), "wls settings given, but the allocation is not wls", "allocation " + std::string(to_string(c.allocation)),
-                 "allocation: wls, or no wls key");
+      c.wls_given = true;
       Fields w(doc, f.get("wls"), f.key("wls"), {"gamma", "twist_weight", "max_iterations"});
       c.wls.gamma = w.number("gamma", c.wls.gamma);
       if (w.has("twist_weight"))

@@ -43,6 +43,7 @@ struct ControllerSpec {
   Allocation allocation{Allocation::weighted_pinv};
   Desaturation desaturation{Desaturation::none};
   WlsParams wls;
+  bool wls_given{false};  // the scenario has a wls section (only valid with allocation wls)
   Vec3 gain{2, 2, 2};  // diagonal of Kp [1/s]
   bool gain_is_scalar{true};
   Guidance guidance{Guidance::automatic};
