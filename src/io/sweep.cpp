@@ -268,10 +268,23 @@ std::string compose_runs_json(const ordered_json& sweep_meta, Shard shard, const
   j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", rows.size()}};
   j["failed"] = failed;
   j["columns"] = columns;
-  ordered_json runs = ordered_json::array();
-  for (const auto& r : rows) runs.push_back(ordered_json::parse(r));
-  j["runs"] = runs;
-  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  // The runs are spliced in as text, one row's DOM at a time: a DOM of every row costs about 10 KB per case.
+  j["runs"] = ordered_json::array();
+  std::string head = j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (rows.empty()) return head + "\n";
+  constexpr std::string_view kEmptyRuns = "\"runs\": []\n}";
+  head.resize(head.size() - kEmptyRuns.size());  // j ends with "runs": [] (the last key)
+  std::string out = head + "\"runs\": [\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::string row = ordered_json::parse(rows[i]).dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
+    out += "  ";  // depth 2 at indent 1
+    for (char ch : row) {
+      out += ch;
+      if (ch == '\n') out += "  ";
+    }
+    out += i + 1 < rows.size() ? ",\n" : "\n";
+  }
+  return out + " ]\n}\n";
 }
 
 std::vector<std::string> csv_columns(const Sweep& sw) {

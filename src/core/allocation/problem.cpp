@@ -23,6 +23,7 @@ AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat3
   }
   switch (P.method) {
     case Allocation::cgi:
+      P.A_subset.resize(16);
       for (unsigned s = 0; s < 16; ++s) {
         Vec4 mask;
         for (int w = 0; w < kWheels; ++w) mask(w) = (s >> w) & 1u ? lambda_known(w) : 0.0;
@@ -35,6 +36,7 @@ AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat3
       P.G = P.G_xi * P.BH + Mat4::Identity();
       P.wls_max_iterations = spec.wls.max_iterations;
       // The step of every working set, once per phase: G_FF p_F = g_F becomes p = G_free_inv[F] g.
+      P.G_free_inv.assign(16, Mat4::Zero());
       for (unsigned f = 0; f < 16; ++f) {
         int idx[kWheels], n = 0;
         for (int w = 0; w < kWheels; ++w)
@@ -43,7 +45,6 @@ AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat3
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < n; ++j) Gf(i, j) = P.G(idx[i], idx[j]);
         const Eigen::MatrixXd inv = n > 0 ? Eigen::MatrixXd(Gf.llt().solve(Eigen::MatrixXd::Identity(n, n))) : Gf;
-        P.G_free_inv[f].setZero();
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < n; ++j) P.G_free_inv[f](idx[i], idx[j]) = inv(i, j);
       }

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "ftcsim/core/types.hpp"
 
@@ -52,10 +53,11 @@ struct AllocationProblem {
   Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv) or (B Hhat)^+ (eq. 11)
   Vec4 u_max{Vec4::Zero()};     // |k_i| <= u_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
   unsigned locked{0};           // bit w: wheel w known dead (bounds 0/0, column zero)
-  std::array<Mat43, 16> A_subset{};  // cgi: (B Hhat restricted to the wheel subset of the index bits)^+
+  // Tables of one method, filled only for that method (a sweep holds many models: no dead weight).
+  std::vector<Mat43> A_subset;  // cgi, 16: (B Hhat restricted to the wheel subset of the index bits)^+
   Mat4 G{Mat4::Identity()};     // wls: gamma BH^T Wv^2 BH + I (the Hessian)
   Mat43 G_xi{Mat43::Zero()};    // wls: gamma BH^T Wv^2, so that the linear term is G_xi xi_c
-  std::array<Mat4, 16> G_free_inv{};  // wls: (G restricted to the free wheels of the index bits)^-1, zero elsewhere
+  std::vector<Mat4> G_free_inv;  // wls, 16: (G restricted to the free wheels of the index bits)^-1, zero elsewhere
   int wls_max_iterations{100};
   Vec4 null_dir{Vec4::Zero()};  // direct: unit vector spanning {u : B Hhat u = 0, u_locked = 0}, if any
   bool has_null{false};
