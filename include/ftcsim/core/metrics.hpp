@@ -25,7 +25,7 @@ struct ErrorAccumulator {
   Eigen::Array4d last{Eigen::Array4d::Zero()};
   std::int64_t n{0}, ss_n{0};
 
-  void add(const Eigen::Array4d& e, bool steady) {
+  [[gnu::always_inline]] void add(const Eigen::Array4d& e, bool steady) {  // in the hot loop of every run
     const Eigen::Array4d a = e.abs();
     sum += e;
     sumsq += e * e;
