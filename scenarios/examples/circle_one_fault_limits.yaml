@@ -1,5 +1,5 @@
 # The one-fault circle of circle_one_fault_weighted.yaml on wheels a real robot could have: 10 rad/s top speed,
-# 0.05 s motor lag and 200 rad/s^2 acceleration (a goBILDA-class wheel slowed down), with the limit-aware
+# 0.05 s motor lag and 100 rad/s^2 acceleration (a goBILDA-class wheel slowed down), with the limit-aware
 # weighted least-squares allocation (docs/allocation.md). Wheel 1 fails completely at 20 s.
 name: circle_one_fault_limits
 robot:
@@ -8,7 +8,7 @@ robot:
   half_width: 0.20              # d [m]
   configuration: 4
   max_wheel_speed: 10           # omega_max [rad/s], every wheel (or a list of 4)
-  max_wheel_acceleration: 200   # [rad/s^2]
+  max_wheel_acceleration: 100   # [rad/s^2]; acts in the first 0.05 s, when the start offset asks for a jump
   motor_time_constant: 0.05     # tau [s]
 faults:
   - {wheel: front_left, health: 0.0, onset: 20.0}   # onset [s]
