@@ -33,6 +33,9 @@ add_test(NAME paper_tables_match_committed_results
 add_test(NAME allocation_limits_never_exceeded_and_tables_match
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/allocation_limits.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
 
+add_test(NAME every_example_runs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/examples.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+
 add_test(NAME bad_and_good_input_files
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bad_inputs.sh $<TARGET_FILE:ftcsim> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 

@@ -8,7 +8,7 @@ robot:
   half_width: 0.20              # d [m]
   configuration: 4
   max_wheel_speed: 10           # omega_max [rad/s], every wheel (or a list of 4)
-  max_wheel_acceleration: 100   # [rad/s^2]; acts in the first 0.05 s, when the start offset asks for a jump
+  max_wheel_acceleration: 100   # [rad/s^2]; binds for a few tens of ms in this run
   motor_time_constant: 0.05     # tau [s]
 faults:
   - {wheel: front_left, health: 0.0, onset: 20.0}   # onset [s]
