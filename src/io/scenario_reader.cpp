@@ -92,28 +92,32 @@ PerWheel read_per_wheel(const Document& doc, const YAML::Node& n, const std::str
                         bool unlimited_ok) {
   const std::string expected = std::string("a number [") + unit + "] or a list of 4 (wheels 1..4)" +
                                (unlimited_ok ? ", or unlimited" : "");
+  // One value: `unlimited` where allowed; a word or an infinity gets a message that names the choices.
+  auto value = [&](const YAML::Node& e, const std::string& k) {
+    const bool plain = e.IsScalar() && e.Tag() != "!";
+    const std::string t = plain ? e.Scalar() : std::string();
+    if (unlimited_ok && t == "unlimited") return kUnlimited;
+    const bool word = !t.empty() && std::isalpha(static_cast<unsigned char>(t[0]));
+    const bool infinity = t.find("inf") != std::string::npos || t.find("Inf") != std::string::npos ||
+                          t.find("INF") != std::string::npos;
+    if (word || (unlimited_ok && infinity)) {
+      const char* hint = !unlimited_ok                         ? ""
+                         : infinity                              ? "; write unlimited for no limit"
+                         : edit_distance(t, "unlimited") <= 3 ? "; did you mean 'unlimited'?"
+                                                                  : "";
+      doc.fail(k, e, std::string("wrong type") + hint, "'" + t + "'", expected);
+    }
+    return read_number(doc, e, k);
+  };
   PerWheel v;
   if (n.IsSequence()) {
     if (n.size() != 4) doc.fail(key, n, "wrong length", describe(n), expected);
     v.per_wheel = true;
-    for (std::size_t i = 0; i < 4; ++i) {
-      const YAML::Node e = n[i];
-      const bool unlimited = unlimited_ok && e.IsScalar() && e.Tag() != "!" && e.Scalar() == "unlimited";
-      v.value(static_cast<int>(i)) = unlimited ? kUnlimited : read_number(doc, e, key + "." + std::to_string(i));
-    }
-    return v;
-  }
-  if (unlimited_ok && n.IsScalar() && n.Tag() != "!" && n.Scalar() == "unlimited") {
-    v.value = Vec4::Constant(kUnlimited);
+    for (std::size_t i = 0; i < 4; ++i) v.value(static_cast<int>(i)) = value(n[i], key + "." + std::to_string(i));
     return v;
   }
   if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), expected);
-  const std::string& t = n.Scalar();
-  if (n.Tag() != "!" && !t.empty() && std::isalpha(static_cast<unsigned char>(t[0])) && t != ".inf") {
-    const bool close = unlimited_ok && edit_distance(t, "unlimited") <= 3;
-    doc.fail(key, n, std::string("wrong type") + (close ? "; did you mean 'unlimited'?" : ""), "'" + t + "'", expected);
-  }
-  v.value = Vec4::Constant(read_number(doc, n, key));
+  v.value = Vec4::Constant(value(n, key));
   return v;
 }
 
