@@ -16,7 +16,9 @@ add_executable(ftcsim_tests
   test_scenario.cpp
   test_io.cpp
   test_cli.cpp
-  test_sweep.cpp)
+  test_sweep.cpp
+  test_underactuated.cpp
+  test_unicycle.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim_io ftcsim_core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"

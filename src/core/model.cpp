@@ -114,6 +114,33 @@ void validate_allocation(const ControllerSpec& c) {
                         "1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
 }
 
+void validate_guidance(const ControllerSpec& c) {
+  const bool los_capable = c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight;
+  if (c.los_axis_given && !los_capable)
+    throw ScenarioError("controller.los_axis", "los_axis applies to line-of-sight guidance only",
+                        std::string("guidance ") + to_string(c.guidance),
+                        "guidance auto or line_of_sight, or no los_axis key");
+  if (c.unicycle_given && c.guidance != Guidance::unicycle)
+    throw ScenarioError("controller.unicycle", "unicycle gains given, but the guidance is not unicycle",
+                        std::string("guidance ") + to_string(c.guidance), "guidance: unicycle, or no unicycle key");
+  const UnicycleGains& g = c.unicycle;
+  require_positive("controller.unicycle.k_x", g.k_x_1_s);
+  require_positive("controller.unicycle.k_y", g.k_y_1_m2);
+  require_positive("controller.unicycle.k_theta", g.k_theta_1_m);
+  require_positive("controller.unicycle.polar_gamma", g.polar_gamma_1_s);
+  require_positive("controller.unicycle.polar_k", g.polar_k_1_s);
+  require_nonnegative("controller.unicycle.polar_h", g.polar_h);
+  require_positive("controller.unicycle.capture_radius", g.capture_radius_m);
+}
+
+// Body angle of the forward axis, with the sign closest to body +x (LOS with los_axis: forward).
+double forward_axis_angle(const VirtualAxle& ax) {
+  if (ax.mode == AxleMode::full || ax.mode == AxleMode::translation_only) return 0.0;
+  Vec2 f = ax.f;
+  if (f.x() < 0 || (f.x() == 0 && f.y() < 0)) f = -f;
+  return std::atan2(f.y(), f.x());
+}
+
 }  // namespace
 
 Model make_model(const Scenario& s) {
@@ -178,7 +205,9 @@ Model make_model(const Scenario& s) {
   require_nonnegative("controller.lookahead", c.lookahead_s);
   p.lookahead_s = c.lookahead_s;
   validate_allocation(c);
+  validate_guidance(c);
   p.allocation = {c.allocation, c.desaturation, c.wls};
+  p.unicycle = c.unicycle;
 
   // Actuators.
   p.actuators = make_actuators(rb, p.dt_s);
@@ -198,6 +227,9 @@ Model make_model(const Scenario& s) {
         if constexpr (requires { x.derive(); }) x.derive();
       },
       p.trajectory);
+  p.reference_stands_still =
+      std::holds_alternative<Setpoint>(p.trajectory) ||
+      (std::holds_alternative<Line>(p.trajectory) && std::get<Line>(p.trajectory).velocity_m_s.norm() == 0);
   if (s.initial_pose) {
     for (int i = 0; i < 3; ++i) require_finite("initial_pose." + std::to_string(i), (*s.initial_pose)(i));
     p.eta0 = *s.initial_pose;
@@ -258,13 +290,24 @@ Model make_model(const Scenario& s) {
     ph.M = BH * ph.alloc.A;
     ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
     ph.effective_rank = matrix_rank(ph.M);
+    if (knows_health(c.allocation) && ph.allocation_rank == 2)
+      ph.axle = virtual_axle(Mat34(B * ph.lambda_known.asDiagonal()), std::hypot(g.L_m, g.d_m));
     switch (c.guidance) {
       case Guidance::none: ph.line_of_sight = false; break;
       case Guidance::line_of_sight: ph.line_of_sight = true; break;
       case Guidance::automatic: ph.line_of_sight = knows_health(c.allocation) && ph.allocation_rank < 3; break;
+      case Guidance::unicycle: ph.unicycle = ph.axle.mode != AxleMode::full; break;
     }
+    if (ph.line_of_sight && c.los_axis == LosAxis::forward) ph.los_axis_rad = forward_axis_angle(ph.axle);
+    p.fast_path = p.fast_path && !ph.unicycle;
     p.phases.push_back(ph);
   }
+  if (c.guidance == Guidance::unicycle && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
+    p.warnings.push_back({"controller.guidance", !knows_health(c.allocation)
+                                                     ? "unicycle never engages with allocation pinv (it does not know "
+                                                       "the health); eq. (12) runs throughout"
+                                                     : "unicycle never engages: the known health never leaves two "
+                                                       "working wheels; eq. (12) runs throughout"});
   return p;
 }
 

@@ -140,6 +140,18 @@ nlohmann::ordered_json run_figures_json(const RunReport& r) {
   return j;
 }
 
+namespace {
+nlohmann::ordered_json axle_json(const VirtualAxle& a) {
+  if (a.mode == AxleMode::full) return {{"mode", "full"}};
+  return {{"mode", to_string(a.mode)},
+          {"constraint_c", {a.c(0), a.c(1), a.c(2)}},
+          {"axle_point_m", {a.P_m.x(), a.P_m.y()}},
+          {"forward_axis", {a.f.x(), a.f.y()}},
+          {"rho_m", a.rho_m},
+          {"lookahead_condition", a.lookahead_condition}};
+}
+}  // namespace
+
 std::string summary_json(const RunReport& r) {
   using nlohmann::ordered_json;
   const Model& p = *r.model;
@@ -181,7 +193,9 @@ std::string summary_json(const RunReport& r) {
                       {"health_known", {ph.lambda_known(0), ph.lambda_known(1), ph.lambda_known(2), ph.lambda_known(3)}},
                       {"allocation_rank", ph.allocation_rank},
                       {"effective_rank", ph.effective_rank},
-                      {"guidance", ph.line_of_sight ? "line_of_sight" : "none"}});
+                      {"guidance", ph.unicycle ? "unicycle" : ph.line_of_sight ? "line_of_sight" : "none"},
+                      {"los_axis_rad", ph.los_axis_rad},
+                      {"axle", axle_json(ph.axle)}});
   }
   j["phases"] = phases;
   ordered_json warnings = ordered_json::array();
@@ -251,7 +265,10 @@ std::string summary_table(const RunReport& r) {
                      r.result.allocation_fallbacks);
   for (const auto& ph : p.phases)
     o += fmt::format("phase from t = {} s: health {}; allocation rank {}{}\n", format_number(ph.t_begin_s),
-                     health_text(ph.lambda), ph.allocation_rank, ph.line_of_sight ? "; line-of-sight heading" : "");
+                     health_text(ph.lambda), ph.allocation_rank,
+                     ph.unicycle ? fmt::format("; unicycle law ({}, axle point [{:.4g}, {:.4g}] m)", to_string(ph.axle.mode),
+                                               ph.axle.P_m.x(), ph.axle.P_m.y())
+                     : ph.line_of_sight ? "; line-of-sight heading" : "");
   if (r.result.status != RunStatus::ok)
     o += fmt::format("FAILED: the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)\n", r.result.fail_step,
                      format_number(r.result.fail_time_s));
@@ -280,13 +297,13 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_{}_{}_rad_s", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_known_{}_{}", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",saturated_{}_{}", w + 1, kWheelNames[w]);
-  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight\n");
+  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight,unicycle\n");
 }
 
 TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
-  constexpr int kValues = 36;
+  constexpr int kValues = 37;
   constexpr std::size_t kRowMax = kValues * 25;  // at most 24 characters per value, and a separator
   const std::size_t used = buf_.size();
   buf_.resize(used + kRowMax);
@@ -301,7 +318,8 @@ void TimeseriesWriter::sample(const Sample& s) {
                              s.lambda_known(1), s.lambda_known(2), s.lambda_known(3),
                              static_cast<double>(s.saturated & 1u), static_cast<double>((s.saturated >> 1) & 1u),
                              static_cast<double>((s.saturated >> 2) & 1u), static_cast<double>((s.saturated >> 3) & 1u),
-                             s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0};
+                             s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,
+                             s.unicycle ? 1.0 : 0.0};
   for (int i = 0; i < kValues; ++i) {
     p = put(p, end, v[i]);
     *p++ = i == kValues - 1 ? '\n' : ',';

@@ -341,7 +341,8 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
 
   if (top.has("controller")) {
     Fields f(doc, top.get("controller"), top.key("controller"),
-             {"allocation", "desaturation", "wls", "gain", "guidance", "detection_delay", "lookahead"});
+             {"allocation", "desaturation", "wls", "gain", "guidance", "los_axis", "unicycle", "detection_delay",
+              "lookahead"});
     ControllerSpec& c = s.controller;
     if (f.has("allocation"))
       c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
@@ -382,7 +383,26 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       c.guidance = read_choice<Guidance>(doc, f.get("guidance"), f.key("guidance"),
                                          {{"auto", Guidance::automatic},
                                           {"none", Guidance::none},
-                                          {"line_of_sight", Guidance::line_of_sight}});
+                                          {"line_of_sight", Guidance::line_of_sight},
+                                          {"unicycle", Guidance::unicycle}});
+    if (f.has("los_axis")) {
+      c.los_axis_given = true;
+      c.los_axis = read_choice<LosAxis>(doc, f.get("los_axis"), f.key("los_axis"),
+                                        {{"body_x", LosAxis::body_x}, {"forward", LosAxis::forward}});
+    }
+    if (f.has("unicycle")) {
+      c.unicycle_given = true;
+      Fields u(doc, f.get("unicycle"), f.key("unicycle"),
+               {"k_x", "k_y", "k_theta", "polar_gamma", "polar_k", "polar_h", "capture_radius"});
+      UnicycleGains& g = c.unicycle;
+      g.k_x_1_s = u.number("k_x", g.k_x_1_s);
+      g.k_y_1_m2 = u.number("k_y", g.k_y_1_m2);
+      g.k_theta_1_m = u.number("k_theta", g.k_theta_1_m);
+      g.polar_gamma_1_s = u.number("polar_gamma", g.polar_gamma_1_s);
+      g.polar_k_1_s = u.number("polar_k", g.polar_k_1_s);
+      g.polar_h = u.number("polar_h", g.polar_h);
+      g.capture_radius_m = u.number("capture_radius", g.capture_radius_m);
+    }
     c.detection_delay_s = f.number("detection_delay", 0.0);
     c.lookahead_s = f.number("lookahead", 0.0);
   }

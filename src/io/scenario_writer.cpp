@@ -63,6 +63,19 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   }
   line("  gain: " + (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)) + "  # Kp [1/s]");
   line(std::string("  guidance: ") + to_string(c.guidance));
+  if (c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight)
+    line(std::string("  los_axis: ") + to_string(c.los_axis));
+  if (c.guidance == Guidance::unicycle) {
+    const UnicycleGains& g = c.unicycle;
+    line("  unicycle:");
+    line("    k_x: " + num(g.k_x_1_s) + "  # [1/s]");
+    line("    k_y: " + num(g.k_y_1_m2) + "  # [1/m^2]");
+    line("    k_theta: " + num(g.k_theta_1_m) + "  # [1/m]");
+    line("    polar_gamma: " + num(g.polar_gamma_1_s) + "  # [1/s]");
+    line("    polar_k: " + num(g.polar_k_1_s) + "  # [1/s]");
+    line("    polar_h: " + num(g.polar_h) + "  # [-]");
+    line("    capture_radius: " + num(g.capture_radius_m) + "  # [m]");
+  }
   line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
   line("  lookahead: " + num(c.lookahead_s) + "  # [s]");
   line("trajectory:");

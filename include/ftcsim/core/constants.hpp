@@ -56,4 +56,14 @@ inline constexpr double kDirectNullTol = 1e-12;
 // direct: a vertex is feasible up to this relative overshoot of a bound.
 inline constexpr double kDirectFeasibilityTol = 1e-12;
 
+// --- two failed wheels (docs/two-fault-control.md) ---
+// |(c_u, c_v)| <= this (c a unit vector): the constraint is r = 0, the platform can only translate.
+inline constexpr double kTranslationOnlyTol = 1e-9;
+// |rho| below this fraction of the half diagonal sqrt(L^2 + d^2): the axle point counts as the centre.
+inline constexpr double kAxleAtCentreRel = 1e-3;
+// A captured set-point is released when the distance grows past this multiple of the capture radius.
+inline constexpr double kCaptureReleaseFactor = 2.0;
+// Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].
+inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
+
 }  // namespace ftcsim::limits

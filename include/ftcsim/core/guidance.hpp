@@ -9,15 +9,21 @@
 
 namespace ftcsim {
 
-enum class Guidance { automatic, none, line_of_sight };
+enum class Guidance { automatic, none, line_of_sight, unicycle };
 inline constexpr const char* to_string(Guidance g) {
   switch (g) {
     case Guidance::automatic: return "auto";
     case Guidance::none: return "none";
     case Guidance::line_of_sight: return "line_of_sight";
+    case Guidance::unicycle: return "unicycle";
   }
   return "?";
 }
+
+// Which body axis LOS turns toward the aim point: body +x (the paper's law), or the achievable forward axis of
+// the under-actuated platform (docs/two-fault-control.md).
+enum class LosAxis { body_x, forward };
+inline constexpr const char* to_string(LosAxis a) { return a == LosAxis::body_x ? "body_x" : "forward"; }
 
 // Guidance state that persists between samples.
 struct LosState {
@@ -29,11 +35,13 @@ struct HeadingReference {
   bool feed_forward;  // add the trajectory's heading rate (off under LOS)
 };
 
-// psi_LOS = atan2(y_aim - y, x_aim - x), aimed at the reference at t + lookahead_s.
-// update_hold: only at samples, never inside RK4 stages.
+// psi_LOS = atan2(y_aim - y, x_aim - x) - axis_rad, aimed at the reference at t + lookahead_s; axis_rad is the
+// body angle of the axis that LOS points at the aim (0: body +x). update_hold: only at samples, never inside
+// RK4 stages.
 template <class Traj>
 inline HeadingReference heading_reference(bool line_of_sight, const Traj& traj, const Reference& r, double t,
-                                          double lookahead_s, const Vec3& eta, LosState& los, bool update_hold) {
+                                          double lookahead_s, double axis_rad, const Vec3& eta, LosState& los,
+                                          bool update_hold) {
   if (!line_of_sight) return {r.eta_d(2), true};
   Vec2 aim = r.eta_d.template head<2>();
   if constexpr (!std::is_same_v<Traj, Setpoint>) {
@@ -42,7 +50,7 @@ inline HeadingReference heading_reference(bool line_of_sight, const Traj& traj, 
   const double dx = aim.x() - eta(0), dy = aim.y() - eta(1);
   double psi_c;
   if (dx * dx + dy * dy > limits::kLosHoldDistance_m * limits::kLosHoldDistance_m) {
-    psi_c = std::atan2(dy, dx);
+    psi_c = std::atan2(dy, dx) - axis_rad;  // exact for axis 0: x - 0.0 == x
     if (update_hold) los.held_rad = psi_c;
   } else {
     psi_c = los.held_rad;

@@ -9,6 +9,8 @@
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/kinematics.hpp"
 #include "ftcsim/core/scenario.hpp"
+#include "ftcsim/core/underactuated.hpp"
+#include "ftcsim/core/unicycle.hpp"
 
 namespace ftcsim {
 
@@ -24,6 +26,9 @@ struct Phase {
   int allocation_rank{3};           // rank of B (pinv) or of B Hhat (the other methods)
   int effective_rank{3};            // rank of B H A
   bool line_of_sight{false};        // LOS heading guidance active
+  double los_axis_rad{0.0};         // body angle of the axis LOS points at the aim (0: body +x) [rad]
+  bool unicycle{false};             // the unicycle law replaces eq. (12) (guidance unicycle, rank(B Hhat) = 2)
+  VirtualAxle axle;                 // constraint and virtual axle of B Hhat (mode full when rank 3)
 };
 
 // A problem that does not stop the run, e.g. an onset after the end.
@@ -42,9 +47,12 @@ struct Model {
   std::int64_t k_steady_begin{0};  // first sample of the steady-state window
   double lookahead_s{0.0};
   Vec3 eta0{Vec3::Zero()};
+  UnicycleGains unicycle;     // gains of guidance unicycle
+  bool reference_stands_still{false};  // a set-point (or a line at zero velocity): the polar law and the capture
   ActuatorModel actuators;    // ideal unless a limit or a lag is set
   AllocationSpec allocation;  // as the scenario asks; each phase's alloc.method is the one in effect
-  // Ideal actuators: every method is a fixed linear map per phase, and the precomputed loop runs.
+  // Ideal actuators and no unicycle phase: every method is a fixed linear map per phase, and the precomputed
+  // loop runs.
   bool fast_path{true};
   std::vector<Phase> phases;  // sorted by k_begin, phases[0].k_begin == 0
   std::vector<Warning> warnings;

@@ -21,6 +21,7 @@ struct Reference {
 struct Setpoint {
   Vec3 target{0, 0, 0};  // [x m, y m, psi rad]
   Reference at(double) const { return {target, Vec3::Zero()}; }
+  Vec2 accel_m_s2(double) const { return Vec2::Zero(); }
 };
 
 struct Circle {
@@ -49,6 +50,11 @@ struct Circle {
         heading == HeadingMode::tangent ? omega_rad_s : 0.0;
     return r;
   }
+  // Second derivative of the reference position [m/s^2] (the unicycle law's feed-forward yaw rate).
+  Vec2 accel_m_s2(double t) const {
+    const double th = phase_rad + omega_rad_s * t, w2 = omega_rad_s * omega_rad_s;
+    return {-radius_m * w2 * std::cos(th), -radius_m * w2 * std::sin(th)};
+  }
 };
 
 struct Line {
@@ -64,6 +70,7 @@ struct Line {
     r.eta_d_dot << velocity_m_s, 0.0;
     return r;
   }
+  Vec2 accel_m_s2(double) const { return Vec2::Zero(); }
 };
 
 // center + (ax sin(w t), ay sin(2 w t)), w = 2 pi / period.
@@ -91,6 +98,10 @@ struct FigureEight {
       r.eta_d_dot(2) = (vx * ayy - vy * axx) / (vx * vx + vy * vy);
     }
     return r;
+  }
+  Vec2 accel_m_s2(double t) const {
+    const double w = omega_rad_s;
+    return {-amplitude_m.x() * w * w * std::sin(w * t), -4 * amplitude_m.y() * w * w * std::sin(2 * w * t)};
   }
 };
 

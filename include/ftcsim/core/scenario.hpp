@@ -12,6 +12,7 @@
 #include "ftcsim/core/kinematics.hpp"
 #include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/types.hpp"
+#include "ftcsim/core/unicycle.hpp"
 
 namespace ftcsim {
 
@@ -47,6 +48,10 @@ struct ControllerSpec {
   Vec3 gain{2, 2, 2};  // diagonal of Kp [1/s]
   bool gain_is_scalar{true};
   Guidance guidance{Guidance::automatic};
+  LosAxis los_axis{LosAxis::body_x};
+  bool los_axis_given{false};
+  UnicycleGains unicycle;
+  bool unicycle_given{false};  // the scenario has a unicycle section (only valid with guidance unicycle)
   double detection_delay_s{0.0};
   double lookahead_s{0.0};  // LOS aims at the reference point at t + lookahead
 };

@@ -18,6 +18,7 @@
 #include "ftcsim/core/plant.hpp"
 #include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/state.hpp"
+#include "ftcsim/core/unicycle.hpp"
 
 namespace ftcsim {
 
@@ -29,6 +30,7 @@ struct RunResult {
   ErrorStats metrics;
   ActuationStats actuation;
   std::int64_t wls_solves{0}, wls_iterations{0}, allocation_fallbacks{0};
+  std::int64_t unicycle_engagements{0}, unicycle_flips{0};  // engagements, and those that reversed the axis
 };
 
 // What an observer sees at each sample t_k (before the step).
@@ -47,6 +49,7 @@ struct Sample {
   const Vec4& lambda_known;  // health the controller knows
   unsigned saturated;        // bit w: wheel w at its speed limit
   bool line_of_sight;        // LOS heading guidance active
+  bool unicycle;             // the unicycle law produced xi_c
 };
 
 struct NullObserver {
@@ -73,7 +76,7 @@ inline Vec3 closed_loop_rate(const Model& p, const Traj& traj, const Phase& ph, 
                              LosState& los) {
   const double c = std::cos(eta(2)), s = std::sin(eta(2));
   const Reference r = traj.at(t);
-  const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, eta, los, false);
+  const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, ph.los_axis_rad, eta, los, false);
   return pose_rate(Vec3(ph.M * control_law(p.Kp, r, h, eta, c, s)), c, s);
 }
 
@@ -106,7 +109,7 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
     acc.add(e4, k >= p.k_steady_begin);
 
     const double c = std::cos(eta(2)), s = std::sin(eta(2));
-    const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, eta, los, true);
+    const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, ph->los_axis_rad, eta, los, true);
     const Vec3 xi_c = control_law(p.Kp, r, h, eta, c, s);
     const Vec4 q = ph->alloc.A * xi_c;
     const Vec3 xi = ph->M * xi_c;
@@ -116,7 +119,7 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
     if constexpr (Observer::kWantsSamples) {
       const Vec4 omega = ph->lambda.cwiseProduct(q);
       obs.sample(Sample{k, t, eta, r.eta_d, e, e4(3), h.psi_c_rad, xi_c, q, omega, ph->lambda, ph->lambda_known, 0u,
-                        ph->line_of_sight});
+                        ph->line_of_sight, false});
     }
     if (k == N) break;
 
@@ -162,16 +165,28 @@ inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs, Run
   st.errors.add(e4, k >= p.k_steady_begin);
 
   const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
-  const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, st.eta, st.los, true);
-  const Vec3 xi_c = control_law(p.Kp, r, h, st.eta, c, s);
+  Vec3 xi_c;
+  double psi_c;
+  if (ph.unicycle) {
+    const UnicycleCommand u =
+        unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
+                         p.reference_stands_still, traj, r, t, st.eta, c, s, st.phase, st.uni);
+    xi_c = u.xi_c;
+    psi_c = u.psi_c_rad;
+  } else {
+    const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, ph.los_axis_rad, st.eta,
+                                                 st.los, true);
+    xi_c = control_law(p.Kp, r, h, st.eta, c, s);
+    psi_c = h.psi_c_rad;
+  }
   const Vec4 q = allocate(ph.alloc, xi_c, st.alloc);
   ActuatorFlags flags;
   const Vec4 omega = actuate(p.actuators, p.dt_s, q, ph.lambda, st.m, flags);
   const Vec3 xi = body_twist(p.kin.B, omega);
   st.actuation.add(q, omega, xi_c - xi);
   if constexpr (Observer::kWantsSamples)
-    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), h.psi_c_rad, xi_c, q, omega, ph.lambda, ph.lambda_known,
-                      flags.saturated, ph.line_of_sight});
+    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, q, omega, ph.lambda, ph.lambda_known,
+                      flags.saturated, ph.line_of_sight, ph.unicycle});
   if (k == p.steps) return false;
   st.actuation.add_flags(flags.saturated, flags.rate_limited);
 
@@ -200,6 +215,8 @@ RunResult run_general(const Model& p, const Traj& traj, Observer& obs) {
   res.wls_solves = st.alloc.solves;
   res.wls_iterations = st.alloc.iterations;
   res.allocation_fallbacks = st.alloc.fallbacks;
+  res.unicycle_engagements = st.uni.engagements;
+  res.unicycle_flips = st.uni.flips;
   return res;
 }
 

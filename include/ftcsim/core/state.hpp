@@ -17,6 +17,7 @@ struct State {
   Vec3 eta{Vec3::Zero()};   // pose [m, m, rad]
   Vec4 m{Vec4::Zero()};     // motor speeds before the wheel health [rad/s], 4 x 1
   LosState los;             // held LOS heading [rad]
+  UnicycleState uni;        // engagement, forward-axis sign and capture of the unicycle law
   AllocatorState alloc;     // warm start, working set and counters of the allocator
   ErrorAccumulator errors;  // tracking-error statistics
   ActuationAccumulator actuation;  // wheel-speed, saturation and shortfall statistics

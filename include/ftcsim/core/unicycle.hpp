@@ -1,0 +1,140 @@
+// Stages 2-3 for the under-actuated platform (guidance: unicycle): a twist command that satisfies the constraint
+// c . xi = 0 exactly, from the virtual axle of the known health (docs/two-fault-control.md).
+//   - centre_lookahead: the centre is a look-ahead point of the virtual unicycle; its velocity is steered straight
+//     at the reference (feedback linearisation), the yaw rate follows from the constraint;
+//   - axle_at_centre: a Kanayama law tracks moving references, an Aicardi-style polar law reaches set-points;
+//   - translation_only: eq. (12)'s translation with r = 0.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/reference.hpp"
+#include "ftcsim/core/types.hpp"
+#include "ftcsim/core/underactuated.hpp"
+
+namespace ftcsim {
+
+// Gains of the unicycle laws, with their defaults (docs/two-fault-control.md). The centre law uses Kp.
+struct UnicycleGains {
+  double k_x_1_s{1.0};          // Kanayama along-track gain [1/s]
+  double k_y_1_m2{25.0};        // Kanayama cross-track gain [1/m^2]
+  double k_theta_1_m{10.0};     // Kanayama heading gain [1/m]
+  double polar_gamma_1_s{0.5};  // Aicardi gamma: speed per metre of distance [1/s]
+  double polar_k_1_s{2.0};      // Aicardi k: yaw rate per radian of bearing [1/s]
+  double polar_h{1.0};          // Aicardi h: weight of the approach-direction error [-]
+  double capture_radius_m{0.002};  // set-points: inside this distance the robot stops
+};
+
+// Per-run state of the law.
+struct UnicycleState {
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::size_t phase{kNone};  // the phase in which the law last engaged
+  double sign{1.0};          // forward axis = sign * axle.f, chosen on engagement
+  bool captured{false};      // set-point reached (released beyond kCaptureReleaseFactor * capture radius)
+  double theta_r_rad{0.0};   // last reference direction of motion, held while the reference stands still
+  std::int64_t engagements{0};
+  std::int64_t flips{0};     // engagements that reversed the forward axis
+};
+
+struct UnicycleCommand {
+  Vec3 xi_c;         // body twist, c . xi_c = 0 up to rounding [m/s, m/s, rad/s]
+  double psi_c_rad;  // body heading the law steers toward (the current heading under centre_lookahead)
+  double speed_scale;  // <= 1: factor applied to respect the wheel-speed limits
+};
+
+namespace detail {
+inline double sinc(double a) { return std::abs(a) < 1e-4 ? 1.0 - a * a / 6.0 : std::sin(a) / a; }
+// Capture with hysteresis: true while the set-point counts as reached.
+inline bool captured(UnicycleState& st, double dist_m, double capture_radius_m) {
+  if (st.captured) {
+    if (dist_m > limits::kCaptureReleaseFactor * capture_radius_m) st.captured = false;
+  } else if (dist_m < capture_radius_m) {
+    st.captured = true;
+  }
+  return st.captured;
+}
+}  // namespace detail
+
+// One sample of the law. A is the exact allocation (B Hhat)^+ of the phase, used only to scale the twist so that
+// the wheel speeds it implies stay within max_speed (the direction is kept). stands_still: a set-point reference.
+template <class Traj>
+inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, const VirtualAxle& ax,
+                                        const Mat43& A, const Vec4& max_speed_rad_s, bool speed_limited,
+                                        bool stands_still, const Traj& traj, const Reference& r, double t,
+                                        const Vec3& eta, double c, double s, std::size_t phase, UnicycleState& st) {
+  UnicycleCommand out{Vec3::Zero(), eta(2), 1.0};
+  const Vec2 p = eta.head<2>();
+  if (ax.mode != AxleMode::axle_at_centre) {
+    // Eq. (12)'s translation, for the centre; the yaw rate is what the constraint leaves.
+    if (phase != st.phase) {
+      st.phase = phase;
+      st.captured = false;
+      ++st.engagements;
+    }
+    Vec2 w = r.eta_d_dot.head<2>() + Kp.head<2>().cwiseProduct(r.eta_d.head<2>() - p);
+    if (stands_still && detail::captured(st, (r.eta_d.head<2>() - p).norm(), g.capture_radius_m)) w.setZero();
+    const Vec2 ub(c * w.x() + s * w.y(), -s * w.x() + c * w.y());  // J(psi)^T
+    out.xi_c << ub, ax.mode == AxleMode::centre_lookahead ? -ax.n.dot(ub) / ax.rho_m : 0.0;
+  } else {
+    const Vec2 Pw(c * ax.P_m.x() - s * ax.P_m.y(), s * ax.P_m.x() + c * ax.P_m.y());
+    const Vec2 pP = p + Pw;  // axle point, inertial [m]
+    const Vec2 d = r.eta_d.head<2>() - pP;
+    const Vec2 vr = r.eta_d_dot.head<2>();
+    const double v_r = vr.norm();
+    if (v_r > limits::kUnicycleMinRefSpeed_m_s) st.theta_r_rad = std::atan2(vr.y(), vr.x());
+    if (phase != st.phase) {  // engage: the sign of the forward axis that matches the reference's motion
+      st.phase = phase;
+      st.captured = false;
+      ++st.engagements;
+      const double theta0 = eta(2) + std::atan2(ax.f.y(), ax.f.x());
+      const double want = stands_still ? std::atan2(d.y(), d.x()) : st.theta_r_rad;
+      const bool moving = stands_still ? d.norm() > g.capture_radius_m : v_r > limits::kUnicycleMinRefSpeed_m_s;
+      st.sign = moving && std::cos(want - theta0) < 0 ? -1.0 : 1.0;
+      st.flips += st.sign < 0;
+    }
+    const Vec2 fv = st.sign * ax.f;
+    const double phi_f = std::atan2(fv.y(), fv.x());
+    const double theta = eta(2) + phi_f;  // unicycle heading, inertial
+    double v = 0.0, omega = 0.0;
+    if (stands_still) {
+      // Aicardi et al. (1995): u = gamma e cos(alpha), omega = k alpha + gamma cos(alpha) sinc(alpha) (alpha + h th).
+      const double e = d.norm();
+      const double phi_d = std::atan2(d.y(), d.x());
+      out.psi_c_rad = phi_d - phi_f;
+      if (!detail::captured(st, e, g.capture_radius_m)) {
+        const double alpha = wrap_angle(phi_d - theta);
+        const double th = wrap_angle(phi_d - (r.eta_d(2) + phi_f));  // approach direction vs the goal heading
+        v = g.polar_gamma_1_s * e * std::cos(alpha);
+        omega = g.polar_k_1_s * alpha +
+                g.polar_gamma_1_s * std::cos(alpha) * detail::sinc(alpha) * (alpha + g.polar_h * th);
+      }
+    } else {
+      // Kanayama et al. (1990), errors in the unicycle frame; omega_r = (v x a) / |v|^2.
+      const Vec2 acc = traj.accel_m_s2(t);
+      const double omega_r =
+          v_r > limits::kUnicycleMinRefSpeed_m_s ? (vr.x() * acc.y() - vr.y() * acc.x()) / (v_r * v_r) : 0.0;
+      const double ct = std::cos(theta), stt = std::sin(theta);
+      const double e_x = ct * d.x() + stt * d.y(), e_y = -stt * d.x() + ct * d.y();
+      const double e_th = wrap_angle(st.theta_r_rad - theta);
+      v = v_r * std::cos(e_th) + g.k_x_1_s * e_x;
+      omega = omega_r + v_r * (g.k_y_1_m2 * e_y + g.k_theta_1_m * std::sin(e_th));
+      out.psi_c_rad = st.theta_r_rad - phi_f;
+    }
+    // Centre velocity = v f + omega k x (O - P), O - P = -P (body frame).
+    out.xi_c << v * fv.x() + omega * ax.P_m.y(), v * fv.y() - omega * ax.P_m.x(), omega;
+  }
+  if (speed_limited) {
+    const Vec4 q = A * out.xi_c;
+    double scale = 1.0;
+    for (int w = 0; w < kWheels; ++w)
+      if (std::abs(q(w)) > max_speed_rad_s(w)) scale = std::min(scale, max_speed_rad_s(w) / std::abs(q(w)));
+    out.xi_c *= scale;
+    out.speed_scale = scale;
+  }
+  return out;
+}
+
+}  // namespace ftcsim

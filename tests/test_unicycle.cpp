@@ -1,0 +1,210 @@
+// guidance: unicycle. The command is exactly achievable, respects wheel limits, converges without chattering,
+// and leaves every case with rank 3 to eq. (12).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "ftcsim/core/simulate.hpp"
+
+using namespace ftcsim;
+
+namespace {
+
+struct Recorder {
+  static constexpr bool kWantsSamples = true;
+  std::vector<double> t, r_c, e_pos;
+  std::vector<Vec3> xi_c;
+  std::vector<Vec4> qdot;
+  std::vector<bool> uni;
+  void sample(const Sample& s) {
+    t.push_back(s.t_s);
+    r_c.push_back(s.xi_c(2));
+    e_pos.push_back(s.e_pos_m);
+    xi_c.push_back(s.xi_c);
+    qdot.push_back(s.qdot_cmd);
+    uni.push_back(s.unicycle);
+  }
+  // Sign changes of the commanded yaw rate over t >= t0 (exact zeros carry no sign).
+  int sign_changes(double t0) const {
+    int n = 0, last = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] < t0 - 1e-9) continue;
+      const int sg = (r_c[k] > 0) - (r_c[k] < 0);
+      if (sg != 0) {
+        if (last != 0 && sg != last) ++n;
+        last = sg;
+      }
+    }
+    return n;
+  }
+  double rms_from(double t0) const {
+    double s = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= t0 - 1e-9) {
+        s += e_pos[k] * e_pos[k];
+        ++n;
+      }
+    return std::sqrt(s / n);
+  }
+};
+
+const std::pair<int, int> kPairs[6] = {{1, 2}, {1, 3}, {1, 4}, {2, 3}, {2, 4}, {3, 4}};
+
+// The Table 3 platform and start (docs/paper-reproduction.md), a target 3 m away, 30 s.
+Scenario setpoint_case(int configuration, std::pair<int, int> pair, Guidance g) {
+  Scenario s;
+  s.robot.half_length_m = 0.25;
+  s.robot.half_width_m = 0.10;
+  s.robot.configuration = configuration;
+  s.faults = {{pair.first - 1, 0.0, 0.0}, {pair.second - 1, 0.0, 0.0}};
+  s.controller.guidance = g;
+  s.trajectory = Setpoint{Vec3(2.4, 1.8, 0.0)};
+  s.initial_pose = Vec3::Zero();
+  s.simulation.dt_s = 0.1;
+  s.simulation.duration_s = 30.0;
+  return s;
+}
+
+// The Table 4 base: circle of 13 m at 0.2 m/s, faults at 20 s.
+Scenario circle_case(int configuration, std::pair<int, int> pair, Guidance g) {
+  Scenario s = setpoint_case(configuration, pair, g);
+  s.faults = {{pair.first - 1, 0.0, 20.0}, {pair.second - 1, 0.0, 20.0}};
+  Circle c;
+  c.radius_m = 13.0 / (2 * kPi);
+  c.speed_m_s = 0.2;
+  s.trajectory = c;
+  s.initial_pose = Vec3(c.radius_m + 0.09, -0.12, 0.1);
+  s.simulation.duration_s = 65.0;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int cfg = 1; cfg <= 4; ++cfg)
+    for (auto pair : kPairs)
+      for (int task = 0; task < 2; ++task) {
+        const Scenario s = task == 0 ? setpoint_case(cfg, pair, Guidance::unicycle) : circle_case(cfg, pair, Guidance::unicycle);
+        const Model p = make_model(s);
+        const Phase& ph = p.phases.back();
+        REQUIRE(ph.unicycle);
+        UnicycleState st;
+        for (int trial = 0; trial < 200; ++trial) {
+          const Vec3 eta(u(rng), u(rng), u(rng));
+          const double t = 20 + std::abs(u(rng));
+          const Reference r = reference_at(p.trajectory, t);
+          const UnicycleCommand cmd = std::visit(
+              [&](const auto& tr) {
+                return unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, false,
+                                        p.reference_stands_still, tr, r, t, eta, std::cos(eta(2)), std::sin(eta(2)),
+                                        p.phases.size() - 1, st);
+              },
+              p.trajectory);
+          CHECK(std::abs(ph.axle.c.dot(cmd.xi_c)) <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
+          // Achievable: B Hhat (B Hhat)^+ xi = xi.
+          const Mat34 BH = p.kin.B * ph.lambda_known.asDiagonal();
+          CHECK((BH * ph.alloc.A * cmd.xi_c - cmd.xi_c).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
+        }
+      }
+}
+
+TEST_CASE("set-points: all 24 cases end within 0.02 m, with at most two yaw-rate sign changes in the last 10 s") {
+  for (int cfg = 1; cfg <= 4; ++cfg)
+    for (auto pair : kPairs) {
+      INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
+      const Model p = make_model(setpoint_case(cfg, pair, Guidance::unicycle));
+      REQUIRE_FALSE(p.fast_path);
+      Recorder rec;
+      REQUIRE(simulate(p, rec).status == RunStatus::ok);
+      CHECK(rec.e_pos.back() < 0.02);
+      CHECK(rec.sign_changes(20.0) <= 2);
+      CHECK(rec.uni.front());
+    }
+}
+
+TEST_CASE("set-points at 10 rad/s wheel limits: commands within the limits, and every case converges") {
+  for (int cfg = 1; cfg <= 4; ++cfg)
+    for (auto pair : kPairs) {
+      INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
+      Scenario s = setpoint_case(cfg, pair, Guidance::unicycle);
+      s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(10.0);
+      const Model p = make_model(s);
+      Recorder rec;
+      const RunResult res = simulate(p, rec);
+      REQUIRE(res.status == RunStatus::ok);
+      CHECK(rec.e_pos.back() < 0.02);
+      for (const Vec4& q : rec.qdot) CHECK(q.cwiseAbs().maxCoeff() <= 10.0 * (1 + 1e-12));
+      CHECK(res.actuation.saturated_time_s.maxCoeff() > 0);  // the limit does act
+    }
+}
+
+TEST_CASE("circle: the unicycle law beats LOS after the onset in all 24 cases, and does not chatter") {
+  int half = 0;
+  for (int cfg = 1; cfg <= 4; ++cfg)
+    for (auto pair : kPairs) {
+      INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
+      Recorder los, uni;
+      REQUIRE(simulate(make_model(circle_case(cfg, pair, Guidance::automatic)), los).status == RunStatus::ok);
+      REQUIRE(simulate(make_model(circle_case(cfg, pair, Guidance::unicycle)), uni).status == RunStatus::ok);
+      const double r_los = los.rms_from(20.0), r_uni = uni.rms_from(20.0);
+      CHECK(r_uni < r_los);
+      half += r_uni <= 0.5 * r_los;
+      CHECK(uni.sign_changes(25.0) * 10 <= los.sign_changes(25.0));
+    }
+  CHECK(half >= 22);
+}
+
+TEST_CASE("identical models give identical runs: configurations 1 and 3 with wheels 2 and 3 failed") {
+  Recorder a, b;
+  const RunResult ra = simulate(make_model(circle_case(1, {2, 3}, Guidance::unicycle)), a);
+  const RunResult rb = simulate(make_model(circle_case(3, {2, 3}, Guidance::unicycle)), b);
+  CHECK(std::abs(ra.metrics.rms(3) - rb.metrics.rms(3)) <= 1e-9 * ra.metrics.rms(3));
+  CHECK(std::abs(a.rms_from(20.0) - b.rms_from(20.0)) <= 1e-9 * a.rms_from(20.0));
+}
+
+TEST_CASE("with rank 3 the unicycle guidance is eq. (12), bit for bit, on the fast path") {
+  Scenario s = circle_case(2, {1, 2}, Guidance::unicycle);
+  s.faults = {{2, 0.0, 20.0}};  // one dead wheel: rank 3 throughout
+  const Model pu = make_model(s);
+  REQUIRE(pu.fast_path);
+  REQUIRE(pu.warnings.size() == 1);
+  CHECK(pu.warnings[0].key == "controller.guidance");
+  s.controller.guidance = Guidance::automatic;
+  const Model pa = make_model(s);
+  Recorder a, b;
+  simulate(pu, a);
+  simulate(pa, b);
+  REQUIRE(a.e_pos.size() == b.e_pos.size());
+  for (std::size_t k = 0; k < a.e_pos.size(); ++k) REQUIRE(a.e_pos[k] == b.e_pos[k]);
+}
+
+TEST_CASE("the unicycle law engages at the onset and runs eq. (12) before it") {
+  Recorder rec;
+  const Model p = make_model(circle_case(2, {1, 3}, Guidance::unicycle));
+  const RunResult res = simulate(p, rec);
+  CHECK(res.unicycle_engagements == 1);
+  for (std::size_t k = 0; k < rec.t.size(); ++k) CHECK(rec.uni[k] == (rec.t[k] >= 20.0 - 1e-9));
+}
+
+TEST_CASE("LOS with los_axis forward turns the achievable axis, and equals body_x where that axis is body x") {
+  // Configuration 2, failed front pair: the forward axis is body x, so both options are the same law.
+  Scenario s = circle_case(2, {1, 4}, Guidance::line_of_sight);
+  const Model bx = make_model(s);
+  s.controller.los_axis = LosAxis::forward;
+  s.controller.los_axis_given = true;
+  const Model fw = make_model(s);
+  CHECK(fw.phases.back().los_axis_rad == 0.0);
+  Recorder a, b;
+  simulate(bx, a);
+  simulate(fw, b);
+  for (std::size_t k = 0; k < a.e_pos.size(); ++k) REQUIRE(a.e_pos[k] == b.e_pos[k]);
+  // Side pair: the axis is body y.
+  Scenario side = circle_case(2, {1, 2}, Guidance::line_of_sight);
+  side.controller.los_axis = LosAxis::forward;
+  side.controller.los_axis_given = true;
+  CHECK(std::abs(make_model(side).phases.back().los_axis_rad) == Approx(kPi / 2));
+}
