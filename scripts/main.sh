@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and regenerates the paper's Tables 1-4 with the
 # comparison against the published values (results/paper/, docs/paper-reproduction.md), and the allocation-
-# under-limits tables (results/allocation_under_limits/).
+# under-limits tables (results/allocation_under_limits/), and the two-failed-wheel comparison of line of sight and
+# the unicycle law (results/two_fault/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -10,3 +11,5 @@ scripts/reproduce-paper.sh
 echo "wrote results/paper/table1.csv .. table4.csv, tables.json, comparison.csv, comparison.md"
 scripts/allocation-under-limits.sh
 echo "wrote results/allocation_under_limits/runs.csv, table.csv, table.md"
+scripts/two-fault.sh
+echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv, summary.md, figures/"

@@ -35,6 +35,9 @@ add_test(NAME paper_tables_match_committed_results
 add_test(NAME allocation_limits_never_exceeded_and_tables_match
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/allocation_limits.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
 
+add_test(NAME two_fault_numbers_hold_and_tables_match
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/two_fault.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+
 add_test(NAME every_example_runs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/examples.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
 

@@ -1,5 +1,6 @@
 #include "ftcsim/io/outputs.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -143,10 +144,11 @@ nlohmann::ordered_json run_figures_json(const RunReport& r) {
 namespace {
 nlohmann::ordered_json axle_json(const VirtualAxle& a) {
   if (a.mode == AxleMode::full) return {{"mode", "full"}};
+  auto z = [](double v) { return v + 0.0; };  // no -0 in the output
   return {{"mode", to_string(a.mode)},
-          {"constraint_c", {a.c(0), a.c(1), a.c(2)}},
-          {"axle_point_m", {a.P_m.x(), a.P_m.y()}},
-          {"forward_axis", {a.f.x(), a.f.y()}},
+          {"constraint_c", {z(a.c(0)), z(a.c(1)), z(a.c(2))}},
+          {"axle_point_m", {z(a.P_m.x()), z(a.P_m.y())}},
+          {"forward_axis", {z(a.f.x()), z(a.f.y())}},
           {"rho_m", a.rho_m},
           {"lookahead_condition", a.lookahead_condition}};
 }
@@ -198,6 +200,9 @@ std::string summary_json(const RunReport& r) {
                       {"axle", axle_json(ph.axle)}});
   }
   j["phases"] = phases;
+  if (std::any_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
+    j["unicycle"] = {{"engagements", r.result.unicycle_engagements},
+                     {"forward_axis_reversals", r.result.unicycle_flips}};
   ordered_json warnings = ordered_json::array();
   for (const auto& w : p.warnings) warnings.push_back(w.key + ": " + w.message);
   j["warnings"] = warnings;
@@ -267,7 +272,7 @@ std::string summary_table(const RunReport& r) {
     o += fmt::format("phase from t = {} s: health {}; allocation rank {}{}\n", format_number(ph.t_begin_s),
                      health_text(ph.lambda), ph.allocation_rank,
                      ph.unicycle ? fmt::format("; unicycle law ({}, axle point [{:.4g}, {:.4g}] m)", to_string(ph.axle.mode),
-                                               ph.axle.P_m.x(), ph.axle.P_m.y())
+                                               ph.axle.P_m.x() + 0.0, ph.axle.P_m.y() + 0.0)  // + 0.0: no "-0"
                      : ph.line_of_sight ? "; line-of-sight heading" : "");
   if (r.result.status != RunStatus::ok)
     o += fmt::format("FAILED: the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)\n", r.result.fail_step,
