@@ -150,6 +150,23 @@ void BM_limited_cgi(benchmark::State& st) { run_limited(st, Allocation::cgi, Des
 void BM_limited_wls(benchmark::State& st) { run_limited(st, Allocation::wls, Desaturation::none); }
 void BM_limited_direct(benchmark::State& st) { run_limited(st, Allocation::direct, Desaturation::none); }
 
+// Two failed wheels (wheels 1 and 4 at 20 s, configuration 4: a centre look-ahead case; wheels 2 and 4,
+// configuration 2: the axle at the centre, Kanayama): LOS on the fast path against the unicycle law on the
+// sampled loop.
+void run_two_fault(benchmark::State& st, int configuration, int w1, int w2, Guidance g) {
+  Scenario s = table1();
+  s.robot.configuration = configuration;
+  s.faults = {{w1 - 1, 0.0, 20.0}, {w2 - 1, 0.0, 20.0}};
+  s.controller.guidance = g;
+  const Model p = make_model(s);
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+void BM_two_fault_los(benchmark::State& st) { run_two_fault(st, 4, 1, 4, Guidance::automatic); }
+void BM_two_fault_unicycle_centre(benchmark::State& st) { run_two_fault(st, 4, 1, 4, Guidance::unicycle); }
+void BM_two_fault_unicycle_kanayama(benchmark::State& st) { run_two_fault(st, 2, 2, 4, Guidance::unicycle); }
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -159,6 +176,9 @@ BENCHMARK(BM_limited_scale)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_limited_cgi)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_limited_wls)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_limited_direct)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_two_fault_los)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_two_fault_unicycle_centre)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {

@@ -47,6 +47,13 @@ for m, target in (("scale", 1.3), ("cgi", None), ("wls", 5.0), ("direct", None))
     t = f" (target <= {target})" if target else ""
     print(f"{m + ':':32} {lim[m] / 1e6:7.2f} M steps/s; cost per step {wp / lim[m]:.2f}x weighted_pinv under the same "
           f"limits{t}, {f / lim[m]:.2f}x the unlimited fast path{extra}")
+print()
+print("## Two failed wheels (same setup, wheels failing at 20 s, median of 9)")
+los = rate["BM_two_fault_los"]
+print(f"LOS (guidance auto, fast path):  {los / 1e6:7.2f} M steps/s")
+for k, label in (("BM_two_fault_unicycle_centre", "unicycle, centre look-ahead:"),
+                 ("BM_two_fault_unicycle_kanayama", "unicycle, Kanayama:")):
+    print(f"{label:32} {rate[k] / 1e6:7.2f} M steps/s; cost per step {los / rate[k]:.2f}x LOS's")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"

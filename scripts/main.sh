@@ -12,4 +12,4 @@ echo "wrote results/paper/table1.csv .. table4.csv, tables.json, comparison.csv,
 scripts/allocation-under-limits.sh
 echo "wrote results/allocation_under_limits/runs.csv, table.csv, table.md"
 scripts/two-fault.sh
-echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv, summary.md, figures/"
+echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv, summary.md, cases.md, figures/"

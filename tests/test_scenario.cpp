@@ -216,3 +216,40 @@ TEST_CASE("settings that cannot act are refused or warned about, at their key") 
   CHECK(b.warnings.empty());
   CHECK(b.model.phases[0].alloc.method == Allocation::wls);
 }
+
+TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and read back unchanged") {
+  const std::string yaml = kCircle.substr(0, kCircle.find("trajectory:")) +
+                           "  guidance: unicycle\n"
+                           "  unicycle: {k_x: 1.5, k_y: 16, k_theta: 8, polar_gamma: 0.4, polar_k: 3, polar_h: 0.5, "
+                           "capture_radius: 0.004}\n" +
+                           kCircle.substr(kCircle.find("trajectory:"));
+  const std::string with_double = [&] {
+    std::string s = yaml;
+    s.replace(s.find("  - {wheel: 1, health: 0.0, onset: 20.0}\n"), 41,
+              "  - {wheel: 1, health: 0.0, onset: 20.0}\n  - {wheel: 3, health: 0.0, onset: 20.0}\n");
+    return s;
+  }();
+  const PreparedRun a = load(with_double);
+  const UnicycleGains& g = a.model.unicycle;
+  CHECK(g.k_x_1_s == 1.5);
+  CHECK(g.k_y_1_m2 == 16);
+  CHECK(g.k_theta_1_m == 8);
+  CHECK(g.polar_gamma_1_s == 0.4);
+  CHECK(g.polar_k_1_s == 3);
+  CHECK(g.polar_h == 0.5);
+  CHECK(g.capture_radius_m == 0.004);
+  CHECK(a.model.phases.back().unicycle);
+  CHECK_FALSE(a.model.fast_path);
+  const PreparedRun b = load(a.resolved_yaml);
+  CHECK(b.resolved_yaml == a.resolved_yaml);
+  CHECK(b.model.unicycle.capture_radius_m == 0.004);
+  CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
+
+  const PreparedRun c = load(kCircle.substr(0, kCircle.find("trajectory:")) + "  los_axis: forward\n" +
+                             kCircle.substr(kCircle.find("trajectory:")));
+  CHECK(c.scenario.controller.los_axis == LosAxis::forward);
+  CHECK(load(c.resolved_yaml).resolved_yaml == c.resolved_yaml);
+  CHECK(c.resolved_yaml.find("los_axis: forward") != std::string::npos);
+  // The default resolves explicitly too.
+  CHECK(load(kCircle).resolved_yaml.find("los_axis: body_x") != std::string::npos);
+}

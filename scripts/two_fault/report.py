@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Two failed wheels: line of sight versus the unicycle law (docs/two-fault-control.md). Standard library only.
 
-  report.py tables RUNS_DIR OUT_DIR   setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv and
-                                      summary.md from RUNS_DIR/{setpoint,circle,saturation} (the shipped sweeps,
+  report.py tables RUNS_DIR OUT_DIR   setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv,
+                                      summary.md and cases.md from RUNS_DIR/{setpoint,circle,saturation} (the shipped sweeps,
                                       run with --per-run --timeseries) and RUNS_DIR/los_axis/ (see los-axis)
   report.py los-axis FTCSIM RUNS_DIR  run the Table 3-4 sweeps and the widened assumption searches
                                       (scenarios/paper/search/los_axis_table*.yaml) with both LOS axes into
@@ -343,6 +343,35 @@ def summary_md(out_dir):
     return "\n".join(L) + "\n"
 
 
+def cases_md(out_dir):
+    """Every case: the circle and set-point comparisons and the saturated set-point times."""
+    sp = read_csv(os.path.join(out_dir, "setpoint.csv"))
+    ci = read_csv(os.path.join(out_dir, "circle.csv"))
+    sa = read_csv(os.path.join(out_dir, "saturation.csv"))
+    last = f"yaw_sign_changes_last_{int(SETPOINT_LAST_S)}s"
+    L = ["Every case (results/two_fault/*.csv). Axle point P [m] and forward axis [deg] in the body frame; "
+         "cond.: condition number of the centre map (SI units).", ""]
+    L.append("| config | active pair | axle mode | P [m] | axis [deg] | cond. | set-point final [m], LOS / unicycle "
+             "| sign changes last 10 s, LOS / unicycle | circle RMS after onset [m], LOS / unicycle | ratio "
+             "| circle sign changes/s, LOS / unicycle | 10 rad/s: converged at [s] | 10 rad/s final [m] |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for a, b, c in zip(sp, ci, sa):
+        assert (a["configuration"], a["active_pair"]) == (b["configuration"], b["active_pair"]) == \
+            (c["configuration"], c["active_pair"])
+        p = f"({f3(a['axle_point_x_m'])}, {f3(a['axle_point_y_m'])})" if a["axle_point_x_m"] else ""
+        L.append(f"| {a['configuration']} | {a['active_pair'].replace('_', ' ')} | {a['axle_mode'].replace('_', ' ')} "
+                 f"| {p} | {f3(a['forward_axis_deg']) if a['forward_axis_deg'] else ''} "
+                 f"| {f3(a['lookahead_condition']) if a['lookahead_condition'] else ''} "
+                 f"| {f3(a['los_final_error_m'])} / {f3(a['unicycle_final_error_m'])} "
+                 f"| {a['los_' + last]} / {a['unicycle_' + last]} "
+                 f"| {f3(b['los_rms_pos_after_onset_m'])} / {f3(b['unicycle_rms_pos_after_onset_m'])} "
+                 f"| {f3(b['rms_ratio_unicycle_to_los'])} "
+                 f"| {f3(b['los_yaw_sign_changes_per_s'])} / {f3(b['unicycle_yaw_sign_changes_per_s'])} "
+                 f"| {f3(c['unicycle_converged_at_s']) if c['unicycle_converged_at_s'] else 'never'} "
+                 f"| {f3(c['unicycle_final_error_m'])} |")
+    return "\n".join(L) + "\n"
+
+
 def tables(runs_dir, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     setpoint_table(os.path.join(runs_dir, "setpoint"), os.path.join(out_dir, "setpoint.csv"))
@@ -350,10 +379,11 @@ def tables(runs_dir, out_dir):
     setpoint_table(os.path.join(runs_dir, "saturation"), os.path.join(out_dir, "saturation.csv"), limit=True)
     symmetry_table(runs_dir, os.path.join(out_dir, "symmetry.csv"))
     los_axis_table(runs_dir, os.path.join(out_dir, "los_axis.csv"))
-    path = os.path.join(out_dir, "summary.md")
-    with open(path + ".tmp", "w") as f:
-        f.write(summary_md(out_dir))
-    os.replace(path + ".tmp", path)
+    for name, text in (("summary.md", summary_md(out_dir)), ("cases.md", cases_md(out_dir))):
+        path = os.path.join(out_dir, name)
+        with open(path + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(path + ".tmp", path)
 
 
 def check(out_dir):
@@ -441,7 +471,8 @@ def readme(out_dir):
     with open(os.path.join(out_dir, "summary.md")) as f:
         block = f.read()
     replace_block(os.path.join(ROOT, "README.md"), block)
-    replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block)
+    with open(os.path.join(out_dir, "cases.md")) as f:
+        replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block + "\n" + f.read())
 
 
 if __name__ == "__main__":

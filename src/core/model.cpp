@@ -204,6 +204,9 @@ Model make_model(const Scenario& s) {
   require_nonnegative("controller.detection_delay", c.detection_delay_s);
   require_nonnegative("controller.lookahead", c.lookahead_s);
   p.lookahead_s = c.lookahead_s;
+  if (c.lookahead_s > 0 && (c.guidance == Guidance::none || c.guidance == Guidance::unicycle))
+    p.warnings.push_back({"controller.lookahead", std::string("applies to line-of-sight guidance only; unused with guidance ") +
+                                                      to_string(c.guidance)});
   validate_allocation(c);
   validate_guidance(c);
   p.allocation = {c.allocation, c.desaturation, c.wls};

@@ -9,7 +9,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$src"
 FTCSIM=$bin FTCSIM_NO_FIGURES=1 bash scripts/two-fault.sh "$work/out"
-for f in setpoint.csv circle.csv saturation.csv symmetry.csv los_axis.csv summary.md; do
+for f in setpoint.csv circle.csv saturation.csv symmetry.csv los_axis.csv summary.md cases.md; do
   cmp "$work/out/$f" "results/two_fault/$f" || { echo "FAIL: $f differs from the committed results/two_fault/$f"; exit 1; }
 done
 echo "two_fault: regenerated tables equal the committed ones"

@@ -25,7 +25,7 @@ struct UnicycleGains {
   double polar_gamma_1_s{0.5};  // Aicardi gamma: speed per metre of distance [1/s]
   double polar_k_1_s{2.0};      // Aicardi k: yaw rate per radian of bearing [1/s]
   double polar_h{1.0};          // Aicardi h: weight of the approach-direction error [-]
-  double capture_radius_m{0.002};  // set-points: inside this distance the robot stops
+  double capture_radius_m{0.001};  // set-points: inside this distance [m] the robot stops
 };
 
 // Per-run state of the law.
@@ -35,6 +35,7 @@ struct UnicycleState {
   double sign{1.0};          // forward axis = sign * axle.f, chosen on engagement
   bool captured{false};      // set-point reached (released beyond kCaptureReleaseFactor * capture radius)
   double theta_r_rad{0.0};   // last reference direction of motion, held while the reference stands still
+  double phi_f_rad{0.0};     // body angle of the chosen forward axis, sign * axle.f
   std::int64_t engagements{0};
   std::int64_t flips{0};     // engagements that reversed the forward axis
 };
@@ -84,7 +85,7 @@ inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, 
     const Vec2 d = r.eta_d.head<2>() - pP;
     const Vec2 vr = r.eta_d_dot.head<2>();
     const double v_r = vr.norm();
-    if (v_r > limits::kUnicycleMinRefSpeed_m_s) st.theta_r_rad = std::atan2(vr.y(), vr.x());
+    if (!stands_still && v_r > limits::kUnicycleMinRefSpeed_m_s) st.theta_r_rad = std::atan2(vr.y(), vr.x());
     if (phase != st.phase) {  // engage: the sign of the forward axis that matches the reference's motion
       st.phase = phase;
       st.captured = false;
@@ -94,10 +95,12 @@ inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, 
       const bool moving = stands_still ? d.norm() > g.capture_radius_m : v_r > limits::kUnicycleMinRefSpeed_m_s;
       st.sign = moving && std::cos(want - theta0) < 0 ? -1.0 : 1.0;
       st.flips += st.sign < 0;
+      st.phi_f_rad = std::atan2(st.sign * ax.f.y(), st.sign * ax.f.x());
     }
     const Vec2 fv = st.sign * ax.f;
-    const double phi_f = std::atan2(fv.y(), fv.x());
+    const double phi_f = st.phi_f_rad;
     const double theta = eta(2) + phi_f;  // unicycle heading, inertial
+    const double ct = c * fv.x() - s * fv.y(), stt = s * fv.x() + c * fv.y();  // cos, sin of theta
     double v = 0.0, omega = 0.0;
     if (stands_still) {
       // Aicardi et al. (1995): u = gamma e cos(alpha), omega = k alpha + gamma cos(alpha) sinc(alpha) (alpha + h th).
@@ -116,11 +119,13 @@ inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, 
       const Vec2 acc = traj.accel_m_s2(t);
       const double omega_r =
           v_r > limits::kUnicycleMinRefSpeed_m_s ? (vr.x() * acc.y() - vr.y() * acc.x()) / (v_r * v_r) : 0.0;
-      const double ct = std::cos(theta), stt = std::sin(theta);
       const double e_x = ct * d.x() + stt * d.y(), e_y = -stt * d.x() + ct * d.y();
-      const double e_th = wrap_angle(st.theta_r_rad - theta);
-      v = v_r * std::cos(e_th) + g.k_x_1_s * e_x;
-      omega = omega_r + v_r * (g.k_y_1_m2 * e_y + g.k_theta_1_m * std::sin(e_th));
+      // cos and sin of e_theta = theta_r - theta, from the unit vectors (the held direction when v_r ~ 0).
+      const Vec2 ur = v_r > limits::kUnicycleMinRefSpeed_m_s ? Vec2(vr / v_r)
+                                                             : Vec2(std::cos(st.theta_r_rad), std::sin(st.theta_r_rad));
+      const double cos_eth = ct * ur.x() + stt * ur.y(), sin_eth = ct * ur.y() - stt * ur.x();
+      v = v_r * cos_eth + g.k_x_1_s * e_x;
+      omega = omega_r + v_r * (g.k_y_1_m2 * e_y + g.k_theta_1_m * sin_eth);
       out.psi_c_rad = st.theta_r_rad - phi_f;
     }
     // Centre velocity = v f + omega k x (O - P), O - P = -P (body frame).
