@@ -101,7 +101,7 @@ TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
               [&](const auto& tr) {
                 return unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, false,
                                         p.reference_stands_still, tr, r, t, eta, std::cos(eta(2)), std::sin(eta(2)),
-                                        p.phases.size() - 1, st);
+                                        st);
               },
               p.trajectory);
           CHECK(std::abs(ph.axle.c.dot(cmd.xi_c)) <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
@@ -188,6 +188,20 @@ TEST_CASE("the unicycle law engages at the onset and runs eq. (12) before it") {
   const RunResult res = simulate(p, rec);
   CHECK(res.unicycle_engagements == 1);
   for (std::size_t k = 0; k < rec.t.size(); ++k) CHECK(rec.uni[k] == (rec.t[k] >= 20.0 - 1e-9));
+}
+
+TEST_CASE("a later partial fault of a working wheel keeps the law engaged, with its axis sign") {
+  Scenario s = circle_case(2, {1, 3}, Guidance::unicycle);
+  s.faults.push_back({1, 0.5, 40.0});  // rear_left at half health: same dead pair, same constraint
+  const Model p = make_model(s);
+  REQUIRE(p.phases.size() == 3);
+  REQUIRE(p.phases[2].unicycle);
+  Recorder rec;
+  const RunResult res = simulate(p, rec);
+  CHECK(res.unicycle_engagements == 1);
+  // The yaw-rate command stays continuous across t = 40 s (no re-engagement, no turn-around).
+  const std::size_t k40 = 400;
+  CHECK(std::abs(rec.r_c[k40] - rec.r_c[k40 - 1]) < 0.05);
 }
 
 TEST_CASE("LOS with los_axis forward turns the achievable axis, and equals body_x where that axis is body x") {

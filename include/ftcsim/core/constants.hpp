@@ -63,6 +63,8 @@ inline constexpr double kTranslationOnlyTol = 1e-9;
 inline constexpr double kAxleAtCentreRel = 1e-3;
 // A captured set-point is released when the distance grows past this multiple of the capture radius.
 inline constexpr double kCaptureReleaseFactor = 2.0;
+// Two unit constraint vectors c within this (entrywise) are the same constraint: the unicycle law stays engaged.
+inline constexpr double kSameConstraintTol = 1e-9;
 // Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].
 inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
 

@@ -170,10 +170,11 @@ inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs, Run
   if (ph.unicycle) {
     const UnicycleCommand u =
         unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
-                         p.reference_stands_still, traj, r, t, st.eta, c, s, st.phase, st.uni);
+                         p.reference_stands_still, traj, r, t, st.eta, c, s, st.uni);
     xi_c = u.xi_c;
     psi_c = u.psi_c_rad;
   } else {
+    st.uni.engaged = false;
     const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, ph.los_axis_rad, st.eta,
                                                  st.los, true);
     xi_c = control_law(p.Kp, r, h, st.eta, c, s);

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/reference.hpp"
@@ -30,8 +29,8 @@ struct UnicycleGains {
 
 // Per-run state of the law.
 struct UnicycleState {
-  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  std::size_t phase{kNone};  // the phase in which the law last engaged
+  bool engaged{false};       // the law ran at the previous sample (step() clears it when eq. (12) runs)
+  Vec3 c{Vec3::Zero()};      // constraint the law engaged with; a new one re-engages
   double sign{1.0};          // forward axis = sign * axle.f, chosen on engagement
   bool captured{false};      // set-point reached (released beyond kCaptureReleaseFactor * capture radius)
   double theta_r_rad{0.0};   // last reference direction of motion, held while the reference stands still
@@ -65,16 +64,20 @@ template <class Traj>
 inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, const VirtualAxle& ax,
                                         const Mat43& A, const Vec4& max_speed_rad_s, bool speed_limited,
                                         bool stands_still, const Traj& traj, const Reference& r, double t,
-                                        const Vec3& eta, double c, double s, std::size_t phase, UnicycleState& st) {
+                                        const Vec3& eta, double c, double s, UnicycleState& st) {
   UnicycleCommand out{Vec3::Zero(), eta(2), 1.0};
   const Vec2 p = eta.head<2>();
+  // Engage on the first sample of an under-actuated stretch, or when the constraint changes (a new pair of dead
+  // wheels); a new phase with the same constraint (e.g. a partial fault of a working wheel) keeps the axis sign.
+  const bool engage = !st.engaged || (ax.c - st.c).cwiseAbs().maxCoeff() > limits::kSameConstraintTol;
+  if (engage) {
+    st.engaged = true;
+    st.c = ax.c;
+    st.captured = false;
+    ++st.engagements;
+  }
   if (ax.mode != AxleMode::axle_at_centre) {
     // Eq. (12)'s translation, for the centre; the yaw rate is what the constraint leaves.
-    if (phase != st.phase) {
-      st.phase = phase;
-      st.captured = false;
-      ++st.engagements;
-    }
     Vec2 w = r.eta_d_dot.head<2>() + Kp.head<2>().cwiseProduct(r.eta_d.head<2>() - p);
     if (stands_still && detail::captured(st, (r.eta_d.head<2>() - p).norm(), g.capture_radius_m)) w.setZero();
     const Vec2 ub(c * w.x() + s * w.y(), -s * w.x() + c * w.y());  // J(psi)^T
@@ -86,10 +89,7 @@ inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, 
     const Vec2 vr = r.eta_d_dot.head<2>();
     const double v_r = vr.norm();
     if (!stands_still && v_r > limits::kUnicycleMinRefSpeed_m_s) st.theta_r_rad = std::atan2(vr.y(), vr.x());
-    if (phase != st.phase) {  // engage: the sign of the forward axis that matches the reference's motion
-      st.phase = phase;
-      st.captured = false;
-      ++st.engagements;
+    if (engage) {  // the sign of the forward axis that matches the reference's motion
       const double theta0 = eta(2) + std::atan2(ax.f.y(), ax.f.x());
       const double want = stands_still ? std::atan2(d.y(), d.x()) : st.theta_r_rad;
       const bool moving = stands_still ? d.norm() > g.capture_radius_m : v_r > limits::kUnicycleMinRefSpeed_m_s;
