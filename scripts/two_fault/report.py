@@ -4,9 +4,9 @@
   report.py tables RUNS_DIR OUT_DIR   setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv,
                                       summary.md and cases.md from RUNS_DIR/{setpoint,circle,saturation} (the shipped sweeps,
                                       run with --per-run --timeseries) and RUNS_DIR/los_axis/ (see los-axis)
-  report.py los-axis FTCSIM RUNS_DIR  run the Table 3-4 sweeps and the widened assumption searches
-                                      (scenarios/paper/search/los_axis_table*.yaml) with both LOS axes into
-                                      RUNS_DIR/los_axis/
+  report.py los-axis FTCSIM RUNS_DIR  run the Table 3-4 sweeps, the paper's assumption searches and the
+                                      widened ones (scenarios/paper/search/los_axis_table*.yaml) with both LOS
+                                      axes into RUNS_DIR/los_axis/
   report.py check OUT_DIR             fail unless the numbers that docs/two-fault-control.md promises hold
   report.py figures RUNS_DIR OUT_DIR  paths of both laws, one panel per failed pair, per configuration and task
   report.py readme OUT_DIR            refresh the generated blocks of README.md and docs/two-fault-control.md
@@ -207,12 +207,16 @@ def symmetry_table(runs_dir, out_path):
 
 # ---------------------------------------------------------------- which LOS axis fits the paper
 
+GRIDS = (("paper", "table{t}.yaml"), ("wide", "los_axis_table{t}.yaml"))  # under scenarios/paper/search/
+
+
 def los_axis_runs(ftcsim, runs_dir):
     out = os.path.join(runs_dir, "los_axis")
+    sweeps = [("table", "table{t}.yaml")] + [(f"search_{g}", os.path.join("search", f)) for g, f in GRIDS]
     for axis in ("body_x", "forward"):
         for t in (3, 4):
-            for kind, sweep in (("table", f"table{t}.yaml"), ("search", os.path.join("search", f"los_axis_table{t}.yaml"))):
-                subprocess.run([ftcsim, "sweep", os.path.join(ROOT, "scenarios", "paper", sweep), "-q",
+            for kind, sweep in sweeps:
+                subprocess.run([ftcsim, "sweep", os.path.join(ROOT, "scenarios", "paper", sweep.format(t=t)), "-q",
                                 "--set", f"controller.los_axis={axis}", "--out",
                                 os.path.join(out, f"{kind}{t}_{axis}")], check=True)
 
@@ -240,39 +244,48 @@ def at_grid_edge(groups, params, point):
     return edge
 
 
+def best_over_search(search_dir, t, pub):
+    """(mean ln^2 at the best point, the point as text, the parameters at the grid's edge) of one search."""
+    params = paper.SEARCH_PARAMS[t]
+    groups = {}
+    for r in paper.load_runs(os.path.join(search_dir, "runs.json")):
+        groups.setdefault(tuple(json.dumps(r[p]) for p in params), []).append(r)
+    best, point = min((paper.log_objective(paper.ours_two_fault(g), pub), k) for k, g in groups.items())
+    return (best, " ".join(f"{p}={grid_value(v)}" for p, v in zip(params, point)),
+            " ".join(at_grid_edge(groups, params, point)) or "none")
+
+
 def los_axis_table(runs_dir, out_path):
     header = ["table", "los_axis", "typical_factor_at_paper_assumptions", "median_rel_diff", "cells_within_10pct",
-              "cells_within_50pct", "cells", "best_typical_factor_over_search", "best_search_point",
-              "best_at_grid_edge"]
+              "cells_within_50pct", "cells"]
+    for g, _ in GRIDS:
+        header += [f"best_typical_factor_{g}_grid", f"best_point_{g}_grid", f"best_at_edge_{g}_grid"]
     rows = []
     sums = {}
+    d = os.path.join(runs_dir, "los_axis")
     for t in (3, 4):
         pub = paper.published(t)
         for axis in ("body_x", "forward"):
-            d = os.path.join(runs_dir, "los_axis")
             ours = paper.ours_two_fault(paper.load_runs(os.path.join(d, f"table{t}_{axis}", "runs.json")))
             obj = paper.log_objective(ours, pub)
             rel = [abs(ours[k] - p) / p for k, (p, _) in pub.items()]
-            params = paper.SEARCH_PARAMS[t]
-            groups = {}
-            for r in paper.load_runs(os.path.join(d, f"search{t}_{axis}", "runs.json")):
-                groups.setdefault(tuple(json.dumps(r[p]) for p in params), []).append(r)
-            score = sorted((paper.log_objective(paper.ours_two_fault(g), pub), k) for k, g in groups.items())
-            best, point = score[0]
-            s = sums.setdefault(axis, [0.0, 0.0, 0, 0, 0])
-            s[0] += obj * len(pub)
-            s[1] += best * len(pub)
-            s[2] += len(pub)
-            s[3] += sum(x <= 0.1 for x in rel)
-            s[4] += sum(x <= 0.5 for x in rel)
-            rows.append([t, axis, num(math.exp(math.sqrt(obj))), num(statistics.median(rel)),
-                         sum(x <= 0.1 for x in rel), sum(x <= 0.5 for x in rel), len(rel),
-                         num(math.exp(math.sqrt(best))),
-                         " ".join(f"{p}={grid_value(v)}" for p, v in zip(params, point)),
-                         " ".join(at_grid_edge(groups, params, point)) or "none"])
-    for axis, (obj, best, n, w10, w50) in sums.items():
-        rows.append(["3+4", axis, num(math.exp(math.sqrt(obj / n))), "", w10, w50, n,
-                     num(math.exp(math.sqrt(best / n))), "each table at its own best", ""])
+            row = [t, axis, num(math.exp(math.sqrt(obj))), num(statistics.median(rel)), sum(x <= 0.1 for x in rel),
+                   sum(x <= 0.5 for x in rel), len(rel)]
+            acc = sums.setdefault(axis, {"obj": 0.0, "n": 0, "w10": 0, "w50": 0})
+            acc["obj"] += obj * len(pub)
+            acc["n"] += len(pub)
+            acc["w10"] += sum(x <= 0.1 for x in rel)
+            acc["w50"] += sum(x <= 0.5 for x in rel)
+            for g, _ in GRIDS:
+                best, point, edge = best_over_search(os.path.join(d, f"search_{g}{t}_{axis}"), t, pub)
+                acc[g] = acc.get(g, 0.0) + best * len(pub)
+                row += [num(math.exp(math.sqrt(best))), point, edge]
+            rows.append(row)
+    for axis, acc in sums.items():
+        row = ["3+4", axis, num(math.exp(math.sqrt(acc["obj"] / acc["n"]))), "", acc["w10"], acc["w50"], acc["n"]]
+        for g, _ in GRIDS:
+            row += [num(math.exp(math.sqrt(acc[g] / acc["n"]))), "each table at its own best", ""]
+        rows.append(row)
     write_csv(out_path, header, rows)
 
 
@@ -333,13 +346,17 @@ def summary_md(out_dir):
     L.append("Which axis LOS should turn toward the aim point, scored against the paper's Tables 3-4 (typical "
              "factor = exp(sqrt(mean ln^2(ftcsim / published))), 1 is a perfect fit):")
     L.append("")
-    L.append("| table | los_axis | at the paper assumptions | within 10 % | within 50 % | best over the search | "
-             "best point | at the grid's edge |")
-    L.append("|---|---|---|---|---|---|---|---|")
+    L.append("| table | los_axis | at the paper assumptions | within 10 % | within 50 % | best, paper's search grid "
+             "| at | best, widened grid | at |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
     for r in la:
+        def where(g):
+            e = r[f"best_at_edge_{g}_grid"]
+            return r[f"best_point_{g}_grid"] + (f" (edge: {e})" if e and e != "none" else "")
         L.append(f"| {r['table']} | {r['los_axis']} | {f3(r['typical_factor_at_paper_assumptions'])} | "
                  f"{r['cells_within_10pct']}/{r['cells']} | {r['cells_within_50pct']}/{r['cells']} | "
-                 f"{f3(r['best_typical_factor_over_search'])} | {r['best_search_point']} | {r['best_at_grid_edge']} |")
+                 f"{f3(r['best_typical_factor_paper_grid'])} | {where('paper')} | "
+                 f"{f3(r['best_typical_factor_wide_grid'])} | {where('wide')} |")
     return "\n".join(L) + "\n"
 
 
