@@ -204,6 +204,95 @@ TEST_CASE("a later partial fault of a working wheel keeps the law engaged, with 
   CHECK(std::abs(rec.r_c[k40] - rec.r_c[k40 - 1]) < 0.05);
 }
 
+namespace {
+
+// The sampled Euler loop with ideal wheels, but the law sees the pose through Gaussian noise (sigma_xy [m],
+// sigma_psi [rad]); the errors are measured on the true pose. Returns the time series of the true run.
+Recorder run_with_pose_noise(const Model& p, double sigma_xy, double sigma_psi, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> nxy(0.0, sigma_xy), npsi(0.0, sigma_psi);
+  Recorder rec;
+  Vec3 eta = p.eta0;
+  UnicycleState ust;
+  LosState los{eta(2)};
+  std::size_t iph = 0;
+  for (std::int64_t k = 0; k <= p.steps; ++k) {
+    const double t = static_cast<double>(k) * p.dt_s;
+    while (iph + 1 < p.phases.size() && p.phases[iph + 1].k_begin <= k) ++iph;
+    const Phase& ph = p.phases[iph];
+    const Vec3 meas = eta + Vec3(nxy(rng), nxy(rng), npsi(rng));
+    const double c = std::cos(meas(2)), s = std::sin(meas(2));
+    const Reference r = reference_at(p.trajectory, t);
+    Vec3 xi_c;
+    if (ph.unicycle) {
+      xi_c = std::visit(
+          [&](const auto& tr) {
+            return unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, false,
+                                    p.reference_stands_still, tr, r, t, meas, c, s, ust)
+                .xi_c;
+          },
+          p.trajectory);
+    } else {
+      ust.engaged = false;
+      const HeadingReference h = std::visit(
+          [&](const auto& tr) {
+            return heading_reference(ph.line_of_sight, tr, r, t, p.lookahead_s, ph.los_axis_rad, meas, los, true);
+          },
+          p.trajectory);
+      xi_c = control_law(p.Kp, r, h, meas, c, s);
+    }
+    Vec3 e = r.eta_d - eta;
+    rec.t.push_back(t);
+    rec.r_c.push_back(xi_c(2));
+    rec.e_pos.push_back(std::hypot(e(0), e(1)));
+    const Vec3 xi = ph.M * xi_c;
+    const double ct = std::cos(eta(2)), st = std::sin(eta(2));
+    eta += p.dt_s * Vec3(ct * xi(0) - st * xi(1), st * xi(0) + ct * xi(1), xi(2));
+  }
+  return rec;
+}
+
+}  // namespace
+
+TEST_CASE("with 2 mm / 2 mrad pose noise the unicycle law tracks, does not chatter, and does not hunt") {
+  constexpr double kSigmaXy_m = 0.002, kSigmaPsi_rad = 0.002;
+  int side_pairs = 0;
+  for (int cfg = 1; cfg <= 4; ++cfg)
+    for (int ip = 0; ip < 6; ++ip) {
+      const auto pair = kPairs[ip];
+      INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
+      const std::uint64_t seed = 100 * static_cast<std::uint64_t>(cfg) + static_cast<std::uint64_t>(ip);
+      const Model pc = make_model(circle_case(cfg, pair, Guidance::unicycle));
+      const Recorder circle = run_with_pose_noise(pc, kSigmaXy_m, kSigmaPsi_rad, seed);
+      const Recorder los = run_with_pose_noise(make_model(circle_case(cfg, pair, Guidance::automatic)), kSigmaXy_m,
+                                               kSigmaPsi_rad, seed);
+      CHECK(circle.rms_from(25.0) < 3 * kSigmaXy_m);
+      CHECK(circle.rms_from(25.0) < 0.1 * los.rms_from(25.0));
+      // The yaw-rate noise is Kp sigma / |rho|. Where |rho| >= 0.15 m (or the axle is the centre) it stays well
+      // below the body's turn rate on the circle (0.097 rad/s): the sign holds. At |rho| = 0.071 m (side pairs
+      // of configurations 3-4) Kp = 2/s flips it about once a second; Kp = 1/s tracks as well and holds it.
+      const VirtualAxle& ax = pc.phases.back().axle;
+      if (ax.mode == AxleMode::centre_lookahead && std::abs(ax.rho_m) < 0.1) {
+        ++side_pairs;
+        CHECK(circle.sign_changes(25.0) > 20);  // the documented case: if this fails, update docs
+        Scenario slow = circle_case(cfg, pair, Guidance::unicycle);
+        slow.controller.gain = Vec3::Constant(1.0);
+        const Recorder c1 = run_with_pose_noise(make_model(slow), kSigmaXy_m, kSigmaPsi_rad, seed);
+        CHECK(c1.sign_changes(25.0) <= 5);  // of 400 samples
+        CHECK(c1.rms_from(25.0) < 3 * kSigmaXy_m);
+      } else {
+        CHECK(circle.sign_changes(25.0) <= 5);
+      }
+      // Set-point: a capture radius above the noise (10 mm, released at 20 mm) stops the robot for good.
+      Scenario sp = setpoint_case(cfg, pair, Guidance::unicycle);
+      sp.controller.unicycle.capture_radius_m = 0.01;
+      const Recorder setpoint = run_with_pose_noise(make_model(sp), kSigmaXy_m, kSigmaPsi_rad, seed + 50);
+      CHECK(setpoint.e_pos.back() < 0.02);
+      CHECK(setpoint.sign_changes(20.0) <= 2);
+    }
+  CHECK(side_pairs == 4);
+}
+
 TEST_CASE("LOS with los_axis forward turns the achievable axis, and equals body_x where that axis is body x") {
   // Configuration 2, failed front pair: the forward axis is body x, so both options are the same law.
   Scenario s = circle_case(2, {1, 4}, Guidance::line_of_sight);
