@@ -15,6 +15,7 @@ import csv
 import json
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -141,8 +142,15 @@ def read_csv(path):
 AXLE_HEADER = ["axle_mode", "axle_point_x_m", "axle_point_y_m", "forward_axis_deg", "lookahead_condition"]
 
 
+def capture_radius(sweep_dir, run):
+    """controller.unicycle.capture_radius [m] of a case, from its resolved scenario."""
+    with open(os.path.join(case_dir(sweep_dir, run["case"]), "scenario.resolved.yaml")) as f:
+        m = re.search(r"^    capture_radius: (\S+)", f.read(), re.M)
+    return m.group(1)
+
+
 def setpoint_table(sweep_dir, out_path, limit=False):
-    header = ["configuration", "active_pair", "failed_wheels"] + AXLE_HEADER
+    header = ["configuration", "active_pair", "failed_wheels"] + AXLE_HEADER + ["capture_radius_m"]
     for law in ("los", "unicycle"):
         header += [f"{law}_final_error_m", f"{law}_rms_pos_m", f"{law}_converged_at_s",
                    f"{law}_yaw_sign_changes_last_{int(SETPOINT_LAST_S)}s", f"{law}_peak_wheel_speed_rad_s"]
@@ -151,6 +159,7 @@ def setpoint_table(sweep_dir, out_path, limit=False):
     rows = []
     for (cfg, pair), by in sorted(cases(sweep_dir).items(), key=lambda kv: (kv[0][0], PAIRS.index(kv[0][1]))):
         row = [cfg, pair, ";".join(map(str, by["unicycle"]["failed_wheels"]))] + axle_columns(sweep_dir, by["unicycle"])
+        row.append(capture_radius(sweep_dir, by["unicycle"]))
         for law in ("los", "unicycle"):
             r = by[law]
             ts = series(sweep_dir, r["case"])
@@ -308,10 +317,12 @@ def summary_md(out_dir):
     fin = [float(r["unicycle_final_error_m"]) for r in sp]
     los_fin = [float(r["los_final_error_m"]) for r in sp]
     sc = [int(r[f"unicycle_yaw_sign_changes_last_{int(SETPOINT_LAST_S)}s"]) for r in sp]
-    L.append(f"- **Set-point** (3 m, 30 s): final error {f3(min(fin))}-{f3(max(fin))} m with unicycle "
-             f"(LOS {f3(min(los_fin))}-{f3(max(los_fin))} m); {sum(f < SETPOINT_FINAL_MAX_M for f in fin)}/24 "
-             f"below {SETPOINT_FINAL_MAX_M} m (LOS {sum(f < SETPOINT_FINAL_MAX_M for f in los_fin)}/24); at most "
-             f"{max(sc)} yaw-rate sign changes in the last {int(SETPOINT_LAST_S)} s.")
+    los_sc = [int(r[f"los_yaw_sign_changes_last_{int(SETPOINT_LAST_S)}s"]) for r in sp]
+    L.append(f"- **Set-point** (3 m, 30 s): final error {f3(min(fin))}-{f3(max(fin))} m with unicycle, inside its "
+             f"{f3(float(sp[0]['capture_radius_m']) * 1e3)}-mm capture radius (LOS {f3(min(los_fin))}-{f3(max(los_fin))} m); "
+             f"{sum(f < SETPOINT_FINAL_MAX_M for f in fin)}/24 below {SETPOINT_FINAL_MAX_M} m (LOS "
+             f"{sum(f < SETPOINT_FINAL_MAX_M for f in los_fin)}/24). Yaw-rate sign changes in the last "
+             f"{int(SETPOINT_LAST_S)} s: at most {max(sc)} (LOS up to {max(los_sc)}).")
     ratio = [float(r["rms_ratio_unicycle_to_los"]) for r in ci]
     L.append(f"- **Circle** (Table 4 base, faults at 20 s): RMS position error after the onset below LOS's in "
              f"{sum(x < 1 for x in ratio)}/24 cases, <= {CIRCLE_HALF_RATIO} x LOS's in "
@@ -357,6 +368,8 @@ def summary_md(out_dir):
                  f"{r['cells_within_10pct']}/{r['cells']} | {r['cells_within_50pct']}/{r['cells']} | "
                  f"{f3(r['best_typical_factor_paper_grid'])} | {where('paper')} | "
                  f"{f3(r['best_typical_factor_wide_grid'])} | {where('wide')} |")
+    L.append("")
+    L.append("The paper scenarios stay on `body_x`; why: docs/two-fault-control.md, \"Which axis LOS should aim\".")
     return "\n".join(L) + "\n"
 
 
