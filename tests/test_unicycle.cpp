@@ -112,6 +112,24 @@ TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
       }
 }
 
+TEST_CASE("translation_only (constraint r = 0): eq. (12)'s translation with no yaw rate") {
+  VirtualAxle ax;
+  ax.mode = AxleMode::translation_only;
+  ax.c = Vec3(0, 0, 1);
+  const Vec3 Kp(2, 3, 2);
+  const Reference r{Vec3(1.0, -2.0, 0.5), Vec3(0.1, 0.2, 0.0)};
+  const Vec3 eta(0.5, -1.0, 0.3);
+  UnicycleState st;
+  const UnicycleCommand u = unicycle_command(UnicycleGains{}, Kp, ax, Mat43::Zero(), Vec4::Constant(kUnlimited), false,
+                                             false, Circle{}, r, 0.0, eta, std::cos(eta(2)), std::sin(eta(2)), st);
+  const Vec3 w(0.1 + 2 * 0.5, 0.2 + 3 * -1.0, 0.0);
+  const Vec3 expected = J(eta(2)).transpose() * w;
+  CHECK(u.xi_c(2) == 0.0);
+  CHECK(u.xi_c(0) == Approx(expected(0)).epsilon(1e-14));
+  CHECK(u.xi_c(1) == Approx(expected(1)).epsilon(1e-14));
+  CHECK(st.engagements == 1);
+}
+
 TEST_CASE("set-points: all 24 cases end within 0.02 m, with at most two yaw-rate sign changes in the last 10 s") {
   for (int cfg = 1; cfg <= 4; ++cfg)
     for (auto pair : kPairs) {
