@@ -1,4 +1,5 @@
-// Every trajectory's eta_d_dot against a central finite difference of its eta_d.
+// Every trajectory's eta_d_dot against a central finite difference of its eta_d, and its position acceleration
+// against a central finite difference of eta_d_dot.
 #include <catch2/catch.hpp>
 
 #include "ftcsim/core/reference.hpp"
@@ -17,11 +18,14 @@ void check_derivative(const Trajectory& tr, const char* what) {
     fd(2) = wrap_angle(a.eta_d(2) - b.eta_d(2)) / (2 * kStep_s);  // across the +-pi seam
     INFO(what << " at t = " << t);
     CHECK((fd - r.eta_d_dot).cwiseAbs().maxCoeff() <= kFdTol);
+    const Vec2 fd_acc = (a.eta_d_dot.head<2>() - b.eta_d_dot.head<2>()) / (2 * kStep_s);
+    const Vec2 acc = std::visit([t](const auto& x) { return x.accel_m_s2(t); }, tr);
+    CHECK((fd_acc - acc).cwiseAbs().maxCoeff() <= kFdTol);
   }
 }
 }  // namespace
 
-TEST_CASE("eta_d_dot equals the central finite difference of eta_d for every trajectory") {
+TEST_CASE("eta_d_dot and the acceleration equal central finite differences for every trajectory") {
   check_derivative(Setpoint{Vec3(1, 2, 0.3)}, "setpoint");
   for (bool cw : {false, true})
     for (HeadingMode h : {HeadingMode::fixed, HeadingMode::tangent})
