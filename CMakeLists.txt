@@ -42,6 +42,7 @@ add_library(ftcsim_core
   src/core/model.cpp
   src/core/metrics.cpp
   src/core/simulate.cpp
+  src/core/fdi.cpp
   src/core/underactuated.cpp
   src/core/allocation/problem.cpp
   src/core/allocation/cgi.cpp

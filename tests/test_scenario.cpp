@@ -108,7 +108,7 @@ TEST_CASE("bad input names the file and line and key and value and what was expe
              Contains("s.yaml:4:13: faults.0.wheel: no such wheel (got 7;"));
   CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: frontleft}\n"), Contains("faults.0.wheel: no such wheel"));
   CHECK_THAT(error_of(kMinimal + "faults:\n  - {wheel: 2}\n  - {wheel: rear_left}\n"),
-             Contains("s.yaml:5:") && Contains("faults.1.wheel: the same wheel appears twice"));
+             Contains("s.yaml:5:") && Contains("faults.1.onset: events of one wheel must not overlap (got onset 0 s after step at 0 s"));
   CHECK_THAT(error_of("trajectory: {type: setpoint, target: [1, 0, 0]}\nsimulation: {duration: 10, dt: 0.003}\n"),
              Contains("s.yaml:2:") && Contains("simulation.dt: duration / dt must be a whole number of steps"));
   CHECK_THAT(error_of(kMinimal + "robot: {roller_angles_deg: [45, 45, 45, 45]}\n"),

@@ -141,7 +141,83 @@ double forward_axis_angle(const VirtualAxle& ax) {
   return std::atan2(f.y(), f.x());
 }
 
+void validate_sensors(const SensorSpec& sn) {
+  require_nonnegative("sensors.encoders.noise", sn.encoder_noise_rad_s);
+  require_nonnegative("sensors.encoders.ticks_per_revolution", sn.encoder_ticks_per_rev);
+  require_nonnegative("sensors.pose.noise_xy", sn.pose_noise_m);
+  require_nonnegative("sensors.pose.noise_psi", sn.pose_noise_rad);
+}
+
+void validate_fdi(const FdiParams& f) {
+  require_nonnegative("controller.fdi.cusum_drift", f.cusum_drift);
+  require_positive("controller.fdi.cusum_threshold", f.cusum_threshold);
+  require_positive("controller.fdi.forgetting", f.forgetting);
+  if (f.forgetting > 1)
+    throw ScenarioError("controller.fdi.forgetting", "out of range", format_number(f.forgetting), "0 < forgetting <= 1");
+  require_positive("controller.fdi.min_excitation", f.min_excitation_rad_s);
+  require_nonnegative("controller.fdi.hysteresis", f.hysteresis);
+  require_nonnegative("controller.fdi.hold", f.hold_s);
+  require_nonnegative("controller.fdi.dead_health", f.dead_health);
+  if (!(f.dead_health < 1))
+    throw ScenarioError("controller.fdi.dead_health", "out of range", format_number(f.dead_health), "0 <= dead_health < 1");
+}
+
 }  // namespace
+
+WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known) {
+  WheelHealth h;
+  for (std::size_t i = 0; i < p.events.size(); ++i) {
+    const FaultEvent& e = p.events[i];
+    if (e.spec.wheel == w && k >= (known ? e.k_known : e.k_on)) h.event = static_cast<int>(i);
+  }
+  if (h.event < 0) return h;
+  const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
+  const double t = static_cast<double>(k) * p.dt_s;
+  const double t0 = known ? e.known_onset_s : e.spec.onset_s;
+  switch (e.spec.kind) {
+    case FaultKind::step: h.lambda = e.spec.health; break;
+    case FaultKind::ramp: {
+      const double frac = std::clamp((t - t0) / e.spec.duration_s, 0.0, 1.0);
+      h.lambda = frac >= 1.0 ? e.spec.health : e.prev_level + (e.spec.health - e.prev_level) * frac;
+      break;
+    }
+    case FaultKind::intermittent: {
+      const double x = std::max(0.0, (t - t0) / e.spec.period_s);
+      const double phase = x - std::floor(x + limits::kOnsetSlack_steps);  // a whole period counts as its start
+      h.lambda = phase < e.spec.duty - limits::kOnsetSlack_steps ? e.spec.health : e.prev_level;
+      break;
+    }
+    case FaultKind::stuck:
+      h.lambda = 0.0;
+      h.stuck = true;
+      h.stuck_speed_rad_s = e.spec.stuck_speed_rad_s;
+      break;
+  }
+  return h;
+}
+
+Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known) {
+  const Mat34& B = p.kin.B;
+  const bool knows = knows_health(p.allocation.method);
+  Phase ph;
+  ph.lambda = lambda;
+  ph.lambda_known = knows ? lambda_known : Vec4::Ones();
+  ph.alloc = make_allocation_problem(p.allocation, B, ph.lambda_known, p.actuators.max_speed_rad_s);
+  ph.allocation_rank = knows ? matrix_rank(Mat34(B * ph.lambda_known.asDiagonal())) : 3;
+  const Mat34 BH = B * lambda.asDiagonal();
+  ph.M = BH * ph.alloc.A;
+  ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
+  ph.effective_rank = matrix_rank(ph.M);
+  if (knows && ph.allocation_rank == 2) ph.axle = virtual_axle(Mat34(B * ph.lambda_known.asDiagonal()), p.half_diagonal_m);
+  switch (p.guidance) {
+    case Guidance::none: ph.line_of_sight = false; break;
+    case Guidance::line_of_sight: ph.line_of_sight = true; break;
+    case Guidance::automatic: ph.line_of_sight = knows && ph.allocation_rank < 3; break;
+    case Guidance::unicycle: ph.unicycle = ph.axle.mode != AxleMode::full; break;
+  }
+  if (ph.line_of_sight && p.los_axis == LosAxis::forward) ph.los_axis_rad = forward_axis_angle(ph.axle);
+  return ph;
+}
 
 Model make_model(const Scenario& s) {
   Model p;
@@ -240,28 +316,107 @@ Model make_model(const Scenario& s) {
     p.eta0 = reference_at(p.trajectory, 0.0).eta_d;
   }
 
-  // Faults.
-  bool seen[kWheels] = {false, false, false, false};
-  std::vector<std::int64_t> bounds{0};
+  // Health: the mode, the sensors and the FDI.
+  p.guidance = c.guidance;
+  p.los_axis = c.los_axis;
+  p.half_diagonal_m = std::hypot(g.L_m, g.d_m);
+  p.health_mode = c.health;
+  if (!c.health_given && c.detection_delay_s > 0) p.health_mode = HealthMode::delayed;  // the old form
+  if (c.health_given && c.health != HealthMode::delayed && c.detection_delay_s > 0)
+    throw ScenarioError("controller.detection_delay", "a detection delay applies to health delayed only",
+                        std::string("health ") + to_string(c.health), "health: delayed, or no detection_delay key");
+  if (c.fdi_given && c.health != HealthMode::estimated)
+    throw ScenarioError("controller.fdi", "fdi settings given, but the health is not estimated",
+                        std::string("health ") + to_string(p.health_mode), "health: estimated, or no fdi key");
+  validate_sensors(s.sensors);
+  validate_fdi(c.fdi);
+  p.sensors = s.sensors;
+  p.fdi = c.fdi;
+  p.seed = sim.seed;
+  p.encoder_sigma_rad_s = s.sensors.present ? encoder_sigma(s.sensors, p.dt_s) : 0.0;
+  if (p.health_mode == HealthMode::estimated && !(p.encoder_sigma_rad_s > 0))
+    throw ScenarioError("controller.health", "estimated health needs wheel encoders with noise or ticks",
+                        s.sensors.present ? "sensors.encoders with noise 0 and no ticks" : "no sensors section",
+                        "a sensors section (encoder noise defaults to " +
+                            format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)");
+  if (p.health_mode != HealthMode::true_health && !knows_health(c.allocation))
+    p.warnings.push_back({"controller.health", std::string("allocation pinv does not use the known health; health ") +
+                                                   to_string(p.health_mode) + " changes nothing but the outputs"});
+  if (s.sensors.present && !sim.seed_given && (s.sensors.encoder_noise_rad_s > 0 || s.sensors.pose_noise_m > 0 ||
+                                               s.sensors.pose_noise_rad > 0))
+    p.warnings.push_back({"simulation.seed", "noisy sensors without a seed: seed 0 is used"});
+
+  // Fault events.
+  int last_of[kWheels] = {-1, -1, -1, -1};
+  bool dynamic = p.health_mode == HealthMode::estimated || s.sensors.present;
   for (std::size_t f = 0; f < s.faults.size(); ++f) {
     const FaultSpec& fs = s.faults[f];
     const std::string key = "faults." + std::to_string(f);
     if (fs.wheel < 0 || fs.wheel >= kWheels)
       throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
                           "1..4 or front_left, rear_left, rear_right, front_right");
-    if (seen[fs.wheel])
-      throw ScenarioError(key + ".wheel", "the same wheel appears twice in faults",
-                          std::string(kWheelNames[fs.wheel]), "each wheel at most once");
-    seen[fs.wheel] = true;
-    require_finite(key + ".health", fs.health);
-    if (fs.health < 0 || fs.health > 1)
-      throw ScenarioError(key + ".health", "health out of range", format_number(fs.health), "0 <= health <= 1");
+    FaultEvent e;
+    e.spec = fs;
+    if (fs.kind != FaultKind::stuck) {
+      require_finite(key + ".health", fs.health);
+      if (fs.health < 0 || fs.health > 1)
+        throw ScenarioError(key + ".health", "health out of range", format_number(fs.health), "0 <= health <= 1");
+    }
+    switch (fs.kind) {
+      case FaultKind::step: break;
+      case FaultKind::ramp: require_positive(key + ".duration", fs.duration_s); break;
+      case FaultKind::intermittent:
+        require_positive(key + ".period", fs.period_s);
+        require_finite(key + ".duty", fs.duty);
+        if (!(fs.duty > 0 && fs.duty < 1))
+          throw ScenarioError(key + ".duty", "duty out of range", format_number(fs.duty), "0 < duty < 1");
+        break;
+      case FaultKind::stuck: require_finite(key + ".speed", fs.stuck_speed_rad_s); break;
+    }
+    dynamic = dynamic || fs.kind != FaultKind::step;
     require_nonnegative(key + ".onset", fs.onset_s);
     if (fs.onset_s > sim.duration_s)
       p.warnings.push_back({key + ".onset", "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
                                                 format_number(sim.duration_s) + " s); this fault never acts"});
-    bounds.push_back(first_sample_at_or_after(fs.onset_s, p.dt_s));
-    bounds.push_back(first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s));
+    if (fs.detection_delay_s) {
+      if (p.health_mode != HealthMode::delayed)
+        throw ScenarioError(key + ".detection_delay", "a detection delay applies to health delayed only",
+                            std::string("health ") + to_string(p.health_mode),
+                            "controller.health: delayed, or no detection_delay key");
+      require_nonnegative(key + ".detection_delay", *fs.detection_delay_s);
+    }
+    const double delay =
+        p.health_mode == HealthMode::delayed ? fs.detection_delay_s.value_or(c.detection_delay_s) : 0.0;
+    e.k_on = first_sample_at_or_after(fs.onset_s, p.dt_s);
+    e.known_onset_s = fs.onset_s + delay;
+    e.k_known = first_sample_at_or_after(e.known_onset_s, p.dt_s);
+    e.k_check = first_sample_at_or_after(fs.onset_s + limits::kFdiEstimateCheck_s, p.dt_s);
+    if (const int prev = last_of[fs.wheel]; prev >= 0) {
+      const FaultEvent& q = p.events[static_cast<std::size_t>(prev)];
+      const double busy_until = q.spec.onset_s + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
+      if (!(e.k_on > q.k_on) || fs.onset_s < busy_until)
+        throw ScenarioError(key + ".onset", "events of one wheel must not overlap",
+                            "onset " + format_number(fs.onset_s) + " s after " + to_string(q.spec.kind) +
+                                " at " + format_number(q.spec.onset_s) + " s",
+                            std::string(q.spec.kind == FaultKind::ramp ? "onset >= " : "onset > ") +
+                                format_number(busy_until) + " s (each wheel's events in time order)");
+      if (!(e.k_known > q.k_known))
+        throw ScenarioError(key + ".detection_delay", "the detection delays reorder this wheel's events",
+                            "known at " + format_number(e.known_onset_s) + " s, the previous event at " +
+                                format_number(q.known_onset_s) + " s",
+                            "each event known after the previous one");
+      e.prev_level = q.level();
+    }
+    last_of[fs.wheel] = static_cast<int>(p.events.size());
+    p.events.push_back(e);
+  }
+  p.dynamic_health = dynamic;
+
+  std::vector<std::int64_t> bounds{0};
+  for (const FaultEvent& e : p.events) {
+    bounds.push_back(e.k_on);
+    bounds.push_back(e.k_known);
+    if (e.spec.kind == FaultKind::ramp) bounds.push_back(first_sample_at_or_after(e.spec.onset_s + e.spec.duration_s, p.dt_s));
   }
   std::sort(bounds.begin(), bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
@@ -269,43 +424,38 @@ Model make_model(const Scenario& s) {
   const Mat34& B = p.kin.B;
   for (std::int64_t k : bounds) {
     if (k > p.steps) break;
-    Phase ph;
-    ph.k_begin = k;
-    ph.t_begin_s = static_cast<double>(k) * p.dt_s;
-    for (std::size_t f = 0; f < s.faults.size(); ++f) {
-      const FaultSpec& fs = s.faults[f];
-      if (k >= first_sample_at_or_after(fs.onset_s, p.dt_s)) ph.lambda(fs.wheel) = fs.health;
-      if (knows_health(c.allocation) && k >= first_sample_at_or_after(fs.onset_s + c.detection_delay_s, p.dt_s))
-        ph.lambda_known(fs.wheel) = fs.health;
+    // The worst the wheels can be from k on: an intermittent fault at the lower of its two levels, a stuck wheel
+    // as a dead one.
+    Vec4 lambda, known = Vec4::Ones();
+    Vec4 worst;
+    for (int w = 0; w < kWheels; ++w) {
+      const WheelHealth h = wheel_health(p, w, k, false);
+      lambda(w) = h.lambda;
+      worst(w) = h.lambda;
+      if (h.event >= 0 && p.events[static_cast<std::size_t>(h.event)].spec.kind == FaultKind::intermittent) {
+        const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
+        worst(w) = std::min(e.spec.health, e.prev_level);
+      }
+      if (knows_health(c.allocation) && p.health_mode != HealthMode::estimated)
+        known(w) = wheel_health(p, w, k, true).lambda;
     }
+    const double t_k = static_cast<double>(k) * p.dt_s;
     int dead = 0;
-    for (int i = 0; i < kWheels; ++i) dead += ph.lambda(i) == 0.0;
+    for (int i = 0; i < kWheels; ++i) dead += worst(i) == 0.0;
     if (dead > 2)
-      throw ScenarioError("faults", "fewer than two working wheels from t = " + format_number(ph.t_begin_s) + " s",
-                          std::to_string(dead) + " wheels with health 0",
+      throw ScenarioError("faults", "fewer than two working wheels from t = " + format_number(t_k) + " s",
+                          std::to_string(dead) + " wheels with health 0 (or stuck)",
                           "at most two failed wheels (three faults are outside the model's scope)");
-    const Mat34 BH = B * ph.lambda.asDiagonal();
-    if (matrix_rank(BH) < 2)
-      throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " +
-                                        format_number(ph.t_begin_s) + " s", "rank(B H) < 2", "rank(B H) >= 2");
-    ph.alloc = make_allocation_problem(p.allocation, B, ph.lambda_known, p.actuators.max_speed_rad_s);
-    ph.allocation_rank = knows_health(c.allocation) ? matrix_rank(Mat34(B * ph.lambda_known.asDiagonal())) : 3;
-    ph.M = BH * ph.alloc.A;
-    ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
-    ph.effective_rank = matrix_rank(ph.M);
-    if (knows_health(c.allocation) && ph.allocation_rank == 2)
-      ph.axle = virtual_axle(Mat34(B * ph.lambda_known.asDiagonal()), std::hypot(g.L_m, g.d_m));
-    switch (c.guidance) {
-      case Guidance::none: ph.line_of_sight = false; break;
-      case Guidance::line_of_sight: ph.line_of_sight = true; break;
-      case Guidance::automatic: ph.line_of_sight = knows_health(c.allocation) && ph.allocation_rank < 3; break;
-      case Guidance::unicycle: ph.unicycle = ph.axle.mode != AxleMode::full; break;
-    }
-    if (ph.line_of_sight && c.los_axis == LosAxis::forward) ph.los_axis_rad = forward_axis_angle(ph.axle);
-    p.fast_path = p.fast_path && !ph.unicycle;
+    if (matrix_rank(Mat34(B * worst.asDiagonal())) < 2)
+      throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
+                          "rank(B H) < 2", "rank(B H) >= 2");
+    Phase ph = make_phase(p, lambda, known);
+    ph.k_begin = k;
+    ph.t_begin_s = t_k;
+    p.fast_path = p.fast_path && !ph.unicycle && !dynamic;
     p.phases.push_back(ph);
   }
-  if (c.guidance == Guidance::unicycle && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
+  if (c.guidance == Guidance::unicycle && p.health_mode != HealthMode::estimated && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
     p.warnings.push_back({"controller.guidance", !knows_health(c.allocation)
                                                      ? "unicycle never engages with allocation pinv (it does not know "
                                                        "the health); eq. (12) runs throughout"

@@ -254,6 +254,20 @@ long long read_integer(const Document& doc, const YAML::Node& n, const std::stri
   return static_cast<long long>(v);
 }
 
+std::uint64_t read_seed(const Document& doc, const YAML::Node& n, const std::string& key) {
+  constexpr const char* kExpected = "an unsigned 64-bit integer, 0 .. 18446744073709551615";
+  if (!n.IsDefined() || n.IsNull()) doc.fail(key, n, "missing value", "nothing", kExpected);
+  if (!n.IsScalar()) doc.fail(key, n, "wrong type", describe(n), kExpected);
+  if (n.Tag() == "!") doc.fail(key, n, "wrong type: a quoted string", describe(n), kExpected);
+  const std::string& v = n.Scalar();
+  std::uint64_t out = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), out, 10);
+  if (r.ec == std::errc::result_out_of_range) doc.fail(key, n, "seed out of range", v, kExpected);
+  if (v.empty() || r.ec != std::errc{} || r.ptr != v.data() + v.size() || !std::isdigit(static_cast<unsigned char>(v[0])))
+    doc.fail(key, n, "not an unsigned integer", "'" + v + "'", kExpected);
+  return out;
+}
+
 namespace {
 // Position of the first byte that is not part of valid UTF-8, or npos.
 std::size_t invalid_utf8_at(const std::string& s) {
@@ -280,7 +294,8 @@ std::string read_string(const Document& doc, const YAML::Node& n, const std::str
 
 Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::string& pre) {
   Scenario s;
-  Fields top(doc, root, pre, {"name", "robot", "faults", "controller", "trajectory", "initial_pose", "simulation"});
+  Fields top(doc, root, pre,
+             {"name", "robot", "faults", "controller", "trajectory", "initial_pose", "sensors", "simulation"});
   if (top.has("name")) s.name = read_string(doc, top.get("name"), top.key("name"));
 
   if (top.has("robot")) {
@@ -324,7 +339,8 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     if (!fl.IsSequence()) doc.fail(k, fl, "wrong type", describe(fl), "a list of {wheel, health, onset}");
     for (std::size_t i = 0; i < fl.size(); ++i) {
       const std::string ki = k + "." + std::to_string(i);
-      Fields f(doc, fl[i], ki, {"wheel", "health", "onset"});
+      Fields f(doc, fl[i], ki,
+               {"wheel", "type", "health", "onset", "duration", "period", "duty", "speed", "detection_delay"});
       f.require("wheel", "wheel: 1..4 or front_left | rear_left | rear_right | front_right");
       const YAML::Node w = f.get("wheel");
       const std::string wtext = read_string(doc, w, f.key("wheel"));
@@ -333,16 +349,47 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
         doc.fail(f.key("wheel"), w, "no such wheel", describe(w), "1..4 or front_left, rear_left, rear_right, front_right");
       FaultSpec fs;
       fs.wheel = *idx;
+      if (f.has("type"))
+        fs.kind = read_choice<FaultKind>(doc, f.get("type"), f.key("type"),
+                                         {{"step", FaultKind::step},
+                                          {"ramp", FaultKind::ramp},
+                                          {"intermittent", FaultKind::intermittent},
+                                          {"stuck", FaultKind::stuck}});
+      // Each key belongs to some types only; a key another type needs is a mistake, not a no-op.
+      auto only_with = [&](const char* key, std::initializer_list<FaultKind> kinds, const char* expected) {
+        if (!f.has(key)) return;
+        for (FaultKind k : kinds)
+          if (k == fs.kind) return;
+        doc.fail(f.key(key), f.get(key), std::string("'") + key + "' does not apply to a " + to_string(fs.kind) + " fault",
+                 describe(f.get(key)), expected);
+      };
+      only_with("health", {FaultKind::step, FaultKind::ramp, FaultKind::intermittent},
+                "no health with type stuck (the wheel delivers speed)");
+      only_with("duration", {FaultKind::ramp}, "duration with type ramp only");
+      only_with("period", {FaultKind::intermittent}, "period with type intermittent only");
+      only_with("duty", {FaultKind::intermittent}, "duty with type intermittent only");
+      only_with("speed", {FaultKind::stuck}, "speed with type stuck only");
+      if (fs.kind == FaultKind::ramp) f.require("duration", "duration [s] > 0 of the ramp");
+      if (fs.kind == FaultKind::intermittent) {
+        f.require("period", "period [s] > 0");
+        f.require("duty", "duty: the fraction of each period the fault is on, 0 < duty < 1");
+      }
+      if (fs.kind == FaultKind::stuck) f.require("speed", "speed [rad/s] the stuck wheel delivers");
       fs.health = f.number("health", 0.0);
       fs.onset_s = f.number("onset", 0.0);
+      fs.duration_s = f.number("duration", 0.0);
+      fs.period_s = f.number("period", 0.0);
+      fs.duty = f.number("duty", 0.0);
+      fs.stuck_speed_rad_s = f.number("speed", 0.0);
+      if (f.has("detection_delay")) fs.detection_delay_s = f.number("detection_delay", 0.0);
       s.faults.push_back(fs);
     }
   }
 
   if (top.has("controller")) {
     Fields f(doc, top.get("controller"), top.key("controller"),
-             {"allocation", "desaturation", "wls", "gain", "guidance", "los_axis", "unicycle", "detection_delay",
-              "lookahead"});
+             {"allocation", "desaturation", "wls", "gain", "guidance", "los_axis", "unicycle", "health",
+              "detection_delay", "fdi", "lookahead"});
     ControllerSpec& c = s.controller;
     if (f.has("allocation"))
       c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
@@ -403,6 +450,26 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       g.polar_h = u.number("polar_h", g.polar_h);
       g.capture_radius_m = u.number("capture_radius", g.capture_radius_m);
     }
+    if (f.has("health")) {
+      c.health_given = true;
+      c.health = read_choice<HealthMode>(doc, f.get("health"), f.key("health"),
+                                         {{"true", HealthMode::true_health},
+                                          {"delayed", HealthMode::delayed},
+                                          {"estimated", HealthMode::estimated}});
+    }
+    if (f.has("fdi")) {
+      c.fdi_given = true;
+      Fields d(doc, f.get("fdi"), f.key("fdi"),
+               {"cusum_drift", "cusum_threshold", "forgetting", "min_excitation", "hysteresis", "hold", "dead_health"});
+      FdiParams& q = c.fdi;
+      q.cusum_drift = d.number("cusum_drift", q.cusum_drift);
+      q.cusum_threshold = d.number("cusum_threshold", q.cusum_threshold);
+      q.forgetting = d.number("forgetting", q.forgetting);
+      q.min_excitation_rad_s = d.number("min_excitation", q.min_excitation_rad_s);
+      q.hysteresis = d.number("hysteresis", q.hysteresis);
+      q.hold_s = d.number("hold", q.hold_s);
+      q.dead_health = d.number("dead_health", q.dead_health);
+    }
     c.detection_delay_s = f.number("detection_delay", 0.0);
     c.lookahead_s = f.number("lookahead", 0.0);
   }
@@ -412,16 +479,49 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
   if (top.has("initial_pose"))
     s.initial_pose = read_vec3(doc, top.get("initial_pose"), top.key("initial_pose"), "[x m, y m, psi rad]");
 
+  if (top.node().IsMap() && top.get("sensors").IsDefined()) {
+    const YAML::Node sn = top.get("sensors");
+    if (sn.IsNull())
+      doc.fail(top.key("sensors"), sn, "empty sensors section", "nothing",
+               "a mapping; sensors: {} for the default encoders (noise " +
+                   format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)");
+    SensorSpec& d = s.sensors;
+    d.present = true;
+    {
+      Fields f(doc, sn, top.key("sensors"), {"encoders", "pose"});
+      if (f.has("encoders")) {
+        Fields e(doc, f.get("encoders"), f.key("encoders"), {"noise", "ticks_per_revolution"});
+        d.encoder_noise_rad_s = e.number("noise", d.encoder_noise_rad_s);
+        if (e.has("ticks_per_revolution")) {
+          const long long t = read_integer(doc, e.get("ticks_per_revolution"), e.key("ticks_per_revolution"));
+          if (t < 1)
+            doc.fail(e.key("ticks_per_revolution"), e.get("ticks_per_revolution"), "must be positive",
+                     describe(e.get("ticks_per_revolution")), "an integer >= 1, or no key for no quantisation");
+          d.encoder_ticks_per_rev = static_cast<double>(t);
+        }
+      }
+      if (f.has("pose")) {
+        Fields q(doc, f.get("pose"), f.key("pose"), {"noise_xy", "noise_psi"});
+        d.pose_noise_m = q.number("noise_xy", d.pose_noise_m);
+        d.pose_noise_rad = q.number("noise_psi", d.pose_noise_rad);
+      }
+    }
+  }
+
   if (!top.has("simulation"))
     doc.fail(top.key("simulation"), root, "missing required section 'simulation'", "", "simulation: {duration: ...}");
   {
-    Fields f(doc, top.get("simulation"), top.key("simulation"), {"dt", "duration", "integrator", "steady_window"});
+    Fields f(doc, top.get("simulation"), top.key("simulation"), {"dt", "duration", "integrator", "seed", "steady_window"});
     SimulationSpec& sim = s.simulation;
     sim.dt_s = f.number("dt", sim.dt_s);
     sim.duration_s = f.required_number("duration", "duration [s] > 0");
     if (f.has("integrator"))
       sim.integrator = read_choice<Integrator>(doc, f.get("integrator"), f.key("integrator"),
                                                {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
+    if (f.has("seed")) {
+      sim.seed = read_seed(doc, f.get("seed"), f.key("seed"));
+      sim.seed_given = true;
+    }
     if (f.has("steady_window")) sim.steady_window_s = f.number("steady_window", 0.0);
   }
   return s;

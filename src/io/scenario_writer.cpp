@@ -47,9 +47,21 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
     line("faults: []");
   } else {
     line("faults:");
-    for (const auto& f : s.faults)
-      line(fmt::format("  - {{wheel: {}, health: {}, onset: {}}}  # wheel {}, onset [s]", kWheelNames[f.wheel],
-                       num(f.health), num(f.onset_s), f.wheel + 1));
+    for (const auto& f : s.faults) {
+      std::string item = fmt::format("  - {{wheel: {}", kWheelNames[f.wheel]);
+      if (f.kind != FaultKind::step) item += std::string(", type: ") + to_string(f.kind);
+      if (f.kind != FaultKind::stuck) item += ", health: " + num(f.health);
+      item += ", onset: " + num(f.onset_s);
+      if (f.kind == FaultKind::ramp) item += ", duration: " + num(f.duration_s);
+      if (f.kind == FaultKind::intermittent) item += ", period: " + num(f.period_s) + ", duty: " + num(f.duty);
+      if (f.kind == FaultKind::stuck) item += ", speed: " + num(f.stuck_speed_rad_s);
+      if (f.detection_delay_s) item += ", detection_delay: " + num(*f.detection_delay_s);
+      std::string units = "onset [s]";
+      if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) units += ", duration/period [s]";
+      if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
+      if (f.detection_delay_s) units += ", detection_delay [s]";
+      line(item + fmt::format("}}  # wheel {}, {}", f.wheel + 1, units));
+    }
   }
   const ControllerSpec& c = s.controller;
   line("controller:");
@@ -76,7 +88,19 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
     line("    polar_h: " + num(g.polar_h) + "  # [-]");
     line("    capture_radius: " + num(g.capture_radius_m) + "  # [m]");
   }
-  line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
+  line(std::string("  health: ") + to_string(p.health_mode) + "  # the health the controller knows");
+  if (p.health_mode == HealthMode::delayed) line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
+  if (p.health_mode == HealthMode::estimated) {
+    const FdiParams& d = c.fdi;
+    line("  fdi:");
+    line("    cusum_drift: " + num(d.cusum_drift) + "  # kappa [residual sigmas]");
+    line("    cusum_threshold: " + num(d.cusum_threshold) + "  # h [residual sigmas]");
+    line("    forgetting: " + num(d.forgetting) + "  # mu, per sample");
+    line("    min_excitation: " + num(d.min_excitation_rad_s) + "  # [rad/s]");
+    line("    hysteresis: " + num(d.hysteresis) + "  # [-]");
+    line("    hold: " + num(d.hold_s) + "  # [s]");
+    line("    dead_health: " + num(d.dead_health) + "  # [-]");
+  }
   line("  lookahead: " + num(c.lookahead_s) + "  # [s]");
   line("trajectory:");
   std::visit(
@@ -112,10 +136,19 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
       },
       s.trajectory);
   line("initial_pose: " + vec(p.eta0.data(), 3) + "  # [x m, y m, psi rad]");
+  if (s.sensors.present) {
+    const SensorSpec& d = s.sensors;
+    line("sensors:");
+    line("  encoders: {noise: " + num(d.encoder_noise_rad_s) +
+         (d.encoder_ticks_per_rev > 0 ? ", ticks_per_revolution: " + num(d.encoder_ticks_per_rev) : std::string()) +
+         "}  # sigma_enc [rad/s]");
+    line("  pose: {noise_xy: " + num(d.pose_noise_m) + ", noise_psi: " + num(d.pose_noise_rad) + "}  # [m], [rad]");
+  }
   line("simulation:");
   line("  dt: " + num(s.simulation.dt_s) + "  # [s]");
   line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(p.steps) + " steps");
   line(std::string("  integrator: ") + to_string(s.simulation.integrator));
+  if (s.sensors.present) line("  seed: " + std::to_string(s.simulation.seed) + "  # every random stream derives from it");
   line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }

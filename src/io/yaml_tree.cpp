@@ -319,13 +319,15 @@ std::string Document::where(const std::string& key) const {
   std::string reached;
   if (!key.empty()) {
     for (const auto& part : split_key(key)) {
-      YAML::Node next;
-      if (cur.IsMap()) {
-        const YAML::Node& ccur = cur;
-        next = ccur[part];
-      } else if (cur.IsSequence() && is_index(part) && std::stoul(part) < cur.size()) {
-        next = cur[std::stoul(part)];
-      }
+      // A missing key yields an invalid node, which may be copied but not assigned from.
+      const YAML::Node next = [&]() -> YAML::Node {
+        if (cur.IsMap()) {
+          const YAML::Node& ccur = cur;
+          return ccur[part];
+        }
+        if (cur.IsSequence() && is_index(part) && std::stoul(part) < cur.size()) return cur[std::stoul(part)];
+        return YAML::Node(YAML::NodeType::Undefined);
+      }();
       if (!next.IsDefined()) break;
       best.reset(next);
       cur.reset(next);

@@ -68,4 +68,28 @@ inline constexpr double kSameConstraintTol = 1e-9;
 // Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].
 inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
 
+// --- sensors and fault detection (docs/fdi.md) ---
+// sigma_enc of a sensors section that does not give one [rad/s].
+inline constexpr double kDefaultEncoderNoise_rad_s = 0.05;
+// CUSUM drift kappa and threshold h, in residual standard deviations: h = 7 gives a one-sided in-control run
+// length of about 2e13 samples (Siegmund's approximation), i.e. no false alarm in 10^4 hours per wheel at 1 ms.
+inline constexpr double kFdiDefaultDrift = 2.0;
+inline constexpr double kFdiDefaultThreshold = 7.0;
+// RLS forgetting factor per sample: a memory of dt / (1 - mu) = 1 s at dt = 1 ms.
+inline constexpr double kFdiDefaultForgetting = 0.999;
+// The RLS updates only while |m_i| >= this: slower wheels carry little information about lambda [rad/s].
+inline constexpr double kFdiDefaultMinExcitation_rad_s = 0.5;
+// Hhat_i follows lambda_hat_i when they differ by more than this, at most once per hold (PX4's failure
+// detector holds 100 ms).
+inline constexpr double kFdiDefaultHysteresis = 0.01;
+inline constexpr double kFdiDefaultHold_s = 0.1;
+// An estimate below this counts as a dead wheel (Hhat_i = 0), so the allocator drops it cleanly.
+inline constexpr double kFdiDefaultDeadHealth = 0.05;
+// RLS covariance before any information [1/(rad/s)^2].
+inline constexpr double kFdiInitialCovariance = 1e6;
+// Alarms kept with their times in a run's output (the count is always complete).
+inline constexpr std::size_t kFdiMaxStoredAlarms = 1000;
+// lambda_hat is compared with lambda this long after each onset [s].
+inline constexpr double kFdiEstimateCheck_s = 1.0;
+
 }  // namespace ftcsim::limits

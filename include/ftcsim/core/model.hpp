@@ -31,6 +31,25 @@ struct Phase {
   VirtualAxle axle;                 // constraint and virtual axle of B Hhat (mode full when rank 3)
 };
 
+// One validated fault event with its sample indices.
+struct FaultEvent {
+  FaultSpec spec;
+  std::int64_t k_on{0};     // first sample at which the event acts
+  std::int64_t k_known{0};  // health delayed: first sample at which the controller knows it (k_on otherwise)
+  std::int64_t k_check{0};  // first sample kFdiEstimateCheck_s after the onset: lambda_hat is recorded there
+  double known_onset_s{0};  // onset + delay (health delayed), else onset [s]
+  double prev_level{1.0};   // the wheel's level before the event (1 for its first)
+  double level() const { return spec.kind == FaultKind::stuck ? prev_level : spec.health; }
+};
+
+// A wheel's true (or known) state at one sample.
+struct WheelHealth {
+  double lambda{1.0};  // health; 0 for a stuck wheel
+  bool stuck{false};
+  double stuck_speed_rad_s{0.0};
+  int event{-1};  // index into Model::events of the event in effect, or -1
+};
+
 // A problem that does not stop the run, e.g. an onset after the end.
 struct Warning {
   std::string key;
@@ -54,9 +73,27 @@ struct Model {
   // Ideal actuators and no unicycle phase: every method is a fixed linear map per phase, and the precomputed
   // loop runs.
   bool fast_path{true};
-  std::vector<Phase> phases;  // sorted by k_begin, phases[0].k_begin == 0
+  std::vector<Phase> phases;  // sorted by k_begin, phases[0].k_begin == 0 (unused when dynamic_health)
+  // The health stage of the general loop: with ramp, intermittent or stuck events, estimated health or
+  // sensors, H and Hhat are evaluated at every sample and the allocation is rebuilt when Hhat changes.
+  bool dynamic_health{false};
+  std::vector<FaultEvent> events;  // every wheel's events in time order (wheel by wheel)
+  HealthMode health_mode{HealthMode::true_health};
+  FdiParams fdi;
+  SensorSpec sensors;
+  double encoder_sigma_rad_s{0.0};  // residual normalisation of the FDI (sensors.hpp, encoder_sigma)
+  std::uint64_t seed{0};
+  Guidance guidance{Guidance::automatic};
+  LosAxis los_axis{LosAxis::body_x};
+  double half_diagonal_m{0.0};  // sqrt(L^2 + d^2)
   std::vector<Warning> warnings;
 };
+
+// Wheel w at sample k: the true state, or (known) the state the controller knows with health true or delayed.
+WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known);
+
+// The allocation, guidance and axle of a phase in which the controller knows lambda_known.
+Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known);
 
 // Validates the scenario (throws ScenarioError naming the key) and builds the model.
 Model make_model(const Scenario& s);

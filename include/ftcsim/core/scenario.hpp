@@ -1,16 +1,19 @@
 // A scenario as plain data: what the YAML file says, with every default explicit.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/fdi.hpp"
 #include "ftcsim/core/guidance.hpp"
 #include "ftcsim/core/integrator.hpp"
 #include "ftcsim/core/kinematics.hpp"
 #include "ftcsim/core/reference.hpp"
+#include "ftcsim/core/sensors.hpp"
 #include "ftcsim/core/types.hpp"
 #include "ftcsim/core/unicycle.hpp"
 
@@ -34,11 +37,30 @@ struct RobotSpec {
   PerWheel motor_time_constant_s{Vec4::Zero()};                        // tau; 0: no lag
 };
 
+// How a fault event changes its wheel (docs/fdi.md, "Fault profiles").
+enum class FaultKind { step, ramp, intermittent, stuck };
+inline constexpr const char* to_string(FaultKind k) {
+  return k == FaultKind::step ? "step" : k == FaultKind::ramp ? "ramp" : k == FaultKind::intermittent ? "intermittent" : "stuck";
+}
+
+// One fault event. A wheel may have several, in time order; each acts until the wheel's next event.
 struct FaultSpec {
   int wheel{0};         // 0-based wheel index
-  double health{0.0};   // lambda in [0, 1]; 0 = dead
-  double onset_s{0.0};  // lambda applies from the first sample t_k >= onset
+  double health{0.0};   // lambda in [0, 1]; 0 = dead (not used by stuck)
+  double onset_s{0.0};  // the event starts at the first sample t_k >= onset
+  FaultKind kind{FaultKind::step};
+  double duration_s{0.0};  // ramp: lambda moves linearly from the previous level to health over this [s]
+  double period_s{0.0};    // intermittent: the fault is on for duty * period at the start of every period [s]
+  double duty{0.0};        // intermittent: fraction on, in (0, 1)
+  double stuck_speed_rad_s{0.0};  // stuck: the wheel delivers this speed whatever it is commanded [rad/s]
+  std::optional<double> detection_delay_s;  // health delayed: this event's delay (default controller.detection_delay)
 };
+
+// The health the controller knows (controller.health).
+enum class HealthMode { true_health, delayed, estimated };
+inline constexpr const char* to_string(HealthMode m) {
+  return m == HealthMode::true_health ? "true" : m == HealthMode::delayed ? "delayed" : "estimated";
+}
 
 struct ControllerSpec {
   Allocation allocation{Allocation::weighted_pinv};
@@ -52,7 +74,11 @@ struct ControllerSpec {
   bool los_axis_given{false};
   UnicycleGains unicycle;
   bool unicycle_given{false};  // the scenario has a unicycle section (only valid with guidance unicycle)
-  double detection_delay_s{0.0};
+  HealthMode health{HealthMode::true_health};
+  bool health_given{false};
+  double detection_delay_s{0.0};  // health delayed: the default delay of every fault event [s]
+  FdiParams fdi;
+  bool fdi_given{false};  // the scenario has an fdi section (only valid with health estimated)
   double lookahead_s{0.0};  // LOS aims at the reference point at t + lookahead
 };
 
@@ -60,6 +86,8 @@ struct SimulationSpec {
   double dt_s{0.001};
   double duration_s{0.0};
   Integrator integrator{Integrator::euler};
+  std::uint64_t seed{0};  // every random stream derives from it (docs/fdi.md)
+  bool seed_given{false};
   std::optional<double> steady_window_s;  // default: kDefaultSteadyWindowFraction of the duration
   double steady_window_or_default() const {
     return steady_window_s.value_or(limits::kDefaultSteadyWindowFraction * duration_s);
@@ -73,6 +101,7 @@ struct Scenario {
   ControllerSpec controller;
   Trajectory trajectory{Setpoint{}};
   std::optional<Vec3> initial_pose;  // default: reference pose at t = 0
+  SensorSpec sensors;                // absent: ideal, noiseless
   SimulationSpec simulation;
 };
 

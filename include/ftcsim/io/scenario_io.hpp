@@ -1,5 +1,6 @@
 // Scenario YAML <-> ftcsim::Scenario, and core validation errors mapped to file locations.
 #pragma once
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <string_view>
@@ -21,6 +22,8 @@ std::string resolved_yaml(const Scenario& s, const Model& p);
 // --- typed accessors shared with the sweep reader ---
 double read_number(const Document& doc, const YAML::Node& n, const std::string& key);
 long long read_integer(const Document& doc, const YAML::Node& n, const std::string& key);
+// simulation.seed: a plain decimal unsigned 64-bit integer (a double would lose digits above 2^53).
+std::uint64_t read_seed(const Document& doc, const YAML::Node& n, const std::string& key);
 std::string read_string(const Document& doc, const YAML::Node& n, const std::string& key);
 // Checks that `node` is a mapping whose keys are all in `allowed`; suggests the closest one.
 void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,

@@ -1,0 +1,58 @@
+// Fault detection, isolation and estimation (docs/fdi.md): per wheel, a two-sided CUSUM (Page 1954) on the
+// normalised encoder residual raises the alarm and isolates the wheel; a recursive least-squares estimate of
+// lambda with forgetting, gated on excitation, gives the health the allocator then uses.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/types.hpp"
+
+namespace ftcsim {
+
+// Defaults and their reasoning: docs/fdi.md.
+struct FdiParams {
+  double cusum_drift{limits::kFdiDefaultDrift};                      // kappa [residual sigmas per sample]
+  double cusum_threshold{limits::kFdiDefaultThreshold};              // h [residual sigmas]
+  double forgetting{limits::kFdiDefaultForgetting};                  // mu of the RLS, per sample [-]
+  double min_excitation_rad_s{limits::kFdiDefaultMinExcitation_rad_s};  // RLS updates while |m_i| >= this
+  double hysteresis{limits::kFdiDefaultHysteresis};  // Hhat_i follows lambda_hat_i past this difference [-]
+  double hold_s{limits::kFdiDefaultHold_s};          // and at least this long after its last change [s]
+  double dead_health{limits::kFdiDefaultDeadHealth};  // an estimate below this: a dead wheel, Hhat_i = 0 [-]
+};
+
+struct FdiAlarm {
+  int wheel{0};
+  std::int64_t k{0};  // sample at which the alarm is known (the end of the step that raised it)
+};
+
+// Per-wheel detector and estimator state.
+struct FdiWheel {
+  double g_pos{0.0}, g_neg{0.0};  // CUSUM statistics [sigmas]
+  // Sums of m^2 and m omega_meas since each statistic last left 0: the least-squares estimate from the
+  // change point Page's CUSUM implies.
+  double smm_pos{0.0}, smw_pos{0.0}, smm_neg{0.0}, smw_neg{0.0};
+  double lambda_hat{1.0};  // RLS estimate, in [0, 1]
+  double P{limits::kFdiInitialCovariance};           // RLS covariance [1/(rad/s)^2]
+  bool alarmed{false};     // an alarm was raised on this wheel: Hhat_i follows lambda_hat_i
+  std::int64_t last_change_k{0};
+};
+
+struct FdiState {
+  std::array<FdiWheel, kWheels> wheel;
+  Vec4 Hhat{Vec4::Ones()};  // the health the allocator uses
+  std::vector<FdiAlarm> alarms;
+  std::int64_t alarm_count{0};
+  std::int64_t rejected_updates{0};  // Hhat updates refused: they would leave fewer than two working wheels
+  double cusum(int w) const { return wheel[w].g_pos > wheel[w].g_neg ? wheel[w].g_pos : wheel[w].g_neg; }
+};
+
+// One encoder measurement: m are the motor speeds over the step (the controller's motor model, which is exact
+// here), omega_meas the measured wheel speeds, sigma the residual's standard deviation [rad/s], Hhat_used the
+// health the step was allocated with, k_end the sample at which the measurement arrives. Updates s.Hhat
+// (never to fewer than two working wheels, nor to rank(B Hhat) < 2). Returns the alarms raised (bit w: wheel w).
+unsigned fdi_update(const FdiParams& prm, double sigma_rad_s, double dt_s, const Mat34& B, const Vec4& m,
+                const Vec4& omega_meas, std::int64_t k_end, FdiState& s);
+
+}  // namespace ftcsim

@@ -1,0 +1,64 @@
+// Stage 0, the sensors (docs/fdi.md, "Sensors"): the encoders measure each wheel's delivered speed over a step,
+// optionally counted in ticks, plus Gaussian noise; the pose sensor adds Gaussian noise to eta. The controller
+// sees only these; the metrics stay on the true pose.
+#pragma once
+#include <cmath>
+
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/random.hpp"
+#include "ftcsim/core/reference.hpp"
+#include "ftcsim/core/types.hpp"
+
+namespace ftcsim {
+
+struct SensorSpec {
+  bool present{false};            // a sensors section: the general loop runs and the time series shows them
+  double encoder_noise_rad_s{limits::kDefaultEncoderNoise_rad_s};  // sigma_enc when sensors are present
+  double encoder_ticks_per_rev{0};  // 0: no quantisation
+  double pose_noise_m{0.0};         // sigma_xy
+  double pose_noise_rad{0.0};       // sigma_psi
+};
+
+// The encoders' per-run state: wheel angles and tick counts.
+struct EncoderState {
+  Vec4 angle_rad{Vec4::Zero()};
+  Vec4 count{Vec4::Zero()};  // floor(angle / tick) at the start of the step
+  Rng rng[kWheels];
+};
+
+// Standard deviation of the measured speed [rad/s]: the noise, and the quantisation of a difference of two tick
+// counts, (tick / dt)^2 / 6 (two independent uniform rounding errors).
+inline double encoder_sigma(const SensorSpec& s, double dt_s) {
+  double var = s.encoder_noise_rad_s * s.encoder_noise_rad_s;
+  if (s.encoder_ticks_per_rev > 0) {
+    const double q = 2.0 * kPi / s.encoder_ticks_per_rev / dt_s;
+    var += q * q / 6.0;
+  }
+  return std::sqrt(var);
+}
+
+// Measured speeds over the step of dt_s in which the wheels delivered omega [rad/s].
+inline Vec4 measure_wheels(const SensorSpec& s, double dt_s, const Vec4& omega, EncoderState& e) {
+  Vec4 y;
+  for (int w = 0; w < kWheels; ++w) {
+    e.angle_rad(w) += omega(w) * dt_s;
+    if (s.encoder_ticks_per_rev > 0) {
+      const double tick = 2.0 * kPi / s.encoder_ticks_per_rev;
+      const double c = std::floor(e.angle_rad(w) / tick);
+      y(w) = (c - e.count(w)) * tick / dt_s;
+      e.count(w) = c;
+    } else {
+      y(w) = omega(w);
+    }
+    if (s.encoder_noise_rad_s > 0) y(w) += s.encoder_noise_rad_s * e.rng[w].normal();
+  }
+  return y;
+}
+
+// The pose the controller sees: eta plus noise (x, y, psi drawn in that order).
+inline Vec3 measure_pose(const SensorSpec& s, const Vec3& eta, Rng& rng) {
+  const double nx = rng.normal(), ny = rng.normal(), npsi = rng.normal();
+  return {eta(0) + s.pose_noise_m * nx, eta(1) + s.pose_noise_m * ny, eta(2) + s.pose_noise_rad * npsi};
+}
+
+}  // namespace ftcsim
