@@ -70,8 +70,18 @@ Exit run_sweep(const SweepOptions& o) {
   const auto outcomes = io::run_sweep(sw, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path dir(o.out_dir);
-  io::write_files_atomic({{(dir / "runs.csv").string(), io::runs_csv(sw, outcomes)},
-                          {(dir / "runs.json").string(), io::runs_json(sw, shard, outcomes)}});
+  const std::string csv = io::runs_csv(sw, outcomes);
+  std::vector<std::pair<std::string, std::string>> files = {{(dir / "runs.csv").string(), csv},
+                                                             {(dir / "runs.json").string(), io::runs_json(sw, shard, outcomes)}};
+  // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
+  std::optional<std::string> groups;
+  if (shard.count == 1) groups = io::groups_csv(csv);
+  if (groups) files.emplace_back((dir / "groups.csv").string(), std::move(*groups));
+  io::write_files_atomic(files);
+  if (!groups) {
+    ec.clear();
+    fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
+  }
   std::size_t failed = 0;
   for (const auto& c : outcomes) failed += c.status != "ok";
   if (tty)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +46,44 @@ int min_rank(const Model& p) {
 
 }  // namespace
 
+FdiFigures fdi_figures(const RunReport& r) {
+  FdiFigures f;
+  const Model& p = *r.model;
+  const FdiLog& log = r.result.fdi;
+  if (!r.result.dynamic_health) return f;
+  double sum = 0;
+  for (std::size_t i = 0; i < p.events.size(); ++i) {
+    const FaultEvent& e = p.events[i];
+    if (e.k_on >= p.steps) continue;  // never acted over a step
+    if (!std::isnan(log.onset_speed_rad_s[i]))
+      f.onset_speed_min_rad_s = std::isnan(f.onset_speed_min_rad_s) ? log.onset_speed_rad_s[i]
+                                                                    : std::min(f.onset_speed_min_rad_s, log.onset_speed_rad_s[i]);
+    if (!log.active) continue;
+    if (log.detected[i] < 0) {
+      ++f.missed;
+      continue;
+    }
+    ++f.detections;
+    const double delay = static_cast<double>(log.detected[i] - e.k_on) * p.dt_s;  // from the first faulty sample
+    sum += delay;
+    f.delay_max_s = std::isnan(f.delay_max_s) ? delay : std::max(f.delay_max_s, delay);
+    if (e.spec.kind != FaultKind::stuck && e.spec.kind != FaultKind::intermittent && !std::isnan(log.estimate_at_check[i])) {
+      const double err = std::abs(log.estimate_at_check[i] - log.lambda_at_check[i]);
+      f.estimate_error_check_max = std::isnan(f.estimate_error_check_max) ? err : std::max(f.estimate_error_check_max, err);
+    }
+  }
+  if (f.detections > 0) f.delay_mean_s = sum / static_cast<double>(f.detections);
+  if (log.active) {
+    f.estimate_error_final_max = 0.0;
+    for (int w = 0; w < kWheels; ++w) {
+      const WheelHealth h = wheel_health(p, w, p.steps, false);
+      if (h.stuck) continue;  // a stuck wheel has no lambda to estimate
+      f.estimate_error_final_max = std::max(f.estimate_error_final_max, std::abs(r.result.lambda_hat(w) - h.lambda));
+    }
+  }
+  return f;
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string o = "\"";
@@ -64,7 +103,9 @@ std::vector<std::string> metric_column_names() {
   for (int w = 0; w < 4; ++w) names.push_back(fmt::format("rate_limited_time_{}_s", kWheelNames[w]));
   for (const char* n : {"twist_shortfall_rms", "twist_shortfall_max", "twist_shortfall_rms_u_m_s",
                         "twist_shortfall_rms_v_m_s", "twist_shortfall_rms_r_rad_s", "allocation_fallbacks",
-                        "wls_mean_iterations"})
+                        "wls_mean_iterations", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
+                        "detection_delay_max_s", "detection_delay_mean_s", "estimate_error_1s_max",
+                        "estimate_error_final_max", "onset_speed_min_rad_s"})
     names.push_back(n);
   return names;
 }
@@ -99,8 +140,89 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
   for (int c = 0; c < 3; ++c) add(format_number(a.shortfall_rms_components(c)));
   add(std::to_string(r.result.allocation_fallbacks));
   add(format_number(wls_mean_iterations(r.result)));
+  // Fault detection: empty unless the health is estimated (or, for the onset speed, the health stage ran).
+  const FdiFigures f = fdi_figures(r);
+  const bool est = r.result.fdi.active;
+  auto opt = [&](double v) { return std::isnan(v) ? std::string() : format_number(v); };
+  add(est ? std::to_string(r.result.alarm_count) : "");
+  add(est ? std::to_string(f.detections) : "");
+  add(est ? std::to_string(f.missed) : "");
+  add(est ? std::to_string(r.result.fdi.false_alarm_count) : "");
+  add(est ? opt(f.delay_max_s) : "");
+  add(est ? opt(f.delay_mean_s) : "");
+  add(est ? opt(f.estimate_error_check_max) : "");
+  add(est ? opt(f.estimate_error_final_max) : "");
+  add(opt(f.onset_speed_min_rad_s));
   return out;
 }
+
+namespace {
+nlohmann::ordered_json vec4_json(const Vec4& v) { return {v(0) + 0.0, v(1) + 0.0, v(2) + 0.0, v(3) + 0.0}; }
+nlohmann::ordered_json opt_json(double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); }
+
+// The health stage: mode, sensors, and what the detector did, classified against the true events.
+nlohmann::ordered_json health_stage_json(const RunReport& r) {
+  using nlohmann::ordered_json;
+  const Model& p = *r.model;
+  const FdiLog& log = r.result.fdi;
+  ordered_json j;
+  j["health"] = to_string(p.health_mode);
+  j["seed"] = p.seed;
+  j["sensors"] = p.sensors.present ? ordered_json{{"encoder_noise_rad_s", p.sensors.encoder_noise_rad_s},
+                                                  {"encoder_ticks_per_revolution", p.sensors.encoder_ticks_per_rev > 0
+                                                                                       ? ordered_json(p.sensors.encoder_ticks_per_rev)
+                                                                                       : ordered_json(nullptr)},
+                                                  {"encoder_sigma_rad_s", p.encoder_sigma_rad_s},
+                                                  {"pose_noise_m", p.sensors.pose_noise_m},
+                                                  {"pose_noise_rad", p.sensors.pose_noise_rad}}
+                                     : ordered_json(nullptr);
+  j["reconfigurations"] = log.reconfigurations;
+  ordered_json events = ordered_json::array();
+  for (std::size_t i = 0; i < p.events.size(); ++i) {
+    const FaultEvent& e = p.events[i];
+    ordered_json ev = {{"event", i},
+                       {"wheel", e.spec.wheel + 1},
+                       {"wheel_name", kWheelNames[e.spec.wheel]},
+                       {"type", to_string(e.spec.kind)},
+                       {"onset_s", e.spec.onset_s},
+                       {"speed_at_onset_rad_s", opt_json(log.onset_speed_rad_s[i])}};
+    if (log.active) {
+      const bool acted = e.k_on < p.steps;
+      ev["detected"] = log.detected[i] >= 0;
+      ev["detected_at_s"] = log.detected[i] >= 0 ? ordered_json(static_cast<double>(log.detected[i]) * p.dt_s) : ordered_json(nullptr);
+      ev["delay_s"] = log.detected[i] >= 0 ? ordered_json(static_cast<double>(log.detected[i] - e.k_on) * p.dt_s)
+                                           : ordered_json(nullptr);
+      ev["missed"] = acted && log.detected[i] < 0;
+      ev["lambda_hat_at_1s"] = opt_json(log.estimate_at_check[i]);
+      ev["lambda_at_1s"] = opt_json(log.lambda_at_check[i]);
+    }
+    events.push_back(ev);
+  }
+  j["events"] = events;
+  if (log.active) {
+    const FdiFigures f = fdi_figures(r);
+    ordered_json times = ordered_json::array(), wheels = ordered_json::array();
+    for (const auto& a : log.false_alarms) {
+      times.push_back(static_cast<double>(a.k) * p.dt_s);
+      wheels.push_back(a.wheel + 1);
+    }
+    j["alarms"] = r.result.alarm_count;
+    j["detections"] = f.detections;
+    j["missed"] = f.missed;
+    j["false_alarms"] = {{"count", log.false_alarm_count}, {"times_s", times}, {"wheels", wheels},
+                         {"times_listed", log.false_alarms.size()}};
+    j["repeat_alarms"] = log.repeat_alarms;
+    j["rejected_updates"] = r.result.rejected_updates;
+    Vec4 err;
+    for (int w = 0; w < kWheels; ++w) err(w) = std::abs(r.result.lambda_hat(w) - r.result.lambda_final(w));
+    j["final"] = {{"lambda_hat", vec4_json(r.result.lambda_hat)},
+                  {"health_known", vec4_json(r.result.Hhat_final)},
+                  {"health", vec4_json(r.result.lambda_final)},
+                  {"lambda_hat_error", vec4_json(err)}};
+  }
+  return j;
+}
+}  // namespace
 
 nlohmann::ordered_json run_figures_json(const RunReport& r) {
   using nlohmann::ordered_json;
@@ -136,8 +258,9 @@ nlohmann::ordered_json run_figures_json(const RunReport& r) {
                      {"fallbacks", r.result.allocation_fallbacks},
                      {"wls_solves", r.result.wls_solves},
                      {"wls_mean_iterations", wls_mean_iterations(r.result)}};
-  j["min_allocation_rank"] = min_rank(*r.model);
-  j["line_of_sight_used"] = line_of_sight_used(*r.model);
+  j["min_allocation_rank"] = r.result.dynamic_health ? r.result.fdi.min_allocation_rank : min_rank(*r.model);
+  j["line_of_sight_used"] = r.result.dynamic_health ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model);
+  if (r.result.dynamic_health) j["health_stage"] = health_stage_json(r);
   return j;
 }
 
@@ -274,6 +397,22 @@ std::string summary_table(const RunReport& r) {
                      ph.unicycle ? fmt::format("; unicycle law ({}, axle point [{:.4g}, {:.4g}] m)", to_string(ph.axle.mode),
                                                ph.axle.P_m.x() + 0.0, ph.axle.P_m.y() + 0.0)  // + 0.0: no "-0"
                      : ph.line_of_sight ? "; line-of-sight heading" : "");
+  if (r.result.dynamic_health && r.result.fdi.active) {
+    const FdiLog& log = r.result.fdi;
+    o += fmt::format("fault detection (health estimated, seed {}): {} alarm(s)", p.seed, r.result.alarm_count);
+    for (std::size_t i = 0; i < p.events.size(); ++i) {
+      const FaultEvent& e = p.events[i];
+      if (log.detected[i] >= 0)
+        o += fmt::format("; {} {} at {} s detected after {:.4g} s", kWheelNames[e.spec.wheel], to_string(e.spec.kind),
+                         format_number(e.spec.onset_s), static_cast<double>(log.detected[i] - e.k_on) * p.dt_s);
+      else if (e.k_on < p.steps)
+        o += fmt::format("; {} {} at {} s MISSED", kWheelNames[e.spec.wheel], to_string(e.spec.kind), format_number(e.spec.onset_s));
+    }
+    o += fmt::format("; {} false alarm(s)\n", log.false_alarm_count);
+    o += "final lambda_hat:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4f}", kWheelNames[w], r.result.lambda_hat(w));
+    o += "\n";
+  }
   if (r.result.status != RunStatus::ok)
     o += fmt::format("FAILED: the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)\n", r.result.fail_step,
                      format_number(r.result.fail_time_s));
@@ -294,7 +433,8 @@ inline char* put(char* p, char* end, double v) {
 }
 }  // namespace
 
-TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
+TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& p)
+    : f_(f), sensors_(p.sensors.present), fdi_(p.health_mode == HealthMode::estimated) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -302,14 +442,24 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f) : f_(f) {
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_{}_{}_rad_s", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_known_{}_{}", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",saturated_{}_{}", w + 1, kWheelNames[w]);
-  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight,unicycle\n");
+  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight,unicycle");
+  if (sensors_) {
+    fmt::format_to(std::back_inserter(buf_), ",x_meas_m,y_meas_m,psi_meas_rad");
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_meas_{}_{}_rad_s", w + 1, kWheelNames[w]);
+  }
+  if (fdi_) {
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",lambda_hat_{}_{}", w + 1, kWheelNames[w]);
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",cusum_{}_{}", w + 1, kWheelNames[w]);
+  }
+  buf_.push_back('\n');
 }
 
 TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
   constexpr int kValues = 37;
-  constexpr std::size_t kRowMax = kValues * 25;  // at most 24 characters per value, and a separator
+  constexpr int kExtraMax = 7 + 8;                           // sensors, then fdi
+  constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
   const std::size_t used = buf_.size();
   buf_.resize(used + kRowMax);
   char* const begin = buf_.data() + used;
@@ -327,8 +477,29 @@ void TimeseriesWriter::sample(const Sample& s) {
                              s.unicycle ? 1.0 : 0.0};
   for (int i = 0; i < kValues; ++i) {
     p = put(p, end, v[i]);
-    *p++ = i == kValues - 1 ? '\n' : ',';
+    *p++ = ',';
   }
+  if (sensors_) {
+    for (int i = 0; i < 3; ++i) {
+      p = put(p, end, (*s.eta_meas)(i));
+      *p++ = ',';
+    }
+    for (int w = 0; w < 4; ++w) {
+      p = put(p, end, (*s.omega_meas)(w));
+      *p++ = ',';
+    }
+  }
+  if (fdi_) {
+    for (int w = 0; w < 4; ++w) {
+      p = put(p, end, s.fdi->wheel[static_cast<std::size_t>(w)].lambda_hat);
+      *p++ = ',';
+    }
+    for (int w = 0; w < 4; ++w) {
+      p = put(p, end, s.fdi->cusum(w));
+      *p++ = ',';
+    }
+  }
+  p[-1] = '\n';
   buf_.resize(used + static_cast<std::size_t>(p - begin));
   if (buf_.size() > (1u << 20)) flush();
 }

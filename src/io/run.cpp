@@ -51,7 +51,7 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
   std::optional<AtomicFile> ts;
   if (out.timeseries) {
     ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
-    TimeseriesWriter w(ts->file());
+    TimeseriesWriter w(ts->file(), *rep.model);
     rep.result = simulate(run.model, w);
     w.flush();
   } else {

@@ -1,10 +1,13 @@
 #include "ftcsim/io/sweep.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <atomic>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -123,6 +126,40 @@ std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node
           std::string label = wheel_set_label(ws);
           axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), label});
         }
+  }
+  return axis;
+}
+
+// The Monte Carlo axis: a list of seeds, or {count: N, first: S} for S, S+1, ..., S+N-1.
+std::vector<GridOverride> read_seed_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
+  std::vector<std::uint64_t> seeds;
+  if (n.IsMap()) {
+    check_keys(doc, n, key, {"count", "first"});
+    if (!n["count"].IsDefined()) doc.fail(key + ".count", n, "missing required key 'count'", "", "count: the number of seeds, >= 1");
+    const long long count = read_integer(doc, n["count"], key + ".count");
+    if (count < 1 || static_cast<unsigned long long>(count) > limits::kMaxSweepCases)
+      doc.fail(key + ".count", n["count"], "out of range", describe(n["count"]),
+               "1 .. " + std::to_string(limits::kMaxSweepCases));
+    const std::uint64_t first = n["first"].IsDefined() ? read_seed(doc, n["first"], key + ".first") : 1;
+    if (first > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count - 1))
+      doc.fail(key + ".first", n["first"], "the seeds run past 2^64 - 1", describe(n["first"]), "a smaller first seed");
+    for (long long i = 0; i < count; ++i) seeds.push_back(first + static_cast<std::uint64_t>(i));
+  } else if (n.IsSequence() && n.size() > 0) {
+    std::set<std::uint64_t> seen;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::uint64_t v = read_seed(doc, n[i], key + "." + std::to_string(i));
+      if (!seen.insert(v).second) doc.fail(key + "." + std::to_string(i), n[i], "duplicate seed", describe(n[i]), "distinct seeds");
+      seeds.push_back(v);
+    }
+  } else {
+    doc.fail(key, n, "wrong type", describe(n), "a non-empty list of seeds, or {count: N, first: S}");
+  }
+  std::vector<GridOverride> axis;
+  axis.reserve(seeds.size());
+  const std::string where = loc(doc.source(), n);
+  for (std::uint64_t v : seeds) {
+    const std::string t = std::to_string(v);
+    axis.push_back({"simulation.seed", t, where, t});
   }
   return axis;
 }
@@ -388,6 +425,13 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
         axes.push_back(read_faults_axis(doc, v, gk));
         continue;
       }
+      if (k == "seed" || k == "simulation.seed") {
+        for (const auto& a : sw.extra_columns)
+          if (a == "simulation.seed") doc.fail(gk, it->first, "the grid varies the seed twice", "'" + k + "'", "one seed axis");
+        axes.push_back(read_seed_axis(doc, v, gk));
+        sw.extra_columns.push_back("simulation.seed");
+        continue;
+      }
       if (!v.IsSequence() || v.size() == 0)
         doc.fail(gk, v, "wrong type", describe(v), "a non-empty list of values for " + k);
       std::vector<GridOverride> axis;
@@ -518,6 +562,149 @@ std::string runs_json(const Sweep& sw, Shard shard, const std::vector<CaseOutcom
   return compose_runs_json(sweep_meta(sw), shard, rows, failed, csv_columns(sw));
 }
 
+namespace {
+
+// RFC 4180 records of a CSV text (quoted fields may hold commas, quotes and newlines).
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string field;
+  bool quoted = false, any = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        field += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+      any = true;
+    } else if (ch == ',') {
+      row.push_back(std::move(field));
+      field.clear();
+      any = true;
+    } else if (ch == '\n') {
+      row.push_back(std::move(field));
+      field.clear();
+      rows.push_back(std::move(row));
+      row.clear();
+      any = false;
+    } else {
+      field += ch;
+      any = true;
+    }
+  }
+  if (any) {
+    row.push_back(std::move(field));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::optional<double> parse_double(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc{} || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// Percentile p in [0, 1] of sorted x by linear interpolation between closest ranks (numpy's default).
+double percentile(const std::vector<double>& x, double p) {
+  const double h = (static_cast<double>(x.size()) - 1.0) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+
+}  // namespace
+
+std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
+  const auto rows = parse_csv(runs_csv_text);
+  if (rows.empty()) return std::nullopt;
+  const auto& head = rows[0];
+  const auto col = [&](const std::string& name) -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < head.size(); ++i)
+      if (head[i] == name) return i;
+    return std::nullopt;
+  };
+  const auto seed_col = col("simulation.seed");
+  const auto status_col = col("status");
+  if (!seed_col || !status_col) return std::nullopt;
+  const std::vector<std::string> metrics = metric_column_names();
+  std::vector<std::size_t> key_cols, metric_cols;
+  const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "scenario_sha256"};
+  const std::set<std::string> metric_set(metrics.begin(), metrics.end());
+  for (std::size_t i = 0; i < head.size(); ++i) {
+    if (metric_set.count(head[i])) {
+      if (head[i] != "line_of_sight_used") metric_cols.push_back(i);
+    } else if (!not_key.count(head[i])) {
+      key_cols.push_back(i);
+    }
+  }
+  // Groups in the order of their first case.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::size_t>> members;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    std::string key;
+    for (std::size_t c : key_cols) key += csv_field(rows[r].at(c)) + ",";
+    auto [it, fresh] = members.try_emplace(key);
+    if (fresh) order.push_back(key);
+    it->second.push_back(r);
+  }
+  std::string out = "group";
+  for (std::size_t c : key_cols) out += "," + csv_field(head[c]);
+  out += ",runs,ok,false_alarm_rate,miss_rate";
+  for (std::size_t c : metric_cols)
+    for (const char* st : {"mean", "sd", "p5", "p50", "p95"}) out += "," + head[c] + "_" + st;
+  out += "\n";
+  const auto fa_col = col("fdi_false_alarms"), miss_col = col("fdi_missed");
+  std::size_t g = 0;
+  for (const auto& key : order) {
+    const auto& idx = members[key];
+    std::vector<std::size_t> ok;
+    for (std::size_t r : idx)
+      if (rows[r].at(*status_col) == "ok") ok.push_back(r);
+    out += std::to_string(g++) + "," + key + std::to_string(idx.size()) + "," + std::to_string(ok.size());
+    // Fraction of the ok runs with a fault detector that had at least one false alarm / missed fault.
+    for (const auto& cc : {fa_col, miss_col}) {
+      std::size_t n = 0, hit = 0;
+      for (std::size_t r : ok) {
+        const auto v = cc ? parse_double(rows[r].at(*cc)) : std::nullopt;
+        if (!v) continue;
+        ++n;
+        hit += *v > 0;
+      }
+      out += "," + (n ? format_number(static_cast<double>(hit) / static_cast<double>(n)) : std::string());
+    }
+    for (std::size_t c : metric_cols) {
+      std::vector<double> x;
+      for (std::size_t r : ok)
+        if (const auto v = parse_double(rows[r].at(c))) x.push_back(*v);
+      if (x.empty()) {
+        out += ",,,,,";
+        continue;
+      }
+      std::sort(x.begin(), x.end());
+      double mean = 0;
+      for (double v : x) mean += v;
+      mean /= static_cast<double>(x.size());
+      double ss = 0;
+      for (double v : x) ss += (v - mean) * (v - mean);
+      const std::string sd = x.size() > 1 ? format_number(std::sqrt(ss / static_cast<double>(x.size() - 1))) : "";
+      out += "," + format_number(mean) + "," + sd + "," + format_number(percentile(x, 0.05)) + "," +
+             format_number(percentile(x, 0.5)) + "," + format_number(percentile(x, 0.95));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
 std::string dry_run_listing(const Sweep& sw, Shard shard) {
   std::string s = "case";
   for (const auto& c : kDescriptorColumns) s += "," + c;
@@ -612,7 +799,11 @@ std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>&
   const std::string json = compose_runs_json(m["sweep"], Shard{1, 1}, rows, failed, columns);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  write_files_atomic({{(fs::path(out_dir) / "runs.csv").string(), csv}, {(fs::path(out_dir) / "runs.json").string(), json}});
+  std::vector<std::pair<std::string, std::string>> files = {{(fs::path(out_dir) / "runs.csv").string(), csv},
+                                                             {(fs::path(out_dir) / "runs.json").string(), json}};
+  if (auto groups = groups_csv(csv)) files.emplace_back((fs::path(out_dir) / "groups.csv").string(), std::move(*groups));
+  write_files_atomic(files);
+  if (files.size() == 2) fs::remove(fs::path(out_dir) / "groups.csv", ec);  // never a stale one beside new runs
   return {failed, total};
 }
 

@@ -1,5 +1,6 @@
 // Run outputs: summary JSON/CSV, the stdout table, and the streamed time series.
 #pragma once
+#include <limits>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -29,6 +30,17 @@ std::vector<std::string> metric_column_names();
 // summary.json and the sweep's runs.json rows, so that the two never disagree.
 nlohmann::ordered_json run_figures_json(const RunReport& r);
 
+// A run's fault-detection figures over the events that acted (NaN: none).
+struct FdiFigures {
+  int detections{0}, missed{0};
+  double delay_max_s{std::numeric_limits<double>::quiet_NaN()};
+  double delay_mean_s{std::numeric_limits<double>::quiet_NaN()};
+  double estimate_error_check_max{std::numeric_limits<double>::quiet_NaN()};  // |lambda_hat - lambda| 1 s after onset
+  double estimate_error_final_max{std::numeric_limits<double>::quiet_NaN()};  // at the end, over the wheels
+  double onset_speed_min_rad_s{std::numeric_limits<double>::quiet_NaN()};     // min |m| of a faulted wheel at onset
+};
+FdiFigures fdi_figures(const RunReport& r);
+
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
 std::string summary_csv(const RunReport& r);   // header + one row
 std::string summary_table(const RunReport& r);  // aligned text for a terminal
@@ -40,13 +52,16 @@ std::string csv_field(const std::string& s);
 class TimeseriesWriter {
  public:
   static constexpr bool kWantsSamples = true;
-  explicit TimeseriesWriter(std::FILE* f);
+  // The columns depend on the model: sensors add the measured pose and wheel speeds, health estimated adds
+  // lambda_hat and the CUSUM statistics.
+  TimeseriesWriter(std::FILE* f, const Model& p);
   ~TimeseriesWriter();
   void sample(const Sample& s);
   void flush();  // throws OutputError on a write error
 
  private:
   std::FILE* f_;
+  bool sensors_{false}, fdi_{false};
   fmt::memory_buffer buf_;
   bool failed_{false};
 };
