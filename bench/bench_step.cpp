@@ -16,13 +16,21 @@ namespace {
 constexpr double kDuration_s = 65.0;
 constexpr std::int64_t kSteps = 1'000'000;
 
+FaultSpec step_fault(int wheel, double health, double onset_s) {
+  FaultSpec f;
+  f.wheel = wheel;
+  f.health = health;
+  f.onset_s = onset_s;
+  return f;
+}
+
 Scenario table1(Integrator in = Integrator::euler, Allocation alloc = Allocation::weighted_pinv,
                 Desaturation desat = Desaturation::none, double omega_max = kUnlimited) {
   Scenario s;
   s.robot.configuration = 4;
   s.robot.half_length_m = 0.25;
   s.robot.half_width_m = 0.10;
-  s.faults = {{0, 0.0, 20.0}};
+  s.faults = {step_fault(0, 0.0, 20.0)};
   s.controller.allocation = alloc;
   s.controller.desaturation = desat;
   s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(omega_max);
@@ -156,7 +164,7 @@ void BM_limited_direct(benchmark::State& st) { run_limited(st, Allocation::direc
 void run_two_fault(benchmark::State& st, int configuration, int w1, int w2, Guidance g) {
   Scenario s = table1();
   s.robot.configuration = configuration;
-  s.faults = {{w1 - 1, 0.0, 20.0}, {w2 - 1, 0.0, 20.0}};
+  s.faults = {step_fault(w1 - 1, 0.0, 20.0), step_fault(w2 - 1, 0.0, 20.0)};
   s.controller.guidance = g;
   const Model p = make_model(s);
   for (auto _ : st) benchmark::DoNotOptimize(simulate(p));

@@ -2,7 +2,7 @@
 # The main job: installs what is missing, builds, and regenerates the paper's Tables 1-4 with the
 # comparison against the published values (results/paper/, docs/paper-reproduction.md), and the allocation-
 # under-limits tables (results/allocation_under_limits/), and the two-failed-wheel comparison of line of sight and
-# the unicycle law (results/two_fault/).
+# the unicycle law (results/two_fault/), and the fault-detection Monte Carlo (results/fdi/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -13,3 +13,5 @@ scripts/allocation-under-limits.sh
 echo "wrote results/allocation_under_limits/runs.csv, table.csv, table.md"
 scripts/two-fault.sh
 echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv, summary.md, cases.md, figures/"
+scripts/fdi.sh
+echo "wrote results/fdi/detection.csv, healthy.csv, monte_carlo.csv, summary.md"

@@ -18,7 +18,8 @@ add_executable(ftcsim_tests
   test_cli.cpp
   test_sweep.cpp
   test_underactuated.cpp
-  test_unicycle.cpp)
+  test_unicycle.cpp
+  test_fdi.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim_io ftcsim_core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"
@@ -51,3 +52,6 @@ set_tests_properties(interrupt_leaves_no_partial_file PROPERTIES RUN_SERIAL TRUE
 add_test(NAME figures_are_valid_png_and_svg
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/figures.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(figures_are_valid_png_and_svg PROPERTIES SKIP_RETURN_CODE 77)
+
+add_test(NAME fdi_numbers_hold_with_20_seeds
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fdi.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})

@@ -29,8 +29,9 @@ unsigned fdi_update(const FdiParams& prm, double sigma, double dt_s, const Mat34
     const double mi = m(i), yi = omega_meas(i);
     // Residual r = (Hhat m - omega_meas) / sigma, N(0, 1) while Hhat = lambda.
     const double r = (s.Hhat(i) * mi - yi) / sigma;
-    w.g_pos = std::max(0.0, w.g_pos + r - prm.cusum_drift);
-    w.g_neg = std::max(0.0, w.g_neg - r - prm.cusum_drift);
+    // While an alarm waits for a confident estimate the residual is known to be biased: no new alarm.
+    w.g_pos = w.pending ? 0.0 : std::max(0.0, w.g_pos + r - prm.cusum_drift);
+    w.g_neg = w.pending ? 0.0 : std::max(0.0, w.g_neg - r - prm.cusum_drift);
     if (w.g_pos > 0) {
       w.smm_pos += mi * mi;
       w.smw_pos += mi * yi;
@@ -59,30 +60,29 @@ unsigned fdi_update(const FdiParams& prm, double sigma, double dt_s, const Mat34
       w.g_pos = w.g_neg = 0.0;
       w.smm_pos = w.smw_pos = w.smm_neg = w.smw_neg = 0.0;
       w.alarmed = true;
+      w.pending = true;
       raised |= 1u << i;
       ++s.alarm_count;
       if (s.alarms.size() < limits::kFdiMaxStoredAlarms) s.alarms.push_back({i, k_end});
-      Vec4 H = s.Hhat;
-      H(i) = snap(prm, w.lambda_hat);
-      if (acceptable(B, H)) {
-        s.Hhat = H;
-        w.last_change_k = k_end;
-      } else {
-        ++s.rejected_updates;
-      }
-    } else if (w.alarmed && k_end - w.last_change_k >= hold_steps &&
-               std::abs(w.lambda_hat - s.Hhat(i)) > prm.hysteresis) {
-      Vec4 H = s.Hhat;
-      H(i) = snap(prm, w.lambda_hat);
-      if (H(i) != s.Hhat(i)) {
-        if (acceptable(B, H)) {
-          s.Hhat = H;
-          w.last_change_k = k_end;
-        } else {
-          ++s.rejected_updates;
-          w.last_change_k = k_end;  // retry after another hold
-        }
-      }
+    }
+    // Hhat_i takes the estimate once its standard error sigma sqrt(P) is below half the dead-wheel level (at
+    // once for a large, fast wheel), then follows it with the hysteresis and the hold.
+    const bool confident = sigma * std::sqrt(w.P) < 0.5 * prm.dead_health;
+    const bool due = w.pending ? confident
+                               : w.alarmed && k_end - w.last_change_k >= hold_steps &&
+                                     std::abs(w.lambda_hat - s.Hhat(i)) > prm.hysteresis;
+    if (!due) continue;
+    Vec4 H = s.Hhat;
+    H(i) = snap(prm, w.lambda_hat);
+    w.pending = false;
+    w.last_change_k = k_end;
+    if (H(i) == s.Hhat(i)) continue;
+    if (acceptable(B, H)) {
+      s.Hhat = H;
+      // A wheel declared dead is no longer commanded, so no later sample can refine its estimate: it is 0.
+      if (H(i) == 0.0) w.lambda_hat = 0.0;
+    } else {
+      ++s.rejected_updates;  // retried after another hold
     }
   }
   return raised;

@@ -323,8 +323,8 @@ Model make_model(const Scenario& s) {
   p.health_mode = c.health;
   if (!c.health_given && c.detection_delay_s > 0) p.health_mode = HealthMode::delayed;  // the old form
   if (c.health_given && c.health != HealthMode::delayed && c.detection_delay_s > 0)
-    throw ScenarioError("controller.detection_delay", "a detection delay applies to health delayed only",
-                        std::string("health ") + to_string(c.health), "health: delayed, or no detection_delay key");
+    p.warnings.push_back({"controller.detection_delay", std::string("applies to health delayed only; unused with health ") +
+                                                            to_string(c.health)});
   if (c.fdi_given && c.health != HealthMode::estimated)
     throw ScenarioError("controller.fdi", "fdi settings given, but the health is not estimated",
                         std::string("health ") + to_string(p.health_mode), "health: estimated, or no fdi key");

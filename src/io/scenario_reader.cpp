@@ -358,8 +358,8 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       // Each key belongs to some types only; a key another type needs is a mistake, not a no-op.
       auto only_with = [&](const char* key, std::initializer_list<FaultKind> kinds, const char* expected) {
         if (!f.has(key)) return;
-        for (FaultKind k : kinds)
-          if (k == fs.kind) return;
+        for (FaultKind kind : kinds)
+          if (kind == fs.kind) return;
         doc.fail(f.key(key), f.get(key), std::string("'") + key + "' does not apply to a " + to_string(fs.kind) + " fault",
                  describe(f.get(key)), expected);
       };

@@ -36,6 +36,7 @@ struct FdiWheel {
   double lambda_hat{1.0};  // RLS estimate, in [0, 1]
   double P{limits::kFdiInitialCovariance};           // RLS covariance [1/(rad/s)^2]
   bool alarmed{false};     // an alarm was raised on this wheel: Hhat_i follows lambda_hat_i
+  bool pending{false};     // alarmed, and waiting for a confident estimate before Hhat_i changes
   std::int64_t last_change_k{0};
 };
 

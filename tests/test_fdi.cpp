@@ -1,0 +1,254 @@
+// Active fault tolerance: the random streams, the sensors, the fault profiles, and the CUSUM + RLS detector.
+// Expected values come from the algorithms' definitions (an independent Python implementation of splitmix64,
+// xoshiro256** and Box-Muller for the pinned numbers), from CUSUM arithmetic, or from least squares.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "ftcsim/core/fdi.hpp"
+#include "ftcsim/core/random.hpp"
+#include "ftcsim/core/sensors.hpp"
+#include "ftcsim/core/simulate.hpp"
+
+using namespace ftcsim;
+
+namespace {
+
+FaultSpec fault(int wheel, double health, double onset, FaultKind kind = FaultKind::step) {
+  FaultSpec f;
+  f.wheel = wheel;
+  f.health = health;
+  f.onset_s = onset;
+  f.kind = kind;
+  return f;
+}
+
+// The circle of scenarios/examples/circle_one_fault_estimated.yaml, cut to `duration`.
+Scenario circle(double duration) {
+  Scenario s;
+  s.robot.configuration = 4;
+  s.controller.allocation = Allocation::weighted_pinv;
+  s.controller.gain = Vec3::Constant(2.0);
+  s.controller.health = HealthMode::estimated;
+  s.controller.health_given = true;
+  s.sensors.present = true;
+  Circle c;
+  c.radius_m = 2.0;
+  c.speed_m_s = 0.2;
+  s.trajectory = c;
+  s.initial_pose = Vec3(2.1, -0.1, 0.1);
+  s.simulation.dt_s = 0.001;
+  s.simulation.duration_s = duration;
+  s.simulation.seed_given = true;
+  return s;
+}
+
+struct Trace {
+  static constexpr bool kWantsSamples = true;
+  std::vector<Vec4> lambda_hat, known, omega_meas, omega;
+  void sample(const Sample& s) {
+    known.push_back(s.lambda_known);
+    omega.push_back(s.omega);
+    if (s.omega_meas) omega_meas.push_back(*s.omega_meas);
+    if (s.fdi) {
+      Vec4 l;
+      for (int w = 0; w < 4; ++w) l(w) = s.fdi->wheel[static_cast<std::size_t>(w)].lambda_hat;
+      lambda_hat.push_back(l);
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("xoshiro256** seeded through splitmix64 gives the pinned first values") {
+  Rng r(1, kStreamEncoder0);
+  CHECK(r.next() == 0xb3f2af6d0fc710c5ull);
+  CHECK(r.next() == 0x853b559647364ceaull);
+  CHECK(r.next() == 0x92f89756082a4514ull);
+  Rng p(1, kStreamPose);
+  CHECK(p.normal() == Approx(1.6594552171277503).epsilon(1e-15));
+  CHECK(p.normal() == Approx(-1.723561012366042).epsilon(1e-15));
+}
+
+TEST_CASE("the normal sampler has mean 0 and variance 1, and streams of one seed are uncorrelated") {
+  constexpr int n = 1'000'000;
+  Rng a(42, 0), b(42, 1);
+  double sum = 0, sumsq = 0, cross = 0, fourth = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = a.normal(), y = b.normal();
+    sum += x;
+    sumsq += x * x;
+    fourth += x * x * x * x;
+    cross += x * y;
+  }
+  const double mean = sum / n, var = sumsq / n - mean * mean;
+  // Standard errors: 1/sqrt(n) for the mean and the cross moment, sqrt(2/n) for the variance; 5 of them.
+  CHECK(std::abs(mean) < 5.0 / std::sqrt(n));
+  CHECK(std::abs(var - 1.0) < 5.0 * std::sqrt(2.0 / n));
+  CHECK(std::abs(cross / n) < 5.0 / std::sqrt(n));
+  CHECK(fourth / n == Approx(3.0).margin(5.0 * std::sqrt(96.0 / n)));  // Gaussian kurtosis, var(x^4) = 96
+  double u = 0;
+  for (int i = 0; i < n; ++i) u += a.uniform();
+  CHECK(std::abs(u / n - 0.5) < 5.0 * std::sqrt(1.0 / 12.0 / n));
+}
+
+TEST_CASE("encoders count ticks over each step and the residual sigma includes the quantisation") {
+  SensorSpec s;
+  s.present = true;
+  s.encoder_noise_rad_s = 0.0;
+  s.encoder_ticks_per_rev = 1000;  // tick = 2 pi / 1000 rad
+  EncoderState e;
+  const double dt = 0.01, tick = 2 * kPi / 1000;
+  const Vec4 omega(1.0, -1.0, 0.0, 10.0);
+  double total3 = 0;
+  for (int k = 0; k < 100; ++k) total3 += measure_wheels(s, dt, omega, e)(3) * dt;
+  // Counting never loses ticks: after 1 s the measured angle is the counted one, within one tick.
+  CHECK(std::abs(total3 - 10.0) <= tick);
+  CHECK(encoder_sigma(s, dt) == Approx(tick / dt / std::sqrt(6.0)));
+  s.encoder_noise_rad_s = 0.05;
+  CHECK(encoder_sigma(s, dt) == Approx(std::sqrt(0.05 * 0.05 + std::pow(tick / dt, 2) / 6.0)));
+}
+
+TEST_CASE("CUSUM alarms at the sample its arithmetic predicts, and the estimate restarts at the change point") {
+  FdiParams prm;  // kappa 2, h 7
+  FdiState st;
+  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}, "k").B;
+  // Wheel 0 delivers 0.4 m with sigma 1: r = (1 - 0.4) m = 0.6 m. At m = 5 the statistic grows by 3 - 2 = 1 per
+  // sample and passes 7 at the 8th.
+  const Vec4 m(5.0, 5.0, 5.0, 5.0);
+  int alarm_k = -1;
+  for (int k = 0; k < 20 && alarm_k < 0; ++k) {
+    const Vec4 y(0.4 * 5.0, 5.0, 5.0, 5.0);
+    if (fdi_update(prm, 1.0, 0.001, B, m, y, k + 1, st) != 0) alarm_k = k + 1;
+  }
+  CHECK(alarm_k == 8);
+  CHECK(st.wheel[0].alarmed);
+  CHECK_FALSE(st.wheel[1].alarmed);  // isolation: only the faulty wheel's statistic moved
+  CHECK(st.wheel[0].lambda_hat == Approx(0.4).epsilon(1e-12));  // noise-free least squares since the change point
+  // sigma sqrt(P) = 1 / sqrt(8 * 25) = 0.07 is not yet confident (< 0.025): Hhat waits, then follows.
+  CHECK(st.Hhat(0) == 1.0);
+  for (int k = 8; k < 400; ++k) fdi_update(prm, 1.0, 0.001, B, m, Vec4(2.0, 5.0, 5.0, 5.0), k + 1, st);
+  CHECK(st.Hhat(0) == Approx(0.4).epsilon(1e-9));
+  CHECK(st.alarm_count == 1);
+}
+
+TEST_CASE("the detector refuses an estimate that would leave fewer than two working wheels") {
+  FdiParams prm;
+  FdiState st;
+  st.Hhat = Vec4(0.0, 0.0, 1.0, 1.0);
+  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}, "k").B;
+  for (int k = 0; k < 50; ++k) fdi_update(prm, 0.05, 0.001, B, Vec4::Constant(5.0), Vec4(0, 0, 0, 5.0), k + 1, st);
+  CHECK(st.wheel[2].alarmed);
+  CHECK(st.Hhat(2) == 1.0);
+  CHECK(st.rejected_updates >= 1);
+}
+
+TEST_CASE("a seeded run repeats exactly, and another seed changes only the noise") {
+  Scenario s = circle(22.0);
+  s.faults = {fault(1, 0.3, 20.0)};
+  s.simulation.seed = 11;
+  const Model p = make_model(s);
+  REQUIRE(p.dynamic_health);
+  REQUIRE_FALSE(p.fast_path);
+  Trace a, b, c;
+  const RunResult ra = simulate(p, a), rb = simulate(p, b);
+  CHECK(ra.metrics.rms == rb.metrics.rms);
+  CHECK(a.omega_meas == b.omega_meas);
+  s.simulation.seed = 12;
+  const RunResult rc = simulate(make_model(s), c);
+  CHECK(a.omega_meas != c.omega_meas);
+  // Measurement noise has the configured sigma: the measured minus delivered speeds over 2 s of wheel 3.
+  double ss = 0;
+  for (std::size_t k = 0; k < 2000; ++k) ss += std::pow(a.omega_meas[k](3) - a.omega[k](3), 2);
+  CHECK(std::sqrt(ss / 2000) == Approx(0.05).epsilon(5 * std::sqrt(0.5 / 2000)));
+  CHECK(rc.fdi.detected[0] > 0);
+}
+
+TEST_CASE("estimated health detects and isolates step faults on every wheel, with no false alarm") {
+  // 20 seeds x 4 wheels x {0, 0.3, 0.7}: the shipped sweep (scripts/fdi.sh) runs 100 seeds of the same.
+  int within_fast = 0, total = 0, false_alarms = 0, estimate_ok = 0;
+  for (int w = 0; w < 4; ++w)
+    for (double lam : {0.0, 0.3, 0.7})
+      for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        Scenario s = circle(21.5);
+        s.faults = {fault(w, lam, 20.0)};
+        s.simulation.seed = seed;
+        const Model p = make_model(s);
+        const RunResult r = simulate(p);
+        ++total;
+        false_alarms += static_cast<int>(r.fdi.false_alarm_count);
+        const double delay = static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s;
+        within_fast += r.fdi.detected[0] > 0 && delay <= 0.1;
+        estimate_ok += std::abs(r.fdi.estimate_at_check[0] - r.fdi.lambda_at_check[0]) <= 0.02;
+        CHECK(r.fdi.onset_speed_rad_s[0] >= 1.0);  // the promise is for a turning wheel
+      }
+  CHECK(within_fast == total);
+  CHECK(estimate_ok == total);
+  CHECK(false_alarms == 0);
+}
+
+TEST_CASE("no false alarm in healthy 60-s runs") {
+  int alarms = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Scenario s = circle(60.0);
+    s.simulation.seed = seed;
+    alarms += static_cast<int>(simulate(make_model(s)).alarm_count);
+  }
+  CHECK(alarms == 0);
+}
+
+TEST_CASE("fault profiles: several events per wheel, ramp, intermittent and stuck follow their definitions") {
+  Scenario s = circle(10.0);
+  s.controller.health = HealthMode::true_health;
+  FaultSpec ramp = fault(1, 0.5, 2.0, FaultKind::ramp);
+  ramp.duration_s = 2.0;
+  FaultSpec inter = fault(2, 0.2, 1.0, FaultKind::intermittent);
+  inter.period_s = 1.0;
+  inter.duty = 0.25;
+  FaultSpec stuck = fault(3, 0.0, 5.0, FaultKind::stuck);
+  stuck.stuck_speed_rad_s = 2.0;
+  s.faults = {ramp, fault(1, 0.0, 6.0), inter, stuck};
+  const Model p = make_model(s);
+  CHECK(wheel_health(p, 1, 1999, false).lambda == 1.0);
+  CHECK(wheel_health(p, 1, 3000, false).lambda == Approx(0.75));  // halfway along 1 -> 0.5
+  CHECK(wheel_health(p, 1, 4500, false).lambda == 0.5);
+  CHECK(wheel_health(p, 1, 6000, false).lambda == 0.0);             // the second event
+  CHECK(wheel_health(p, 2, 1000, false).lambda == 0.2);             // on for the first quarter of each second
+  CHECK(wheel_health(p, 2, 1249, false).lambda == 0.2);
+  CHECK(wheel_health(p, 2, 1250, false).lambda == 1.0);
+  CHECK(wheel_health(p, 2, 3100, false).lambda == 0.2);
+  const WheelHealth h = wheel_health(p, 3, 5000, false);
+  CHECK(h.stuck);
+  CHECK(h.stuck_speed_rad_s == 2.0);
+  Trace t;
+  simulate(p, t);
+  CHECK(t.omega[5500](3) == 2.0);     // delivers its stuck speed
+  CHECK(t.known[5500](3) == 0.0);     // and health true knows it as failed
+  CHECK(t.known[3000](1) == Approx(0.75));
+}
+
+TEST_CASE("health delayed takes each event's own delay, and the old detection_delay is its alias") {
+  Scenario s = circle(10.0);
+  s.sensors.present = false;
+  s.controller.health_given = false;
+  s.controller.detection_delay_s = 0.5;
+  FaultSpec f = fault(0, 0.0, 2.0);
+  FaultSpec g = fault(1, 0.5, 3.0);
+  g.detection_delay_s = 1.0;
+  s.controller.health = HealthMode::true_health;
+  s.faults = {f};
+  const Model old = make_model(s);
+  CHECK(old.health_mode == HealthMode::delayed);
+  s.controller.health = HealthMode::delayed;
+  s.controller.health_given = true;
+  s.faults = {f, g};
+  const Model p = make_model(s);
+  REQUIRE(p.fast_path);  // steps only: the precomputed phases, no health stage
+  std::vector<std::pair<double, Vec4>> known;
+  for (const auto& ph : p.phases) known.emplace_back(ph.t_begin_s, ph.lambda_known);
+  REQUIRE(known.size() == 5);  // 0, 2 (true), 2.5 (known), 3 (true), 4 (known)
+  CHECK(known[2].first == Approx(2.5));
+  CHECK(known[2].second(0) == 0.0);
+  CHECK(known[4].first == Approx(4.0));
+  CHECK(known[4].second(1) == 0.5);
+}
