@@ -14,6 +14,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "scripts", "common"))
+import blocks  # noqa: E402  (README and docs blocks)
 BEGIN = "<!-- BEGIN GENERATED: scripts/fdi/report.py -->"
 END = "<!-- END GENERATED -->"
 
@@ -176,17 +178,7 @@ def check(out_dir, seeds=100):
 
 
 def replace_block(path, block):
-    with open(path) as f:
-        text = f.read()
-    i = text.find(BEGIN)
-    j = text.find(END, i + 1)
-    if i < 0 or j < 0:
-        sys.exit(f"error: {path}: generated-block markers not found")
-    new = text[: i + len(BEGIN)] + "\n" + block + text[j:]
-    if new != text:
-        with open(path + ".tmp", "w") as f:
-            f.write(new)
-        os.replace(path + ".tmp", path)
+    blocks.replace_block(path, block, BEGIN)
 
 
 def readme(out_dir):

@@ -24,6 +24,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "paper"))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "plot"))
+sys.path.insert(0, os.path.join(ROOT, "scripts", "common"))
+import blocks  # noqa: E402  (README and docs blocks)
 import paper  # noqa: E402  (published tables, objective)
 import figures  # noqa: E402  (gnuplot helper)
 
@@ -485,16 +487,7 @@ def draw(runs_dir, out_dir):
 
 
 def replace_block(path, block):
-    with open(path) as f:
-        text = f.read()
-    i, j = text.find(BEGIN), text.find(END, text.find(BEGIN) + 1)
-    if i < 0 or j < 0:
-        sys.exit(f"error: {path}: generated-block markers not found")
-    new = text[: i + len(BEGIN)] + "\n" + block + text[j:]
-    if new != text:
-        with open(path + ".tmp", "w") as f:
-            f.write(new)
-        os.replace(path + ".tmp", path)
+    blocks.replace_block(path, block, BEGIN)
 
 
 def readme(out_dir):

@@ -72,7 +72,7 @@ inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
 // sigma_enc of a sensors section that does not give one [rad/s].
 inline constexpr double kDefaultEncoderNoise_rad_s = 0.05;
 // CUSUM drift kappa and threshold h, in residual standard deviations: h = 7 gives a one-sided in-control run
-// length of about 2e13 samples (Siegmund's approximation), i.e. no false alarm in 10^4 hours per wheel at 1 ms.
+// length of about 1.9e13 samples (Siegmund's approximation): 2.6 million hours per wheel, both sides, at 1 ms.
 inline constexpr double kFdiDefaultDrift = 2.0;
 inline constexpr double kFdiDefaultThreshold = 7.0;
 // RLS forgetting factor per sample: a memory of dt / (1 - mu) = 1 s at dt = 1 ms.

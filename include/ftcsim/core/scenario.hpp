@@ -53,7 +53,7 @@ struct FaultSpec {
   double period_s{0.0};    // intermittent: the fault is on for duty * period at the start of every period [s]
   double duty{0.0};        // intermittent: fraction on, in (0, 1)
   double stuck_speed_rad_s{0.0};  // stuck: the wheel delivers this speed whatever it is commanded [rad/s]
-  std::optional<double> detection_delay_s;  // health delayed: this event's delay (default controller.detection_delay)
+  std::optional<double> detection_delay_s{};  // health delayed: this event's delay (default controller.detection_delay)
 };
 
 // The health the controller knows (controller.health).
