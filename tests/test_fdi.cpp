@@ -252,3 +252,34 @@ TEST_CASE("health delayed takes each event's own delay, and the old detection_de
   CHECK(known[4].first == Approx(4.0));
   CHECK(known[4].second(1) == 0.5);
 }
+
+TEST_CASE("onset and health drawn from the seed: in range, the same for a seed, different between seeds") {
+  Scenario s = circle(30.0);
+  s.controller.health = HealthMode::true_health;
+  s.sensors.present = false;
+  FaultSpec f = fault(2, 0.0, 0.0);
+  f.onset_uniform_s = Vec2(15.0, 25.0);
+  f.health_uniform = Vec2(0.2, 0.6);
+  s.faults = {f};
+  std::vector<double> onsets;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    s.simulation.seed = seed;
+    const Model p = make_model(s);
+    const FaultSpec& e = p.events[0].spec;
+    CHECK(e.onset_s >= 15.0);
+    CHECK(e.onset_s <= 25.0);
+    CHECK(e.health >= 0.2);
+    CHECK(e.health <= 0.6);
+    // The rule of docs/fdi.md: stream 5 + event, the first uniform for the onset, the second for the health.
+    Rng r(seed, kStreamFault0 + 0);
+    const double u1 = r.uniform(), u2 = r.uniform();
+    CHECK(e.onset_s == 15.0 + (25.0 - 15.0) * u1);  // a + (b - a) u, as docs/fdi.md writes it
+    CHECK(e.health == 0.2 + (0.6 - 0.2) * u2);
+    onsets.push_back(e.onset_s);
+  }
+  double mean = 0;
+  for (double o : onsets) mean += o / static_cast<double>(onsets.size());
+  CHECK(std::abs(mean - 20.0) < 5.0 * 10.0 / std::sqrt(12.0 * 200.0));  // uniform: sd (b - a) / sqrt(12)
+  s.simulation.seed = 9;
+  CHECK(make_model(s).events[0].spec.onset_s == make_model(s).events[0].spec.onset_s);
+}

@@ -99,6 +99,7 @@ def monte_carlo_rows(runs_dir):
             "rms_pos_m_p95": num(g["rms_pos_m_p95"]),
             "detection_delay_p50_s": num(g["detection_delay_max_s_p50"]),
             "detection_delay_p95_s": num(g["detection_delay_max_s_p95"]),
+            "detection_delay_max_s": num(g["detection_delay_max_s_max"]),
             "false_alarm_rate": num(g["false_alarm_rate"]),
         })
     return out
@@ -134,13 +135,14 @@ def tables(runs_dir, out_dir):
     h = hea[0]
     md.append(f"\nFalse alarms in {h['seeds']} healthy 60-s runs (`fdi_healthy.yaml`): {h['false_alarms']} "
               f"({h['runs_with_false_alarms']} runs with any).\n")
-    md.append("RMS position error over the 65-s run, complete fault at 20 s, by the health the controller knows "
-              "(`fdi_monte_carlo.yaml`, groups.csv):\n")
-    md.append("| wheel | health | RMS p5 [mm] | RMS p50 [mm] | RMS p95 [mm] | p50 / true | detection delay p50 / p95 [ms] |")
+    md.append("RMS position error over the 65-s run, complete fault at an onset each seed draws from 15..45 s, by the "
+              "health the controller knows (`fdi_monte_carlo.yaml`, groups.csv):\n")
+    md.append("| wheel | health | RMS p5 [mm] | RMS p50 [mm] | RMS p95 [mm] | p50 / true | detection delay p50 / p95 / max [ms] |")
     md.append("|---|---|---|---|---|---|---|")
     true_p50 = {r["wheel"]: r["rms_pos_m_p50"] for r in mc if r["health_mode"] == "true"}
     for r in mc:
-        d = "" if math.isnan(r["detection_delay_p50_s"]) else f"{1e3 * r['detection_delay_p50_s']:.0f} / {1e3 * r['detection_delay_p95_s']:.0f}"
+        d = "" if math.isnan(r["detection_delay_p50_s"]) else (
+            f"{1e3 * r['detection_delay_p50_s']:.0f} / {1e3 * r['detection_delay_p95_s']:.0f} / {1e3 * r['detection_delay_max_s']:.0f}")
         md.append(f"| {r['wheel']} | {r['health_mode']} | {1e3 * r['rms_pos_m_p5']:.4f} | {1e3 * r['rms_pos_m_p50']:.4f} | "
                   f"{1e3 * r['rms_pos_m_p95']:.4f} | {r['rms_pos_m_p50'] / true_p50[r['wheel']]:.4f} | {d} |")
     with open(os.path.join(out_dir, "summary.md") + ".tmp", "w") as f:

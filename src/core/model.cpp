@@ -7,6 +7,7 @@
 
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
+#include "ftcsim/core/random.hpp"
 
 namespace ftcsim {
 
@@ -346,12 +347,39 @@ Model make_model(const Scenario& s) {
                                                s.sensors.pose_noise_rad > 0))
     p.warnings.push_back({"simulation.seed", "noisy sensors without a seed: seed 0 is used"});
 
+  if (!sim.seed_given && std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) {
+        return f.onset_uniform_s || f.health_uniform;
+      }))
+    p.warnings.push_back({"simulation.seed", "random fault draws without a seed: seed 0 is used"});
+
   // Fault events.
   int last_of[kWheels] = {-1, -1, -1, -1};
   bool dynamic = p.health_mode == HealthMode::estimated || s.sensors.present;
+  std::vector<double> onset_max;  // per event: the latest its onset can be drawn [s]
   for (std::size_t f = 0; f < s.faults.size(); ++f) {
-    const FaultSpec& fs = s.faults[f];
+    FaultSpec fs = s.faults[f];
     const std::string key = "faults." + std::to_string(f);
+    onset_max.push_back(fs.onset_uniform_s ? fs.onset_uniform_s->y() : fs.onset_s);
+    if (fs.onset_uniform_s || fs.health_uniform) {
+      // Two uniforms from the event's own stream, always in this order, so one draw never shifts another.
+      Rng rng(sim.seed, kStreamFault0 + f);
+      const double u_onset = rng.uniform(), u_health = rng.uniform();
+      auto range = [&](const std::string& k, const Vec2& ab, double lo, double hi, const char* what) {
+        require_finite(k + ".uniform.0", ab.x());
+        require_finite(k + ".uniform.1", ab.y());
+        if (!(ab.x() <= ab.y()) || ab.x() < lo || ab.y() > hi)
+          throw ScenarioError(k + ".uniform", "range out of order or out of bounds",
+                              "[" + format_number(ab.x()) + ", " + format_number(ab.y()) + "]", what);
+      };
+      if (fs.onset_uniform_s) {
+        range(key + ".onset", *fs.onset_uniform_s, 0.0, kUnlimited, "[a, b] with 0 <= a <= b [s]");
+        fs.onset_s = fs.onset_uniform_s->x() + (fs.onset_uniform_s->y() - fs.onset_uniform_s->x()) * u_onset;
+      }
+      if (fs.health_uniform) {
+        range(key + ".health", *fs.health_uniform, 0.0, 1.0, "[a, b] with 0 <= a <= b <= 1");
+        fs.health = fs.health_uniform->x() + (fs.health_uniform->y() - fs.health_uniform->x()) * u_health;
+      }
+    }
     if (fs.wheel < 0 || fs.wheel >= kWheels)
       throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
                           "1..4 or front_left, rear_left, rear_right, front_right");
@@ -393,11 +421,14 @@ Model make_model(const Scenario& s) {
     e.k_check = first_sample_at_or_after(fs.onset_s + limits::kFdiEstimateCheck_s, p.dt_s);
     if (const int prev = last_of[fs.wheel]; prev >= 0) {
       const FaultEvent& q = p.events[static_cast<std::size_t>(prev)];
-      const double busy_until = q.spec.onset_s + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
-      if (!(e.k_on > q.k_on) || fs.onset_s < busy_until)
+      // With drawn onsets the ranges must not overlap, so that no seed reorders the events.
+      const double busy_until =
+          onset_max[static_cast<std::size_t>(prev)] + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
+      const double earliest = fs.onset_uniform_s ? fs.onset_uniform_s->x() : fs.onset_s;
+      if (!(e.k_on > q.k_on) || earliest < busy_until)
         throw ScenarioError(key + ".onset", "events of one wheel must not overlap",
-                            "onset " + format_number(fs.onset_s) + " s after " + to_string(q.spec.kind) +
-                                " at " + format_number(q.spec.onset_s) + " s",
+                            "onset " + format_number(earliest) + " s after " + to_string(q.spec.kind) +
+                                " at " + format_number(onset_max[static_cast<std::size_t>(prev)]) + " s",
                             std::string(q.spec.kind == FaultKind::ramp ? "onset >= " : "onset > ") +
                                 format_number(busy_until) + " s (each wheel's events in time order)");
       if (!(e.k_known > q.k_known))

@@ -105,7 +105,7 @@ std::vector<std::string> metric_column_names() {
                         "twist_shortfall_rms_v_m_s", "twist_shortfall_rms_r_rad_s", "allocation_fallbacks",
                         "wls_mean_iterations", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
                         "detection_delay_max_s", "detection_delay_mean_s", "estimate_error_1s_max",
-                        "estimate_error_final_max", "onset_speed_min_rad_s"})
+                        "estimate_error_final_max", "onset_speed_min_rad_s", "fault_onsets_s", "fault_healths"})
     names.push_back(n);
   return names;
 }
@@ -130,8 +130,9 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
   for (int s = 0; s < 5; ++s)
     for (int c = 0; c < 4; ++c) add(format_number(stat(r.result.metrics, s)(c)));
   for (int w = 0; w < 4; ++w) add(format_number(a.peak_commanded_rad_s(w)));
-  add(std::to_string(min_rank(*r.model)));
-  add(line_of_sight_used(*r.model) ? "true" : "false");
+  const bool dyn = r.result.dynamic_health;  // then the ranks and LOS come from what the run did
+  add(std::to_string(dyn ? r.result.fdi.min_allocation_rank : min_rank(*r.model)));
+  add((dyn ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model)) ? "true" : "false");
   for (int w = 0; w < 4; ++w) add(format_number(a.peak_delivered_rad_s(w)));
   for (int w = 0; w < 4; ++w) add(format_number(a.saturated_time_s(w)));
   for (int w = 0; w < 4; ++w) add(format_number(a.rate_limited_time_s(w)));
@@ -153,6 +154,14 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
   add(est ? opt(f.estimate_error_check_max) : "");
   add(est ? opt(f.estimate_error_final_max) : "");
   add(opt(f.onset_speed_min_rad_s));
+  // The fault values in effect (drawn from the seed where the scenario asks), ;-joined per event.
+  std::string onsets, healths;
+  for (const FaultEvent& e : r.model->events) {
+    onsets += (onsets.empty() ? "" : ";") + format_number(e.spec.onset_s);
+    healths += (healths.empty() ? "" : ";") + (e.spec.kind == FaultKind::stuck ? std::string("stuck") : format_number(e.spec.health));
+  }
+  add(onsets);
+  add(healths);
   return out;
 }
 
@@ -323,6 +332,26 @@ std::string summary_json(const RunReport& r) {
                       {"axle", axle_json(ph.axle)}});
   }
   j["phases"] = phases;
+  ordered_json events = ordered_json::array();
+  for (std::size_t i = 0; i < p.events.size(); ++i) {
+    const FaultSpec& f = p.events[i].spec;
+    ordered_json ev = {{"wheel", f.wheel + 1}, {"wheel_name", kWheelNames[f.wheel]}, {"type", to_string(f.kind)},
+                       {"onset_s", f.onset_s}, {"onset_drawn", f.onset_uniform_s.has_value()}};
+    if (f.kind == FaultKind::stuck) {
+      ev["speed_rad_s"] = f.stuck_speed_rad_s;
+    } else {
+      ev["health"] = f.health;
+      ev["health_drawn"] = f.health_uniform.has_value();
+    }
+    if (f.kind == FaultKind::ramp) ev["duration_s"] = f.duration_s;
+    if (f.kind == FaultKind::intermittent) {
+      ev["period_s"] = f.period_s;
+      ev["duty"] = f.duty;
+    }
+    if (p.health_mode == HealthMode::delayed) ev["known_at_s"] = p.events[i].known_onset_s;
+    events.push_back(ev);
+  }
+  j["fault_events"] = events;
   if (std::any_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
     j["unicycle"] = {{"engagements", r.result.unicycle_engagements},
                      {"forward_axis_reversals", r.result.unicycle_flips}};

@@ -375,8 +375,18 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
         f.require("duty", "duty: the fraction of each period the fault is on, 0 < duty < 1");
       }
       if (fs.kind == FaultKind::stuck) f.require("speed", "speed [rad/s] the stuck wheel delivers");
-      fs.health = f.number("health", 0.0);
-      fs.onset_s = f.number("onset", 0.0);
+      // onset and health: a number, or {uniform: [a, b]} drawn from the seed.
+      auto uniform = [&](const char* name, std::optional<Vec2>& out) {
+        if (!f.has(name) || !f.get(name).IsMap()) return false;
+        Fields u(doc, f.get(name), f.key(name), {"uniform"});
+        u.require("uniform", "uniform: [a, b]");
+        out = read_vec2(doc, u.get("uniform"), u.key("uniform"), "[a, b], a <= b");
+        return true;
+      };
+      if (!uniform("health", fs.health_uniform)) fs.health = f.number("health", 0.0);
+      if (!uniform("onset", fs.onset_uniform_s)) fs.onset_s = f.number("onset", 0.0);
+      if (fs.health_uniform) fs.health = fs.health_uniform->x();
+      if (fs.onset_uniform_s) fs.onset_s = fs.onset_uniform_s->x();
       fs.duration_s = f.number("duration", 0.0);
       fs.period_s = f.number("period", 0.0);
       fs.duty = f.number("duty", 0.0);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -50,17 +51,25 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
     for (const auto& f : s.faults) {
       std::string item = fmt::format("  - {{wheel: {}", kWheelNames[f.wheel]);
       if (f.kind != FaultKind::step) item += std::string(", type: ") + to_string(f.kind);
-      if (f.kind != FaultKind::stuck) item += ", health: " + num(f.health);
-      item += ", onset: " + num(f.onset_s);
+      auto uniform = [](const Vec2& ab) { return "{uniform: [" + num(ab.x()) + ", " + num(ab.y()) + "]}"; };
+      if (f.kind != FaultKind::stuck) item += ", health: " + (f.health_uniform ? uniform(*f.health_uniform) : num(f.health));
+      item += ", onset: " + (f.onset_uniform_s ? uniform(*f.onset_uniform_s) : num(f.onset_s));
       if (f.kind == FaultKind::ramp) item += ", duration: " + num(f.duration_s);
       if (f.kind == FaultKind::intermittent) item += ", period: " + num(f.period_s) + ", duty: " + num(f.duty);
       if (f.kind == FaultKind::stuck) item += ", speed: " + num(f.stuck_speed_rad_s);
       if (f.detection_delay_s) item += ", detection_delay: " + num(*f.detection_delay_s);
       std::string units = "onset [s]";
+      const std::size_t ev = static_cast<std::size_t>(&f - s.faults.data());
+      std::string drawn;
+      if (f.onset_uniform_s || f.health_uniform)
+        drawn = "; drawn from the seed: " +
+                 (f.onset_uniform_s ? "onset " + num(p.events[ev].spec.onset_s) + " s" : std::string()) +
+                 (f.onset_uniform_s && f.health_uniform ? ", " : "") +
+                 (f.health_uniform ? "health " + num(p.events[ev].spec.health) : std::string());
       if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) units += ", duration/period [s]";
       if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
       if (f.detection_delay_s) units += ", detection_delay [s]";
-      line(item + fmt::format("}}  # wheel {}, {}", f.wheel + 1, units));
+      line(item + fmt::format("}}  # wheel {}, {}{}", f.wheel + 1, units, drawn));
     }
   }
   const ControllerSpec& c = s.controller;
@@ -148,7 +157,10 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   line("  dt: " + num(s.simulation.dt_s) + "  # [s]");
   line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(p.steps) + " steps");
   line(std::string("  integrator: ") + to_string(s.simulation.integrator));
-  if (s.sensors.present) line("  seed: " + std::to_string(s.simulation.seed) + "  # every random stream derives from it");
+  const bool draws = std::any_of(s.faults.begin(), s.faults.end(),
+                                 [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
+  if (s.sensors.present || draws)
+    line("  seed: " + std::to_string(s.simulation.seed) + "  # every random stream derives from it");
   line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }

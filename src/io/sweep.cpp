@@ -55,10 +55,10 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-std::string faults_yaml(const std::vector<int>& wheels, double health, double onset) {
+// health and onset are YAML texts: a number, or {uniform: [a, b]}.
+std::string faults_yaml(const std::vector<int>& wheels, const std::string& health, const std::string& onset) {
   std::vector<std::string> items;
-  for (int w : wheels)
-    items.push_back(fmt::format("{{wheel: {}, health: {}, onset: {}}}", w + 1, format_number(health), format_number(onset)));
+  for (int w : wheels) items.push_back(fmt::format("{{wheel: {}, health: {}, onset: {}}}", w + 1, health, onset));
   return "[" + join(items, ", ") + "]";
 }
 
@@ -95,25 +95,38 @@ std::vector<std::vector<int>> read_wheel_item(const Document& doc, const YAML::N
   doc.fail(key, item, "wrong type", describe(item), "a fault set name, a wheel, or a list of wheels");
 }
 
-std::vector<double> read_number_list(const Document& doc, const YAML::Node& n, const std::string& key) {
-  if (!n.IsSequence() || n.size() == 0) doc.fail(key, n, "wrong type", describe(n), "a non-empty list of numbers");
-  std::vector<double> v;
-  for (std::size_t i = 0; i < n.size(); ++i) v.push_back(read_number(doc, n[i], key + "." + std::to_string(i)));
+// A list of numbers, or of {uniform: [a, b]} draws; returned as YAML texts.
+std::vector<std::string> read_value_list(const Document& doc, const YAML::Node& n, const std::string& key) {
+  constexpr const char* kExpected = "a non-empty list of numbers or {uniform: [a, b]}";
+  if (!n.IsSequence() || n.size() == 0) doc.fail(key, n, "wrong type", describe(n), kExpected);
+  std::vector<std::string> v;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string ki = key + "." + std::to_string(i);
+    if (n[i].IsMap()) {
+      check_keys(doc, n[i], ki, {"uniform"});
+      const YAML::Node u = n[i]["uniform"];
+      if (!u.IsDefined() || !u.IsSequence() || u.size() != 2) doc.fail(ki + ".uniform", n[i], "wrong type", describe(n[i]), "uniform: [a, b]");
+      v.push_back("{uniform: [" + format_number(read_number(doc, u[0], ki + ".uniform.0")) + ", " +
+                  format_number(read_number(doc, u[1], ki + ".uniform.1")) + "]}");
+    } else {
+      v.push_back(format_number(read_number(doc, n[i], ki)));
+    }
+  }
   return v;
 }
 
 // The faults axis: sequence of wheel-set items, or {wheels: [...], health: [...], onset: [...]}.
 std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
   YAML::Node wheels = n;
-  std::vector<double> health{0.0}, onset{0.0};
+  std::vector<std::string> health{"0"}, onset{"0"};
   std::string wkey = key;
   if (n.IsMap()) {
     check_keys(doc, n, key, {"wheels", "health", "onset"});
     if (!n["wheels"].IsDefined()) doc.fail(key + ".wheels", n, "missing required key 'wheels'", "", "a list of fault sets");
     wheels.reset(n["wheels"]);
     wkey = key + ".wheels";
-    if (n["health"].IsDefined()) health = read_number_list(doc, n["health"], key + ".health");
-    if (n["onset"].IsDefined()) onset = read_number_list(doc, n["onset"], key + ".onset");
+    if (n["health"].IsDefined()) health = read_value_list(doc, n["health"], key + ".health");
+    if (n["onset"].IsDefined()) onset = read_value_list(doc, n["onset"], key + ".onset");
   }
   if (!wheels.IsSequence() || wheels.size() == 0)
     doc.fail(wkey, wheels, "wrong type", describe(wheels), "a non-empty list, e.g. [single, double]");
@@ -121,8 +134,8 @@ std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node
   for (std::size_t i = 0; i < wheels.size(); ++i) {
     const std::string ki = wkey + "." + std::to_string(i);
     for (const auto& ws : read_wheel_item(doc, wheels[i], ki))
-      for (double h : health)
-        for (double o : onset) {
+      for (const auto& h : health)
+        for (const auto& o : onset) {
           std::string label = wheel_set_label(ws);
           axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), label});
         }
@@ -205,14 +218,17 @@ std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, c
   std::vector<int> failed;
   ordered_json wheels = ordered_json::array(), names = ordered_json::array(), health = ordered_json::array(),
                onset = ordered_json::array();
+  // The specification: a drawn value shows its range (the value drawn is in fault_onsets_s, fault_healths).
+  auto spec = [](double v, const std::optional<Vec2>& u) {
+    return u ? ordered_json("uniform(" + format_number(u->x()) + ".." + format_number(u->y()) + ")") : ordered_json(v);
+  };
   for (const auto& f : s.faults) {
     failed.push_back(f.wheel);
     wheels.push_back(f.wheel + 1);
     names.push_back(std::string(kWheelNames[f.wheel]));
-    health.push_back(f.health);
-    onset.push_back(f.onset_s);
-  }
-  d.emplace_back("fault_count", static_cast<int>(s.faults.size()));
+    health.push_back(spec(f.health, f.health_uniform));
+    onset.push_back(spec(f.onset_s, f.onset_uniform_s));
+  }  d.emplace_back("fault_count", static_cast<int>(s.faults.size()));
   d.emplace_back("failed_wheels", wheels);
   d.emplace_back("failed_wheel_names", names);
   const std::string pair = active_pair_name(failed);
@@ -661,7 +677,7 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
   for (std::size_t c : key_cols) out += "," + csv_field(head[c]);
   out += ",runs,ok,false_alarm_rate,miss_rate";
   for (std::size_t c : metric_cols)
-    for (const char* st : {"mean", "sd", "p5", "p50", "p95"}) out += "," + head[c] + "_" + st;
+    for (const char* st : {"mean", "sd", "min", "p5", "p50", "p95", "max"}) out += "," + head[c] + "_" + st;
   out += "\n";
   const auto fa_col = col("fdi_false_alarms"), miss_col = col("fdi_missed");
   std::size_t g = 0;
@@ -687,7 +703,7 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
       for (std::size_t r : ok)
         if (const auto v = parse_double(rows[r].at(c))) x.push_back(*v);
       if (x.empty()) {
-        out += ",,,,,";
+        out += ",,,,,,,";
         continue;
       }
       std::sort(x.begin(), x.end());
@@ -697,8 +713,9 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
       double ss = 0;
       for (double v : x) ss += (v - mean) * (v - mean);
       const std::string sd = x.size() > 1 ? format_number(std::sqrt(ss / static_cast<double>(x.size() - 1))) : "";
-      out += "," + format_number(mean) + "," + sd + "," + format_number(percentile(x, 0.05)) + "," +
-             format_number(percentile(x, 0.5)) + "," + format_number(percentile(x, 0.95));
+      out += "," + format_number(mean) + "," + sd + "," + format_number(x.front()) + "," +
+             format_number(percentile(x, 0.05)) + "," + format_number(percentile(x, 0.5)) + "," +
+             format_number(percentile(x, 0.95)) + "," + format_number(x.back());
     }
     out += "\n";
   }

@@ -53,6 +53,9 @@ struct FaultSpec {
   double period_s{0.0};    // intermittent: the fault is on for duty * period at the start of every period [s]
   double duty{0.0};        // intermittent: fraction on, in (0, 1)
   double stuck_speed_rad_s{0.0};  // stuck: the wheel delivers this speed whatever it is commanded [rad/s]
+  // Random draws (docs/fdi.md, "Random streams"): onset or health uniform on [a, b], drawn from the seed.
+  std::optional<Vec2> onset_uniform_s{};
+  std::optional<Vec2> health_uniform{};
   std::optional<double> detection_delay_s{};  // health delayed: this event's delay (default controller.detection_delay)
 };
 

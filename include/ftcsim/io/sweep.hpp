@@ -86,7 +86,7 @@ std::string runs_csv(const Sweep& sweep, const std::vector<CaseOutcome>& outcome
 std::string runs_json(const Sweep& sweep, Shard shard, const std::vector<CaseOutcome>& outcomes);
 
 // groups.csv from runs.csv, when the sweep varies simulation.seed (else nothing): one row per group of cases
-// that differ only in the seed, with mean, sd, p5, p50 and p95 of every metric over its ok runs.
+// that differ only in the seed, with mean, sd, min, p5, p50, p95 and max of every metric over its ok runs.
 std::optional<std::string> groups_csv(const std::string& runs_csv_text);
 
 // The case list of a shard without running it (CSV: case, the varied parameters, status).
