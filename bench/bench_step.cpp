@@ -175,6 +175,26 @@ void BM_two_fault_los(benchmark::State& st) { run_two_fault(st, 4, 1, 4, Guidanc
 void BM_two_fault_unicycle_centre(benchmark::State& st) { run_two_fault(st, 4, 1, 4, Guidance::unicycle); }
 void BM_two_fault_unicycle_kanayama(benchmark::State& st) { run_two_fault(st, 2, 2, 4, Guidance::unicycle); }
 
+// Active fault tolerance (wheel 1 failing at 20 s, docs/fdi.md): the health stage with noisy encoders and the
+// CUSUM + RLS detector, against the same fault known at once; and the true health through the health stage
+// (sensors present, so the general loop and the encoders run, but nothing is estimated).
+void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
+  Scenario s = table1();
+  s.controller.health = mode;
+  s.controller.health_given = true;
+  s.sensors.present = sensors;
+  s.simulation.seed = 1;
+  s.simulation.seed_given = true;
+  const Model p = make_model(s);
+  RunResult r;
+  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(p));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+  st.counters["alarms"] = static_cast<double>(r.alarm_count);
+}
+void BM_health_true_sensors(benchmark::State& st) { run_health(st, HealthMode::true_health, true); }
+void BM_health_estimated(benchmark::State& st) { run_health(st, HealthMode::estimated, true); }
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -187,6 +207,8 @@ BENCHMARK(BM_limited_direct)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_two_fault_los)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_two_fault_unicycle_centre)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {

@@ -54,6 +54,13 @@ print(f"LOS (guidance auto, fast path):  {los / 1e6:7.2f} M steps/s")
 for k, label in (("BM_two_fault_unicycle_centre", "unicycle, centre look-ahead:"),
                  ("BM_two_fault_unicycle_kanayama", "unicycle, Kanayama:")):
     print(f"{label:32} {rate[k] / 1e6:7.2f} M steps/s; cost per step {los / rate[k]:.2f}x LOS's")
+print()
+print("## Active fault tolerance (same setup, wheel 1 failing at 20 s, median of 9)")
+ts, est = rate["BM_health_true_sensors"], rate["BM_health_estimated"]
+print(f"fast path (health true, no sensors): {f / 1e6:7.2f} M steps/s")
+print(f"health true, noisy encoders:     {ts / 1e6:7.2f} M steps/s; cost per step {f / ts:.2f}x the fast path")
+print(f"health estimated (CUSUM + RLS):  {est / 1e6:7.2f} M steps/s; cost per step {f / est:.2f}x the fast path, "
+      f"{ts / est:.2f}x with the encoders alone")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
