@@ -283,3 +283,37 @@ TEST_CASE("onset and health drawn from the seed: in range, the same for a seed, 
   s.simulation.seed = 9;
   CHECK(make_model(s).events[0].spec.onset_s == make_model(s).events[0].spec.onset_s);
 }
+
+TEST_CASE("the residual goes through the motor model: a lagged, rate-limited robot raises no false alarm") {
+  Scenario s = circle(30.0);
+  s.robot.motor_time_constant_s.value = Vec4::Constant(0.05);
+  s.robot.max_wheel_acceleration_rad_s2.value = Vec4::Constant(100.0);
+  s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(10.0);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    s.simulation.seed = seed;
+    s.faults = {};
+    CHECK(simulate(make_model(s)).alarm_count == 0);
+    s.faults = {fault(0, 0.3, 20.0)};
+    const Model p = make_model(s);
+    const RunResult r = simulate(p);
+    CHECK(r.fdi.false_alarm_count == 0);
+    REQUIRE(r.fdi.detected[0] > 0);
+    CHECK(static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s <= 0.1);
+    CHECK(std::abs(r.fdi.estimate_at_check[0] - 0.3) <= 0.02);
+  }
+}
+
+TEST_CASE("a stuck wheel is detected and isolated like any other fault") {
+  Scenario s = circle(22.0);
+  FaultSpec f = fault(1, 0.0, 20.0, FaultKind::stuck);
+  f.stuck_speed_rad_s = 1.0;
+  s.faults = {f};
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    s.simulation.seed = seed;
+    const Model p = make_model(s);
+    const RunResult r = simulate(p);
+    CHECK(r.fdi.false_alarm_count == 0);
+    REQUIRE(r.fdi.detected[0] > 0);
+    CHECK(static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s <= 0.1);
+  }
+}
