@@ -428,7 +428,9 @@ std::string summary_table(const RunReport& r) {
                      : ph.line_of_sight ? "; line-of-sight heading" : "");
   if (r.result.dynamic_health && r.result.fdi.active) {
     const FdiLog& log = r.result.fdi;
-    o += fmt::format("fault detection (health estimated, seed {}): {} alarm(s)", p.seed, r.result.alarm_count);
+    o += fmt::format("fault detection (health estimated, seed {}): {} alarm(s), {} of them repeats while a detected "
+                     "fault was in effect",
+                     p.seed, r.result.alarm_count, log.repeat_alarms);
     for (std::size_t i = 0; i < p.events.size(); ++i) {
       const FaultEvent& e = p.events[i];
       if (log.detected[i] >= 0)

@@ -159,9 +159,6 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
 
 }  // namespace detail
 
-// One sample of the general loop (as MuJoCo's mj_step): measures the error at t_k, computes and allocates the
-// command, runs the motors, and, unless k is the last sample, integrates to t_{k+1}. Returns false when the
-// run is over (the last sample, or a diverged state: then res says so).
 namespace detail {
 
 // Stage 1 of the dynamic loop, the health: the true lambda at sample k (stuck wheels in `stuck`, with their
