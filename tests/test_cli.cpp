@@ -141,7 +141,7 @@ TEST_CASE("cli: a non-finite run exits 3 and leaves no file and earlier results 
   const std::string before = slurp(out / "summary.csv");
   const Result r = ftcsim("run " + kExample + " --timeseries --set controller.gain=1e6 --out '" + out.string() + "'");
   CHECK(r.code == 3);
-  CHECK_THAT(r.err, Catch::Contains("diverged (non-finite, or beyond 1e100) at step"));
+  CHECK_THAT(r.err, Catch::Contains(": the run diverged (position error beyond 1e6 m, or a non-finite state) at step "));
   CHECK(slurp(out / "summary.csv") == before);
   CHECK_FALSE(fs::exists(out / "timeseries.csv"));
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string()[0] != '.');

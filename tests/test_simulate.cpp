@@ -205,9 +205,11 @@ TEST_CASE("a diverging run stops with diverged at the failing step") {
   CHECK(r.fail_step < 10000);
 }
 
-TEST_CASE("a run whose state grows past 1e100 stops as diverged instead of reporting infinite statistics") {
-  // Euler with Kp dt = 2.02: the error grows as 1.02^k and passes 1e100 m near k = 11,600 of 20,000, long
-  // before the pose itself overflows; its square would overflow the RMS accumulators. Found by fuzzing.
+TEST_CASE("a run whose error grows past 1e6 m stops as diverged instead of reporting absurd statistics") {
+  // Euler with Kp dt = 2.02: the error grows as 1.02^k from e0 = 0.1 m, so it passes 1e6 m near
+  // k = ln(1e7) / ln(1.02) = 814; the chord error of the 0.2-m steps on the 2-m circle shifts that by some dozens
+  // of steps. The state would pass 1e100 m, where the squares overflow the RMS accumulators, only near
+  // k = 11,600 (found by fuzzing, when that was the bound).
   Scenario s;
   Circle c;
   c.radius_m = 2.0;
@@ -218,8 +220,8 @@ TEST_CASE("a run whose state grows past 1e100 stops as diverged instead of repor
   s.simulation.duration_s = 20200;
   const RunResult r = simulate(make_model(s));
   CHECK(r.status == RunStatus::diverged);
-  CHECK(r.fail_step > 11000);
-  CHECK(r.fail_step < 12500);
+  CHECK(r.fail_step > 750);
+  CHECK(r.fail_step < 880);
 }
 
 TEST_CASE("duration over dt may differ from an integer only by the rounding of the division") {
@@ -335,4 +337,52 @@ TEST_CASE("a lagging motor delays the response: larger transient error, the same
   const RunResult lag = simulate(make_model(s));
   CHECK(lag.metrics.rms(3) > ideal.metrics.rms(3));
   CHECK(lag.metrics.steady_state(3) < 1e-3);
+}
+
+TEST_CASE("the error factor per step is 1 - Kp dt under Euler and R(-Kp dt) under RK4, stable up to 2 and 2.785") {
+  // Classical RK4 applied to e' = -Kp e multiplies e by the degree-4 Taylor polynomial of exp(-x), x = Kp dt.
+  auto rk4_factor = [](double x) { return 1 - x + x * x / 2 - x * x * x / 6 + x * x * x * x / 24; };
+  // Its real stability bound, the root of R(-x) = 1 beyond 0, found here by bisection: 2.78529...
+  double lo = 2.0, hi = 3.0;
+  for (int i = 0; i < 60; ++i) (rk4_factor(0.5 * (lo + hi)) < 1 ? lo : hi) = 0.5 * (lo + hi);
+  CHECK(lo == Approx(limits::kRk4UnstableKpDt).margin(5e-4));
+  struct Case {
+    Integrator in;
+    double x;  // Kp dt
+    bool stable;
+  };
+  for (const Case c : {Case{Integrator::euler, 1.9, true}, Case{Integrator::euler, 2.1, false},
+                       Case{Integrator::rk4, 2.7, true}, Case{Integrator::rk4, 2.9, false}}) {
+    Scenario s;
+    s.trajectory = Setpoint{Vec3(0.0, 0.0, 0.0)};
+    s.initial_pose = Vec3(-0.3, 0.2, 0.1);
+    s.simulation.integrator = c.in;
+    s.simulation.dt_s = 0.01;
+    s.simulation.duration_s = 0.3;  // 30 steps
+    s.controller.gain = Vec3::Constant(c.x / s.simulation.dt_s);
+    const Model p = make_model(s);
+    Recorder rec;
+    REQUIRE(simulate(p, rec).status == RunStatus::ok);
+    const double f = c.in == Integrator::euler ? 1 - c.x : rk4_factor(c.x);
+    CHECK((std::abs(f) < 1) == c.stable);
+    const double expected = 0.2 * std::pow(std::abs(f), 30.0);  // |e_y| after 30 steps
+    CHECK(std::abs(rec.e.back()(1)) == Approx(expected).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("a run whose position error passes 1e6 m stops as diverged at that sample") {
+  Scenario s;
+  s.trajectory = Setpoint{Vec3(0.0, 0.0, 0.0)};
+  s.initial_pose = Vec3(0.0, 0.1, 0.0);
+  s.simulation.dt_s = 0.01;
+  s.simulation.duration_s = 10.0;
+  s.controller.gain = Vec3::Constant(1000.0);  // Kp dt = 10: |e| grows 9x per step under Euler
+  const Model p = make_model(s);
+  Recorder rec;
+  const RunResult r = simulate(p, rec);
+  CHECK(r.status == RunStatus::diverged);
+  // 0.1 * 9^k passes 1e6 first at k = 8 (0.1 * 9^7 = 4.8e5, 0.1 * 9^8 = 4.3e6).
+  CHECK(r.fail_step == 8);
+  CHECK(r.fail_time_s == Approx(0.08));
+  CHECK(std::abs(rec.e.back()(1)) == Approx(0.1 * std::pow(9.0, 7)).epsilon(1e-9));
 }

@@ -143,7 +143,7 @@ TEST_CASE("a case whose state becomes non-finite gets a diverged row and the swe
   CHECK(j["failed"] == 1);
   CHECK(j["runs"][0]["status"] == "ok");
   CHECK(j["runs"][1]["status"] == "diverged");
-  CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the state diverged (non-finite, or beyond 1e100) at step "));
+  CHECK_THAT(j["runs"][1]["error"].get<std::string>(), Catch::StartsWith("the run diverged (position error beyond 1e6 m, or a non-finite state) at step "));
   CHECK(j["runs"][1]["metrics"].is_null());
 }
 
@@ -188,4 +188,36 @@ TEST_CASE("dry run lists the cases without running them") {
   CHECK(std::count(s.begin(), s.end(), '\n') == 1 + 4 * 4 * 2);
   CHECK_THAT(s, Catch::StartsWith("case,configuration,fault_count,failed_wheels,failed_wheel_names,active_pair,health,"
                                   "onset_s,allocation,desaturation,status,error\n0,4,1,1,front_left,,0,20,pinv,none,ready,\n"));
+}
+
+TEST_CASE("grid values, grid keys and shards are read as strictly as a scenario file") {
+  const fs::path d = dir_for("strict");
+  auto rejected = [&](const std::string& name, const std::string& grid, const std::string& fragment,
+                      const std::string& args = "") {
+    const fs::path f = write(d / (name + ".yaml"), kSmallBase + "grid:\n" + grid);
+    const fs::path out = d / ("o_" + name), err = d / ("e_" + name);
+    CHECK(sh(kBin + " sweep " + f.string() + " -q " + args + " --out " + out.string() + " 2>" + err.string()) == 2);
+    CHECK_THAT(slurp(err), Catch::StartsWith("error: ") && Catch::Contains(fragment));
+    CHECK_FALSE(fs::exists(out));
+  };
+  // A quoted number stays a string, as in a scenario file or --set.
+  rejected("quoted", "  controller.gain: [\"2\", 3]\n",
+           d.string() + "/quoted.yaml:6:21: base.controller.gain: wrong type: a quoted string (got '2'");
+  rejected("quoted_nested", "  controller: [{gain: '2'}]\n", "base.controller.gain: wrong type: a quoted string");
+  // ~ is not the default.
+  rejected("null", "  controller.gain: [~, 3]\n", d.string() + "/null.yaml:6:21: base.controller.gain: empty value");
+  rejected("empty_grid", "", "grid: empty grid");
+  // One key inside another would overwrite its values and label the cases wrongly.
+  rejected("overlap", "  controller: [{gain: 1}]\n  controller.gain: [3, 4]\n",
+           d.string() + "/overlap.yaml:7:3: grid.controller.gain: overlaps the grid key 'controller' (" + d.string() +
+               "/overlap.yaml:6:3)");
+  rejected("overlap_faults", "  faults: [single]\n  faults.0.health: [0.5]\n", "overlaps the grid key 'faults'");
+  rejected("seed_twice", "  seed: {count: 2}\n  simulation.seed: [1]\n", "overlaps the grid key 'simulation.seed'");
+  // Shards: strictly positive integers, I <= N.
+  for (const std::string spec : {"1/-3", "-1/3", "+1/3", " 1/3", "0/3", "4/3", "1/0", "1/3x", "1.0/3", "/3", "1/"})
+    rejected("shard", "  controller.gain: [2, 3]\n", "--shard: expected I/N with 1 <= I <= N (got '" + spec + "')",
+             "--shard '" + spec + "'");
+  // The same grid without those faults runs.
+  const fs::path ok = write(d / "ok.yaml", kSmallBase + "grid:\n  controller.gain: [2, 3]\n  seed: {count: 2}\n");
+  CHECK(sh(kBin + " sweep " + ok.string() + " -q --shard 2/3 --out " + (d / "o_ok").string()) == 0);
 }

@@ -46,9 +46,8 @@ Exit run_run(const RunOptions& o) {
   outs.timeseries = o.timeseries;
   const io::RunReport rep = io::execute(prepared, outs);
   if (rep.result.status != RunStatus::ok) {
-    std::fprintf(stderr, "error: %s: the state diverged (non-finite, or beyond 1e100) at step %lld (t = %s s); nothing was written\n",
-                 o.scenario.c_str(), static_cast<long long>(rep.result.fail_step),
-                 format_number(rep.result.fail_time_s).c_str());
+    std::fprintf(stderr, "error: %s: %s; nothing was written\n", o.scenario.c_str(),
+                 io::diverged_message(rep.result).c_str());
     return Exit::diverged;
   }
   if (!o.quiet) {

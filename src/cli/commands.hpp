@@ -11,7 +11,7 @@ enum class Exit : int {
   ok = 0,
   failure = 1,       // could not write outputs, internal error
   invalid = 2,       // invalid usage, scenario or sweep
-  diverged = 3,      // the run failed numerically (non-finite state, or beyond 1e100)
+  diverged = 3,      // the run failed numerically (position error beyond 1e6 m, or a non-finite state)
   cases_failed = 4,  // a sweep finished, but some cases failed
 };
 

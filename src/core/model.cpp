@@ -278,6 +278,22 @@ Model make_model(const Scenario& s) {
     require_positive(c.gain_is_scalar ? std::string("controller.gain") : "controller.gain." + std::to_string(i),
                      c.gain(i));
   p.Kp = c.gain;
+  {
+    const double x = c.gain.maxCoeff() * p.dt_s;  // Kp dt of the fastest axis
+    const bool euler = p.integrator == Integrator::euler;
+    const double unstable = euler ? limits::kEulerUnstableKpDt : limits::kRk4UnstableKpDt;
+    auto g4 = [](double v) { return format_significant(v, 4); };
+    const std::string what = "Kp dt = " + g4(x) + " with " + to_string(p.integrator) + ": ";
+    if (x >= unstable)
+      p.warnings.push_back({"controller.gain", what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
+                                                   format_number(unstable) + "); use dt < " +
+                                                   g4(unstable / c.gain.maxCoeff()) + " s" +
+                                                   (euler ? " or integrator rk4" : "")});
+    else if (euler && x >= limits::kEulerOscillatesKpDt)
+      p.warnings.push_back({"controller.gain", what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
+                                                   "every step (at Kp dt >= 1); use dt < " +
+                                                   g4(limits::kEulerOscillatesKpDt / c.gain.maxCoeff()) + " s"});
+  }
   require_nonnegative("controller.detection_delay", c.detection_delay_s);
   require_nonnegative("controller.lookahead", c.lookahead_s);
   p.lookahead_s = c.lookahead_s;

@@ -13,4 +13,11 @@ std::string format_number(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string format_significant(double v, int digits) {
+  if (!std::isfinite(v)) return format_number(v);
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  return std::string(buf, r.ptr);
+}
+
 }  // namespace ftcsim

@@ -445,8 +445,7 @@ std::string summary_table(const RunReport& r) {
     o += "\n";
   }
   if (r.result.status != RunStatus::ok)
-    o += fmt::format("FAILED: the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)\n", r.result.fail_step,
-                     format_number(r.result.fail_time_s));
+    o += "FAILED: " + diverged_message(r.result) + "\n";
   return o;
 }
 

@@ -67,7 +67,18 @@ class Fields {
       : doc_(doc), node_(node), key_(std::move(key)) {
     check_keys(doc, node, key_, allowed);
   }
-  bool has(const char* k) const { return node_.IsMap() && node_[k].IsDefined() && !node_[k].IsNull(); }
+  // A key given with no value (~, null, or nothing after the colon) is refused, never read as its default.
+  bool has(const char* k) const {
+    if (!node_.IsMap() || !node_[k].IsDefined()) return false;
+    if (node_[k].IsNull()) {
+      // Point at the value when it is written (~, null), at the key when nothing follows the colon.
+      YAML::Node at = node_[k];
+      for (const auto& kv : node_)
+        if (kv.first.IsScalar() && kv.first.Scalar() == k && kv.second.Mark().line != kv.first.Mark().line) at = kv.first;
+      doc_.fail(key(k), at, "empty value", "nothing", "a value, or no " + std::string(k) + " key for the default");
+    }
+    return true;
+  }
   YAML::Node get(const char* k) const { return node_[k]; }
   std::string key(const char* k) const { return join_key(key_, k); }
   double number(const char* k, double def) const { return has(k) ? read_number(doc_, get(k), key(k)) : def; }

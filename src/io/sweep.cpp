@@ -1,5 +1,6 @@
 #include "ftcsim/io/sweep.hpp"
 
+#include <cctype>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -41,11 +42,33 @@ std::string loc(const std::string& file, const YAML::Node& n) {
   return fmt::format("{}:{}:{}", file, n.Mark().line + 1, n.Mark().column + 1);
 }
 
+// A quoted scalar stays quoted, so that the scenario reader refuses "2" for a number as it does in a file.
+void emit_flow(YAML::Emitter& e, const YAML::Node& n) {
+  if (n.IsSequence()) {
+    e << YAML::BeginSeq;
+    for (const auto& x : n) emit_flow(e, x);
+    e << YAML::EndSeq;
+  } else if (n.IsMap()) {
+    e << YAML::BeginMap;
+    for (const auto& kv : n) {
+      e << YAML::Key;
+      emit_flow(e, kv.first);
+      e << YAML::Value;
+      emit_flow(e, kv.second);
+    }
+    e << YAML::EndMap;
+  } else if (n.IsScalar() && n.Tag() == "!") {
+    e << YAML::DoubleQuoted << n.Scalar();
+  } else {
+    e << n;
+  }
+}
+
 std::string flow_yaml(const YAML::Node& n) {
   YAML::Emitter e;
   e.SetSeqFormat(YAML::Flow);
   e.SetMapFormat(YAML::Flow);
-  e << n;
+  emit_flow(e, n);
   return e.c_str();
 }
 
@@ -281,8 +304,7 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     o.error = one_line(p.error);
   } else if (rep->result.status != RunStatus::ok) {
     o.status = to_string(rep->result.status);
-    o.error = fmt::format("the state diverged (non-finite, or beyond 1e100) at step {} (t = {} s)", rep->result.fail_step,
-                          format_number(rep->result.fail_time_s));
+    o.error = diverged_message(rep->result);
   } else {
     o.status = "ok";
   }
@@ -425,12 +447,21 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
   // Each grid key is one axis; the cases are their Cartesian product, the first key outermost.
   std::vector<std::vector<GridOverride>> axes;
   const YAML::Node grid = root["grid"];
-  if (grid.IsDefined() && !grid.IsNull()) {
-    if (!grid.IsMap()) doc.fail("grid", grid, "wrong type", describe(grid), "a mapping of key paths to value lists");
+  if (grid.IsDefined()) {
+    if (!grid.IsMap())
+      doc.fail("grid", grid, grid.IsNull() ? "empty grid" : "wrong type", describe(grid),
+               "a mapping of key paths to value lists, or no grid key for the base alone");
+    std::vector<std::pair<std::string, YAML::Node>> seen;  // grid keys so far, seed under its full name
     for (auto it = grid.begin(); it != grid.end(); ++it) {
       const std::string k = it->first.Scalar();
       const std::string gk = "grid." + k;
       const YAML::Node v = it->second;
+      const std::string full = k == "seed" ? "simulation.seed" : k;
+      for (const auto& [other, node] : seen)
+        if (key_overlaps(other, full))
+          doc.fail(gk, it->first, "overlaps the grid key '" + other + "' (" + loc(path, node) + ")", "'" + k + "'",
+                   "grid keys of which none contains another (one would overwrite the other's values)");
+      seen.emplace_back(full, it->first);
       for (const auto& s : sets) {
         const std::string sk = s.substr(0, s.find('='));
         if (key_overlaps(sk, k))
@@ -442,8 +473,6 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
         continue;
       }
       if (k == "seed" || k == "simulation.seed") {
-        for (const auto& a : sw.extra_columns)
-          if (a == "simulation.seed") doc.fail(gk, it->first, "the grid varies the seed twice", "'" + k + "'", "one seed axis");
         axes.push_back(read_seed_axis(doc, v, gk));
         sw.extra_columns.push_back("simulation.seed");
         continue;
@@ -493,6 +522,9 @@ Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   Shard s;
   try {
+    // Digits only: stoul alone would take "-3" (as a huge number), " 3" and "+3".
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (i != slash && !std::isdigit(static_cast<unsigned char>(text[i]))) throw std::invalid_argument("not a digit");
     if (slash == std::string::npos) throw std::invalid_argument("no slash");
     std::size_t pos = 0;
     s.index = std::stoul(text.substr(0, slash), &pos);

@@ -14,6 +14,15 @@ inline constexpr double kStepRatioUlps = 4.0;
 // A pose component beyond this magnitude counts as diverged, like a non-finite one: squared errors of
 // such a state would overflow the statistics [m or rad].
 inline constexpr double kDivergedState = 1e100;
+// A position error beyond this counts as diverged: no tracking task is 1000 km off, and an exponentially
+// growing error crosses it within a few dozen steps, long before the statistics overflow [m].
+inline constexpr double kDivergedError_m = 1e6;
+// Kp dt at which the linear error dynamics e' = -Kp e become unstable under the integrator: explicit Euler
+// |1 - x| > 1; classical RK4 |1 - x + x^2/2 - x^3/6 + x^4/24| > 1, whose real root is 2.7853 [-].
+inline constexpr double kEulerUnstableKpDt = 2.0;
+inline constexpr double kRk4UnstableKpDt = 2.785;
+// Euler's error factor 1 - Kp dt turns negative beyond this: the error changes sign every step [-].
+inline constexpr double kEulerOscillatesKpDt = 1.0;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
 // Inside this distance of the LOS point the last LOS heading is kept [m].

@@ -5,5 +5,7 @@
 namespace ftcsim {
 
 std::string format_number(double v);
+// For derived figures in warnings, where the last bits mean nothing: `digits` significant digits, %g style.
+std::string format_significant(double v, int digits);
 
 }  // namespace ftcsim

@@ -25,7 +25,7 @@ namespace ftcsim {
 
 struct RunResult {
   RunStatus status{RunStatus::ok};
-  std::int64_t fail_step{-1};  // step at which the state became non-finite or diverged (> kDivergedState)
+  std::int64_t fail_step{-1};  // step at which the error passed kDivergedError_m or the state kDivergedState (or NaN)
   double fail_time_s{0.0};
   std::int64_t samples{0};  // N + 1 when the run completes
   ErrorStats metrics;
@@ -117,6 +117,12 @@ RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
     Vec3 e;
     const Eigen::Array4d e4 = tracking_error(r, eta, e);
     acc.add(e4, k >= p.k_steady_begin);
+    if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]] {
+      res.status = RunStatus::diverged;
+      res.fail_step = k;
+      res.fail_time_s = t;
+      break;
+    }
 
     const double c = std::cos(eta(2)), s = std::sin(eta(2));
     const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, ph->los_axis_rad, eta, los, true);
@@ -243,6 +249,12 @@ inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs, Run
   Vec3 e;
   const Eigen::Array4d e4 = detail::tracking_error(r, st.eta, e);
   st.errors.add(e4, k >= p.k_steady_begin);
+  if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]] {
+    res.status = RunStatus::diverged;
+    res.fail_step = k;
+    res.fail_time_s = t;
+    return false;
+  }
 
   // The controller sees the measured pose; the plant moves with the true one.
   const bool pose_noise = p.sensors.pose_noise_m > 0 || p.sensors.pose_noise_rad > 0;

@@ -10,9 +10,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/core/simulate.hpp"
 
 namespace ftcsim::io {
+
+// Why a run stopped early, the same words for run and sweep: "the run diverged (...) at step K (t = T s)".
+inline std::string diverged_message(const RunResult& r) {
+  static_assert(limits::kDivergedError_m == 1e6, "the message below names the bound");
+  return fmt::format("the run diverged (position error beyond 1e6 m, or a non-finite state) at step {} (t = {} s)",
+                     r.fail_step, format_number(r.fail_time_s));
+}
 
 struct RunReport {
   std::string scenario_name;
