@@ -50,8 +50,9 @@ add_library(ftcsim_core
   src/core/allocation/direct.cpp
   src/core/number_text.cpp
   src/core/error.cpp)
-target_include_directories(ftcsim_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
 target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE ftcsim_warnings)
+add_library(ftcsim::core ALIAS ftcsim_core)
 
 # Layer 2: YAML in, CSV/JSON out.
 add_library(ftcsim_io
@@ -65,11 +66,14 @@ add_library(ftcsim_io
   src/io/sweep.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
-target_link_libraries(ftcsim_io PUBLIC ftcsim_core fmt::fmt nlohmann_json::nlohmann_json PRIVATE yaml-cpp Threads::Threads ftcsim_warnings)
+# yaml-cpp is public: its types appear in include/ftcsim/io/yaml_tree.hpp.
+target_link_libraries(ftcsim_io PUBLIC ftcsim::core fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
+                      PRIVATE Threads::Threads ftcsim_warnings)
+add_library(ftcsim::io ALIAS ftcsim_io)
 
 # Layer 3: the thin CLI.
 add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_sweep.cpp)
-target_link_libraries(ftcsim PRIVATE ftcsim_io CLI11::CLI11 ftcsim_warnings)
+target_link_libraries(ftcsim PRIVATE ftcsim::io CLI11::CLI11 ftcsim_warnings)
 
 if(FTCSIM_BUILD_TESTS)
   enable_testing()

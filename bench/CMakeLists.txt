@@ -1,3 +1,3 @@
 # Built in CI so that they keep compiling; run only through scripts/bench.sh.
 add_executable(ftcsim_bench bench_step.cpp)
-target_link_libraries(ftcsim_bench PRIVATE ftcsim_core benchmark::benchmark ftcsim_warnings)
+target_link_libraries(ftcsim_bench PRIVATE ftcsim::core benchmark::benchmark ftcsim_warnings)

@@ -20,12 +20,15 @@ add_executable(ftcsim_tests
   test_underactuated.cpp
   test_unicycle.cpp
   test_fdi.cpp)
-target_link_libraries(ftcsim_tests PRIVATE ftcsim_io ftcsim_core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
+target_link_libraries(ftcsim_tests PRIVATE ftcsim::io ftcsim::core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"
   FTCSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(ftcsim_tests ftcsim)
-catch_discover_tests(ftcsim_tests)
+# Every test has a timeout, generous for the sanitizer build (about 4x slower than Release).
+set(FTCSIM_UNIT_TEST_TIMEOUT_S 300)
+set(FTCSIM_SCRIPT_TEST_TIMEOUT_S 900)
+catch_discover_tests(ftcsim_tests PROPERTIES TIMEOUT ${FTCSIM_UNIT_TEST_TIMEOUT_S})
 
 add_test(NAME sweep_shard_scripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/sweep_scripts.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
@@ -55,3 +58,12 @@ set_tests_properties(figures_are_valid_png_and_svg PROPERTIES SKIP_RETURN_CODE 7
 
 add_test(NAME fdi_numbers_hold_with_20_seeds
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fdi.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+
+add_test(NAME core_includes_no_io_or_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers.sh ${CMAKE_SOURCE_DIR})
+
+set_tests_properties(sweep_shard_scripts paper_tables_match_committed_results
+  allocation_limits_never_exceeded_and_tables_match two_fault_numbers_hold_and_tables_match every_example_runs
+  bad_and_good_input_files interrupt_leaves_no_partial_file figures_are_valid_png_and_svg
+  fdi_numbers_hold_with_20_seeds core_includes_no_io_or_cli
+  PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})

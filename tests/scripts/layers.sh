@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The three layers stay apart: core (include/ftcsim/core, src/core) includes only itself, Eigen and the standard
+# library without its I/O headers; io includes no cli. Usage: layers.sh SOURCE_DIR
+set -uo pipefail
+src=$1
+fail=0
+bad() { echo "FAIL $1: $2"; fail=$((fail + 1)); }
+while IFS= read -r f; do
+  while IFS= read -r line; do
+    inc=$(sed -E 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*//' <<<"$line")
+    case $inc in
+      '"ftcsim/core/'*) ;;
+      '<Eigen/'*) ;;
+      '<iostream>' | '<fstream>' | '<cstdio>' | '<filesystem>' | '<sstream>' | '<thread>' | '<mutex>')
+        bad "${f#"$src"/}" "core does no I/O and no threading: $inc" ;;
+      '<'*'/'* | '<'*'.h>' | '<'*'.hpp>') bad "${f#"$src"/}" "core depends on Eigen only: $inc" ;;
+      '<'*) ;;  # a standard header
+      *) bad "${f#"$src"/}" "core includes only core: $inc" ;;
+    esac
+  done < <(grep -E '^[[:space:]]*#[[:space:]]*include' "$f")
+done < <(find "$src/include/ftcsim/core" "$src/src/core" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
+while IFS= read -r f; do
+  if grep -nE '^[[:space:]]*#[[:space:]]*include[[:space:]]*["<](ftcsim/)?cli/|CLI/CLI' "$f"; then
+    bad "${f#"$src"/}" "io includes no cli"
+  fi
+done < <(find "$src/include/ftcsim/io" "$src/src/io" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
+n=$(find "$src/include/ftcsim/core" "$src/src/core" -type f | wc -l)
+[[ $n -gt 10 ]] || bad "$src" "found only $n core files: wrong source dir?"
+echo "layers: $n core files checked, $fail problem(s)"
+[[ $fail -eq 0 ]]
