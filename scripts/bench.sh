@@ -24,12 +24,13 @@ echo
 echo "## Step loop (Google Benchmark, 1e6 steps, one core, median of 9)"
 build/bench/ftcsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
   --benchmark_format=json >"$tmp/gb.json" 2>/dev/null
-python3 - "$tmp/gb.json" <<'PY'
+python3 - "$tmp/gb.json" "$tmp/rate" <<'PY'
 import json, sys
 b = {r["run_name"]: r for r in json.load(open(sys.argv[1]))["benchmarks"] if r.get("aggregate_name") == "median"}
 rate = {k.split("/")[0]: v["steps_per_s"] for k, v in b.items()}
 f, h, r, n = (rate[k] for k in ("BM_ftcsim_euler", "BM_handwritten_euler", "BM_ftcsim_rk4", "BM_naive_pinv_every_step"))
 print(f"ftcsim Euler:                    {f / 1e6:7.2f} M steps/s")
+open(sys.argv[2], "w").write(f"{f}\n")
 print(f"hand-written Eigen loop:         {h / 1e6:7.2f} M steps/s")
 print(f"ratio ftcsim / hand-written:     {f / h:7.3f}   (target >= 0.8)")
 print(f"ftcsim RK4:                      {r / 1e6:7.2f} M steps/s; RK4 / Euler cost per step {f / r:.2f}x (target <= 4.5)")
@@ -112,3 +113,21 @@ cmp "$tmp/j1/runs.csv" "$tmp/j2/runs.csv" && echo "--jobs 1 and --jobs 2 outputs
 /usr/bin/time -f "%e %M" -o "$tmp/10k" "$bin" sweep bench/sweep_10k.yaml -q --out "$tmp/s10k"
 read -r wall rss <"$tmp/10k"
 echo "$(($(wc -l <"$tmp/s10k/runs.csv") - 1))-case sweep (6,500 steps each, all cores): ${wall} s wall, peak RSS $((rss / 1024)) MiB"
+echo
+echo "## Sweep preparation and the lazy grid"
+hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k.yaml --dry-run" >/dev/null 2>&1
+hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" >/dev/null 2>&1
+/usr/bin/time -f "%e %M" -o "$tmp/10M" "$bin" sweep bench/sweep_10M.yaml --dry-run --shard 1/10000000 >/dev/null
+python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/s10k2/runs.csv" <<'PY'
+import json, sys
+dry = json.load(open(sys.argv[1]))["results"][0]["median"]
+run = json.load(open(sys.argv[2]))["results"][0]["median"]
+rate = float(open(sys.argv[3]).read())
+wall, rss = open(sys.argv[4]).read().split()
+cases = sum(1 for _ in open(sys.argv[5])) - 1
+ideal = cases * 6500 / (2 * rate)
+print(f"case preparation (--dry-run of the {cases}-case sweep, median): {dry:.2f} s, {dry / cases * 1e6:.0f} us per case (target < 20)")
+print(f"{cases}-case sweep, --jobs 2 (median): {run:.2f} s; ideal {ideal:.2f} s (cases x 6,500 steps / (2 x {rate / 1e6:.2f} M steps/s)): "
+      f"{ideal / run:.2f} x the ideal (target >= 0.8)")
+print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
+PY

@@ -76,9 +76,9 @@ TEST_CASE("the grid is the Cartesian product with the first key outermost") {
                                              "  faults: {wheels: [none, 3], health: [0, 0.5]}\n"
                                              "  controller.gain: [1, 2, 3]\n");
   const Sweep sw = load_sweep(f.string(), {});
-  REQUIRE(sw.cases.size() == 2 * 4 * 3);
+  REQUIRE(sw.case_count == 2 * 4 * 3);
   auto value = [&](std::size_t i, const char* key) {
-    for (const auto& o : sw.cases[i].overrides)
+    for (const auto& o : sw.case_at(i).overrides)
       if (o.key == key) return o.yaml;
     return std::string();
   };
@@ -220,4 +220,42 @@ TEST_CASE("grid values, grid keys and shards are read as strictly as a scenario 
   // The same grid without those faults runs.
   const fs::path ok = write(d / "ok.yaml", kSmallBase + "grid:\n  controller.gain: [2, 3]\n  seed: {count: 2}\n");
   CHECK(sh(kBin + " sweep " + ok.string() + " -q --shard 2/3 --out " + (d / "o_ok").string()) == 0);
+}
+
+TEST_CASE("a case whose values clash only in combination is an invalid row, and the other cases run") {
+  const fs::path d = dir_for("combination");
+  // heading_rad is refused with heading: tangent. Each value is fine against the base alone.
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  trajectory.heading: [fixed, tangent]\n"
+                                                      "  trajectory.heading_rad: [0.5]\n");
+  CHECK(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "o").string() + " 2>" + (d / "err").string()) == 4);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("1 of 2 cases failed"));
+  const auto j = nlohmann::json::parse(slurp(d / "o/runs.json"));
+  CHECK(j["runs"][0]["status"] == "ok");
+  CHECK(j["runs"][1]["status"] == "invalid");
+  CHECK_THAT(j["runs"][1]["error"].get<std::string>(),
+             Catch::StartsWith(f.string() + ":7:28: base.trajectory.heading_rad: heading_rad is only used with heading: fixed"));
+  CHECK(j["runs"][1]["trajectory.heading"] == "tangent");
+  CHECK(j["runs"][1]["configuration"].is_null());
+  // A value that is wrong against the base alone still stops the sweep before anything runs.
+  const fs::path g = write(d / "t.yaml", kSmallBase + "grid:\n  trajectory.heading: [fixed, sideways]\n");
+  CHECK(sh(kBin + " sweep " + g.string() + " -q --out " + (d / "p").string() + " 2>/dev/null") == 2);
+  CHECK_FALSE(fs::exists(d / "p"));
+}
+
+TEST_CASE("a 10-million-case grid is never expanded: any case is computed from its index") {
+  const fs::path d = dir_for("lazy");
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.gain: [1, 2, 3, 4, 5]\n"
+                                                      "  seed: {count: 2000000, first: 7}\n");
+  const Sweep sw = load_sweep(f.string(), {});
+  CHECK(sw.case_count == 10'000'000);
+  // Mixed radix, the last axis fastest: case i has gain index i / 2e6 and seed 7 + i % 2e6.
+  const SweepCase c = sw.case_at(7'654'321);
+  REQUIRE(c.overrides.size() == 2);
+  CHECK(c.overrides[0].yaml == "4");
+  CHECK(c.overrides[1].yaml == std::to_string(7 + 7'654'321 % 2'000'000));
+  const std::string out = (d / "list.csv").string();
+  REQUIRE(sh(kBin + " sweep " + f.string() + " --dry-run --shard 10000000/10000000 > " + out) == 0);
+  const std::string s = slurp(out);
+  CHECK(std::count(s.begin(), s.end(), '\n') == 2);
+  CHECK_THAT(s, Catch::Contains("\n9999999,") && Catch::Contains(",5,2000006,ready,\n"));
 }

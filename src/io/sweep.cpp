@@ -166,9 +166,10 @@ std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node
   return axis;
 }
 
-// The Monte Carlo axis: a list of seeds, or {count: N, first: S} for S, S+1, ..., S+N-1.
-std::vector<GridOverride> read_seed_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
-  std::vector<std::uint64_t> seeds;
+// The Monte Carlo axis: a list of seeds, or {count: N, first: S} for S, S+1, ..., S+N-1 (a range, not stored).
+GridAxis read_seed_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
+  GridAxis axis;
+  const std::string where = loc(doc.source(), n);
   if (n.IsMap()) {
     check_keys(doc, n, key, {"count", "first"});
     if (!n["count"].IsDefined()) doc.fail(key + ".count", n, "missing required key 'count'", "", "count: the number of seeds, >= 1");
@@ -179,23 +180,19 @@ std::vector<GridOverride> read_seed_axis(const Document& doc, const YAML::Node& 
     const std::uint64_t first = n["first"].IsDefined() ? read_seed(doc, n["first"], key + ".first") : 1;
     if (first > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count - 1))
       doc.fail(key + ".first", n["first"], "the seeds run past 2^64 - 1", describe(n["first"]), "a smaller first seed");
-    for (long long i = 0; i < count; ++i) seeds.push_back(first + static_cast<std::uint64_t>(i));
+    axis.seed_count = static_cast<std::size_t>(count);
+    axis.seed_first = first;
+    axis.seed_location = where;
   } else if (n.IsSequence() && n.size() > 0) {
     std::set<std::uint64_t> seen;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::uint64_t v = read_seed(doc, n[i], key + "." + std::to_string(i));
       if (!seen.insert(v).second) doc.fail(key + "." + std::to_string(i), n[i], "duplicate seed", describe(n[i]), "distinct seeds");
-      seeds.push_back(v);
+      const std::string t = std::to_string(v);
+      axis.values.push_back({"simulation.seed", t, where, t});
     }
   } else {
     doc.fail(key, n, "wrong type", describe(n), "a non-empty list of seeds, or {count: N, first: S}");
-  }
-  std::vector<GridOverride> axis;
-  axis.reserve(seeds.size());
-  const std::string where = loc(doc.source(), n);
-  for (std::uint64_t v : seeds) {
-    const std::string t = std::to_string(v);
-    axis.push_back({"simulation.seed", t, where, t});
   }
   return axis;
 }
@@ -209,28 +206,52 @@ bool key_overlaps(const std::string& a, const std::string& b) {
 
 struct Prepared {
   std::optional<PreparedRun> run;
-  Scenario scenario;  // read even when the plan is invalid, for the descriptor columns
+  std::optional<Scenario> scenario;  // read even when the plan is invalid, for the descriptor columns
   std::string error;
 };
 
-Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
-  Document doc = Document::load_text(sw.base_text, sw.base_source);
+// Reads and plans one case. `strict` (the up-front check of every axis value): an unreadable case throws.
+// Otherwise it is an invalid row: its values clash only in this combination.
+Prepared prepare_case(const Sweep& sw, const SweepCase& c, bool strict = false) {
+  // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
+  Document doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
   for (const auto& s : sw.sets) doc.apply_set(s, sw.base_prefix);
   for (const auto& o : c.overrides) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
   YAML::Node base = doc.root();
   if (!sw.base_prefix.empty()) base.reset(doc.root()[sw.base_prefix]);
   Prepared p;
-  p.scenario = read_scenario(doc, base, sw.base_prefix);  // an unreadable case is a malformed sweep
   try {
-    p.run = prepare_plan(doc, p.scenario, sw.base_prefix);
+    p.scenario = read_scenario(doc, base, sw.base_prefix);
+  } catch (const InputError& e) {
+    if (strict) throw;
+    p.error = e.what();
+    return p;
+  }
+  try {
+    p.run = prepare_plan(doc, *p.scenario, sw.base_prefix);
   } catch (const InputError& e) {
     p.error = e.what();
   }
   return p;
 }
 
-std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, const SweepCase& c, const Scenario& s) {
+std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
+                                                              const std::optional<Scenario>& sc) {
   std::vector<std::pair<std::string, ordered_json>> d;
+  auto grid_columns = [&] {
+    for (const auto& col : sw.extra_columns) {
+      std::string v;
+      for (const auto& o : c.overrides)
+        if (o.key == col) v = o.label;
+      d.emplace_back(col, v);
+    }
+  };
+  if (!sc) {  // unreadable: only the grid's own values are known
+    for (const auto& col : kDescriptorColumns) d.emplace_back(col, nullptr);
+    grid_columns();
+    return d;
+  }
+  const Scenario& s = *sc;
   if (s.robot.configuration != 0) {
     d.emplace_back("configuration", s.robot.configuration);
   } else {
@@ -261,12 +282,7 @@ std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, c
   d.emplace_back("allocation", to_string(s.controller.allocation));
   d.emplace_back("desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
                                                                       : ordered_json(to_string(s.controller.desaturation)));
-  for (const auto& col : sw.extra_columns) {
-    std::string v;
-    for (const auto& o : c.overrides)
-      if (o.key == col) v = o.label;
-    d.emplace_back(col, v);
-  }
+  grid_columns();
   return d;
 }
 
@@ -375,7 +391,7 @@ std::vector<std::string> csv_columns(const Sweep& sw) {
 
 ordered_json sweep_meta(const Sweep& sw) {
   return {{"name", sw.name},       {"file", sw.file}, {"sha256", sw.sha256}, {"base_file", sw.base_file},
-          {"base_sha256", sw.base_sha256}, {"cases_total", sw.cases.size()}};
+          {"base_sha256", sw.base_sha256}, {"cases_total", sw.case_count}};
 }
 
 }  // namespace
@@ -408,6 +424,23 @@ std::string active_pair_name(const std::vector<int>& failed) {
     if (!a && !b) return p.name;
   }
   return "";
+}
+
+GridOverride GridAxis::at(std::size_t i) const {
+  if (seed_count == 0) return values[i];
+  const std::string t = std::to_string(seed_first + static_cast<std::uint64_t>(i));
+  return {"simulation.seed", t, seed_location, t};
+}
+
+SweepCase Sweep::case_at(std::size_t i) const {
+  SweepCase c;
+  c.index = i;
+  c.overrides.resize(axes.size());
+  for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
+    c.overrides[a] = axes[a].at(i % axes[a].size());
+    i /= axes[a].size();
+  }
+  return c;
 }
 
 Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
@@ -445,7 +478,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
   }
 
   // Each grid key is one axis; the cases are their Cartesian product, the first key outermost.
-  std::vector<std::vector<GridOverride>> axes;
+  std::vector<GridAxis>& axes = sw.axes;
   const YAML::Node grid = root["grid"];
   if (grid.IsDefined()) {
     if (!grid.IsMap())
@@ -469,7 +502,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
                            "); change the grid instead");
       }
       if (k == "faults") {
-        axes.push_back(read_faults_axis(doc, v, gk));
+        axes.push_back({read_faults_axis(doc, v, gk)});
         continue;
       }
       if (k == "seed" || k == "simulation.seed") {
@@ -484,7 +517,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
         const std::string text = flow_yaml(v[i]);
         axis.push_back({k, text, loc(path, v[i]), v[i].IsScalar() ? v[i].Scalar() : text});
       }
-      axes.push_back(std::move(axis));
+      axes.push_back({std::move(axis)});
       if (k != "robot.configuration" && k != "controller.allocation") sw.extra_columns.push_back(k);
     }
   }
@@ -495,26 +528,15 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
                "at most " + std::to_string(limits::kMaxSweepCases) + " cases");
     total *= a.size();
   }
-  sw.cases.resize(total);
-  for (std::size_t i = 0; i < total; ++i) {
-    sw.cases[i].index = i;
-    std::size_t rem = i;
-    std::vector<GridOverride> ov(axes.size());
-    for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
-      ov[a] = axes[a][rem % axes[a].size()];
-      rem /= axes[a].size();
+  sw.case_count = total;
+  // Every axis value is read now against the base alone, so a malformed value fails before anything runs; a
+  // clash that only some combinations have is an invalid row later.
+  prepare_case(sw, SweepCase{}, true);
+  for (const GridAxis& a : axes)
+    for (std::size_t v = 0; v < a.size(); ++v) {
+      prepare_case(sw, SweepCase{0, {a.at(v)}}, true);
+      if (a.seed_count != 0) break;  // the seeds of a range differ only in value: read one
     }
-    sw.cases[i].overrides = std::move(ov);
-  }
-  // Every axis value is read once now, so a malformed value fails before anything runs.
-  std::vector<std::size_t> probe;
-  std::size_t stride = 1;
-  for (std::size_t a = axes.size(); a-- > 0;) {
-    for (std::size_t v = 0; v < axes[a].size(); ++v) probe.push_back(v * stride);
-    stride *= axes[a].size();
-  }
-  if (probe.empty()) probe.push_back(0);
-  for (std::size_t i : probe) prepare_case(sw, sw.cases[i]);
   return sw;
 }
 
@@ -547,17 +569,17 @@ std::vector<std::size_t> shard_cases(std::size_t total, Shard s) {
 }
 
 std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
-  const std::vector<std::size_t> ids = shard_cases(sw.cases.size(), opt.shard);
-  std::vector<CaseOutcome> out(ids.size());
+  const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
+  std::vector<CaseOutcome> out(n_cases);
   // Each case parses its own copy of the texts, so preparation runs on the workers too. Errors are kept per
   // case; the one of the lowest case number is rethrown, so the message does not depend on --jobs.
-  std::vector<std::exception_ptr> errors(ids.size());
+  std::vector<std::exception_ptr> errors(n_cases);
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> stop{false};
   auto worker = [&] {
-    for (std::size_t n; !stop && (n = next.fetch_add(1)) < ids.size();) {
+    for (std::size_t n; !stop && (n = next.fetch_add(1)) < n_cases;) {
       try {
-        const SweepCase& c = sw.cases[ids[n]];
+        const SweepCase c = sw.case_at(shard_case(opt.shard, n));
         const Prepared p = prepare_case(sw, c);
         if (!p.run) {
           out[n] = outcome_of(sw, c, p, nullptr);
@@ -575,10 +597,10 @@ std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
         stop = true;
       }
       const std::size_t d = ++done;
-      if (opt.progress) opt.progress(d, ids.size());
+      if (opt.progress) opt.progress(d, n_cases);
     }
   };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(ids.size(), 1))));
+  const unsigned jobs = std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases, 1))));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
   worker();
@@ -759,10 +781,11 @@ std::string dry_run_listing(const Sweep& sw, Shard shard) {
   for (const auto& c : kDescriptorColumns) s += "," + c;
   for (const auto& c : sw.extra_columns) s += "," + csv_field(c);
   s += ",status,error\n";
-  for (std::size_t i : shard_cases(sw.cases.size(), shard)) {
-    const Prepared p = prepare_case(sw, sw.cases[i]);
-    s += std::to_string(i);
-    for (const auto& [k, v] : descriptors(sw, sw.cases[i], p.scenario)) s += "," + csv_value(v);
+  for (std::size_t n = 0, count = shard_size(sw.case_count, shard); n < count; ++n) {
+    const SweepCase c = sw.case_at(shard_case(shard, n));
+    const Prepared p = prepare_case(sw, c);
+    s += std::to_string(c.index);
+    for (const auto& [k, v] : descriptors(sw, c, p.scenario)) s += "," + csv_value(v);
     s += p.run ? ",ready," : ",invalid," + csv_field(one_line(p.error));
     s += "\n";
   }

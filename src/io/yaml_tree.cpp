@@ -151,8 +151,8 @@ std::string describe(const YAML::Node& n) {
   return "a mapping";
 }
 
-Document Document::load_text(const std::string& text, const std::string& source) {
-  check_yaml_limits(text, source);
+Document Document::load_text(const std::string& text, const std::string& source, Checks checks) {
+  if (checks == kCheck) check_yaml_limits(text, source);
   Document d;
   d.source_ = source;
   d.text_ = text;
@@ -166,7 +166,7 @@ Document Document::load_text(const std::string& text, const std::string& source)
   if (!d.root_.IsMap())
     throw InputError(compose(d.where("", d.root_), "", "the top level is not a mapping", describe(d.root_),
                              "a mapping of keys to values"));
-  check_duplicate_keys(d, d.root_, "");
+  if (checks == kCheck) check_duplicate_keys(d, d.root_, "");
   return d;
 }
 

@@ -2,6 +2,7 @@
 // Format: docs/sweep-format.md.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -38,6 +39,16 @@ struct SweepCase {
   std::vector<GridOverride> overrides;
 };
 
+// One grid key: a list of values, or a range of seeds (first, first + 1, ...) that is never stored.
+struct GridAxis {
+  std::vector<GridOverride> values;
+  std::size_t seed_count{0};
+  std::uint64_t seed_first{0};
+  std::string seed_location;
+  std::size_t size() const { return seed_count != 0 ? seed_count : values.size(); }
+  GridOverride at(std::size_t i) const;
+};
+
 struct Sweep {
   std::string file, sha256;            // the sweep file and the SHA-256 of its bytes
   std::string name;
@@ -46,7 +57,10 @@ struct Sweep {
   std::string base_prefix;             // "base" when the base is inline in the sweep file
   std::vector<std::string> sets;       // --set on every case's base
   std::vector<std::string> extra_columns;  // grid keys shown as their own columns
-  std::vector<SweepCase> cases;
+  std::vector<GridAxis> axes;           // in file order, the first outermost
+  std::size_t case_count{1};
+  // Case i of the grid, computed from its index (mixed radix over the axes, the last fastest).
+  SweepCase case_at(std::size_t i) const;
 };
 
 // Reads and checks the sweep file and expands the grid. Throws InputError.
@@ -59,6 +73,11 @@ struct Shard {
 // Parses "I/N" with 1 <= I <= N. Throws InputError.
 Shard parse_shard(const std::string& text);
 std::vector<std::size_t> shard_cases(std::size_t total, Shard s);
+// Number of cases in shard s of `total`, and the case number of its n-th (0-based) case.
+inline std::size_t shard_size(std::size_t total, Shard s) {
+  return total >= s.index ? (total - s.index) / s.count + 1 : 0;
+}
+inline std::size_t shard_case(Shard s, std::size_t n) { return s.index - 1 + n * s.count; }
 
 struct CaseOutcome {
   std::size_t index{0};
@@ -76,8 +95,8 @@ struct SweepOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
 };
 
-// Prepares and runs every case of the shard on `jobs` threads; outcomes are in case order. An unreadable case
-// is an InputError for the whole sweep (the lowest case number's, whatever --jobs).
+// Prepares and runs every case of the shard on `jobs` threads; outcomes are in case order. A case that cannot
+// be read or planned (its values clash only in combination) is an `invalid` row, never an abort.
 std::vector<CaseOutcome> run_sweep(const Sweep& sweep, const SweepOptions& opt);
 
 std::string runs_csv_header(const Sweep& sweep);

@@ -12,8 +12,10 @@ class Document {
  public:
   // Reads and parses a file; throws InputError (missing, unreadable, too large, syntax, limits).
   static Document load_file(const std::string& path);
-  // Parses text as if it were the file named `source`.
-  static Document load_text(const std::string& text, const std::string& source);
+  // Parses text as if it were the file named `source`. kChecked skips the limit and duplicate-key checks, for
+  // a text that passed them before (a sweep's base, parsed again for every case).
+  enum Checks { kCheck, kChecked };
+  static Document load_text(const std::string& text, const std::string& source, Checks checks = kCheck);
 
   // Applies "KEY.PATH=VALUE" (VALUE is YAML) to the node at `prefix` (empty: the root). Throws InputError.
   void apply_set(const std::string& assignment, const std::string& prefix = "");
