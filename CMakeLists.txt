@@ -64,6 +64,7 @@ add_library(ftcsim_io
   src/io/sha256.cpp
   src/io/run.cpp
   src/io/sweep.cpp
+  src/io/sweep_output.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
 # yaml-cpp is public: its types appear in include/ftcsim/io/yaml_tree.hpp.

@@ -67,7 +67,7 @@ echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
 base=scenarios/paper/table12_base.yaml
 hyperfine -N -w 1 -r 5 --export-json "$tmp/big.json" "$bin run $base -q --set simulation.dt=6.5e-06" >/dev/null 2>&1
-hyperfine -N -w 3 -r 30 --export-json "$tmp/small.json" "$bin run $base -q --set simulation.dt=6.5" >/dev/null 2>&1
+hyperfine -N -w 3 -r 30 --export-json "$tmp/small.json" "$bin run $base -q --set simulation.dt=6.5 --set controller.gain=0.1" >/dev/null 2>&1
 python3 - "$tmp/big.json" "$tmp/small.json" <<'PY'
 import json, sys
 big = json.load(open(sys.argv[1]))["results"][0]["median"]

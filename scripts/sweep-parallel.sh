@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs a sweep as N shards under GNU parallel (locally, or on remote hosts with parallel's -S), then merges
-# them into OUT/runs.csv and OUT/runs.json, byte-identical to one unsharded `ftcsim sweep`.
+# them into OUT/runs.csv, runs.jsonl and sweep.json, byte-identical to one unsharded `ftcsim sweep`.
 #
 #   scripts/sweep-parallel.sh SWEEP.yaml OUT [N]          # N defaults to the number of cores
 #   FTCSIM=/path/to/ftcsim scripts/sweep-parallel.sh ...   # another binary (default: build/ftcsim)

@@ -40,6 +40,15 @@ int sh(const std::string& cmd) {
   return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
 
+// sweep.json with the rows of runs.jsonl under "runs".
+nlohmann::json read_runs(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(slurp(dir / "sweep.json"));
+  j["runs"] = nlohmann::json::array();
+  std::istringstream lines(slurp(dir / "runs.jsonl"));
+  for (std::string line; std::getline(lines, line);) j["runs"].push_back(nlohmann::json::parse(line));
+  return j;
+}
+
 const std::string kBin = FTCSIM_BIN;
 const std::string kSrc = FTCSIM_SOURCE_DIR;
 
@@ -103,7 +112,8 @@ TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {
   REQUIRE(sh(kBin + " sweep " + sweep + " -q --jobs 1 --out " + (d / "j1").string()) == 0);
   REQUIRE(sh(kBin + " sweep " + sweep + " -q --jobs 2 --out " + (d / "j2").string()) == 0);
   CHECK(slurp(d / "j1/runs.csv") == slurp(d / "j2/runs.csv"));
-  CHECK(slurp(d / "j1/runs.json") == slurp(d / "j2/runs.json"));
+  CHECK(slurp(d / "j1/runs.jsonl") == slurp(d / "j2/runs.jsonl"));
+  CHECK(slurp(d / "j1/sweep.json") == slurp(d / "j2/sweep.json"));
   std::string shards;
   for (int i = 1; i <= 3; ++i) {
     const fs::path s = d / ("s" + std::to_string(i));
@@ -112,7 +122,8 @@ TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {
   }
   REQUIRE(sh(kBin + " merge" + shards + " --out " + (d / "m").string()) == 0);
   CHECK(slurp(d / "m/runs.csv") == slurp(d / "j1/runs.csv"));
-  CHECK(slurp(d / "m/runs.json") == slurp(d / "j1/runs.json"));
+  CHECK(slurp(d / "m/runs.jsonl") == slurp(d / "j1/runs.jsonl"));
+  CHECK(slurp(d / "m/sweep.json") == slurp(d / "j1/sweep.json"));
   CHECK(sh(kBin + " merge " + (d / "s1").string() + " " + (d / "s2").string() + " --out " + (d / "m2").string() +
            " 2>/dev/null") == 2);
   // 88 rows: 4 configurations x 11 fault sets x 2 allocations, plus the header.
@@ -139,7 +150,7 @@ TEST_CASE("a case whose state becomes non-finite gets a diverged row and the swe
   // Kp dt = 1e4: explicit Euler diverges from the 0.1 m initial offset.
   const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.gain: [2, 1.0e6]\n");
   CHECK(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "o").string() + " 2>/dev/null") == 4);
-  const auto j = nlohmann::json::parse(slurp(d / "o/runs.json"));
+  const auto j = read_runs(d / "o");
   CHECK(j["failed"] == 1);
   CHECK(j["runs"][0]["status"] == "ok");
   CHECK(j["runs"][1]["status"] == "diverged");
@@ -152,7 +163,7 @@ TEST_CASE("set on a sweep changes every case and may not fight the grid") {
   const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.allocation: [pinv, weighted_pinv]\n");
   REQUIRE(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "a").string()) == 0);
   REQUIRE(sh(kBin + " sweep " + f.string() + " -q --set initial_pose=[1.3,0,0] --out " + (d / "b").string()) == 0);
-  const auto a = nlohmann::json::parse(slurp(d / "a/runs.json")), b = nlohmann::json::parse(slurp(d / "b/runs.json"));
+  const auto a = read_runs(d / "a"), b = read_runs(d / "b");
   // The reference starts at (1, 0): the initial x error is 0.1 m, and 0.3 m with the override.
   for (int i = 0; i < 2; ++i) {
     CHECK(a["runs"][i]["metrics"]["max_abs"]["x"].get<double>() == Approx(0.1).epsilon(1e-12));
@@ -229,7 +240,7 @@ TEST_CASE("a case whose values clash only in combination is an invalid row, and 
                                                       "  trajectory.heading_rad: [0.5]\n");
   CHECK(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "o").string() + " 2>" + (d / "err").string()) == 4);
   CHECK_THAT(slurp(d / "err"), Catch::Contains("1 of 2 cases failed"));
-  const auto j = nlohmann::json::parse(slurp(d / "o/runs.json"));
+  const auto j = read_runs(d / "o");
   CHECK(j["runs"][0]["status"] == "ok");
   CHECK(j["runs"][1]["status"] == "invalid");
   CHECK_THAT(j["runs"][1]["error"].get<std::string>(),
@@ -258,4 +269,99 @@ TEST_CASE("a 10-million-case grid is never expanded: any case is computed from i
   const std::string s = slurp(out);
   CHECK(std::count(s.begin(), s.end(), '\n') == 2);
   CHECK_THAT(s, Catch::Contains("\n9999999,") && Catch::Contains(",5,2000006,ready,\n"));
+}
+
+TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one line, and writes nothing") {
+  const fs::path d = dir_for("merge_hostile");
+  // A grid label with a newline: legitimate, quoted in runs.csv, and merged like any other.
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  name: [\"two\\nlines\", plain, third]\n"
+                                                      "  controller.gain: [1, 2]\n");
+  const std::string sw = f.string();
+  REQUIRE(sh(kBin + " sweep " + sw + " -q --out " + (d / "ref").string()) == 0);
+  for (int i = 1; i <= 2; ++i)
+    REQUIRE(sh(kBin + " sweep " + sw + " -q --shard " + std::to_string(i) + "/2 --out " + (d / ("s" + std::to_string(i))).string()) == 0);
+  const std::string s1 = (d / "s1").string(), s2 = (d / "s2").string();
+  REQUIRE(sh(kBin + " merge " + s1 + " " + s2 + " --out " + (d / "m").string()) == 0);
+  for (const char* file : {"runs.csv", "runs.jsonl", "sweep.json"}) CHECK(slurp(d / "m" / file) == slurp(d / "ref" / file));
+  CHECK_THAT(slurp(d / "m/runs.csv"), Catch::Contains("\"two\nlines\""));
+
+  int n = 0;
+  auto refused = [&](const std::string& inputs, const std::string& fragment, const std::string& out_dir = "") {
+    const fs::path out = out_dir.empty() ? d / ("o" + std::to_string(++n)) : fs::path(out_dir);
+    const fs::path err = d / ("e" + std::to_string(n));
+    CHECK(sh(kBin + " merge " + inputs + " --out " + out.string() + " 2>" + err.string()) == 2);
+    const std::string e = slurp(err);
+    CHECK(std::count(e.begin(), e.end(), '\n') == 1);
+    CHECK_THAT(e, Catch::StartsWith("error: ") && Catch::Contains(fragment));
+    if (out_dir.empty()) CHECK_FALSE(fs::exists(out / "sweep.json"));
+  };
+  auto copy_of = [&](const std::string& name) {
+    const fs::path c = d / name;
+    fs::copy(d / "s2", c, fs::copy_options::recursive);
+    return c;
+  };
+  // A shard run with another --set, which the manifest records.
+  REQUIRE(sh(kBin + " sweep " + sw + " -q --shard 2/2 --set initial_pose=[1.2,0,0] --out " + (d / "other_set").string()) == 0);
+  refused(s1 + " " + (d / "other_set").string(), "their sweep.json differ in sweep.sets");
+  // A truncated runs.csv row.
+  const fs::path cut = copy_of("cut");
+  const std::string csv = slurp(cut / "runs.csv");
+  write(cut / "runs.csv", csv.substr(0, csv.size() - 40));
+  refused(s1 + " " + cut.string(), "is cut off (no final newline): a truncated file");
+  // runs.csv disagreeing with runs.jsonl: one RMS value changed in the CSV only.
+  const fs::path edited = copy_of("edited");
+  std::string e = slurp(edited / "runs.csv");
+  const auto last_line = e.rfind('\n', e.size() - 2) + 1;
+  const auto ok_at = e.find(",ok,,", last_line);
+  REQUIRE(ok_at != std::string::npos);
+  e.insert(ok_at + 5, "9");  // the first metric column, rms_x_m, gains a leading digit
+  write(edited / "runs.csv", e);
+  refused(s1 + " " + edited.string(), "runs.csv and runs.jsonl disagree in column rms_x_m");
+  // Deeply nested JSON does not crash the merge.
+  const fs::path deep = copy_of("deep");
+  write(deep / "sweep.json", std::string(100000, '[') + std::string(100000, ']'));
+  refused(s1 + " " + deep.string(), "JSON nested deeper than 32 levels");
+  const fs::path deep_row = copy_of("deep_row");
+  std::string rows = slurp(deep_row / "runs.jsonl");
+  rows.replace(0, rows.find('\n'), std::string(5000, '[') + std::string(5000, ']'));
+  write(deep_row / "runs.jsonl", rows);
+  refused(s1 + " " + deep_row.string(), "JSON nested deeper than 32 levels");
+  // An incomplete directory (no manifest), a shard given twice, a shard missing.
+  const fs::path incomplete = copy_of("incomplete");
+  fs::remove(incomplete / "sweep.json");
+  refused(s1 + " " + incomplete.string(), "is not a complete sweep output (no sweep.json");
+  refused(s1 + " " + s1, "shard 1 is given twice");
+  refused(s1, "got 1 of 2 shards");
+  // --out an input, or inside one: the inputs are never overwritten.
+  const std::string before = slurp(d / "s1/runs.csv");
+  refused(s1 + " " + s2, "is the input", s1);
+  refused(s1 + " " + s2, "is inside the input", (d / "s1" / "sub").string());
+  CHECK(slurp(d / "s1/runs.csv") == before);
+}
+
+TEST_CASE("a sweep directory has one writer, --resume checks its inputs, and stale case directories go") {
+  const fs::path d = dir_for("writer");
+  const std::string sw = kSrc + "/bench/sweep_200.yaml", out = (d / "o").string();
+  // A second sweep into a directory that a running one holds is refused at once.
+  const std::string slow = " --set simulation.dt=0.0001 --jobs 1";
+  const std::string bg = kBin + " sweep " + sw + " -q" + slow + " --out " + out + " & echo $! > " + (d / "pid").string();
+  REQUIRE(sh(bg) == 0);
+  // It holds the lock from before it writes .sweep-partial/inputs.json until it has written sweep.json.
+  for (int i = 0; i < 200 && !fs::exists(d / "o/.sweep-partial/inputs.json"); ++i) sh("sleep 0.02");
+  REQUIRE(fs::exists(d / "o/.sweep-partial/inputs.json"));
+  CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " 2>" + (d / "err").string()) == 2);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("another ftcsim sweep or merge is writing into this directory"));
+  sh("kill -KILL $(cat " + (d / "pid").string() + ") 2>/dev/null; sleep 0.2");
+  CHECK_FALSE(fs::exists(d / "o/sweep.json"));  // killed: the directory says it is incomplete
+  // --resume with other inputs than the interrupted run's.
+  CHECK(sh(kBin + " sweep " + sw + " -q --set simulation.dt=0.0002 --out " + out + " --resume 2>" + (d / "err2").string()) == 2);
+  CHECK_THAT(slurp(d / "err2"), Catch::Contains("was started with other inputs (they differ in sweep.sets)"));
+  CHECK(sh(kBin + " sweep " + sw + " -q --out " + (d / "fresh").string() + " --resume 2>/dev/null") == 2);
+  // Case directories of an earlier --per-run sweep do not stay beside the results of a later one.
+  const std::string small = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml";
+  REQUIRE(sh(kBin + " sweep " + small + " -q --per-run --out " + (d / "p").string()) == 0);
+  CHECK(fs::exists(d / "p/cases/000000/summary.json"));
+  REQUIRE(sh(kBin + " sweep " + small + " -q --out " + (d / "p").string()) == 0);
+  CHECK_FALSE(fs::exists(d / "p/cases"));
+  CHECK_FALSE(fs::exists(d / "p/.sweep-partial"));
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tables of the allocation-under-limits sweep (docs/allocation.md). Standard library only.
 
-  table.py RUNS_DIR OUT_DIR    write OUT_DIR/table.md and OUT_DIR/table.csv from RUNS_DIR/runs.json
+  table.py RUNS_DIR OUT_DIR    write OUT_DIR/table.md and OUT_DIR/table.csv from RUNS_DIR/runs.jsonl
   table.py readme OUT_DIR      refresh the generated block of README.md from OUT_DIR/table.md
   table.py check RUNS_DIR      fail unless every case ran and no delivered speed exceeds its limit
 """
@@ -31,8 +31,8 @@ def fault_label(r):
 
 
 def load(runs_dir):
-    with open(os.path.join(runs_dir, "runs.json")) as f:
-        return json.load(f)["runs"]
+    with open(os.path.join(runs_dir, "runs.jsonl")) as f:
+        return [json.loads(line) for line in f]
 
 
 def limit_of(r):

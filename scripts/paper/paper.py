@@ -3,7 +3,7 @@
 
   paper.py search {1,3,4} FTCSIM       rank the assumptions of one table (writes results/paper/search/)
   paper.py tables RUNS_DIR OUT_DIR     write table1-4.csv, tables.json, comparison.csv/.md, claims from
-                                       RUNS_DIR/{table12,table3,table4}/runs.json (+ table12 time series)
+                                       RUNS_DIR/{table12,table3,table4}/runs.jsonl (+ table12 time series)
   paper.py docs RESULTS_DIR            refresh the generated blocks of docs/paper-reproduction.md and README.md
   paper.py check COMMITTED FRESH       fail when FRESH's table files differ from COMMITTED beyond 1e-9
 """
@@ -55,8 +55,9 @@ def published(table):
 
 
 def load_runs(path):
+    """The rows of a sweep's runs.jsonl, one JSON object per line."""
     with open(path) as f:
-        return json.load(f)["runs"]
+        return [json.loads(line) for line in f]
 
 
 def ours_t12(runs, stat):
@@ -105,7 +106,7 @@ def search(table, ftcsim):
     sweep = os.path.join(ROOT, "scenarios", "paper", "search", f"table{table}.yaml")
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([ftcsim, "sweep", sweep, "-q", "--out", tmp], check=True)
-        runs = load_runs(os.path.join(tmp, "runs.json"))
+        runs = load_runs(os.path.join(tmp, "runs.jsonl"))
     params = SEARCH_PARAMS[table]
     groups = {}
     for r in runs:
@@ -192,9 +193,9 @@ def steady_stats(ts_path, window_begin_s):
 
 def tables(runs_dir, out_dir):
     os.makedirs(out_dir, exist_ok=True)
-    t12 = load_runs(os.path.join(runs_dir, "table12", "runs.json"))
-    t3 = load_runs(os.path.join(runs_dir, "table3", "runs.json"))
-    t4 = load_runs(os.path.join(runs_dir, "table4", "runs.json"))
+    t12 = load_runs(os.path.join(runs_dir, "table12", "runs.jsonl"))
+    t3 = load_runs(os.path.join(runs_dir, "table3", "runs.jsonl"))
+    t4 = load_runs(os.path.join(runs_dir, "table4", "runs.jsonl"))
     ours = {1: ours_t12(t12, "rms"), 2: ours_t12(t12, "mean"), 3: ours_two_fault(t3), 4: ours_two_fault(t4)}
     pubs = {t: published(t) for t in (1, 2, 3, 4)}
     doc = {"tables": {}, "comparison": {}, "claims": []}

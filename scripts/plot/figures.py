@@ -113,8 +113,8 @@ def wheel_panels(run_dirs, titles, out_base, title):
 
 def pair_panels(sweep_dir, cfg, out_base, title):
     """One panel per wheel pair: x_e and y_e against time (Fig. 5/S7, 6/S8)."""
-    with open(os.path.join(sweep_dir, "runs.json")) as f:
-        runs = [r for r in json.load(f)["runs"] if r["configuration"] == cfg and r.get("active_pair")]
+    with open(os.path.join(sweep_dir, "runs.jsonl")) as f:
+        runs = [r for r in map(json.loads, f) if r["configuration"] == cfg and r.get("active_pair")]
     by_pair = {r["active_pair"]: case_dir(sweep_dir, r["case"]) for r in runs}
     s = f"set multiplot layout 2,3 title '{title}'\nset key font ',10'\n"
     for p in PAIRS:
@@ -128,8 +128,8 @@ def pair_panels(sweep_dir, cfg, out_base, title):
 def paper(runs_dir, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     t12 = os.path.join(runs_dir, "table12")
-    with open(os.path.join(t12, "runs.json")) as f:
-        rows = json.load(f)["runs"]
+    with open(os.path.join(t12, "runs.jsonl")) as f:
+        rows = [json.loads(line) for line in f]
     one = {(r["allocation"], r["failed_wheels"][0]): case_dir(t12, r["case"]) for r in rows}
     pinv, weighted = one[("pinv", 1)], one[("weighted_pinv", 1)]
     o = lambda n: os.path.join(out_dir, n)

@@ -52,8 +52,7 @@ def num(x):
 
 
 def load_runs(sweep_dir):
-    with open(os.path.join(sweep_dir, "runs.json")) as f:
-        runs = json.load(f)["runs"]
+    runs = paper.load_runs(os.path.join(sweep_dir, "runs.jsonl"))
     bad = [r for r in runs if r["status"] != "ok"]
     if bad:
         sys.exit(f"error: {sweep_dir}: case {bad[0]['case']} did not run: {bad[0]['error']}")
@@ -259,7 +258,7 @@ def best_over_search(search_dir, t, pub):
     """(mean ln^2 at the best point, the point as text, the parameters at the grid's edge) of one search."""
     params = paper.SEARCH_PARAMS[t]
     groups = {}
-    for r in paper.load_runs(os.path.join(search_dir, "runs.json")):
+    for r in paper.load_runs(os.path.join(search_dir, "runs.jsonl")):
         groups.setdefault(tuple(json.dumps(r[p]) for p in params), []).append(r)
     best, point = min((paper.log_objective(paper.ours_two_fault(g), pub), k) for k, g in groups.items())
     return (best, " ".join(f"{p}={grid_value(v)}" for p, v in zip(params, point)),
@@ -277,7 +276,7 @@ def los_axis_table(runs_dir, out_path):
     for t in (3, 4):
         pub = paper.published(t)
         for axis in ("body_x", "forward"):
-            ours = paper.ours_two_fault(paper.load_runs(os.path.join(d, f"table{t}_{axis}", "runs.json")))
+            ours = paper.ours_two_fault(paper.load_runs(os.path.join(d, f"table{t}_{axis}", "runs.jsonl")))
             obj = paper.log_objective(ours, pub)
             rel = [abs(ours[k] - p) / p for k, (p, _) in pub.items()]
             row = [t, axis, num(math.exp(math.sqrt(obj))), num(statistics.median(rel)), sum(x <= 0.1 for x in rel),

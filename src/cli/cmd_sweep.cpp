@@ -18,35 +18,34 @@ namespace ftcsim::cli {
 void setup_sweep(CLI::App& app, SweepOptions& o) {
   app.description(
       "Run every case of a sweep file (a base scenario x a grid of values; docs/sweep-format.md) in parallel and "
-      "write one row per case to DIR/runs.csv and DIR/runs.json. Output is byte-identical for any --jobs.");
+      "write one row per case to DIR/runs.csv and DIR/runs.jsonl, then DIR/sweep.json, which marks DIR complete. "
+      "Output is byte-identical for any --jobs, and after --resume.");
   app.add_option("sweep", o.sweep, "Sweep YAML file")->required();
   app.add_option("--set", o.sets, "Override a key of the base scenario for every case (KEY=VALUE, repeatable)")
       ->type_name("KEY=VALUE");
   app.add_option("-j,--jobs", o.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
   app.add_option("--shard", o.shard, "Run only the I-th of N interleaved slices (1 <= I <= N); join with 'ftcsim merge'")
       ->type_name("I/N");
-  app.add_flag("--dry-run", o.dry_run, "List the cases (CSV on stdout) without running them");
-  app.add_option("--out", o.out_dir, "Directory for runs.csv and runs.json")->type_name("DIR");
-  app.add_flag("--per-run", o.per_run, "Also write each case's summary.json/.csv and scenario into DIR/cases/NNNNNN/");
-  app.add_flag("--timeseries", o.timeseries, "With --per-run: also each case's timeseries.csv");
+  auto* dry = app.add_flag("--dry-run", o.dry_run, "List the cases (CSV on stdout) without running them");
+  auto* out = app.add_option("--out", o.out_dir, "Directory for runs.csv, runs.jsonl and sweep.json")->type_name("DIR");
+  auto* per_run = app.add_flag("--per-run", o.per_run, "Also write each case's summary.json/.csv and scenario into DIR/cases/NNNNNN/");
+  app.add_flag("--timeseries", o.timeseries, "With --per-run: also each case's timeseries.csv")->needs(per_run);
+  app.add_flag("--resume", o.resume,
+               "Continue an interrupted sweep in --out DIR (same sweep, --set and --shard): finished cases are kept")
+      ->needs(out)
+      ->excludes(dry);
   app.add_flag("-q,--quiet", o.quiet, "No progress or closing line on stderr");
 }
 
 Exit run_sweep(const SweepOptions& o) {
   const io::Shard shard = io::parse_shard(o.shard);
   if (!o.dry_run && o.out_dir.empty()) throw io::InputError("sweep: --out DIR is required (or use --dry-run)");
-  if (o.timeseries && !o.per_run) throw io::InputError("sweep: --timeseries needs --per-run");
   const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
   if (o.dry_run) {
     const std::string s = io::dry_run_listing(sw, shard);
     std::fwrite(s.data(), 1, s.size(), stdout);
     return Exit::ok;
   }
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (!fs::is_directory(o.out_dir)) throw io::OutputError("--out " + o.out_dir + ": cannot create the directory");
-
   io::SweepOptions opt;
   opt.shard = shard;
   opt.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -67,29 +66,17 @@ Exit run_sweep(const SweepOptions& o) {
       const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
       std::fprintf(stderr, "\r%zu/%zu cases  %.0f cases/s  ETA %.1f s   ", done, total, rate, eta);
     };
-  const auto outcomes = io::run_sweep(sw, opt);
+  const io::SweepTotals t = io::run_sweep_to_dir(sw, opt, o.out_dir, o.resume);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const fs::path dir(o.out_dir);
-  const std::string csv = io::runs_csv(sw, outcomes);
-  std::vector<std::pair<std::string, std::string>> files = {{(dir / "runs.csv").string(), csv},
-                                                             {(dir / "runs.json").string(), io::runs_json(sw, shard, outcomes)}};
-  // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
-  std::optional<std::string> groups;
-  if (shard.count == 1) groups = io::groups_csv(csv);
-  if (groups) files.emplace_back((dir / "groups.csv").string(), std::move(*groups));
-  io::write_files_atomic(files);
-  if (!groups) {
-    ec.clear();
-    fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
+  const std::string csv = (std::filesystem::path(o.out_dir) / "runs.csv").string();
+  if (tty) {
+    const std::string kept = t.resumed ? fmt::format(" ({} kept from the interrupted run)", t.resumed) : "";
+    std::fprintf(stderr, "\r%zu cases%s in %.3f s on %u thread%s; %zu failed; wrote %s\n", t.cases, kept.c_str(), wall,
+                 opt.jobs, opt.jobs == 1 ? "" : "s", t.failed, csv.c_str());
   }
-  std::size_t failed = 0;
-  for (const auto& c : outcomes) failed += c.status != "ok";
-  if (tty)
-    std::fprintf(stderr, "\r%zu cases in %.3f s on %u thread%s; %zu failed; wrote %s/runs.csv\n", outcomes.size(), wall,
-                 opt.jobs, opt.jobs == 1 ? "" : "s", failed, o.out_dir.c_str());
-  if (failed) {
-    std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s\n", failed,
-                 outcomes.size(), (dir / "runs.csv").string().c_str());
+  if (t.failed) {
+    std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s\n", t.failed, t.cases,
+                 csv.c_str());
     return Exit::cases_failed;
   }
   return Exit::ok;
@@ -97,17 +84,17 @@ Exit run_sweep(const SweepOptions& o) {
 
 void setup_merge(CLI::App& app, MergeOptions& o) {
   app.description(
-      "Join the output directories of 'ftcsim sweep --shard I/N' runs into exactly the runs.csv and runs.json that "
-      "one unsharded run writes.");
+      "Join the output directories of 'ftcsim sweep --shard I/N' runs into exactly the runs.csv, runs.jsonl and "
+      "sweep.json that one unsharded run writes. Every input is checked first; any doubt is exit 2 with the reason.");
   app.add_option("dirs", o.dirs, "Shard output directories (all N of them)")->required();
-  app.add_option("--out", o.out_dir, "Directory for the merged runs.csv and runs.json")->required()->type_name("DIR");
+  app.add_option("--out", o.out_dir, "Directory for the merged files (not an input, nor inside one)")->required()->type_name("DIR");
 }
 
 Exit run_merge(const MergeOptions& o) {
-  const auto [failed, total] = io::merge_shards(o.dirs, o.out_dir);
-  if (failed) {
-    std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s/runs.csv\n", failed,
-                 total, o.out_dir.c_str());
+  const io::SweepTotals t = io::merge_shards(o.dirs, o.out_dir);
+  if (t.failed) {
+    std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s/runs.csv\n", t.failed,
+                 t.cases, o.out_dir.c_str());
     return Exit::cases_failed;
   }
   return Exit::ok;

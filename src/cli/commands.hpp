@@ -48,6 +48,7 @@ struct SweepOptions {
   bool per_run{false};
   bool timeseries{false};
   bool quiet{false};
+  bool resume{false};
 };
 void setup_sweep(CLI::App& app, SweepOptions& o);
 Exit run_sweep(const SweepOptions& o);

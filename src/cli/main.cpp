@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   ftcsim::cli::SweepOptions sweep_opts;
   ftcsim::cli::MergeOptions merge_opts;
   CLI::App* sweep = app.add_subcommand("sweep", "Run every case of a sweep grid in parallel, optionally one shard");
-  CLI::App* merge = app.add_subcommand("merge", "Join sharded sweep outputs into one runs.csv and runs.json");
+  CLI::App* merge = app.add_subcommand("merge", "Join sharded sweep outputs into the files of one unsharded sweep");
   ftcsim::cli::setup_run(*run, run_opts);
   ftcsim::cli::setup_validate(*validate, validate_opts);
   ftcsim::cli::setup_sweep(*sweep, sweep_opts);

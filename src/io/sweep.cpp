@@ -3,6 +3,8 @@
 #include <cctype>
 #include <algorithm>
 #include <charconv>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <atomic>
 #include <exception>
@@ -286,7 +288,9 @@ std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, c
   return d;
 }
 
-std::string csv_value(const ordered_json& v) {
+}  // namespace
+
+std::string csv_value(const nlohmann::ordered_json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return csv_field(v.get<std::string>());
   if (v.is_array()) {
@@ -297,6 +301,8 @@ std::string csv_value(const ordered_json& v) {
   if (v.is_number_float()) return format_number(v.get<double>());
   return v.dump();
 }
+
+namespace {
 
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
@@ -343,42 +349,9 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   return o;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(p.string() + ": cannot read (expected a shard output directory with runs.csv and runs.json)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+}  // namespace
 
-std::string compose_runs_json(const ordered_json& sweep_meta, Shard shard, const std::vector<std::string>& rows,
-                              std::size_t failed, const std::vector<std::string>& columns) {
-  ordered_json j;
-  j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
-  j["sweep"] = sweep_meta;
-  j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", rows.size()}};
-  j["failed"] = failed;
-  j["columns"] = columns;
-  // The runs are spliced in as text, one row's DOM at a time: a DOM of every row costs about 10 KB per case.
-  j["runs"] = ordered_json::array();
-  std::string head = j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (rows.empty()) return head + "\n";
-  constexpr std::string_view kEmptyRuns = "\"runs\": []\n}";
-  head.resize(head.size() - kEmptyRuns.size());  // j ends with "runs": [] (the last key)
-  std::string out = head + "\"runs\": [\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    std::string row = ordered_json::parse(rows[i]).dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
-    out += "  ";  // depth 2 at indent 1
-    for (char ch : row) {
-      out += ch;
-      if (ch == '\n') out += "  ";
-    }
-    out += i + 1 < rows.size() ? ",\n" : "\n";
-  }
-  return out + " ]\n}\n";
-}
-
-std::vector<std::string> csv_columns(const Sweep& sw) {
+std::vector<std::string> runs_columns(const Sweep& sw) {
   std::vector<std::string> cols{"case"};
   for (const auto& c : kDescriptorColumns) cols.push_back(c);
   for (const auto& c : sw.extra_columns) cols.push_back(c);
@@ -389,12 +362,20 @@ std::vector<std::string> csv_columns(const Sweep& sw) {
   return cols;
 }
 
-ordered_json sweep_meta(const Sweep& sw) {
-  return {{"name", sw.name},       {"file", sw.file}, {"sha256", sw.sha256}, {"base_file", sw.base_file},
-          {"base_sha256", sw.base_sha256}, {"cases_total", sw.case_count}};
+nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard) {
+  ordered_json j;
+  j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
+  j["sweep"] = {{"name", sw.name},
+                {"file", sw.file},
+                {"sha256", sw.sha256},
+                {"base_file", sw.base_file},
+                {"base_sha256", sw.base_sha256},
+                {"sets", sw.sets},
+                {"cases_total", sw.case_count}};
+  j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", shard_size(sw.case_count, shard)}};
+  j["columns"] = runs_columns(sw);
+  return j;
 }
-
-}  // namespace
 
 std::optional<std::vector<std::vector<int>>> named_fault_set(const std::string& name) {
   std::vector<std::vector<int>> none{{}}, single{{0}, {1}, {2}, {3}}, dbl;
@@ -502,7 +483,9 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
                            "); change the grid instead");
       }
       if (k == "faults") {
-        axes.push_back({read_faults_axis(doc, v, gk)});
+        GridAxis fa;
+        fa.values = read_faults_axis(doc, v, gk);
+        axes.push_back(std::move(fa));
         continue;
       }
       if (k == "seed" || k == "simulation.seed") {
@@ -517,7 +500,9 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
         const std::string text = flow_yaml(v[i]);
         axis.push_back({k, text, loc(path, v[i]), v[i].IsScalar() ? v[i].Scalar() : text});
       }
-      axes.push_back({std::move(axis)});
+      GridAxis ga;
+      ga.values = std::move(axis);
+      axes.push_back(std::move(ga));
       if (k != "robot.configuration" && k != "controller.allocation") sw.extra_columns.push_back(k);
     }
   }
@@ -568,21 +553,34 @@ std::vector<std::size_t> shard_cases(std::size_t total, Shard s) {
   return v;
 }
 
-std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
+void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
+               const std::function<void(CaseOutcome&&)>& sink) {
   const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
-  std::vector<CaseOutcome> out(n_cases);
-  // Each case parses its own copy of the texts, so preparation runs on the workers too. Errors are kept per
-  // case; the one of the lowest case number is rethrown, so the message does not depend on --jobs.
-  std::vector<std::exception_ptr> errors(n_cases);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> stop{false};
+  const unsigned jobs =
+      std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
+  // Outcomes reach the sink in case order through a window of at most `window` cases: a worker does not start
+  // a case that far ahead of the oldest unfinished one, so memory does not grow with the sweep.
+  const std::size_t window = std::max<std::size_t>(64, 16 * static_cast<std::size_t>(jobs));
+  std::mutex m;
+  std::condition_variable cv;
+  std::map<std::size_t, CaseOutcome> ready;
+  std::size_t next = first, emitted = first, done = first;
+  std::exception_ptr error;
   auto worker = [&] {
-    for (std::size_t n; !stop && (n = next.fetch_add(1)) < n_cases;) {
+    for (;;) {
+      std::size_t n;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        cv.wait(lock, [&] { return error || next >= n_cases || next < emitted + window; });
+        if (error || next >= n_cases) return;
+        n = next++;
+      }
+      CaseOutcome out;
       try {
         const SweepCase c = sw.case_at(shard_case(opt.shard, n));
         const Prepared p = prepare_case(sw, c);
         if (!p.run) {
-          out[n] = outcome_of(sw, c, p, nullptr);
+          out = outcome_of(sw, c, p, nullptr);
         } else {
           RunOutputs ro;
           if (opt.per_run_dir) {
@@ -590,29 +588,44 @@ std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
             ro.timeseries = opt.timeseries;
           }
           const RunReport rep = execute(*p.run, ro);
-          out[n] = outcome_of(sw, c, p, &rep);
+          out = outcome_of(sw, c, p, &rep);
         }
       } catch (...) {
-        errors[n] = std::current_exception();
-        stop = true;
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        cv.notify_all();
+        return;
       }
-      const std::size_t d = ++done;
-      if (opt.progress) opt.progress(d, n_cases);
+      std::lock_guard<std::mutex> lock(m);
+      if (error) return;
+      ready.emplace(n, std::move(out));
+      try {
+        for (auto it = ready.begin(); it != ready.end() && it->first == emitted; it = ready.erase(it), ++emitted)
+          sink(std::move(it->second));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      ++done;
+      if (opt.progress) opt.progress(done, n_cases);
+      cv.notify_all();
     }
   };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases, 1))));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  if (error) std::rethrow_exception(error);
+}
+
+std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
+  std::vector<CaseOutcome> out;
+  run_cases(sw, opt, 0, [&](CaseOutcome&& o) { out.push_back(std::move(o)); });
   return out;
 }
 
 std::string runs_csv_header(const Sweep& sw) {
   std::string h;
-  for (const auto& c : csv_columns(sw)) h += (h.empty() ? "" : ",") + csv_field(c);
+  for (const auto& c : runs_columns(sw)) h += (h.empty() ? "" : ",") + csv_field(c);
   return h + "\n";
 }
 
@@ -620,16 +633,6 @@ std::string runs_csv(const Sweep& sw, const std::vector<CaseOutcome>& outcomes) 
   std::string s = runs_csv_header(sw);
   for (const auto& o : outcomes) s += o.csv_row + "\n";
   return s;
-}
-
-std::string runs_json(const Sweep& sw, Shard shard, const std::vector<CaseOutcome>& outcomes) {
-  std::vector<std::string> rows;
-  std::size_t failed = 0;
-  for (const auto& o : outcomes) {
-    rows.push_back(o.json_row);
-    failed += o.status != "ok";
-  }
-  return compose_runs_json(sweep_meta(sw), shard, rows, failed, csv_columns(sw));
 }
 
 namespace {
@@ -790,93 +793,6 @@ std::string dry_run_listing(const Sweep& sw, Shard shard) {
     s += "\n";
   }
   return s;
-}
-
-std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir) {
-  if (dirs.empty()) throw InputError("merge: expected at least one shard directory");
-  struct Part {
-    ordered_json meta;
-    std::string header;
-    std::vector<std::pair<std::size_t, std::string>> csv_rows;
-    std::vector<std::pair<std::size_t, std::string>> json_rows;
-  };
-  std::vector<Part> parts;
-  std::set<std::size_t> shard_ids;
-  std::size_t shard_count = 0;
-  for (const auto& d : dirs) {
-    const fs::path dir(d);
-    Part part;
-    const std::string jtext = read_text(dir / "runs.json");
-    try {
-      part.meta = ordered_json::parse(jtext);
-    } catch (const std::exception& e) {
-      throw InputError((dir / "runs.json").string() + ": not valid JSON: " + e.what());
-    }
-    const std::string ctext = read_text(dir / "runs.csv");
-    std::istringstream lines(ctext);
-    std::string line;
-    std::getline(lines, part.header);
-    while (std::getline(lines, line)) {
-      if (line.empty()) continue;
-      part.csv_rows.emplace_back(std::stoul(line.substr(0, line.find(','))), line);
-    }
-    try {
-      for (const auto& r : part.meta.at("runs")) part.json_rows.emplace_back(r.at("case").get<std::size_t>(), r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-      const std::size_t idx = part.meta.at("shard").at("index").get<std::size_t>();
-      const std::size_t cnt = part.meta.at("shard").at("count").get<std::size_t>();
-      if (shard_count == 0) shard_count = cnt;
-      if (cnt != shard_count)
-        throw InputError(d + ": shard " + std::to_string(idx) + "/" + std::to_string(cnt) + " does not belong with " +
-                         std::to_string(shard_count) + " shards");
-      if (!shard_ids.insert(idx).second) throw InputError(d + ": shard " + std::to_string(idx) + " given twice");
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError((dir / "runs.json").string() + ": not a ftcsim sweep output: " + e.what());
-    }
-    if (!parts.empty()) {
-      if (part.meta["sweep"] != parts[0].meta["sweep"])
-        throw InputError(d + ": from a different sweep (sweep file, hash or base differ from " + dirs[0] + ")");
-      if (part.meta["ftcsim"] != parts[0].meta["ftcsim"])
-        throw InputError(d + ": written by another ftcsim build (" + part.meta["ftcsim"].dump() + " vs " +
-                         parts[0].meta["ftcsim"].dump() + ")");
-      if (part.header != parts[0].header) throw InputError(d + ": runs.csv columns differ from " + dirs[0]);
-    }
-    parts.push_back(std::move(part));
-  }
-  if (shard_ids.size() != shard_count)
-    throw InputError("merge: got " + std::to_string(shard_ids.size()) + " of " + std::to_string(shard_count) +
-                     " shards; every shard 1.." + std::to_string(shard_count) + " is needed");
-  std::map<std::size_t, std::string> csv_rows, json_rows;
-  for (const auto& p : parts) {
-    for (const auto& [i, r] : p.csv_rows) csv_rows[i] = r;
-    for (const auto& [i, r] : p.json_rows) json_rows[i] = r;
-  }
-  const std::size_t total = parts[0].meta["sweep"]["cases_total"].get<std::size_t>();
-  if (csv_rows.size() != total || json_rows.size() != total)
-    throw InputError("merge: the shards hold " + std::to_string(json_rows.size()) + " of " + std::to_string(total) +
-                     " cases");
-  std::string csv = parts[0].header + "\n";
-  std::vector<std::string> rows;
-  std::size_t failed = 0;
-  for (const auto& [i, r] : csv_rows) csv += r + "\n";
-  for (const auto& [i, r] : json_rows) {
-    rows.push_back(r);
-    failed += ordered_json::parse(r)["status"] != "ok";
-  }
-  const ordered_json& m = parts[0].meta;
-  std::vector<std::string> columns = m["columns"].get<std::vector<std::string>>();
-  // Rebuild with this build's version header, exactly as an unsharded run writes it.
-  if (m["ftcsim"]["commit"] != git_commit() || m["ftcsim"]["version"] != version())
-    throw InputError("merge: the shards were written by ftcsim " + m["ftcsim"].dump() + ", this is " + version() + " (" +
-                     git_commit() + ")");
-  const std::string json = compose_runs_json(m["sweep"], Shard{1, 1}, rows, failed, columns);
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  std::vector<std::pair<std::string, std::string>> files = {{(fs::path(out_dir) / "runs.csv").string(), csv},
-                                                             {(fs::path(out_dir) / "runs.json").string(), json}};
-  if (auto groups = groups_csv(csv)) files.emplace_back((fs::path(out_dir) / "groups.csv").string(), std::move(*groups));
-  write_files_atomic(files);
-  if (files.size() == 2) fs::remove(fs::path(out_dir) / "groups.csv", ec);  // never a stale one beside new runs
-  return {failed, total};
 }
 
 }  // namespace ftcsim::io

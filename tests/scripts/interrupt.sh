@@ -38,17 +38,60 @@ for sig in INT TERM; do
   [[ $fail -eq 0 ]] && echo "run SIG$sig: exit $rc, no partial file, earlier results intact"
 done
 
-# A sweep interrupted while its cases write per-run files.
+# A sweep interrupted by SIGINT: the complete files of the earlier sweep in that directory stay as they were;
+# the interrupted one's rows wait in .sweep-partial/ for --resume, which finishes it byte-identical to a run
+# that was never interrupted.
+sweep=$src/bench/sweep_200.yaml
+slow=(--set simulation.dt=0.0001)
+"$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$work/ref" || { echo "FAIL: reference sweep"; exit 1; }
+same_as_ref() {  # DIR LABEL
+  for f in runs.csv runs.jsonl sweep.json; do
+    cmp -s "$work/ref/$f" "$1/$f" || { echo "FAIL $2: $f differs from the uninterrupted sweep"; fail=1; }
+  done
+  if [[ -e $1/.sweep-partial ]] || find "$1" -name '.*.tmp.*' | grep -q .; then
+    echo "FAIL $2: partial or temporary files left after the resumed sweep"
+    fail=1
+  fi
+}
 out=$work/sweep
 "$bin" sweep "$src/scenarios/paper/table12.yaml" -q --out "$out" || { echo "FAIL: first sweep"; exit 1; }
 cp -r "$out" "$work/before_sweep"
-"$bin" sweep "$src/bench/sweep_200.yaml" -q --jobs 2 --set simulation.dt=0.0001 --out "$out" &
+"$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$out" &
 pid=$!
 sleep 1
 kill -INT $pid
 wait $pid
 rc=$?
 [[ $rc -eq 130 ]] || { echo "FAIL sweep SIGINT: exit $rc, want 130"; fail=1; }
-check_dir "$out" "$work/before_sweep" "sweep SIGINT"
-[[ $fail -eq 0 ]] && echo "sweep SIGINT: exit $rc, runs.csv/runs.json unchanged"
+if find "$out" -name '.*.tmp.*' | grep -q .; then echo "FAIL sweep SIGINT: temporary files left"; fail=1; fi
+if ! diff -r -x .sweep-partial "$work/before_sweep" "$out" >/dev/null; then
+  echo "FAIL sweep SIGINT: the earlier sweep's files changed"
+  fail=1
+fi
+[[ -s $out/.sweep-partial/inputs.json ]] || { echo "FAIL sweep SIGINT: nothing kept to resume"; fail=1; }
+"$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$out" --resume || { echo "FAIL: resume after SIGINT"; fail=1; }
+same_as_ref "$out" "sweep SIGINT + --resume"
+[[ $fail -eq 0 ]] && echo "sweep SIGINT: exit $rc, earlier files unchanged; --resume gives the uninterrupted files"
+
+# SIGKILL at random points (the delays are printed, to repeat a failure), then --resume; a killed resume is
+# resumed again.
+for i in 1 2 3; do
+  out=$work/kill$i
+  for attempt in 1 2; do
+    delay=$(printf '0.%02d' $((20 + RANDOM % 80)))
+    resume=()
+    [[ -e $out/.sweep-partial/inputs.json ]] && resume=(--resume)
+    "$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$out" "${resume[@]}" &
+    pid=$!
+    sleep "$delay"
+    kill -KILL $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    echo "SIGKILL $i.$attempt after ${delay} s"
+  done
+  resume=()
+  [[ -e $out/.sweep-partial/inputs.json ]] && resume=(--resume)
+  "$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$out" "${resume[@]}" || { echo "FAIL: resume $i"; fail=1; }
+  same_as_ref "$out" "SIGKILL $i + --resume"
+done
+[[ $fail -eq 0 ]] && echo "sweep SIGKILL: every resumed sweep is byte-identical to the uninterrupted one"
 exit $fail

@@ -11,7 +11,8 @@ sweep=$src/scenarios/sweeps/one_fault_all_wheels.yaml
 
 FTCSIM=$bin "$src/scripts/sweep-parallel.sh" "$sweep" "$work/par" 3
 cmp "$work/ref/runs.csv" "$work/par/runs.csv"
-cmp "$work/ref/runs.json" "$work/par/runs.json"
+cmp "$work/ref/runs.jsonl" "$work/par/runs.jsonl"
+cmp "$work/ref/sweep.json" "$work/par/sweep.json"
 echo "sweep-parallel.sh: N=3 merged output is byte-identical"
 
 for min in 1 0; do
@@ -22,7 +23,8 @@ for min in 1 0; do
   done
   FTCSIM=$bin "$src/scripts/sweep-slurm.sh" --merge "$out" 3
   cmp "$work/ref/runs.csv" "$out/runs.csv"
-  cmp "$work/ref/runs.json" "$out/runs.json"
+  cmp "$work/ref/runs.jsonl" "$out/runs.jsonl"
+  cmp "$work/ref/sweep.json" "$out/sweep.json"
   echo "sweep-slurm.sh: array $min..$((min + 2)) merged output is byte-identical"
 done
 # A task id outside the array is refused.

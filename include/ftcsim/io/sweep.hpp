@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ftcsim/io/run.hpp"
 
 namespace ftcsim::io {
@@ -95,14 +97,24 @@ struct SweepOptions {
   std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
 };
 
-// Prepares and runs every case of the shard on `jobs` threads; outcomes are in case order. A case that cannot
-// be read or planned (its values clash only in combination) is an `invalid` row, never an abort.
+// Prepares and runs the shard's cases from its `first` (0-based within the shard) on `jobs` threads, and hands
+// each outcome to `sink` in case order, one at a time. A case that cannot be read or planned (its values clash
+// only in combination) is an `invalid` row, never an abort; an exception of the sink or of a case's output
+// stops the sweep and is rethrown.
+void run_cases(const Sweep& sweep, const SweepOptions& opt, std::size_t first,
+               const std::function<void(CaseOutcome&&)>& sink);
+// The same, collected (tests, small sweeps).
 std::vector<CaseOutcome> run_sweep(const Sweep& sweep, const SweepOptions& opt);
 
+// The columns of runs.csv, and the header line.
+std::vector<std::string> runs_columns(const Sweep& sweep);
 std::string runs_csv_header(const Sweep& sweep);
-// runs.csv and runs.json of the given outcomes (a whole sweep or one shard).
 std::string runs_csv(const Sweep& sweep, const std::vector<CaseOutcome>& outcomes);
-std::string runs_json(const Sweep& sweep, Shard shard, const std::vector<CaseOutcome>& outcomes);
+// What makes a shard's output what it is: ftcsim build, sweep and base files and hashes, --set, shard, columns.
+// sweep.json is this plus `failed`; --resume and merge compare it.
+nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard);
+// A JSON value as its runs.csv field (arrays joined by ';', null empty, strings quoted as needed).
+std::string csv_value(const nlohmann::ordered_json& v);
 
 // groups.csv from runs.csv, when the sweep varies simulation.seed (else nothing): one row per group of cases
 // that differ only in the seed, with mean, sd, min, p5, p50, p95 and max of every metric over its ok runs.
@@ -111,8 +123,17 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text);
 // The case list of a shard without running it (CSV: case, the varied parameters, status).
 std::string dry_run_listing(const Sweep& sweep, Shard shard);
 
-// Joins shard directories into the files an unsharded run writes; returns {failed cases, total cases}.
-// Throws InputError.
-std::pair<std::size_t, std::size_t> merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir);
+struct SweepTotals {
+  std::size_t cases{0}, failed{0}, resumed{0};  // resumed: cases kept from an interrupted run
+};
+// Runs the shard into out_dir: claims the directory (flock), streams runs.csv and runs.jsonl into
+// out_dir/.sweep-partial/, then moves them (and groups.csv, cases/) into place and writes sweep.json last,
+// which marks the directory complete. `resume` continues an interrupted run of the same inputs.
+// Throws InputError (exit 2) for a held lock or a resume that does not match, OutputError for I/O.
+SweepTotals run_sweep_to_dir(const Sweep& sweep, const SweepOptions& opt, const std::string& out_dir, bool resume);
+
+// Joins shard directories into exactly the files an unsharded run writes, after checking every input
+// (docs/sweep-format.md). Throws InputError with a one-line reason for any doubt.
+SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace ftcsim::io
