@@ -131,3 +131,7 @@ print(f"{cases}-case sweep, --jobs 2 (median): {run:.2f} s; ideal {ideal:.2f} s 
       f"{ideal / run:.2f} x the ideal (target >= 0.8)")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
+/usr/bin/time -f "%e %M" -o "$tmp/1M" "$bin" sweep bench/sweep_1M.yaml -q --jobs 2 --out "$tmp/s1M"
+read -r wall rss <"$tmp/1M"
+echo "1,000,000-case sweep of 100-step cases (bench/sweep_1M.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"
+rm -rf "$tmp/s1M"

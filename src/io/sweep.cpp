@@ -349,6 +349,46 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   return o;
 }
 
+// The text every case parses for an inline base: the sweep file with the lines of its other top-level keys
+// (the grid can be most of the file) emptied, so that line and column numbers stay those of the file. Only for
+// block style with each top-level key at column 0; otherwise the whole text.
+std::string inline_base_text(const Document& doc) {
+  std::vector<std::pair<int, std::string>> keys;
+  for (auto it = doc.root().begin(); it != doc.root().end(); ++it) {
+    const YAML::Mark m = it->first.Mark();
+    if (m.column != 0 || m.line < 0) return doc.text();
+    keys.emplace_back(m.line, it->first.Scalar());
+  }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first) return doc.text();
+  std::vector<std::string> lines;
+  std::string cur;
+  for (char c : doc.text()) {
+    if (c == '\n') {
+      lines.push_back(std::move(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  lines.push_back(std::move(cur));
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (keys[i].second == "base") continue;
+    const std::size_t end = i + 1 < keys.size() ? static_cast<std::size_t>(keys[i + 1].first) : lines.size();
+    for (std::size_t l = static_cast<std::size_t>(keys[i].first); l < end && l < lines.size(); ++l) lines[l].clear();
+  }
+  std::string out;
+  for (std::size_t l = 0; l < lines.size(); ++l) out += lines[l] + (l + 1 < lines.size() ? "\n" : "");
+  // It must still parse to the same base; if not (an unusual layout), every case parses the whole file.
+  try {
+    const Document check = Document::load_text(out, doc.source());
+    if (check.root()["base"].IsMap() && check.root().size() == 1) return out;
+  } catch (const InputError&) {
+  }
+  return doc.text();
+}
+
 }  // namespace
 
 std::vector<std::string> runs_columns(const Sweep& sw) {
@@ -451,7 +491,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
     sw.base_source = sw.base_file;
     sw.base_sha256 = sha256_hex(bdoc.text());
   } else if (base.IsMap()) {
-    sw.base_text = doc.text();
+    sw.base_text = inline_base_text(doc);
     sw.base_source = path;
     sw.base_prefix = "base";
   } else {

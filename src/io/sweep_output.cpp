@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -372,8 +373,11 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
   csv.close();
   jsonl.close();
   // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
+  // (Read back only when the grid varies the seed: it holds every row in memory.)
   std::optional<std::string> groups;
-  if (opt.shard.count == 1) groups = groups_csv(read_all(part / "runs.csv", "the sweep's rows"));
+  const auto& extra = sw.extra_columns;
+  if (opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end())
+    groups = groups_csv(read_all(part / "runs.csv", "the sweep's rows"));
   publish(dir, part, manifest_text(inputs, t.failed), groups, opt.per_run_dir.has_value());
   return t;
 }
