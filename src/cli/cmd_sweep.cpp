@@ -25,7 +25,18 @@ void setup_sweep(CLI::App& app, SweepOptions& o) {
       ->type_name("KEY=VALUE");
   app.add_option("-j,--jobs", o.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
   app.add_option("--shard", o.shard, "Run only the I-th of N interleaved slices (1 <= I <= N); join with 'ftcsim merge'")
-      ->type_name("I/N");
+      ->type_name("I/N")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            try {
+              io::parse_shard(s);
+              return {};
+            } catch (const io::InputError& e) {
+              const std::string m = e.what();
+              return m.rfind("--shard: ", 0) == 0 ? m.substr(9) : m;  // CLI11 names the option itself
+            }
+          },
+          "I/N"));
   auto* dry = app.add_flag("--dry-run", o.dry_run, "List the cases (CSV on stdout) without running them");
   auto* out = app.add_option("--out", o.out_dir, "Directory for runs.csv, runs.jsonl and sweep.json")->type_name("DIR");
   auto* per_run = app.add_flag("--per-run", o.per_run, "Also write each case's summary.json/.csv and scenario into DIR/cases/NNNNNN/");

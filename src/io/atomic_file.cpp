@@ -14,32 +14,47 @@
 
 namespace ftcsim::io {
 
+// Registry of live temporaries, read by the signal handler: a list of nodes that only grows to the most
+// temporaries ever alive at once and is never freed. A node is claimed (`owned`), its path written, and only
+// then marked `live`, so the handler never sees a half-written path. Async-signal-safe: atomics and unlink.
+struct TmpNode {
+  std::atomic<bool> owned{false}, live{false};
+  char path[4096];
+  TmpNode* next{nullptr};
+};
 namespace {
 
-// Fixed, async-signal-safe registry of live temporaries.
-constexpr int kSlots = 256;
-constexpr std::size_t kPathMax = 4096;
-char g_paths[kSlots][kPathMax];
-std::atomic<bool> g_used[kSlots];
+std::atomic<TmpNode*> g_head{nullptr};
+std::atomic<bool> g_stopping{false};  // a signal arrived: no new temporaries
 
-int register_tmp(const std::string& p) {
-  if (p.size() >= kPathMax) return -1;
-  for (int i = 0; i < kSlots; ++i) {
+TmpNode* register_tmp(const std::string& p) {
+  if (p.size() >= sizeof(TmpNode::path)) return nullptr;
+  TmpNode* n = nullptr;
+  for (TmpNode* it = g_head.load(); it && !n; it = it->next) {
     bool expected = false;
-    if (g_used[i].compare_exchange_strong(expected, true)) {
-      std::memcpy(g_paths[i], p.c_str(), p.size() + 1);
-      return i;
+    if (it->owned.compare_exchange_strong(expected, true)) n = it;
+  }
+  if (!n) {
+    n = new TmpNode;
+    n->owned.store(true);
+    n->next = g_head.load();
+    while (!g_head.compare_exchange_weak(n->next, n)) {
     }
   }
-  return -1;
+  std::memcpy(n->path, p.c_str(), p.size() + 1);
+  n->live.store(true);  // after the path
+  return n;
 }
-void unregister_tmp(int slot) {
-  if (slot >= 0) g_used[slot].store(false);
+void unregister_tmp(TmpNode* n) {
+  if (!n) return;
+  n->live.store(false);
+  n->owned.store(false);
 }
 
 extern "C" void on_signal(int sig) {
-  for (int i = 0; i < kSlots; ++i)
-    if (g_used[i].load()) ::unlink(g_paths[i]);
+  g_stopping.store(true);
+  for (TmpNode* it = g_head.load(); it; it = it->next)
+    if (it->live.load()) ::unlink(it->path);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -55,6 +70,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
   std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::unique_ptr<char[]> buf(new char[tmpl.size() + 1]);
   std::memcpy(buf.get(), tmpl.c_str(), tmpl.size() + 1);
+  if (g_stopping.load()) throw OutputError("interrupted: no new file in " + dir.string());
   const int fd = ::mkstemp(buf.get());
   if (fd < 0) throw OutputError("cannot create a file in " + dir.string() + ": " + errno_text());
   tmp_ = buf.get();
@@ -89,18 +105,18 @@ void AtomicFile::commit() {
   if (!ok || rc != 0) {
     ::unlink(tmp_.c_str());
     unregister_tmp(slot_);
-    slot_ = -1;
+    slot_ = nullptr;
     throw OutputError("cannot write " + final_ + ": " + errno_text());
   }
   if (std::rename(tmp_.c_str(), final_.c_str()) != 0) {
     const std::string why = errno_text();
     ::unlink(tmp_.c_str());
     unregister_tmp(slot_);
-    slot_ = -1;
+    slot_ = nullptr;
     throw OutputError("cannot rename onto " + final_ + ": " + why);
   }
   unregister_tmp(slot_);
-  slot_ = -1;
+  slot_ = nullptr;
 }
 
 void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {

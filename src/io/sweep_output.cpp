@@ -64,12 +64,21 @@ void make_dir(const fs::path& dir) {
 
 // Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX); the lock says no
 // ftcsim sweep is writing here now.
+bool is_temporary(const fs::directory_entry& e) {
+  const std::string n = e.path().filename().string();
+  return n.size() > 1 && n[0] == '.' && n.find(".tmp.") != std::string::npos && e.is_regular_file();
+}
 void remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.size() > 1 && n[0] == '.' && n.find(".tmp.") != std::string::npos && e.is_regular_file()) fs::remove(e.path(), ec);
-  }
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (is_temporary(e)) fs::remove(e.path(), ec);
+}
+void remove_stale_temporaries_below(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (is_temporary(*it)) stale.push_back(it->path());
+  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 std::string read_all(const fs::path& p, const char* what) {
@@ -349,6 +358,7 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
       throw InputError("--resume: " + dir.string() + " was started with other inputs (they differ in " + d +
                        "); run without --resume to start again");
     std::tie(t.resumed, t.failed) = recover(part, sw, opt_in.shard, header);
+    remove_stale_temporaries_below(part);  // per-run files a killed process was writing
   } else {
     std::error_code ec;
     fs::remove_all(part, ec);  // a dead run's partial files

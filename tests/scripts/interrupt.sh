@@ -73,6 +73,22 @@ fi
 same_as_ref "$out" "sweep SIGINT + --resume"
 [[ $fail -eq 0 ]] && echo "sweep SIGINT: exit $rc, earlier files unchanged; --resume gives the uninterrupted files"
 
+# 200 threads writing per-run files at once, more temporaries than the fixed 256-slot registry of earlier
+# versions held (which left 19 and 49 behind in two tries): SIGTERM leaves none of them.
+out=$work/many
+"$bin" sweep "$sweep" -q --jobs 200 --per-run --timeseries --set simulation.dt=0.001 --out "$out" &
+pid=$!
+sleep 1.5
+kill -TERM $pid
+wait $pid
+rc=$?
+[[ $rc -eq 143 ]] || { echo "FAIL sweep --jobs 200 SIGTERM: exit $rc, want 143"; fail=1; }
+if find "$out" -name '.*.tmp.*' | grep -q .; then
+  echo "FAIL sweep --jobs 200 SIGTERM: $(find "$out" -name '.*.tmp.*' | wc -l) temporary files left"
+  fail=1
+fi
+[[ $fail -eq 0 ]] && echo "sweep --jobs 200 --per-run SIGTERM: exit $rc, no temporary file left"
+
 # SIGKILL at random points (the delays are printed, to repeat a failure), then --resume; a killed resume is
 # resumed again.
 for i in 1 2 3; do

@@ -9,6 +9,8 @@
 
 namespace ftcsim::io {
 
+struct TmpNode;
+
 class AtomicFile {
  public:
   explicit AtomicFile(std::string final_path);  // throws OutputError
@@ -24,7 +26,7 @@ class AtomicFile {
  private:
   std::string final_, tmp_;
   std::FILE* f_{nullptr};
-  int slot_{-1};
+  TmpNode* slot_{nullptr};  // its entry in the signal handler's registry
 };
 
 // Writes every (path, content) pair to temporaries first, then renames them all.
