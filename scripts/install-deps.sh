@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs ftcsim's build and test dependencies from Debian 12 packages. Idempotent; needs root (or sudo).
+# Installs ftcsim's build dependencies from Debian 12 packages; with --test also what only the tests use (a
+# local Slurm cluster: slurmctld, slurmd, slurm-client, munge). Idempotent; needs root (or sudo).
 set -euo pipefail
+extra=()
+[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge)
 packages=(
   build-essential cmake git
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2
@@ -8,6 +11,7 @@ packages=(
   parallel
   python3
   gnuplot-nox
+  "${extra[@]}"
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 part() { echo "test.sh: $1: $((SECONDS - start)) s"; start=$SECONDS; }
 start=$SECONDS
-scripts/install-deps.sh
+scripts/install-deps.sh --test
 part "install"
 scripts/build.sh
 part "Release build"
