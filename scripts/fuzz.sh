@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target (clang 14, -fsanitize=fuzzer,address,undefined) and runs it for a bounded time,
-# seeded from scenarios/ and tests/data/. Findings go to build-fuzz/findings/; the exit code is non-zero then.
-# Usage: scripts/fuzz.sh [SECONDS]   (default 60; the corpus in build-fuzz/corpus grows across runs)
+# Builds a libFuzzer target (clang 14, -fsanitize=fuzzer,address,undefined) and runs it for a bounded time.
+# Targets: scenario (scenario files and --set, seeded from scenarios/ and tests/data/), sweep (sweep files
+# and --set, seeded from the shipped sweeps with absolute base paths and inline-base sweeps), merge (shard
+# directories as "#FILE DIR/NAME" sections, seeded from real shard outputs). Findings go to
+# build-fuzz/findings-TARGET/; the exit code is non-zero then.
+# Usage: scripts/fuzz.sh [TARGET] [SECONDS]   (default scenario, 60 s; each corpus in build-fuzz/ grows across runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+target=scenario
+if [[ ${1:-} =~ ^(scenario|sweep|merge)$ ]]; then target=$1; shift; fi
 seconds=${1:-60}
 scripts/install-deps.sh
 missing=()
@@ -15,16 +20,40 @@ if ((${#missing[@]})); then
   $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 out=build-fuzz
-mkdir -p "$out/corpus" "$out/findings"
-cmake -DSRC="$PWD" -DOUT="$out/version.cpp" -DVERSION=fuzz -P cmake/version.cmake
-srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*.cpp "$out/version.cpp" fuzz/fuzz_scenario.cpp)
-if [[ ! -x $out/fuzz_scenario ]] || [[ -n $(find src include fuzz -newer "$out/fuzz_scenario" -print -quit) ]]; then
-  echo "fuzz: building $out/fuzz_scenario" >&2
+mkdir -p "$out/corpus-$target" "$out/findings-$target"
+version=$(sed -n 's/^project(ftcsim VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
+# The same version and commit as build/ftcsim, so that merge accepts the seed shards it wrote.
+cmake -DSRC="$PWD" -DOUT="$out/version.cpp" -DVERSION="$version" -P cmake/version.cmake
+bin=$out/fuzz_$target
+srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*.cpp "$out/version.cpp" "fuzz/fuzz_$target.cpp")
+if [[ ! -x $bin ]] || [[ -n $(find src include fuzz -newer "$bin" -print -quit) ]]; then
+  echo "fuzz: building $bin" >&2
   clang++-14 -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -Iinclude -I/usr/include/eigen3 "${srcs[@]}" -lyaml-cpp -lfmt -lpthread -o "$out/fuzz_scenario"
+    -Iinclude -I/usr/include/eigen3 "${srcs[@]}" -lyaml-cpp -lfmt -lpthread -o "$bin"
 fi
 seeds=$(mktemp -d)
 trap 'rm -rf "$seeds"' EXIT
-find scenarios tests/data -name '*.yaml' -exec cp --backup=numbered -t "$seeds" {} +
-"$out/fuzz_scenario" "$out/corpus" "$seeds" -max_total_time="$seconds" -max_len=16384 -timeout=10 \
-  -rss_limit_mb=2048 -artifact_prefix="$out/findings/" -print_final_stats=1 2>&1 | tail -n 25
+case $target in
+  scenario) find scenarios tests/data -name '*.yaml' -exec cp --backup=numbered -t "$seeds" {} + ;;
+  sweep)
+    for f in scenarios/sweeps/*.yaml scenarios/paper/*.yaml bench/sweep_200.yaml; do
+      grep -q '^grid:' "$f" || continue
+      sed "s|^base: \([^{ ].*\)|base: $PWD/$(dirname "$f")/\1|" "$f" >"$seeds/$(basename "$f")"
+    done
+    printf 'base:\n  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n  simulation: {dt: 0.01, duration: 2}\ngrid:\n  controller.gain: [1, 2]\n  seed: {count: 3}\n#SET initial_pose=[1.1,0,0]\n' >"$seeds/inline.yaml"
+    ;;
+  merge)
+    scripts/build.sh >/dev/null
+    printf 'base:\n  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n  simulation: {dt: 0.01, duration: 2}\ngrid:\n  name: ["a\\nb", c]\n  controller.gain: [1, 2, 3]\n' >"$seeds/s.yaml"
+    for n in 1 2 3; do
+      for i in $(seq 1 $n); do build/ftcsim sweep "$seeds/s.yaml" -q --shard "$i/$n" --out "$seeds/run$n/s$i" || [[ $? -eq 4 ]]; done
+      for i in $(seq 1 $n); do
+        for f in sweep.json runs.csv runs.jsonl; do printf '#FILE s%s/%s\n' "$i" "$f"; cat "$seeds/run$n/s$i/$f"; done
+      done >"$seeds/merge$n.txt"
+      rm -rf "$seeds/run$n"
+    done
+    rm "$seeds/s.yaml"
+    ;;
+esac
+"$bin" "$out/corpus-$target" "$seeds" -max_total_time="$seconds" -max_len=65536 -timeout=10 \
+  -rss_limit_mb=2048 -artifact_prefix="$out/findings-$target/" -print_final_stats=1 2>&1 | tail -n 25
