@@ -63,8 +63,13 @@ add_library(ftcsim_io
   src/io/atomic_file.cpp
   src/io/sha256.cpp
   src/io/run.cpp
-  src/io/sweep.cpp
-  src/io/sweep_output.cpp
+  src/io/sweep_grid.cpp
+  src/io/sweep_case.cpp
+  src/io/sweep_runner.cpp
+  src/io/sweep_groups.cpp
+  src/io/sweep_dir.cpp
+  src/io/sweep_writer.cpp
+  src/io/sweep_merge.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
 # yaml-cpp is public: its types appear in include/ftcsim/io/yaml_tree.hpp.

@@ -292,7 +292,7 @@ std::string summary_json(const RunReport& r) {
   ordered_json j;
   j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
   j["scenario"] = {{"name", r.scenario_name}, {"file", r.scenario_file}, {"sha256", r.scenario_sha256}};
-  j["status"] = to_string(r.result.status);
+  j["status"] = to_string(status_of(r.result));
   if (r.result.status != RunStatus::ok) {
     j["failure"] = {{"step", r.result.fail_step}, {"t_s", r.result.fail_time_s}};
   }
@@ -364,7 +364,7 @@ std::string summary_json(const RunReport& r) {
 std::string summary_csv(const RunReport& r) {
   std::vector<std::pair<std::string, std::string>> cols = {
       {"name", r.scenario_name},
-      {"status", to_string(r.result.status)},
+      {"status", to_string(status_of(r.result))},
       {"steps", std::to_string(r.model->steps)},
       {"dt_s", format_number(r.model->dt_s)},
   };

@@ -16,6 +16,14 @@
 
 namespace ftcsim::io {
 
+// The status of a run or sweep case, one word in summary.json, runs.csv and runs.jsonl. `invalid` is a sweep
+// case that could not be read or planned; a run that cannot be read never starts.
+enum class CaseStatus { ok, invalid, diverged };
+inline constexpr const char* to_string(CaseStatus s) {
+  return s == CaseStatus::ok ? "ok" : s == CaseStatus::invalid ? "invalid" : "diverged";
+}
+inline CaseStatus status_of(const RunResult& r) { return r.status == RunStatus::ok ? CaseStatus::ok : CaseStatus::diverged; }
+
 // Why a run stopped early, the same words for run and sweep: "the run diverged (...) at step K (t = T s)".
 inline std::string diverged_message(const RunResult& r) {
   static_assert(limits::kDivergedError_m == 1e6, "the message below names the bound");

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/io/outputs.hpp"
 #include "ftcsim/io/run.hpp"
 
 namespace ftcsim::io {
@@ -83,7 +84,7 @@ inline std::size_t shard_case(Shard s, std::size_t n) { return s.index - 1 + n *
 
 struct CaseOutcome {
   std::size_t index{0};
-  std::string status;  // ok | invalid | diverged
+  CaseStatus status{CaseStatus::ok};
   std::string error;   // one line, empty when ok
   std::string csv_row;
   std::string json_row;  // one compact JSON object

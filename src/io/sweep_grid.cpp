@@ -1,44 +1,37 @@
-#include "ftcsim/io/sweep.hpp"
-
+// Sweep files: the grid's axes, read and checked once, and any case computed from its index.
 #include <cctype>
-#include <algorithm>
-#include <charconv>
-#include <condition_variable>
-#include <mutex>
-#include <cmath>
-#include <atomic>
-#include <exception>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <set>
 #include <sstream>
-#include <thread>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ftcsim/io/sha256.hpp"
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
-
 #include <nlohmann/json.hpp>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/atomic_file.hpp"
 #include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sha256.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/sweep.hpp"
+#include "sweep_internal.hpp"
 
 namespace ftcsim::io {
 
 namespace fs = std::filesystem;
+using namespace detail;
 using nlohmann::ordered_json;
 
 namespace {
-
-// Columns every sweep has, before the grid's own columns.
-const std::vector<std::string> kDescriptorColumns = {
-    "configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health", "onset_s",
-    "allocation", "desaturation"};
 
 std::string loc(const std::string& file, const YAML::Node& n) {
   return fmt::format("{}:{}:{}", file, n.Mark().line + 1, n.Mark().column + 1);
@@ -72,12 +65,6 @@ std::string flow_yaml(const YAML::Node& n) {
   e.SetMapFormat(YAML::Flow);
   emit_flow(e, n);
   return e.c_str();
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
 }
 
 // health and onset are YAML texts: a number, or {uniform: [a, b]}.
@@ -206,149 +193,6 @@ bool key_overlaps(const std::string& a, const std::string& b) {
   return prefix(a, b) || prefix(b, a);
 }
 
-struct Prepared {
-  std::optional<PreparedRun> run;
-  std::optional<Scenario> scenario;  // read even when the plan is invalid, for the descriptor columns
-  std::string error;
-};
-
-// Reads and plans one case. `strict` (the up-front check of every axis value): an unreadable case throws.
-// Otherwise it is an invalid row: its values clash only in this combination.
-Prepared prepare_case(const Sweep& sw, const SweepCase& c, bool strict = false) {
-  // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
-  Document doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
-  for (const auto& s : sw.sets) doc.apply_set(s, sw.base_prefix);
-  for (const auto& o : c.overrides) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
-  YAML::Node base = doc.root();
-  if (!sw.base_prefix.empty()) base.reset(doc.root()[sw.base_prefix]);
-  Prepared p;
-  try {
-    p.scenario = read_scenario(doc, base, sw.base_prefix);
-  } catch (const InputError& e) {
-    if (strict) throw;
-    p.error = e.what();
-    return p;
-  }
-  try {
-    p.run = prepare_plan(doc, *p.scenario, sw.base_prefix);
-  } catch (const InputError& e) {
-    p.error = e.what();
-  }
-  return p;
-}
-
-std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
-                                                              const std::optional<Scenario>& sc) {
-  std::vector<std::pair<std::string, ordered_json>> d;
-  auto grid_columns = [&] {
-    for (const auto& col : sw.extra_columns) {
-      std::string v;
-      for (const auto& o : c.overrides)
-        if (o.key == col) v = o.label;
-      d.emplace_back(col, v);
-    }
-  };
-  if (!sc) {  // unreadable: only the grid's own values are known
-    for (const auto& col : kDescriptorColumns) d.emplace_back(col, nullptr);
-    grid_columns();
-    return d;
-  }
-  const Scenario& s = *sc;
-  if (s.robot.configuration != 0) {
-    d.emplace_back("configuration", s.robot.configuration);
-  } else {
-    std::vector<std::string> a;
-    for (double x : s.robot.roller_angles_deg) a.push_back(format_number(x));
-    d.emplace_back("configuration", "angles " + join(a, ";"));
-  }
-  std::vector<int> failed;
-  ordered_json wheels = ordered_json::array(), names = ordered_json::array(), health = ordered_json::array(),
-               onset = ordered_json::array();
-  // The specification: a drawn value shows its range (the value drawn is in fault_onsets_s, fault_healths).
-  auto spec = [](double v, const std::optional<Vec2>& u) {
-    return u ? ordered_json("uniform(" + format_number(u->x()) + ".." + format_number(u->y()) + ")") : ordered_json(v);
-  };
-  for (const auto& f : s.faults) {
-    failed.push_back(f.wheel);
-    wheels.push_back(f.wheel + 1);
-    names.push_back(std::string(kWheelNames[f.wheel]));
-    health.push_back(spec(f.health, f.health_uniform));
-    onset.push_back(spec(f.onset_s, f.onset_uniform_s));
-  }  d.emplace_back("fault_count", static_cast<int>(s.faults.size()));
-  d.emplace_back("failed_wheels", wheels);
-  d.emplace_back("failed_wheel_names", names);
-  const std::string pair = active_pair_name(failed);
-  d.emplace_back("active_pair", pair.empty() ? ordered_json(nullptr) : ordered_json(pair));
-  d.emplace_back("health", health);
-  d.emplace_back("onset_s", onset);
-  d.emplace_back("allocation", to_string(s.controller.allocation));
-  d.emplace_back("desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
-                                                                      : ordered_json(to_string(s.controller.desaturation)));
-  grid_columns();
-  return d;
-}
-
-}  // namespace
-
-std::string csv_value(const nlohmann::ordered_json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return csv_field(v.get<std::string>());
-  if (v.is_array()) {
-    std::vector<std::string> parts;
-    for (const auto& x : v) parts.push_back(x.is_string() ? x.get<std::string>() : x.is_number_float() ? format_number(x.get<double>()) : x.dump());
-    return csv_field(join(parts, ";"));
-  }
-  if (v.is_number_float()) return format_number(v.get<double>());
-  return v.dump();
-}
-
-namespace {
-
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\r', ' ');
-  return s;
-}
-
-CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep) {
-  CaseOutcome o;
-  o.index = c.index;
-  const auto desc = descriptors(sw, c, p.scenario);
-  ordered_json j;
-  j["case"] = c.index;
-  std::string row = std::to_string(c.index);
-  for (const auto& [k, v] : desc) {
-    j[k] = v;
-    row += "," + csv_value(v);
-  }
-  if (!p.run) {
-    o.status = "invalid";
-    o.error = one_line(p.error);
-  } else if (rep->result.status != RunStatus::ok) {
-    o.status = to_string(rep->result.status);
-    o.error = diverged_message(rep->result);
-  } else {
-    o.status = "ok";
-  }
-  j["status"] = o.status;
-  j["error"] = o.error.empty() ? ordered_json(nullptr) : ordered_json(o.error);
-  row += "," + o.status + "," + csv_field(o.error);
-  const std::size_t n_metric = metric_column_names().size();
-  if (o.status == "ok") {
-    for (const auto& [k, v] : metric_columns(*rep)) row += "," + v;
-    row += "," + p.run->sha256;
-    const ordered_json figures = run_figures_json(*rep);
-    for (const auto& [k, v] : figures.items()) j[k] = v;
-    j["scenario_sha256"] = p.run->sha256;
-  } else {
-    row += std::string(n_metric + 1, ',');
-    j["metrics"] = nullptr;
-  }
-  o.csv_row = row;
-  o.json_row = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  return o;
-}
-
 // The text every case parses for an inline base: the sweep file with the lines of its other top-level keys
 // (the grid can be most of the file) emptied, so that line and column numbers stay those of the file. Only for
 // block style with each top-level key at column 0; otherwise the whole text.
@@ -390,32 +234,6 @@ std::string inline_base_text(const Document& doc) {
 }
 
 }  // namespace
-
-std::vector<std::string> runs_columns(const Sweep& sw) {
-  std::vector<std::string> cols{"case"};
-  for (const auto& c : kDescriptorColumns) cols.push_back(c);
-  for (const auto& c : sw.extra_columns) cols.push_back(c);
-  cols.push_back("status");
-  cols.push_back("error");
-  for (const auto& c : metric_column_names()) cols.push_back(c);
-  cols.push_back("scenario_sha256");
-  return cols;
-}
-
-nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard) {
-  ordered_json j;
-  j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
-  j["sweep"] = {{"name", sw.name},
-                {"file", sw.file},
-                {"sha256", sw.sha256},
-                {"base_file", sw.base_file},
-                {"base_sha256", sw.base_sha256},
-                {"sets", sw.sets},
-                {"cases_total", sw.case_count}};
-  j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", shard_size(sw.case_count, shard)}};
-  j["columns"] = runs_columns(sw);
-  return j;
-}
 
 std::optional<std::vector<std::vector<int>>> named_fault_set(const std::string& name) {
   std::vector<std::vector<int>> none{{}}, single{{0}, {1}, {2}, {3}}, dbl;
@@ -591,248 +409,6 @@ std::vector<std::size_t> shard_cases(std::size_t total, Shard s) {
   std::vector<std::size_t> v;
   for (std::size_t i = s.index - 1; i < total; i += s.count) v.push_back(i);
   return v;
-}
-
-void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
-               const std::function<void(CaseOutcome&&)>& sink) {
-  const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
-  const unsigned jobs =
-      std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
-  // Outcomes reach the sink in case order through a window of at most `window` cases: a worker does not start
-  // a case that far ahead of the oldest unfinished one, so memory does not grow with the sweep.
-  const std::size_t window = std::max<std::size_t>(64, 16 * static_cast<std::size_t>(jobs));
-  std::mutex m;
-  std::condition_variable cv;
-  std::map<std::size_t, CaseOutcome> ready;
-  std::size_t next = first, emitted = first, done = first;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (;;) {
-      std::size_t n;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        cv.wait(lock, [&] { return error || next >= n_cases || next < emitted + window; });
-        if (error || next >= n_cases) return;
-        n = next++;
-      }
-      CaseOutcome out;
-      try {
-        const SweepCase c = sw.case_at(shard_case(opt.shard, n));
-        const Prepared p = prepare_case(sw, c);
-        if (!p.run) {
-          out = outcome_of(sw, c, p, nullptr);
-        } else {
-          RunOutputs ro;
-          if (opt.per_run_dir) {
-            ro.out_dir = (fs::path(*opt.per_run_dir) / "cases" / fmt::format("{:06}", c.index)).string();
-            ro.timeseries = opt.timeseries;
-          }
-          const RunReport rep = execute(*p.run, ro);
-          out = outcome_of(sw, c, p, &rep);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        cv.notify_all();
-        return;
-      }
-      std::lock_guard<std::mutex> lock(m);
-      if (error) return;
-      ready.emplace(n, std::move(out));
-      try {
-        for (auto it = ready.begin(); it != ready.end() && it->first == emitted; it = ready.erase(it), ++emitted)
-          sink(std::move(it->second));
-      } catch (...) {
-        error = std::current_exception();
-      }
-      ++done;
-      if (opt.progress) opt.progress(done, n_cases);
-      cv.notify_all();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
-std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {
-  std::vector<CaseOutcome> out;
-  run_cases(sw, opt, 0, [&](CaseOutcome&& o) { out.push_back(std::move(o)); });
-  return out;
-}
-
-std::string runs_csv_header(const Sweep& sw) {
-  std::string h;
-  for (const auto& c : runs_columns(sw)) h += (h.empty() ? "" : ",") + csv_field(c);
-  return h + "\n";
-}
-
-std::string runs_csv(const Sweep& sw, const std::vector<CaseOutcome>& outcomes) {
-  std::string s = runs_csv_header(sw);
-  for (const auto& o : outcomes) s += o.csv_row + "\n";
-  return s;
-}
-
-namespace {
-
-// RFC 4180 records of a CSV text (quoted fields may hold commas, quotes and newlines).
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string field;
-  bool quoted = false, any = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char ch = text[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        field += ch;
-      }
-    } else if (ch == '"') {
-      quoted = true;
-      any = true;
-    } else if (ch == ',') {
-      row.push_back(std::move(field));
-      field.clear();
-      any = true;
-    } else if (ch == '\n') {
-      row.push_back(std::move(field));
-      field.clear();
-      rows.push_back(std::move(row));
-      row.clear();
-      any = false;
-    } else {
-      field += ch;
-      any = true;
-    }
-  }
-  if (any) {
-    row.push_back(std::move(field));
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-std::optional<double> parse_double(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc{} || r.ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
-// Percentile p in [0, 1] of sorted x by linear interpolation between closest ranks (numpy's default).
-double percentile(const std::vector<double>& x, double p) {
-  const double h = (static_cast<double>(x.size()) - 1.0) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, x.size() - 1);
-  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
-}
-
-}  // namespace
-
-std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
-  const auto rows = parse_csv(runs_csv_text);
-  if (rows.empty()) return std::nullopt;
-  const auto& head = rows[0];
-  const auto col = [&](const std::string& name) -> std::optional<std::size_t> {
-    for (std::size_t i = 0; i < head.size(); ++i)
-      if (head[i] == name) return i;
-    return std::nullopt;
-  };
-  const auto seed_col = col("simulation.seed");
-  const auto status_col = col("status");
-  if (!seed_col || !status_col) return std::nullopt;
-  const std::vector<std::string> metrics = metric_column_names();
-  std::vector<std::size_t> key_cols, metric_cols;
-  const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "scenario_sha256"};
-  const std::set<std::string> metric_set(metrics.begin(), metrics.end());
-  for (std::size_t i = 0; i < head.size(); ++i) {
-    if (metric_set.count(head[i])) {
-      if (head[i] != "line_of_sight_used") metric_cols.push_back(i);
-    } else if (!not_key.count(head[i])) {
-      key_cols.push_back(i);
-    }
-  }
-  // Groups in the order of their first case.
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<std::size_t>> members;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    std::string key;
-    for (std::size_t c : key_cols) key += csv_field(rows[r].at(c)) + ",";
-    auto [it, fresh] = members.try_emplace(key);
-    if (fresh) order.push_back(key);
-    it->second.push_back(r);
-  }
-  std::string out = "group";
-  for (std::size_t c : key_cols) out += "," + csv_field(head[c]);
-  out += ",runs,ok,false_alarm_rate,miss_rate";
-  for (std::size_t c : metric_cols)
-    for (const char* st : {"mean", "sd", "min", "p5", "p50", "p95", "max"}) out += "," + head[c] + "_" + st;
-  out += "\n";
-  const auto fa_col = col("fdi_false_alarms"), miss_col = col("fdi_missed");
-  std::size_t g = 0;
-  for (const auto& key : order) {
-    const auto& idx = members[key];
-    std::vector<std::size_t> ok;
-    for (std::size_t r : idx)
-      if (rows[r].at(*status_col) == "ok") ok.push_back(r);
-    out += std::to_string(g++) + "," + key + std::to_string(idx.size()) + "," + std::to_string(ok.size());
-    // Fraction of the ok runs with a fault detector that had at least one false alarm / missed fault.
-    for (const auto& cc : {fa_col, miss_col}) {
-      std::size_t n = 0, hit = 0;
-      for (std::size_t r : ok) {
-        const auto v = cc ? parse_double(rows[r].at(*cc)) : std::nullopt;
-        if (!v) continue;
-        ++n;
-        hit += *v > 0;
-      }
-      out += "," + (n ? format_number(static_cast<double>(hit) / static_cast<double>(n)) : std::string());
-    }
-    for (std::size_t c : metric_cols) {
-      std::vector<double> x;
-      for (std::size_t r : ok)
-        if (const auto v = parse_double(rows[r].at(c))) x.push_back(*v);
-      if (x.empty()) {
-        out += ",,,,,,,";
-        continue;
-      }
-      std::sort(x.begin(), x.end());
-      double mean = 0;
-      for (double v : x) mean += v;
-      mean /= static_cast<double>(x.size());
-      double ss = 0;
-      for (double v : x) ss += (v - mean) * (v - mean);
-      const std::string sd = x.size() > 1 ? format_number(std::sqrt(ss / static_cast<double>(x.size() - 1))) : "";
-      out += "," + format_number(mean) + "," + sd + "," + format_number(x.front()) + "," +
-             format_number(percentile(x, 0.05)) + "," + format_number(percentile(x, 0.5)) + "," +
-             format_number(percentile(x, 0.95)) + "," + format_number(x.back());
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-std::string dry_run_listing(const Sweep& sw, Shard shard) {
-  std::string s = "case";
-  for (const auto& c : kDescriptorColumns) s += "," + c;
-  for (const auto& c : sw.extra_columns) s += "," + csv_field(c);
-  s += ",status,error\n";
-  for (std::size_t n = 0, count = shard_size(sw.case_count, shard); n < count; ++n) {
-    const SweepCase c = sw.case_at(shard_case(shard, n));
-    const Prepared p = prepare_case(sw, c);
-    s += std::to_string(c.index);
-    for (const auto& [k, v] : descriptors(sw, c, p.scenario)) s += "," + csv_value(v);
-    s += p.run ? ",ready," : ",invalid," + csv_field(one_line(p.error));
-    s += "\n";
-  }
-  return s;
 }
 
 }  // namespace ftcsim::io

@@ -1,0 +1,65 @@
+// What the files of the sweep layer share (src/io/sweep_*.cpp); not part of the public API.
+#pragma once
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ftcsim/io/run.hpp"
+#include "ftcsim/io/sweep.hpp"
+
+namespace ftcsim::io::detail {
+
+// Columns every sweep has, before the grid's own columns (sweep_case.cpp).
+extern const std::vector<std::string> kDescriptorColumns;
+std::string join(const std::vector<std::string>& v, const char* sep);
+std::string one_line(std::string s);
+
+struct Prepared {
+  std::optional<PreparedRun> run;
+  std::optional<Scenario> scenario;  // read even when the plan is invalid, for the descriptor columns
+  std::string error;
+};
+
+// Reads and plans one case. `strict` (the up-front check of every axis value): an unreadable case throws.
+// Otherwise it is an invalid row: its values clash only in this combination.
+Prepared prepare_case(const Sweep& sw, const SweepCase& c, bool strict = false);
+// The descriptor and grid columns of a case (all null but the grid's when it could not be read).
+std::vector<std::pair<std::string, nlohmann::ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
+                                                                        const std::optional<Scenario>& sc);
+// The case's runs.csv row and runs.jsonl line.
+CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep);
+
+// The output directory (sweep_dir.cpp).
+inline constexpr const char* kPartialDir = ".sweep-partial";
+// Deepest nesting accepted in sweep.json and runs.jsonl: ftcsim writes 4 levels.
+inline constexpr int kMaxJsonDepth = 32;
+std::string errno_text();
+// An exclusive flock on the directory itself, held for the run: a second writer gets a clear error.
+class DirLock {
+ public:
+  explicit DirLock(const std::filesystem::path& dir);  // throws InputError when another process holds it
+  ~DirLock();
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_{-1};
+};
+void make_dir(const std::filesystem::path& dir);
+// Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX): in `dir`, or below it.
+void remove_stale_temporaries(const std::filesystem::path& dir);
+void remove_stale_temporaries_below(const std::filesystem::path& dir);
+std::string read_all(const std::filesystem::path& p, const char* what);
+// Parses JSON after checking its nesting depth (kMaxJsonDepth); InputError naming `where` otherwise.
+nlohmann::ordered_json parse_json(const std::string& text, const std::string& where);
+// sweep.json: the inputs plus `failed`.
+std::string manifest_text(nlohmann::ordered_json inputs, std::size_t failed);
+// The first key path where two manifests differ ("" when equal), for a one-line reason.
+std::string first_difference(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b, const std::string& path = "");
+
+}  // namespace ftcsim::io::detail

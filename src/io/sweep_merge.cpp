@@ -1,0 +1,267 @@
+// Merging shard directories into the files of the unsharded sweep, after checking everything it joins.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "ftcsim/core/number_text.hpp"
+#include "ftcsim/io/atomic_file.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/version.hpp"
+#include "sweep_internal.hpp"
+
+namespace ftcsim::io {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+using namespace detail;
+
+namespace {
+
+// One RFC 4180 record per call, from a stream: the raw text of each field (quotes kept) and its value.
+class CsvReader {
+ public:
+  explicit CsvReader(const fs::path& p) : path_(p.string()), in_(p, std::ios::binary) {
+    if (!in_) throw InputError(path_ + ": cannot read (expected a sweep output's runs.csv)");
+  }
+  // False at the end of the file. A record without its final newline is an error (a truncated file).
+  bool next(std::string& line, std::vector<std::string>& raw, std::vector<std::string>& value) {
+    line.clear();
+    raw.assign(1, "");
+    value.assign(1, "");
+    bool quoted = false;
+    int ch;
+    while ((ch = in_.get()) != EOF) {
+      const char c = static_cast<char>(ch);
+      if (!quoted && c == '\n') {
+        ++record_;
+        return true;
+      }
+      line += c;
+      if (quoted) {
+        raw.back() += c;
+        if (c == '"') {
+          if (in_.peek() == '"') {
+            raw.back() += static_cast<char>(in_.get());
+            line += '"';
+            value.back() += '"';
+          } else {
+            quoted = false;
+          }
+        } else {
+          value.back() += c;
+        }
+      } else if (c == ',') {
+        raw.emplace_back();
+        value.emplace_back();
+      } else {
+        raw.back() += c;
+        if (c == '"') quoted = true;
+        else value.back() += c;
+      }
+    }
+    if (line.empty() && !quoted) return false;
+    throw InputError(path_ + ": row " + std::to_string(record_ + 1) + " is cut off (no final newline): a truncated file");
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::size_t record_{0};
+};
+
+std::string join_columns(const ordered_json& columns) {
+  std::string h;
+  for (const auto& c : columns) h += (h.empty() ? "" : ",") + csv_field(c.get<std::string>());
+  return h;
+}
+
+// runs.csv and runs.jsonl say the same of one case: every column that is a plain JSON field, and the
+// tracking-error statistics (metrics.STAT.COMPONENT = column STAT_COMPONENT_UNIT).
+void check_row_agrees(const ordered_json& j, const std::vector<std::string>& raw, const std::vector<std::string>& cols,
+                      const std::string& where) {
+  auto mismatch = [&](const std::string& col, const std::string& csv, const std::string& json) {
+    throw InputError(where + ": runs.csv and runs.jsonl disagree in column " + col + " (csv '" + csv + "', jsonl '" +
+                     json + "')");
+  };
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    const auto it = j.find(cols[k]);
+    if (it == j.end() || it->is_object()) continue;
+    const std::string v = csv_value(*it);
+    if (v != raw[k]) mismatch(cols[k], raw[k], v);
+  }
+  const auto m = j.find("metrics");
+  if (m == j.end() || !m->is_object()) return;
+  for (const auto& [stat, comps] : m->items()) {
+    if (!comps.is_object()) continue;
+    for (const auto& [comp, val] : comps.items())
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k].rfind(stat + "_" + comp + "_", 0) == 0 && cols[k].find('_', stat.size() + comp.size() + 2) == std::string::npos) {
+          const std::string v = csv_value(val);
+          if (v != raw[k]) mismatch(cols[k], raw[k], v);
+        }
+  }
+}
+
+}  // namespace
+
+SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge: expected at least one shard directory");
+  const fs::path out = fs::weakly_canonical(fs::absolute(out_dir));
+  struct Part {
+    fs::path dir;
+    ordered_json manifest;
+  };
+  std::map<std::size_t, Part> parts;  // by shard index
+  ordered_json first;
+  std::size_t count = 0;
+  for (const auto& d : dirs) {
+    const fs::path dir(d);
+    const fs::path canon = fs::weakly_canonical(fs::absolute(dir));
+    const auto [a, b] = std::mismatch(canon.begin(), canon.end(), out.begin(), out.end());
+    if (a == canon.end())
+      throw InputError("merge: --out " + out_dir + " is " + (b == out.end() ? "the input " : "inside the input ") + d +
+                       "; write the merge elsewhere");
+    if (!fs::exists(dir / "sweep.json"))
+      throw InputError("merge: " + d + " is not a complete sweep output (no sweep.json: the sweep did not finish, or "
+                       "this is not a sweep directory)");
+    ordered_json m = parse_json(read_all(dir / "sweep.json", "a sweep output's manifest"), (dir / "sweep.json").string());
+    std::size_t idx = 0, cnt = 0;
+    try {
+      idx = m.at("shard").at("index").get<std::size_t>();
+      cnt = m.at("shard").at("count").get<std::size_t>();
+      m.at("failed").get<std::size_t>();
+      m.at("columns").get<std::vector<std::string>>();
+      m.at("sweep").at("cases_total").get<std::size_t>();
+      m.at("shard").at("cases").get<std::size_t>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError((dir / "sweep.json").string() + ": not a ftcsim sweep manifest: " + e.what());
+    }
+    ordered_json identity = m;
+    identity.erase("failed");
+    identity["shard"].erase("index");
+    identity["shard"].erase("cases");
+    if (first.is_null()) {
+      first = identity;
+      count = cnt;
+    } else if (const std::string diff = first_difference(first, identity); !diff.empty()) {
+      throw InputError("merge: " + d + " does not belong with " + dirs[0] + ": their sweep.json differ in " + diff);
+    }
+    if (idx < 1 || idx > cnt) throw InputError((dir / "sweep.json").string() + ": shard index " + std::to_string(idx) + " is not in 1.." + std::to_string(cnt));
+    if (parts.count(idx)) throw InputError("merge: shard " + std::to_string(idx) + " is given twice (" + parts[idx].dir.string() + " and " + d + ")");
+    parts[idx] = {dir, std::move(m)};
+  }
+  if (parts.size() != count)
+    throw InputError("merge: got " + std::to_string(parts.size()) + " of " + std::to_string(count) + " shards; every shard 1.." +
+                     std::to_string(count) + " is needed");
+  if (first["ftcsim"]["commit"] != git_commit() || first["ftcsim"]["version"] != version())
+    throw InputError("merge: the shards were written by ftcsim " + first["ftcsim"].dump() + ", this is " + version() + " (" +
+                     git_commit() + ")");
+  const std::size_t total = first["sweep"]["cases_total"].get<std::size_t>();
+  const std::vector<std::string> cols = first["columns"].get<std::vector<std::string>>();
+  const std::string header = join_columns(first["columns"]) + "\n";
+  const bool seeded = std::find(cols.begin(), cols.end(), "simulation.seed") != cols.end();
+
+  // Shard s holds cases s-1, s-1+N, ...: the merge reads the shards round-robin, one row of each at a time.
+  struct Reader {
+    std::unique_ptr<CsvReader> csv;
+    std::ifstream jsonl;
+    std::size_t rows{0}, failed{0};
+  };
+  std::vector<Reader> readers(count);
+  for (std::size_t s = 0; s < count; ++s) {
+    const Part& p = parts[s + 1];
+    Reader& r = readers[s];
+    r.csv = std::make_unique<CsvReader>(p.dir / "runs.csv");
+    r.jsonl.open(p.dir / "runs.jsonl", std::ios::binary);
+    if (!r.jsonl) throw InputError((p.dir / "runs.jsonl").string() + ": cannot read (expected a sweep output's runs.jsonl)");
+    std::string line;
+    std::vector<std::string> raw, value;
+    if (!r.csv->next(line, raw, value) || line + "\n" != header)
+      throw InputError(r.csv->path() + ": its header is not the columns of its sweep.json");
+  }
+  make_dir(out);
+  const DirLock lock(out);
+  remove_stale_temporaries(out);
+  AtomicFile csv_out((out / "runs.csv").string()), jsonl_out((out / "runs.jsonl").string());
+  csv_out.write(header);
+  std::string csv_text = seeded ? header : std::string();
+  std::size_t failed = 0;
+  std::string line, jline;
+  std::vector<std::string> raw, value;
+  for (std::size_t i = 0; i < total; ++i) {
+    const std::size_t s = i % count;
+    Reader& r = readers[s];
+    const std::string where = parts[s + 1].dir.string() + " (case " + std::to_string(i) + ")";
+    if (!r.csv->next(line, raw, value))
+      throw InputError("merge: " + r.csv->path() + " ends after " + std::to_string(r.rows) + " rows; case " +
+                       std::to_string(i) + " is missing");
+    if (raw.size() != cols.size())
+      throw InputError("merge: " + r.csv->path() + ": case " + std::to_string(i) + " has " + std::to_string(raw.size()) +
+                       " fields, expected " + std::to_string(cols.size()));
+    if (value[0] != std::to_string(i))
+      throw InputError("merge: " + r.csv->path() + ": row " + std::to_string(r.rows + 1) + " is case " + value[0] +
+                       ", expected case " + std::to_string(i) + " (each case once, in order)");
+    if (!std::getline(r.jsonl, jline) || r.jsonl.eof())
+      throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + " ends before case " + std::to_string(i) +
+                       " (or its last line is cut off)");
+    const ordered_json j = parse_json(jline, (parts[s + 1].dir / "runs.jsonl").string());
+    if (!j.is_object() || !j.contains("case") || j["case"] != i)
+      throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
+                       " is not case " + std::to_string(i));
+    check_row_agrees(j, raw, cols, where);
+    const bool bad = j.value("status", "") != to_string(CaseStatus::ok);
+    failed += bad;
+    r.failed += bad;
+    ++r.rows;
+    csv_out.write(line + "\n");
+    jsonl_out.write(jline + "\n");
+    if (seeded) csv_text += line + "\n";
+  }
+  for (std::size_t s = 0; s < count; ++s) {
+    Reader& r = readers[s];
+    const Part& p = parts[s + 1];
+    if (r.csv->next(line, raw, value)) throw InputError("merge: " + r.csv->path() + " holds more rows than its shard's cases");
+    if (std::getline(r.jsonl, jline)) throw InputError("merge: " + (p.dir / "runs.jsonl").string() + " holds more lines than its shard's cases");
+    if (r.rows != p.manifest["shard"]["cases"].get<std::size_t>() || r.failed != p.manifest["failed"].get<std::size_t>())
+      throw InputError("merge: " + (p.dir / "sweep.json").string() + " says " + p.manifest["shard"]["cases"].dump() +
+                       " cases, " + p.manifest["failed"].dump() + " failed; its files hold " + std::to_string(r.rows) +
+                       ", " + std::to_string(r.failed));
+  }
+  ordered_json manifest = first;
+  manifest["shard"] = {{"index", 1}, {"count", 1}, {"cases", total}};
+  ordered_json ordered;  // the key order of an unsharded run's sweep.json
+  for (const char* k : {"ftcsim", "sweep", "shard", "columns"}) ordered[k] = manifest[k];
+  std::optional<std::string> groups;
+  if (seeded) groups = groups_csv(csv_text);
+  std::error_code ec;
+  fs::remove(out / "sweep.json", ec);
+  csv_out.commit();
+  jsonl_out.commit();
+  {
+    std::vector<std::pair<std::string, std::string>> files;
+    if (groups) files.emplace_back((out / "groups.csv").string(), *groups);
+    write_files_atomic(files);
+  }
+  if (!groups) fs::remove(out / "groups.csv", ec);
+  fs::remove(out / "runs.json", ec);
+  AtomicFile m((out / "sweep.json").string());
+  m.write(manifest_text(ordered, failed));
+  m.commit();
+  return {total, failed, 0};
+}
+
+}  // namespace ftcsim::io

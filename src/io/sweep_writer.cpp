@@ -1,0 +1,200 @@
+// Running a sweep into its output directory: rows streamed into .sweep-partial/, --resume, the files moved
+// into place and sweep.json written last. Format: docs/sweep-format.md.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "ftcsim/core/number_text.hpp"
+#include "ftcsim/io/atomic_file.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/version.hpp"
+#include "sweep_internal.hpp"
+
+namespace ftcsim::io {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+using namespace detail;
+
+namespace {
+
+// Moves the finished files into place; sweep.json goes last and marks the directory complete.
+void publish(const fs::path& dir, const fs::path& part, const std::string& manifest, const std::optional<std::string>& groups,
+             bool per_run) {
+  std::error_code ec;
+  fs::remove(dir / "sweep.json", ec);  // from here until the end the directory is incomplete
+  {
+    std::vector<std::pair<std::string, std::string>> files;
+    if (groups) files.emplace_back((dir / "groups.csv").string(), *groups);
+    write_files_atomic(files);
+  }
+  if (!groups) fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
+  fs::remove(dir / "runs.json", ec);                // the format before runs.jsonl
+  for (const char* f : {"runs.csv", "runs.jsonl"})
+    if (std::rename((part / f).c_str(), (dir / f).c_str()) != 0)
+      throw OutputError("cannot move " + (part / f).string() + " onto " + (dir / f).string() + ": " + errno_text());
+  // Case directories of an earlier sweep never stay beside new results.
+  fs::remove_all(dir / "cases", ec);
+  if (per_run && fs::exists(part / "cases") && std::rename((part / "cases").c_str(), (dir / "cases").c_str()) != 0)
+    throw OutputError("cannot move " + (part / "cases").string() + " onto " + (dir / "cases").string() + ": " + errno_text());
+  AtomicFile m((dir / "sweep.json").string());
+  m.write(manifest);
+  m.commit();
+  fs::remove_all(part, ec);
+}
+
+struct Appender {
+  std::FILE* f{nullptr};
+  std::string path;
+  Appender(const fs::path& p, const char* mode) : path(p.string()) {
+    f = std::fopen(path.c_str(), mode);
+    if (!f) throw OutputError("cannot open " + path + ": " + errno_text());
+  }
+  ~Appender() {
+    if (f) std::fclose(f);
+  }
+  void write(const std::string& s) {
+    if (std::fwrite(s.data(), 1, s.size(), f) != s.size()) throw OutputError("cannot write " + path + ": " + errno_text());
+  }
+  void close() {
+    const bool ok = std::fflush(f) == 0 && !std::ferror(f);
+    const int rc = std::fclose(f);
+    f = nullptr;
+    if (!ok || rc != 0) throw OutputError("cannot write " + path + ": " + errno_text());
+  }
+};
+
+// How much of an interrupted run's partial files is whole: the rows both files hold completely, checked
+// against the case numbers they must have. Truncates both to that and returns {rows, failed among them}.
+std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& sw, Shard shard, const std::string& header) {
+  const fs::path csv_path = part / "runs.csv", jsonl_path = part / "runs.jsonl";
+  std::ifstream jin(jsonl_path, std::ios::binary);
+  std::vector<std::uintmax_t> json_end;  // byte offset after each complete line
+  std::vector<bool> json_failed;
+  std::string line;
+  std::uintmax_t off = 0;
+  for (char c; jin.get(c);) {
+    ++off;
+    if (c != '\n') {
+      line += c;
+      continue;
+    }
+    ordered_json j;
+    try {
+      j = ordered_json::parse(line);
+    } catch (const std::exception&) {
+      break;
+    }
+    const std::size_t n = json_end.size();
+    if (!j.is_object() || j.value("case", static_cast<std::size_t>(-1)) != shard_case(shard, n)) break;
+    json_end.push_back(off);
+    json_failed.push_back(j.value("status", "") != to_string(CaseStatus::ok));
+    line.clear();
+  }
+  // The CSV: its header, then records; a record ends at a newline outside quotes.
+  std::ifstream cin(csv_path, std::ios::binary);
+  std::vector<std::uintmax_t> csv_end;
+  std::string rec;
+  bool quoted = false, have_header = false;
+  std::uintmax_t header_end = 0;
+  off = 0;
+  for (char c; cin.get(c);) {
+    ++off;
+    if (c == '"') quoted = !quoted;
+    if (c != '\n' || quoted) {
+      rec += c;
+      continue;
+    }
+    if (!have_header) {
+      if (rec + "\n" != header) throw InputError("--resume: " + csv_path.string() + ": its header is not this sweep's");
+      have_header = true;
+      header_end = off;
+    } else {
+      const std::size_t n = csv_end.size();
+      if (rec.substr(0, rec.find(',')) != std::to_string(shard_case(shard, n))) break;
+      csv_end.push_back(off);
+    }
+    rec.clear();
+  }
+  if (!have_header) throw InputError("--resume: " + csv_path.string() + ": no header; start the sweep again without --resume");
+  const std::size_t k = std::min({json_end.size(), csv_end.size(), shard_size(sw.case_count, shard)});
+  std::error_code ec;
+  fs::resize_file(csv_path, k ? csv_end[k - 1] : header_end, ec);
+  if (!ec) fs::resize_file(jsonl_path, k ? json_end[k - 1] : 0, ec);
+  if (ec) throw OutputError("--resume: cannot truncate the partial files in " + part.string() + ": " + ec.message());
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < k; ++i) failed += json_failed[i];
+  return {k, failed};
+}
+
+}  // namespace
+
+SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const std::string& out_dir, bool resume) {
+  const fs::path dir(out_dir), part = dir / kPartialDir;
+  make_dir(dir);
+  const DirLock lock(dir);
+  remove_stale_temporaries(dir);
+  const ordered_json inputs = sweep_inputs(sw, opt_in.shard);
+  const std::string inputs_text = inputs.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const std::string header = runs_csv_header(sw);
+  SweepTotals t;
+  t.cases = shard_size(sw.case_count, opt_in.shard);
+  if (resume) {
+    if (!fs::exists(part / "inputs.json"))
+      throw InputError("--resume: " + dir.string() + " holds no interrupted sweep (no " + kPartialDir +
+                       "/inputs.json); run without --resume");
+    const ordered_json before = parse_json(read_all(part / "inputs.json", "an interrupted sweep's inputs"),
+                                           (part / "inputs.json").string());
+    const std::string d = first_difference(before, inputs);
+    if (!d.empty())
+      throw InputError("--resume: " + dir.string() + " was started with other inputs (they differ in " + d +
+                       "); run without --resume to start again");
+    std::tie(t.resumed, t.failed) = recover(part, sw, opt_in.shard, header);
+    remove_stale_temporaries_below(part);  // per-run files a killed process was writing
+  } else {
+    std::error_code ec;
+    fs::remove_all(part, ec);  // a dead run's partial files
+    make_dir(part);
+    Appender in(part / "inputs.json", "wb");
+    in.write(inputs_text);
+    in.close();
+    Appender c(part / "runs.csv", "wb");
+    c.write(header);
+    c.close();
+    Appender j(part / "runs.jsonl", "wb");
+    j.close();
+  }
+  SweepOptions opt = opt_in;
+  if (opt.per_run_dir) opt.per_run_dir = part.string();
+  Appender csv(part / "runs.csv", "ab"), jsonl(part / "runs.jsonl", "ab");
+  run_cases(sw, opt, t.resumed, [&](CaseOutcome&& o) {
+    csv.write(o.csv_row + "\n");
+    jsonl.write(o.json_row + "\n");
+    t.failed += o.status != CaseStatus::ok;
+  });
+  csv.close();
+  jsonl.close();
+  // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
+  // (Read back only when the grid varies the seed: it holds every row in memory.)
+  std::optional<std::string> groups;
+  const auto& extra = sw.extra_columns;
+  if (opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end())
+    groups = groups_csv(read_all(part / "runs.csv", "the sweep's rows"));
+  publish(dir, part, manifest_text(inputs, t.failed), groups, opt.per_run_dir.has_value());
+  return t;
+}
+
+}  // namespace ftcsim::io
