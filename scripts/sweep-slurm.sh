@@ -10,7 +10,8 @@
 #
 # Any array range works (--array=0-15 too): shard I = task id - SLURM_ARRAY_TASK_MIN + 1 of
 # N = SLURM_ARRAY_TASK_COUNT. FTCSIM names the binary (default: build/ftcsim beside this script).
-# A shard whose cases partly failed exits 0 so that the merge still runs; the merge exits 4 then.
+# A shard whose cases partly failed exits 0 so that the merge still runs; the merge exits 4 then. A requeued
+# task resumes its interrupted shard (ftcsim sweep --resume).
 set -euo pipefail
 bin=${FTCSIM:-$(cd "$(dirname "$0")/.." && pwd)/build/ftcsim}
 [[ -x $bin ]] || bin=${SLURM_SUBMIT_DIR:-.}/build/ftcsim
@@ -37,5 +38,8 @@ if ((index < 1 || index > count)); then
   exit 2
 fi
 mkdir -p "$out"
-"$bin" sweep "$sweep" -q --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$index/$count" --out "$out/shard-$index" ||
-  [[ $? -eq 4 ]]
+# A task that was requeued (preempted, node failure) continues where it stopped.
+resume=()
+[[ -e $out/shard-$index/.sweep-partial/inputs.json ]] && resume=(--resume)
+"$bin" sweep "$sweep" -q --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$index/$count" --out "$out/shard-$index" \
+  "${resume[@]}" || [[ $? -eq 4 ]]

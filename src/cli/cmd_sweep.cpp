@@ -36,7 +36,7 @@ void setup_sweep(CLI::App& app, SweepOptions& o) {
               return m.rfind("--shard: ", 0) == 0 ? m.substr(9) : m;  // CLI11 names the option itself
             }
           },
-          "I/N"));
+          ""));
   auto* dry = app.add_flag("--dry-run", o.dry_run, "List the cases (CSV on stdout) without running them");
   auto* out = app.add_option("--out", o.out_dir, "Directory for runs.csv, runs.jsonl and sweep.json")->type_name("DIR");
   auto* per_run = app.add_flag("--per-run", o.per_run, "Also write each case's summary.json/.csv and scenario into DIR/cases/NNNNNN/");

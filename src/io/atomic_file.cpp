@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -26,6 +27,7 @@ namespace {
 
 std::atomic<TmpNode*> g_head{nullptr};
 std::atomic<bool> g_stopping{false};  // a signal arrived: no new temporaries
+std::atomic<int> g_creating{0};       // threads between their g_stopping check and their registration
 
 TmpNode* register_tmp(const std::string& p) {
   if (p.size() >= sizeof(TmpNode::path)) return nullptr;
@@ -53,6 +55,11 @@ void unregister_tmp(TmpNode* n) {
 
 extern "C" void on_signal(int sig) {
   g_stopping.store(true);
+  // Threads already creating a temporary register it first (at most 1 s): then every file is in the list.
+  for (int i = 0; i < 200 && g_creating.load() != 0; ++i) {
+    const timespec wait{0, 5'000'000};
+    ::nanosleep(&wait, nullptr);
+  }
   for (TmpNode* it = g_head.load(); it; it = it->next)
     if (it->live.load()) ::unlink(it->path);
   std::signal(sig, SIG_DFL);
@@ -70,11 +77,19 @@ AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
   std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::unique_ptr<char[]> buf(new char[tmpl.size() + 1]);
   std::memcpy(buf.get(), tmpl.c_str(), tmpl.size() + 1);
-  if (g_stopping.load()) throw OutputError("interrupted: no new file in " + dir.string());
+  g_creating.fetch_add(1);
+  if (g_stopping.load()) {
+    g_creating.fetch_sub(1);
+    throw OutputError("interrupted: no new file in " + dir.string());
+  }
   const int fd = ::mkstemp(buf.get());
-  if (fd < 0) throw OutputError("cannot create a file in " + dir.string() + ": " + errno_text());
+  if (fd < 0) {
+    g_creating.fetch_sub(1);
+    throw OutputError("cannot create a file in " + dir.string() + ": " + errno_text());
+  }
   tmp_ = buf.get();
   slot_ = register_tmp(tmp_);
+  g_creating.fetch_sub(1);
   ::fchmod(fd, 0644);
   f_ = ::fdopen(fd, "wb");
   if (!f_) {

@@ -1,5 +1,8 @@
 // Running a shard's cases on worker threads, their outcomes handed on in case order.
+#include <pthread.h>
+
 #include <condition_variable>
+#include <csignal>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -85,9 +88,16 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
       cv.notify_all();
     }
   };
+  // The workers block SIGINT and SIGTERM, so the signal handler runs on this thread, which only waits and
+  // never holds a file half-created (docs/robustness.md).
+  sigset_t block, old;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker);
-  worker();
+  for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }
