@@ -65,6 +65,7 @@ add_library(ftcsim_io
   src/io/run.cpp
   src/io/sweep_grid.cpp
   src/io/sweep_case.cpp
+  src/io/sweep_planner.cpp
   src/io/sweep_runner.cpp
   src/io/sweep_groups.cpp
   src/io/sweep_dir.cpp

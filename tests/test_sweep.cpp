@@ -365,3 +365,60 @@ TEST_CASE("a sweep directory has one writer, --resume checks its inputs, and sta
   CHECK_FALSE(fs::exists(d / "p/cases"));
   CHECK_FALSE(fs::exists(d / "p/.sweep-partial"));
 }
+
+// A case prepared from the base and axis values read once must equal the case parsed from YAML: rows, errors
+// and hashes alike. Without a planner, prepare falls back to the parsing path, the reference.
+namespace {
+void check_planned_equals_parsed(const Sweep& sw, std::size_t max_cases) {
+  INFO(sw.file);
+  REQUIRE(sw.planner);
+  SweepOptions opt;
+  opt.jobs = 2;
+  opt.shard.count = std::max<std::size_t>(1, (sw.case_count + max_cases - 1) / max_cases);
+  const auto planned = run_sweep(sw, opt);
+  Sweep parsed = sw;
+  parsed.planner.reset();
+  const auto reference = run_sweep(parsed, opt);
+  REQUIRE(planned.size() == reference.size());
+  REQUIRE(!planned.empty());
+  for (std::size_t i = 0; i < planned.size(); ++i) {
+    INFO("case " << planned[i].index);
+    CHECK(planned[i].csv_row == reference[i].csv_row);
+    CHECK(planned[i].json_row == reference[i].json_row);
+  }
+}
+}  // namespace
+
+TEST_CASE("Planned cases equal parsed cases on every shipped sweep") {
+  for (const char* dir : {"scenarios/sweeps", "scenarios/paper"})
+    for (const auto& e : fs::directory_iterator(kSrc + "/" + dir)) {
+      if (e.path().extension() != ".yaml" || slurp(e.path()).find("\ngrid:") == std::string::npos) continue;
+      check_planned_equals_parsed(load_sweep(e.path().string(), {}), 24);
+    }
+  check_planned_equals_parsed(load_sweep(kSrc + "/bench/sweep_10k.yaml", {}), 24);
+}
+
+TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or vary the seed") {
+  const fs::path d = dir_for("planned");
+  // controller.allocation x controller.gain share a section (read per combination); heading_rad clashes with a
+  // tangent heading in some cases only; wheel 1 at health 0 with pinv makes no fault clash; the seed list and
+  // the dt axis share the simulation section; a --set reaches every case.
+  const auto sw = load_sweep(write(d / "s.yaml", kSmallBase +
+                                                     "  sensors: {encoders: {noise: 0.05}}\n"
+                                                     "  controller: {health: estimated}\n"
+                                                     "grid:\n"
+                                                     "  controller.allocation: [pinv, weighted_pinv, wls]\n"
+                                                     "  controller.gain: [1, 2.5]\n"
+                                                     "  trajectory.heading: [fixed, tangent]\n"
+                                                     "  trajectory.heading_rad: [0.5]\n"
+                                                     "  faults: {wheels: [single], health: [0.0, 0.5], onset: [2.0]}\n"
+                                                     "  simulation.dt: [0.01, 0.02]\n"
+                                                     "  seed: [3, 7]\n")
+                                 .string(),
+                             {"robot.max_wheel_speed=12"});
+  check_planned_equals_parsed(sw, 1000);
+  const auto rows = run_sweep(sw, SweepOptions{});
+  std::size_t invalid = 0;
+  for (const auto& r : rows) invalid += r.status == CaseStatus::invalid;
+  CHECK(invalid == rows.size() / 2);  // every tangent case
+}

@@ -91,7 +91,8 @@ std::string csv_field(const std::string& s) {
   return o + "\"";
 }
 
-std::vector<std::string> metric_column_names() {
+namespace {
+std::vector<std::string> make_metric_column_names() {
   std::vector<std::string> names;
   for (int s = 0; s < 5; ++s)
     for (int c = 0; c < 4; ++c) names.push_back(fmt::format("{}_{}_{}", kStatNames[s], kComponents[c], kUnits[c]));
@@ -109,6 +110,12 @@ std::vector<std::string> metric_column_names() {
     names.push_back(n);
   return names;
 }
+}  // namespace
+
+const std::vector<std::string>& metric_column_names() {
+  static const std::vector<std::string> names = make_metric_column_names();
+  return names;
+}
 
 namespace {
 bool line_of_sight_used(const Model& p) {
@@ -122,11 +129,18 @@ double wls_mean_iterations(const RunResult& r) {
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r) {
-  const auto names = metric_column_names();
-  const ActuationStats& a = r.result.actuation;
+  const auto& names = metric_column_names();
+  std::vector<std::string> values = metric_values(r);
   std::vector<std::pair<std::string, std::string>> out;
-  std::size_t i = 0;
-  auto add = [&](std::string v) { out.emplace_back(names[i++], std::move(v)); };
+  for (std::size_t i = 0; i < values.size(); ++i) out.emplace_back(names[i], std::move(values[i]));
+  return out;
+}
+
+std::vector<std::string> metric_values(const RunReport& r) {
+  const ActuationStats& a = r.result.actuation;
+  std::vector<std::string> out;
+  out.reserve(metric_column_names().size());
+  auto add = [&](std::string v) { out.push_back(std::move(v)); };
   for (int s = 0; s < 5; ++s)
     for (int c = 0; c < 4; ++c) add(format_number(stat(r.result.metrics, s)(c)));
   for (int w = 0; w < 4; ++w) add(format_number(a.peak_commanded_rad_s(w)));

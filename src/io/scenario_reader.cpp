@@ -66,11 +66,16 @@ class Fields {
   Fields(const Document& doc, const YAML::Node& node, std::string key, std::initializer_list<std::string_view> allowed)
       : doc_(doc), node_(node), key_(std::move(key)) {
     check_keys(doc, node, key_, allowed);
+    // The scalar keys once, in order: YAML::Node::operator[] converts every key of the map on each lookup.
+    if (node_.IsMap())
+      for (const auto& kv : node_)
+        if (kv.first.IsScalar()) entries_.emplace_back(kv.first.Scalar(), kv.second);
   }
   // A key given with no value (~, null, or nothing after the colon) is refused, never read as its default.
   bool has(const char* k) const {
-    if (!node_.IsMap() || !node_[k].IsDefined()) return false;
-    if (node_[k].IsNull()) {
+    const YAML::Node* v = find(k);
+    if (!v) return false;
+    if (v->IsNull()) {
       // Point at the value when it is written (~, null), at the key when nothing follows the colon.
       YAML::Node at = node_[k];
       for (const auto& kv : node_)
@@ -79,7 +84,10 @@ class Fields {
     }
     return true;
   }
-  YAML::Node get(const char* k) const { return node_[k]; }
+  YAML::Node get(const char* k) const {
+    const YAML::Node* v = find(k);
+    return v ? *v : node_[k];  // node_[k]: the undefined node yaml-cpp gives for a missing key
+  }
   std::string key(const char* k) const { return join_key(key_, k); }
   double number(const char* k, double def) const { return has(k) ? read_number(doc_, get(k), key(k)) : def; }
   double required_number(const char* k, const char* expected) const {
@@ -92,9 +100,16 @@ class Fields {
   const YAML::Node& node() const { return node_; }
 
  private:
+  // The first entry of key k, as operator[] would find it; null when there is none.
+  const YAML::Node* find(const char* k) const {
+    for (const auto& [name, value] : entries_)
+      if (name == k) return value.IsDefined() ? &value : nullptr;
+    return nullptr;
+  }
   const Document& doc_;
   YAML::Node node_;
   std::string key_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
 };
 
 // A per-wheel actuator parameter: a number, a list of 4 numbers (wheels 1..4), or, when `unlimited_ok`, the

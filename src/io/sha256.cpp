@@ -2,6 +2,12 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define FTCSIM_SHA_NI 1
+#endif
 
 namespace ftcsim::io {
 
@@ -47,29 +53,92 @@ void block(std::array<std::uint32_t, 8>& h, const unsigned char* p) {
   }
   h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
 }
-}  // namespace
+using State = std::array<std::uint32_t, 8>;
 
-std::string sha256_hex(std::string_view data) {
-  std::array<std::uint32_t, 8> h{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+void blocks_portable(State& h, const unsigned char* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) block(h, p + 64 * i);
+}
+
+#ifdef FTCSIM_SHA_NI
+// The same compression with SHA-NI (Intel's published instruction sequence): 4 rounds per step on the state
+// held as ABEF / CDGH, and the message schedule from sha256msg1/msg2.
+__attribute__((target("sha,sse4.1,ssse3"))) void blocks_sha_ni(State& h, const unsigned char* p, std::size_t n) {
+  const __m128i kByteSwap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[0]));
+  __m128i state1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&h[4]));
+  tmp = _mm_shuffle_epi32(tmp, 0xB1);              // CDAB
+  state1 = _mm_shuffle_epi32(state1, 0x1B);        // EFGH
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);  // ABEF
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);     // CDGH
+  for (std::size_t b = 0; b < n; ++b, p += 64) {
+    const __m128i abef = state0, cdgh = state1;
+    __m128i w[16];
+    for (int i = 0; i < 16; ++i) {
+      if (i < 4)
+        w[i] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * i)), kByteSwap);
+      else
+        w[i] = _mm_sha256msg2_epu32(
+            _mm_add_epi32(_mm_sha256msg1_epu32(w[i - 4], w[i - 3]), _mm_alignr_epi8(w[i - 1], w[i - 2], 4)), w[i - 1]);
+      __m128i msg = _mm_add_epi32(w[i], _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kK[4 * i])));
+      state1 = _mm_sha256rnds2_epu32(state1, state0, msg);
+      msg = _mm_shuffle_epi32(msg, 0x0E);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, msg);
+    }
+    state0 = _mm_add_epi32(state0, abef);
+    state1 = _mm_add_epi32(state1, cdgh);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);           // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);        // DCHG
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);     // DCBA
+  state1 = _mm_alignr_epi8(state1, tmp, 8);        // ABEF -> HGFE
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&h[4]), state1);
+}
+
+bool has_sha_ni() {
+  static const bool yes = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+  return yes;
+}
+#endif
+
+std::string digest(std::string_view data, void (*blocks)(State&, const unsigned char*, std::size_t)) {
+  State h{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   const auto* p = reinterpret_cast<const unsigned char*>(data.data());
-  std::size_t n = data.size();
-  std::size_t i = 0;
-  for (; i + 64 <= n; i += 64) block(h, p + i);
+  const std::size_t n = data.size();
+  const std::size_t full = n / 64;
+  blocks(h, p, full);
   unsigned char tail[128] = {};
-  const std::size_t rest = n - i;
-  for (std::size_t j = 0; j < rest; ++j) tail[j] = p[i + j];
+  const std::size_t rest = n - 64 * full;
+  if (rest) std::memcpy(tail, p + 64 * full, rest);
   tail[rest] = 0x80;
   const std::size_t len = rest + 1 + 8 <= 64 ? 64 : 128;
   const std::uint64_t bits = static_cast<std::uint64_t>(n) * 8;
   for (int j = 0; j < 8; ++j) tail[len - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
-  block(h, tail);
-  if (len == 128) block(h, tail + 64);
+  blocks(h, tail, len / 64);
   static constexpr char hex[] = "0123456789abcdef";
-  std::string out;
-  for (std::uint32_t v : h)
-    for (int s = 28; s >= 0; s -= 4) out += hex[(v >> s) & 0xf];
+  std::string out(64, '0');
+  for (int i = 0; i < 8; ++i)
+    for (int s = 0; s < 8; ++s) out[8 * i + s] = hex[(h[i] >> (28 - 4 * s)) & 0xf];
   return out;
 }
+}  // namespace
+
+std::string sha256_hex(std::string_view data) {
+#ifdef FTCSIM_SHA_NI
+  if (has_sha_ni()) return digest(data, blocks_sha_ni);
+#endif
+  return digest(data, blocks_portable);
+}
+
+namespace detail {
+std::string sha256_hex_portable(std::string_view data) { return digest(data, blocks_portable); }
+bool sha256_has_hardware() {
+#ifdef FTCSIM_SHA_NI
+  return has_sha_ni();
+#else
+  return false;
+#endif
+}
+}  // namespace detail
 
 }  // namespace ftcsim::io

@@ -38,9 +38,7 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-// Reads and plans one case. `strict` (the up-front check of every axis value): an unreadable case throws.
-// Otherwise it is an invalid row: its values clash only in this combination.
-Prepared prepare_case(const Sweep& sw, const SweepCase& c, bool strict) {
+Prepared prepare_case_parsed(const Sweep& sw, const SweepCase& c, bool strict) {
   // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
   Document doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
   for (const auto& s : sw.sets) doc.apply_set(s, sw.base_prefix);
@@ -143,10 +141,13 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   row += "," + std::string(to_string(o.status)) + "," + csv_field(o.error);
   const std::size_t n_metric = metric_column_names().size();
   if (o.status == CaseStatus::ok) {
-    for (const auto& [k, v] : metric_columns(*rep)) row += "," + v;
+    for (const auto& v : metric_values(*rep)) {
+      row += ',';
+      row += v;
+    }
     row += "," + p.run->sha256;
-    const ordered_json figures = run_figures_json(*rep);
-    for (const auto& [k, v] : figures.items()) j[k] = v;
+    ordered_json figures = run_figures_json(*rep);
+    for (auto& [k, v] : figures.items()) j[k] = std::move(v);
     j["scenario_sha256"] = p.run->sha256;
   } else {
     row += std::string(n_metric + 1, ',');

@@ -275,8 +275,10 @@ SweepCase Sweep::case_at(std::size_t i) const {
   SweepCase c;
   c.index = i;
   c.overrides.resize(axes.size());
+  c.value_index.resize(axes.size());
   for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
-    c.overrides[a] = axes[a].at(i % axes[a].size());
+    c.value_index[a] = i % axes[a].size();
+    c.overrides[a] = axes[a].at(c.value_index[a]);
     i /= axes[a].size();
   }
   return c;
@@ -372,14 +374,7 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
     total *= a.size();
   }
   sw.case_count = total;
-  // Every axis value is read now against the base alone, so a malformed value fails before anything runs; a
-  // clash that only some combinations have is an invalid row later.
-  prepare_case(sw, SweepCase{}, true);
-  for (const GridAxis& a : axes)
-    for (std::size_t v = 0; v < a.size(); ++v) {
-      prepare_case(sw, SweepCase{0, {a.at(v)}}, true);
-      if (a.seed_count != 0) break;  // the seeds of a range differ only in value: read one
-    }
+  plan_sweep(sw);
   return sw;
 }
 

@@ -97,7 +97,7 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
   const auto seed_col = col("simulation.seed");
   const auto status_col = col("status");
   if (!seed_col || !status_col) return std::nullopt;
-  const std::vector<std::string> metrics = metric_column_names();
+  const std::vector<std::string>& metrics = metric_column_names();
   std::vector<std::size_t> key_cols, metric_cols;
   const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "scenario_sha256"};
   const std::set<std::string> metric_set(metrics.begin(), metrics.end());

@@ -25,9 +25,17 @@ struct Prepared {
   std::string error;
 };
 
-// Reads and plans one case. `strict` (the up-front check of every axis value): an unreadable case throws.
-// Otherwise it is an invalid row: its values clash only in this combination.
-Prepared prepare_case(const Sweep& sw, const SweepCase& c, bool strict = false);
+// Reads and plans one case by parsing the base text and applying the case's values as YAML: the reference
+// path, and the one that gives located messages. `strict` (the up-front check of every axis value): an
+// unreadable case throws. Otherwise it is an invalid row: its values clash only in this combination.
+Prepared prepare_case_parsed(const Sweep& sw, const SweepCase& c, bool strict = false);
+// The same result without YAML (sweep_planner.cpp): the base and every axis value were read once by
+// plan_sweep; a case that fails is redone by prepare_case_parsed for its message.
+Prepared prepare_case(const Sweep& sw, const SweepCase& c);
+// Reads the base and every axis value (strictly: a bad value throws InputError) and stores them in sw.planner.
+void plan_sweep(Sweep& sw);
+// Combinations of values read and kept per scenario section when several axes change it (bounded memory).
+inline constexpr std::size_t kMaxSectionMemo = 65536;
 // The descriptor and grid columns of a case (all null but the grid's when it could not be read).
 std::vector<std::pair<std::string, nlohmann::ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
                                                                         const std::optional<Scenario>& sc);

@@ -170,6 +170,12 @@ Document Document::load_text(const std::string& text, const std::string& source,
   return d;
 }
 
+Document Document::clone() const {
+  Document d(*this);
+  d.root_.reset(YAML::Clone(root_));  // reset, not =: assignment would rebind the shared node itself
+  return d;
+}
+
 Document Document::load_file(const std::string& path) {
   const bool from_stdin = path == "-";
   const std::string name = from_stdin ? "<stdin>" : path;

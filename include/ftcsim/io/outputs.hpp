@@ -42,9 +42,11 @@ struct RunReport {
 
 // Ordered (column, value) pairs of the metrics, with units in the names; shared by summary.csv and sweeps.
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r);
-std::vector<std::string> metric_column_names();
+// The values alone, in the same order (a sweep's rows).
+std::vector<std::string> metric_values(const RunReport& r);
+const std::vector<std::string>& metric_column_names();
 // The run's figures (metrics, wheels, twist shortfall, allocation counters) as JSON members; shared by
-// summary.json and the sweep's runs.json rows, so that the two never disagree.
+// summary.json and the sweep's runs.jsonl rows, so that the two never disagree.
 nlohmann::ordered_json run_figures_json(const RunReport& r);
 
 // A run's fault-detection figures over the events that acted (NaN: none).

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,10 @@
 #include "ftcsim/io/run.hpp"
 
 namespace ftcsim::io {
+
+namespace detail {
+struct CasePlanner;  // the base and axis values, read once (src/io/sweep_planner.cpp)
+}
 
 // The named double-fault sets, in the order of the paper's Tables 3-4. Names are the paper's row labels,
 // which name the pair of wheels that stays *active*; the other two fail.
@@ -40,6 +45,7 @@ struct GridOverride {
 struct SweepCase {
   std::size_t index{0};  // 0-based position in grid order
   std::vector<GridOverride> overrides;
+  std::vector<std::size_t> value_index;  // the value of each axis (empty: not from the grid)
 };
 
 // One grid key: a list of values, or a range of seeds (first, first + 1, ...) that is never stored.
@@ -62,6 +68,7 @@ struct Sweep {
   std::vector<std::string> extra_columns;  // grid keys shown as their own columns
   std::vector<GridAxis> axes;           // in file order, the first outermost
   std::size_t case_count{1};
+  std::shared_ptr<const detail::CasePlanner> planner;  // set by load_sweep
   // Case i of the grid, computed from its index (mixed radix over the axes, the last fastest).
   SweepCase case_at(std::size_t i) const;
 };

@@ -16,6 +16,9 @@ class Document {
   // a text that passed them before (a sweep's base, parsed again for every case).
   enum Checks { kCheck, kChecked };
   static Document load_text(const std::string& text, const std::string& source, Checks checks = kCheck);
+  // A deep copy that can be changed without touching this one. Its nodes have no marks, so its messages
+  // carry no line numbers: redo a failure on a parsed copy for the message.
+  Document clone() const;
 
   // Applies "KEY.PATH=VALUE" (VALUE is YAML) to the node at `prefix` (empty: the root). Throws InputError.
   void apply_set(const std::string& assignment, const std::string& prefix = "");

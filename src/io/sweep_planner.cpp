@@ -1,0 +1,197 @@
+// Case preparation without YAML: the base is parsed and read once, each axis value once, and a case is the
+// base's Scenario with the sections its values change copied in (docs/sweep-format.md, "How a case is
+// prepared"). Any failure is redone by the parsing path, which gives the message with its file and line.
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "ftcsim/core/error.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/sha256.hpp"
+#include "sweep_internal.hpp"
+
+namespace ftcsim::io::detail {
+
+namespace {
+
+// The top-level scenario keys. read_scenario reads each into its own member of Scenario and looks at no
+// other key for it, so a case's Scenario is the base's with the sections its values change replaced.
+enum Section : int { kName, kRobot, kFaults, kController, kTrajectory, kInitialPose, kSensors, kSimulation, kSections };
+constexpr const char* kSectionKeys[kSections] = {"name",       "robot",        "faults",  "controller",
+                                                 "trajectory", "initial_pose", "sensors", "simulation"};
+// In Section order.
+using SectionValue = std::variant<std::string, RobotSpec, std::vector<FaultSpec>, ControllerSpec, Trajectory,
+                                  std::optional<Vec3>, SensorSpec, SimulationSpec>;
+
+SectionValue get_section(const Scenario& s, int sec) {
+  switch (sec) {
+    case kName: return SectionValue(std::in_place_index<kName>, s.name);
+    case kRobot: return SectionValue(std::in_place_index<kRobot>, s.robot);
+    case kFaults: return SectionValue(std::in_place_index<kFaults>, s.faults);
+    case kController: return SectionValue(std::in_place_index<kController>, s.controller);
+    case kTrajectory: return SectionValue(std::in_place_index<kTrajectory>, s.trajectory);
+    case kInitialPose: return SectionValue(std::in_place_index<kInitialPose>, s.initial_pose);
+    case kSensors: return SectionValue(std::in_place_index<kSensors>, s.sensors);
+    default: return SectionValue(std::in_place_index<kSimulation>, s.simulation);
+  }
+}
+
+void set_section(Scenario& s, const SectionValue& v) {
+  switch (v.index()) {
+    case kName: s.name = std::get<kName>(v); break;
+    case kRobot: s.robot = std::get<kRobot>(v); break;
+    case kFaults: s.faults = std::get<kFaults>(v); break;
+    case kController: s.controller = std::get<kController>(v); break;
+    case kTrajectory: s.trajectory = std::get<kTrajectory>(v); break;
+    case kInitialPose: s.initial_pose = std::get<kInitialPose>(v); break;
+    case kSensors: s.sensors = std::get<kSensors>(v); break;
+    default: s.simulation = std::get<kSimulation>(v); break;
+  }
+}
+
+int section_of(const std::string& key) {
+  const std::string top = key.substr(0, key.find('.'));
+  for (int s = 0; s < kSections; ++s)
+    if (top == kSectionKeys[s]) return s;
+  return -1;
+}
+
+bool under(const std::string& key, const std::string& k) {
+  return key == k || (key.size() > k.size() && key.compare(0, k.size(), k) == 0 && key[k.size()] == '.');
+}
+
+}  // namespace
+
+struct CasePlanner {
+  struct Axis {
+    int section{-1};  // -1: the seed axis, set as a number
+    std::vector<SectionValue> values;
+  };
+  Document base_doc;  // the base text parsed once, --set applied
+  Scenario base;
+  std::vector<Axis> axes;
+  std::vector<std::size_t> section_axes[kSections];  // the (non-seed) axes that change each section
+  // Sections changed by more than one axis: read once per combination of their values.
+  mutable std::mutex memo_mutex;
+  mutable std::map<std::vector<std::size_t>, std::optional<SectionValue>> memo[kSections];
+};
+
+namespace {
+
+// base + overrides read and planned on a clone of the parsed base (p.run stays empty); a failure is redone by
+// parsing, for its message.
+Prepared prepare_on_clone(const Sweep& sw, const CasePlanner& pl, const std::vector<GridOverride>& ovs, bool strict) {
+  try {
+    Document doc = pl.base_doc.clone();
+    for (const auto& o : ovs) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
+    YAML::Node node = doc.root();
+    if (!sw.base_prefix.empty()) node.reset(doc.root()[sw.base_prefix]);
+    Prepared p;
+    p.scenario = read_scenario(doc, node, sw.base_prefix);
+    plan_scenario(doc, *p.scenario, sw.base_prefix);  // only whether it plans: the cases are planned later
+    return p;
+  } catch (const InputError&) {
+    return prepare_case_parsed(sw, SweepCase{0, ovs, {}}, strict);
+  }
+}
+
+std::uint64_t seed_value(const GridAxis& a, std::size_t i) {
+  return a.seed_count != 0 ? a.seed_first + static_cast<std::uint64_t>(i) : std::stoull(a.values[i].yaml);
+}
+
+// The section `sec` of a case whose values change it on more than one axis; nullopt when they clash.
+std::optional<SectionValue> combined_section(const Sweep& sw, const CasePlanner& pl, int sec, const SweepCase& c) {
+  std::vector<std::size_t> key;
+  for (std::size_t a : pl.section_axes[sec]) key.push_back(c.value_index[a]);
+  std::lock_guard<std::mutex> lock(pl.memo_mutex);  // also serialises the clones: misses are rare
+  auto& memo = pl.memo[sec];
+  if (const auto it = memo.find(key); it != memo.end()) return it->second;
+  std::optional<SectionValue> v;
+  try {
+    Document doc = pl.base_doc.clone();
+    for (std::size_t a : pl.section_axes[sec]) {
+      const GridOverride o = sw.axes[a].at(c.value_index[a]);
+      doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
+    }
+    YAML::Node node = doc.root();
+    if (!sw.base_prefix.empty()) node.reset(doc.root()[sw.base_prefix]);
+    v = get_section(read_scenario(doc, node, sw.base_prefix), sec);
+  } catch (const InputError&) {
+  }
+  if (memo.size() < kMaxSectionMemo) memo.emplace(std::move(key), v);
+  return v;
+}
+
+}  // namespace
+
+void plan_sweep(Sweep& sw) {
+  auto pl = std::make_shared<CasePlanner>();
+  // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
+  pl->base_doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
+  for (const auto& s : sw.sets) pl->base_doc.apply_set(s, sw.base_prefix);
+  // Every axis value is read now against the base alone, so a malformed value fails before anything runs; a
+  // clash that only some combinations have is an invalid row later.
+  pl->base = *prepare_on_clone(sw, *pl, {}, true).scenario;
+  for (std::size_t ai = 0; ai < sw.axes.size(); ++ai) {
+    const GridAxis& a = sw.axes[ai];
+    CasePlanner::Axis ax;
+    const std::string key = a.at(0).key;
+    if (key != "simulation.seed") ax.section = section_of(key);
+    for (std::size_t v = 0; v < a.size(); ++v) {
+      const Prepared p = prepare_on_clone(sw, *pl, {a.at(v)}, true);
+      if (ax.section < 0) break;  // seeds differ only in value: read one
+      ax.values.push_back(get_section(*p.scenario, ax.section));
+    }
+    if (ax.section >= 0) pl->section_axes[ax.section].push_back(ai);
+    pl->axes.push_back(std::move(ax));
+  }
+  sw.planner = std::move(pl);
+}
+
+Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
+  const CasePlanner* pl = sw.planner.get();
+  if (!pl || c.value_index.size() != sw.axes.size()) return prepare_case_parsed(sw, c);
+  Scenario s = pl->base;
+  for (int sec = 0; sec < kSections; ++sec) {
+    const auto& ax = pl->section_axes[sec];
+    if (ax.size() == 1) {
+      set_section(s, pl->axes[ax[0]].values[c.value_index[ax[0]]]);
+    } else if (ax.size() > 1) {
+      const auto v = combined_section(sw, *pl, sec, c);
+      if (!v) return prepare_case_parsed(sw, c);
+      set_section(s, *v);
+    }
+  }
+  for (std::size_t a = 0; a < sw.axes.size(); ++a)
+    if (pl->axes[a].section < 0) {
+      s.simulation.seed = seed_value(sw.axes[a], c.value_index[a]);
+      s.simulation.seed_given = true;
+    }
+  Prepared p;
+  p.run.emplace();
+  PreparedRun& r = *p.run;
+  try {
+    r.model = make_model(s);
+  } catch (const ScenarioError&) {
+    return prepare_case_parsed(sw, c);
+  }
+  r.file = pl->base_doc.source();
+  r.scenario = s;
+  r.resolved_yaml = resolved_yaml(r.scenario, r.model);
+  r.sha256 = sha256_hex(r.resolved_yaml);
+  for (const auto& w : r.model.warnings) {
+    const std::string key = join_key(sw.base_prefix, w.key);
+    std::string where;  // as Document::where: the last value whose key holds this one, else the base file
+    for (auto it = c.overrides.rbegin(); it != c.overrides.rend() && where.empty(); ++it)
+      if (under(key, join_key(sw.base_prefix, it->key))) where = it->location;
+    if (where.empty()) where = pl->base_doc.where(key);
+    r.warnings.push_back(where + ": " + key + ": " + w.message);
+  }
+  p.scenario = std::move(s);
+  return p;
+}
+
+}  // namespace ftcsim::io::detail
