@@ -62,6 +62,7 @@ add_library(ftcsim_io
   src/io/outputs.cpp
   src/io/atomic_file.cpp
   src/io/sha256.cpp
+  src/io/json_text.cpp
   src/io/run.cpp
   src/io/sweep_grid.cpp
   src/io/sweep_case.cpp

@@ -1,7 +1,10 @@
 #include <catch2/catch.hpp>
 
 #include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/json_text.hpp"
 #include "ftcsim/io/sha256.hpp"
+
+#include <limits>
 
 using ftcsim::io::csv_field;
 using ftcsim::io::sha256_hex;
@@ -32,4 +35,45 @@ TEST_CASE("CSV fields are quoted only when needed") {
   CHECK(csv_field("plain") == "plain");
   CHECK(csv_field("a,b") == "\"a,b\"");
   CHECK(csv_field("say \"hi\"") == "\"say \"\"hi\"\"\"");
+}
+
+TEST_CASE("JsonText writes the bytes of ordered_json::dump, JsonBuilder builds the same document") {
+  using nlohmann::ordered_json;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  // The reference: nlohmann's own tree and dump (non-finite numbers are written as null).
+  ordered_json ref = ordered_json::object();
+  ref["numbers"] = {0.0, -0.0, 0.1, 1e-5, 1e21, 100.0, -2.5e-300, 123456789.125, 5e-324};
+  ref["non_finite"] = {nan, -inf};
+  ref["ints"] = {0, -7, std::numeric_limits<std::int64_t>::min()};
+  ref["big"] = std::numeric_limits<std::uint64_t>::max();
+  ref["strings"] = {"plain", "say \"hi\"", "back\\slash", "line\nbreak", std::string("ctl\x01"), "tab\t", "caf\xc3\xa9",
+                    std::string("bad \xff byte"), ""};
+  ref["flags"] = {true, false, nullptr};
+  ref["nested"] = {{"empty_object", ordered_json::object()}, {"empty_array", ordered_json::array()},
+                   {"deep", {{"a", {1, {2, 3}}}}}};
+  const std::string expected = ref.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+
+  auto write = [&](auto& w) {
+    w.begin_object();
+    w.key("numbers").begin_array();
+    for (double v : {0.0, -0.0, 0.1, 1e-5, 1e21, 100.0, -2.5e-300, 123456789.125, 5e-324}) w.value(v);
+    w.end_array();
+    w.key("non_finite").begin_array().value(nan).value(-inf).end_array();
+    w.key("ints").begin_array().value(0).value(-7).value(std::numeric_limits<std::int64_t>::min()).end_array();
+    w.key("big").value(std::numeric_limits<std::uint64_t>::max());
+    w.key("strings").begin_array();
+    for (const std::string s : {"plain", "say \"hi\"", "back\\slash", "line\nbreak", "ctl\x01", "tab\t", "caf\xc3\xa9",
+                                "bad \xff byte", ""})
+      w.value(s);
+    w.end_array();
+    w.key("flags").begin_array().value(true).value(false).value(nullptr).end_array();
+    w.key("nested").value(ref["nested"]);  // a whole tree handed over
+    w.end_object();
+  };
+  ftcsim::io::JsonText text;
+  write(text);
+  CHECK(text.str() == expected);
+  ftcsim::io::JsonBuilder built;
+  write(built);
+  CHECK(built.take().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) == expected);
 }

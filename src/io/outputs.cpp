@@ -247,44 +247,61 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
 }
 }  // namespace
 
-nlohmann::ordered_json run_figures_json(const RunReport& r) {
-  using nlohmann::ordered_json;
+template <class W>
+void write_run_figures(W& w, const RunReport& r) {
   const ActuationStats& a = r.result.actuation;
-  ordered_json j;
-  ordered_json m;
+  w.key("metrics").begin_object();
   for (int s = 0; s < 5; ++s) {
-    ordered_json row;
-    for (int c = 0; c < 4; ++c) row[kComponents[c]] = stat(r.result.metrics, s)(c);
-    m[kStatNames[s]] = row;
+    w.key(kStatNames[s]).begin_object();
+    for (int c = 0; c < 4; ++c) w.key(kComponents[c]).value(stat(r.result.metrics, s)(c));
+    w.end_object();
   }
-  j["metrics"] = m;
-  ordered_json peaks, wheels;
-  for (int w = 0; w < 4; ++w) {
-    const std::string name(kWheelNames[w]);
-    peaks[name] = a.peak_commanded_rad_s(w);
-    wheels[name] = {{"peak_commanded_rad_s", a.peak_commanded_rad_s(w)},
-                    {"peak_delivered_rad_s", a.peak_delivered_rad_s(w)},
-                    {"saturated_time_s", a.saturated_time_s(w)},
-                    {"rate_limited_time_s", a.rate_limited_time_s(w)}};
-  }
-  j["peak_wheel_speed_rad_s"] = peaks;
-  j["wheels"] = wheels;
-  j["twist_shortfall"] = {{"rms", a.shortfall_rms},
-                          {"max", a.shortfall_max},
-                          {"rms_u_m_s", a.shortfall_rms_components(0)},
-                          {"rms_v_m_s", a.shortfall_rms_components(1)},
-                          {"rms_r_rad_s", a.shortfall_rms_components(2)}};
+  w.end_object();
+  w.key("peak_wheel_speed_rad_s").begin_object();
+  for (int i = 0; i < 4; ++i) w.key(kWheelNames[i]).value(a.peak_commanded_rad_s(i));
+  w.end_object();
+  w.key("wheels").begin_object();
+  for (int i = 0; i < 4; ++i)
+    w.key(kWheelNames[i])
+        .begin_object()
+        .key("peak_commanded_rad_s").value(a.peak_commanded_rad_s(i))
+        .key("peak_delivered_rad_s").value(a.peak_delivered_rad_s(i))
+        .key("saturated_time_s").value(a.saturated_time_s(i))
+        .key("rate_limited_time_s").value(a.rate_limited_time_s(i))
+        .end_object();
+  w.end_object();
+  w.key("twist_shortfall")
+      .begin_object()
+      .key("rms").value(a.shortfall_rms)
+      .key("max").value(a.shortfall_max)
+      .key("rms_u_m_s").value(a.shortfall_rms_components(0))
+      .key("rms_v_m_s").value(a.shortfall_rms_components(1))
+      .key("rms_r_rad_s").value(a.shortfall_rms_components(2))
+      .end_object();
   const Scenario& s = *r.scenario;
-  j["allocator"] = {{"method", to_string(s.controller.allocation)},
-                     {"desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
-                                                                          : ordered_json(to_string(s.controller.desaturation))},
-                     {"fallbacks", r.result.allocation_fallbacks},
-                     {"wls_solves", r.result.wls_solves},
-                     {"wls_mean_iterations", wls_mean_iterations(r.result)}};
-  j["min_allocation_rank"] = r.result.dynamic_health ? r.result.fdi.min_allocation_rank : min_rank(*r.model);
-  j["line_of_sight_used"] = r.result.dynamic_health ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model);
-  if (r.result.dynamic_health) j["health_stage"] = health_stage_json(r);
-  return j;
+  w.key("allocator").begin_object().key("method").value(to_string(s.controller.allocation)).key("desaturation");
+  if (limit_aware(s.controller.allocation))
+    w.value(nullptr);
+  else
+    w.value(to_string(s.controller.desaturation));
+  w.key("fallbacks").value(r.result.allocation_fallbacks)
+      .key("wls_solves").value(r.result.wls_solves)
+      .key("wls_mean_iterations").value(wls_mean_iterations(r.result))
+      .end_object();
+  const bool dyn = r.result.dynamic_health;
+  w.key("min_allocation_rank").value(dyn ? r.result.fdi.min_allocation_rank : min_rank(*r.model));
+  w.key("line_of_sight_used").value(dyn ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model));
+  if (dyn) w.key("health_stage").value(health_stage_json(r));
+}
+template void write_run_figures<JsonText>(JsonText&, const RunReport&);
+template void write_run_figures<JsonBuilder>(JsonBuilder&, const RunReport&);
+
+nlohmann::ordered_json run_figures_json(const RunReport& r) {
+  JsonBuilder b;
+  b.begin_object();
+  write_run_figures(b, r);
+  b.end_object();
+  return b.take();
 }
 
 namespace {

@@ -122,11 +122,11 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   CaseOutcome o;
   o.index = c.index;
   const auto desc = descriptors(sw, c, p.scenario);
-  ordered_json j;
-  j["case"] = c.index;
+  JsonText j;  // the bytes ordered_json::dump() would give, without the tree
+  j.begin_object().key("case").value(c.index);
   std::string row = std::to_string(c.index);
   for (const auto& [k, v] : desc) {
-    j[k] = v;
+    j.key(k).value(v);
     row += "," + csv_value(v);
   }
   if (!p.run) {
@@ -136,8 +136,11 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     o.status = status_of(rep->result);
     if (o.status != CaseStatus::ok) o.error = diverged_message(rep->result);
   }
-  j["status"] = to_string(o.status);
-  j["error"] = o.error.empty() ? ordered_json(nullptr) : ordered_json(o.error);
+  j.key("status").value(to_string(o.status)).key("error");
+  if (o.error.empty())
+    j.value(nullptr);
+  else
+    j.value(o.error);
   row += "," + std::string(to_string(o.status)) + "," + csv_field(o.error);
   const std::size_t n_metric = metric_column_names().size();
   if (o.status == CaseStatus::ok) {
@@ -146,15 +149,15 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
       row += v;
     }
     row += "," + p.run->sha256;
-    ordered_json figures = run_figures_json(*rep);
-    for (auto& [k, v] : figures.items()) j[k] = std::move(v);
-    j["scenario_sha256"] = p.run->sha256;
+    write_run_figures(j, *rep);
+    j.key("scenario_sha256").value(p.run->sha256);
   } else {
     row += std::string(n_metric + 1, ',');
-    j["metrics"] = nullptr;
+    j.key("metrics").value(nullptr);
   }
+  j.end_object();
   o.csv_row = row;
-  o.json_row = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  o.json_row = j.str();
   return o;
 }
 
@@ -210,6 +213,12 @@ std::string runs_csv(const Sweep& sw, const std::vector<CaseOutcome>& outcomes) 
   std::string s = runs_csv_header(sw);
   for (const auto& o : outcomes) s += o.csv_row + "\n";
   return s;
+}
+
+PreparedRun prepare_sweep_case(const Sweep& sw, std::size_t index) {
+  Prepared p = prepare_case(sw, sw.case_at(index));
+  if (!p.run) throw InputError(p.error);
+  return std::move(*p.run);
 }
 
 std::string dry_run_listing(const Sweep& sw, Shard shard) {

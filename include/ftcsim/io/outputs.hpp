@@ -13,6 +13,7 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/core/simulate.hpp"
+#include "ftcsim/io/json_text.hpp"
 
 namespace ftcsim::io {
 
@@ -48,6 +49,9 @@ const std::vector<std::string>& metric_column_names();
 // The run's figures (metrics, wheels, twist shortfall, allocation counters) as JSON members; shared by
 // summary.json and the sweep's runs.jsonl rows, so that the two never disagree.
 nlohmann::ordered_json run_figures_json(const RunReport& r);
+// The same members written into an open object of W: JsonText (a runs.jsonl line) or JsonBuilder.
+template <class W>
+void write_run_figures(W& w, const RunReport& r);
 
 // A run's fault-detection figures over the events that acted (NaN: none).
 struct FdiFigures {

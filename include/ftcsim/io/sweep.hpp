@@ -128,6 +128,9 @@ std::string csv_value(const nlohmann::ordered_json& v);
 // that differ only in the seed, with mean, sd, min, p5, p50, p95 and max of every metric over its ok runs.
 std::optional<std::string> groups_csv(const std::string& runs_csv_text);
 
+// Case i of the grid, read and planned as the sweep runs it; InputError with its message when it is invalid.
+PreparedRun prepare_sweep_case(const Sweep& sweep, std::size_t index);
+
 // The case list of a shard without running it (CSV: case, the varied parameters, status).
 std::string dry_run_listing(const Sweep& sweep, Shard shard);
 

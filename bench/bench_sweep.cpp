@@ -1,0 +1,65 @@
+// Sweep preparation and stepping apart: prepares every case of a sweep file as `ftcsim sweep` does and runs
+// each one alone, timing the two separately. Prints one JSON object: the case count, the preparation time per
+// case, and the single-run step rate of exactly these cases (the "ideal" of docs/performance.md).
+// Usage: ftcsim_bench_sweep SWEEP.yaml [REPEATS]   (the median of REPEATS passes, default 3)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "ftcsim/core/simulate.hpp"
+#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/sweep.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: ftcsim_bench_sweep SWEEP.yaml [REPEATS]\n");
+    return 2;
+  }
+  using clock = std::chrono::steady_clock;
+  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+  try {
+    const auto t_load = clock::now();
+    const ftcsim::io::Sweep sw = ftcsim::io::load_sweep(argv[1], {});
+    const double load_s = std::chrono::duration<double>(clock::now() - t_load).count();
+    std::vector<double> prep_s, sim_s;
+    double steps = 0, checksum = 0;
+    std::size_t invalid = 0;
+    for (int r = 0; r < repeats; ++r) {
+      double prep = 0, sim = 0;
+      steps = 0;
+      invalid = 0;
+      for (std::size_t i = 0; i < sw.case_count; ++i) {
+        const auto t0 = clock::now();
+        std::optional<ftcsim::io::PreparedRun> p;
+        try {
+          p = ftcsim::io::prepare_sweep_case(sw, i);
+        } catch (const ftcsim::io::InputError&) {
+          ++invalid;
+        }
+        const auto t1 = clock::now();
+        prep += std::chrono::duration<double>(t1 - t0).count();
+        if (!p) continue;
+        const ftcsim::RunResult res = ftcsim::simulate(p->model);
+        sim += std::chrono::duration<double>(clock::now() - t1).count();
+        steps += static_cast<double>(p->model.steps);
+        checksum += res.metrics.rms(3);  // keeps the run from being optimised away
+      }
+      prep_s.push_back(prep);
+      sim_s.push_back(sim);
+    }
+    std::sort(prep_s.begin(), prep_s.end());
+    std::sort(sim_s.begin(), sim_s.end());
+    const double prep = prep_s[prep_s.size() / 2], sim = sim_s[sim_s.size() / 2];
+    std::printf(
+        "{\"cases\": %zu, \"invalid\": %zu, \"load_s\": %.6f, \"prepare_us_per_case\": %.3f, \"steps\": %.0f, "
+        "\"simulate_s\": %.6f, \"step_rate_per_s\": %.1f, \"checksum\": %.17g}\n",
+        sw.case_count, invalid, load_s, prep / static_cast<double>(sw.case_count) * 1e6, steps, sim, steps / sim,
+        checksum);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftcsim_bench_sweep: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
