@@ -115,23 +115,41 @@ read -r wall rss <"$tmp/10k"
 echo "$(($(wc -l <"$tmp/s10k/runs.csv") - 1))-case sweep (6,500 steps each, all cores): ${wall} s wall, peak RSS $((rss / 1024)) MiB"
 echo
 echo "## Sweep preparation and the lazy grid"
+# The ideal: the sweep's own cases, prepared and run one at a time in one process without the sweep machinery
+# (bench/bench_sweep.cpp, median of 3 passes), spread over 2 cores; measured next to the real sweep.
+build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases.json"
 hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k.yaml --dry-run" >/dev/null 2>&1
 hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" >/dev/null 2>&1
+build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases2.json"
 /usr/bin/time -f "%e %M" -o "$tmp/10M" "$bin" sweep bench/sweep_10M.yaml --dry-run --shard 1/10000000 >/dev/null
-python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/s10k2/runs.csv" <<'PY'
-import json, sys
+python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" <<'PY'
+import json, statistics, sys
 dry = json.load(open(sys.argv[1]))["results"][0]["median"]
 run = json.load(open(sys.argv[2]))["results"][0]["median"]
-rate = float(open(sys.argv[3]).read())
+fast = float(open(sys.argv[3]).read())
 wall, rss = open(sys.argv[4]).read().split()
-cases = sum(1 for _ in open(sys.argv[5])) - 1
-ideal = cases * 6500 / (2 * rate)
-print(f"case preparation (--dry-run of the {cases}-case sweep, median): {dry:.2f} s, {dry / cases * 1e6:.0f} us per case (target < 20)")
-print(f"{cases}-case sweep, --jobs 2 (median): {run:.2f} s; ideal {ideal:.2f} s (cases x 6,500 steps / (2 x {rate / 1e6:.2f} M steps/s)): "
-      f"{ideal / run:.2f} x the ideal (target >= 0.8)")
+before, after = (json.load(open(p)) for p in sys.argv[5:7])
+cases, steps = before["cases"], before["steps"]
+prep = statistics.mean([before["prepare_us_per_case"], after["prepare_us_per_case"]])
+rate = statistics.mean([before["step_rate_per_s"], after["step_rate_per_s"]])
+ideal = steps / (2 * rate)
+print(f"case preparation ({cases} cases of bench/sweep_10k.yaml, each read and planned as the sweep does, mean of two "
+      f"medians of 3): {prep:.1f} us per case (target < 20); before and after the sweeps: "
+      f"{before['prepare_us_per_case']:.1f}, {after['prepare_us_per_case']:.1f} us")
+print(f"--dry-run of the same sweep, whole process (load, preparation, listing), median: {dry:.3f} s, "
+      f"{dry / cases * 1e6:.1f} us per case")
+print(f"single-run step rate of these cases: {rate / 1e6:.2f} M steps/s (before {before['step_rate_per_s'] / 1e6:.2f}, "
+      f"after {after['step_rate_per_s'] / 1e6:.2f}); fast path (Table 1 setup above): {fast / 1e6:.2f}")
+print(f"{cases}-case sweep, --jobs 2 (median of 5): {run:.3f} s; ideal {ideal:.3f} s ({steps:.0f} steps / (2 x "
+      f"{rate / 1e6:.2f} M steps/s)): {ideal / run:.2f} x the ideal (target >= 0.8); against the fast-path rate: "
+      f"{steps / (2 * fast) / run:.2f} x")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
 /usr/bin/time -f "%e %M" -o "$tmp/1M" "$bin" sweep bench/sweep_1M.yaml -q --jobs 2 --out "$tmp/s1M"
 read -r wall rss <"$tmp/1M"
 echo "1,000,000-case sweep of 100-step cases (bench/sweep_1M.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"
 rm -rf "$tmp/s1M"
+/usr/bin/time -f "%e %M" -o "$tmp/1Ms" "$bin" sweep bench/sweep_1M_seeded.yaml -q --jobs 2 --out "$tmp/s1Ms"
+read -r wall rss <"$tmp/1Ms"
+echo "1,000,000-case seeded sweep, 1,000 groups x 1,000 seeds, with groups.csv (bench/sweep_1M_seeded.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"
+rm -rf "$tmp/s1Ms"

@@ -422,3 +422,65 @@ TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or
   for (const auto& r : rows) invalid += r.status == CaseStatus::invalid;
   CHECK(invalid == rows.size() / 2);  // every tangent case
 }
+
+TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whatever the memory budget") {
+  const fs::path d = dir_for("groups");
+  // Two groups (configuration 1 and 2) interleaved row by row, as when the seed axis is not the last; an invalid
+  // and a diverged row count as runs but not as ok; a quoted label with a comma and a newline stays one field.
+  const fs::path runs = write(d / "runs.csv",
+                              "case,configuration,label,simulation.seed,status,error,rms_pos_m,fdi_false_alarms,scenario_sha256\n"
+                              "0,1,\"a,\nb\",1,ok,,1,0,h\n"
+                              "1,2,c,1,ok,,10,1,h\n"
+                              "2,1,\"a,\nb\",2,ok,,2,0,h\n"
+                              "3,2,c,2,diverged,\"the run diverged\",,,\n"
+                              "4,1,\"a,\nb\",3,invalid,\"bad, very\",,,\n"
+                              "5,1,\"a,\nb\",4,ok,,4,1,h\n"
+                              "6,2,c,3,ok,,20,0,h\n"
+                              "7,1,\"a,\nb\",5,ok,,3,0,h\n");
+  auto groups = [&](std::size_t budget) {
+    std::string out;
+    REQUIRE(write_groups_csv(runs.string(), [&](std::string_view s) { out += s; }, budget));
+    return out;
+  };
+  const std::string whole = groups(kGroupStatsBudgetBytes), one_by_one = groups(1);
+  CHECK(whole == one_by_one);
+  const fs::path g = write(d / "groups.csv", whole);
+  // Read back with an independent reader: Python's csv module.
+  const fs::path py = write(d / "read.py",
+                            "import csv, sys\n"
+                            "rows = list(csv.DictReader(open(sys.argv[1], newline='')))\n"
+                            "for r in rows:\n"
+                            "    print(r['group'], repr(r['label']), r['runs'], r['ok'], r['false_alarm_rate'], r['rms_pos_m_mean'],"
+                            " r['rms_pos_m_sd'], r['rms_pos_m_min'], r['rms_pos_m_p5'], r['rms_pos_m_p50'], r['rms_pos_m_p95'],"
+                            " r['rms_pos_m_max'])\n");
+  REQUIRE(sh("python3 '" + py.string() + "' '" + g.string() + "' >'" + (d / "out.txt").string() + "'") == 0);
+  std::istringstream lines(slurp(d / "out.txt"));
+  std::string id, label;
+  std::size_t n = 0, ok = 0;
+  double fa = 0, mean = 0, sd = 0, mn = 0, p5 = 0, p50 = 0, p95 = 0, mx = 0;
+  // Group 0: rms 1, 2, 4, 3 over 4 ok runs of 5; numpy's linear percentiles of [1, 2, 3, 4]: h = 3p.
+  REQUIRE(lines >> id >> label >> n >> ok >> fa >> mean >> sd >> mn >> p5 >> p50 >> p95 >> mx);
+  CHECK(id == "0");
+  CHECK(label == "'a,\\nb'");
+  CHECK(n == 5);
+  CHECK(ok == 4);
+  CHECK(fa == Approx(0.25));
+  CHECK(mean == Approx(2.5));
+  CHECK(sd == Approx(std::sqrt(5.0 / 3.0)));
+  CHECK(mn == 1);
+  CHECK(p5 == Approx(1.15));
+  CHECK(p50 == Approx(2.5));
+  CHECK(p95 == Approx(3.85));
+  CHECK(mx == 4);
+  // Group 1: rms 10 and 20 over 2 ok runs of 3.
+  REQUIRE(lines >> id >> label >> n >> ok >> fa >> mean >> sd >> mn >> p5 >> p50 >> p95 >> mx);
+  CHECK(id == "1");
+  CHECK(n == 3);
+  CHECK(ok == 2);
+  CHECK(fa == Approx(0.5));
+  CHECK(mean == Approx(15));
+  CHECK(sd == Approx(std::sqrt(50.0)));
+  CHECK(p5 == Approx(10.5));
+  CHECK(p95 == Approx(19.5));
+  CHECK_FALSE(lines >> id);
+}

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <unordered_map>
 #include <map>
 #include <optional>
 #include <set>
@@ -16,6 +19,7 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
+#include "ftcsim/io/atomic_file.hpp"
 #include "ftcsim/io/error.hpp"
 #include "ftcsim/io/outputs.hpp"
 #include "ftcsim/io/sweep.hpp"
@@ -23,48 +27,78 @@
 
 namespace ftcsim::io {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-// RFC 4180 records of a CSV text (quoted fields may hold commas, quotes and newlines).
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string field;
-  bool quoted = false, any = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char ch = text[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
+// RFC 4180 records read one at a time through a buffer, with the byte offset where each begins, so that a later
+// pass can start at a record (quoted fields may hold commas, quotes and newlines).
+class CsvRecords {
+ public:
+  explicit CsvRecords(std::istream& in) : in_(in) {}
+  bool next(std::vector<std::string>& fields) {
+    fields.assign(1, std::string());
+    start_ = offset_;
+    bool quoted = false, any = false;
+    for (int ch; (ch = get()) != EOF;) {
+      const char c = static_cast<char>(ch);
+      if (quoted) {
+        if (c == '"' && peek() == '"') {
+          fields.back() += '"';
+          get();
+        } else if (c == '"') {
+          quoted = false;
+        } else {
+          fields.back() += c;
+        }
+      } else if (c == '"') {
+        quoted = any = true;
+      } else if (c == ',') {
+        fields.emplace_back();
+        any = true;
+      } else if (c == '\n') {
+        return true;
       } else {
-        field += ch;
+        fields.back() += c;
+        any = true;
       }
-    } else if (ch == '"') {
-      quoted = true;
-      any = true;
-    } else if (ch == ',') {
-      row.push_back(std::move(field));
-      field.clear();
-      any = true;
-    } else if (ch == '\n') {
-      row.push_back(std::move(field));
-      field.clear();
-      rows.push_back(std::move(row));
-      row.clear();
-      any = false;
-    } else {
-      field += ch;
-      any = true;
     }
+    return any;
   }
-  if (any) {
-    row.push_back(std::move(field));
-    rows.push_back(std::move(row));
+  std::uint64_t record_offset() const { return start_; }  // of the record last returned
+  void seek(std::uint64_t off) {
+    in_.clear();
+    in_.seekg(static_cast<std::streamoff>(off));
+    offset_ = off;
+    pos_ = len_ = 0;
   }
-  return rows;
+
+ private:
+  int get() {
+    if (pos_ == len_ && !fill()) return EOF;
+    ++offset_;
+    return static_cast<unsigned char>(buf_[pos_++]);
+  }
+  int peek() {
+    if (pos_ == len_ && !fill()) return EOF;
+    return static_cast<unsigned char>(buf_[pos_]);
+  }
+  bool fill() {
+    in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    len_ = static_cast<std::size_t>(in_.gcount());
+    pos_ = 0;
+    return len_ > 0;
+  }
+  std::istream& in_;
+  std::vector<char> buf_ = std::vector<char>(1 << 16);
+  std::size_t pos_{0}, len_{0};
+  std::uint64_t offset_{0}, start_{0};
+};
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
 }
 
 std::optional<double> parse_double(const std::string& s) {
@@ -85,10 +119,13 @@ double percentile(const std::vector<double>& x, double p) {
 
 }  // namespace
 
-std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
-  const auto rows = parse_csv(runs_csv_text);
-  if (rows.empty()) return std::nullopt;
-  const auto& head = rows[0];
+bool write_groups_csv(const std::string& runs_csv, const std::function<void(std::string_view)>& out,
+                      std::size_t budget_bytes) {
+  std::ifstream in(runs_csv, std::ios::binary);
+  if (!in) throw OutputError("cannot read " + runs_csv + " for groups.csv");
+  CsvRecords rec(in);
+  std::vector<std::string> head, f;
+  if (!rec.next(head)) return false;
   const auto col = [&](const std::string& name) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < head.size(); ++i)
       if (head[i] == name) return i;
@@ -96,7 +133,7 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
   };
   const auto seed_col = col("simulation.seed");
   const auto status_col = col("status");
-  if (!seed_col || !status_col) return std::nullopt;
+  if (!seed_col || !status_col) return false;
   const std::vector<std::string>& metrics = metric_column_names();
   std::vector<std::size_t> key_cols, metric_cols;
   const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "scenario_sha256"};
@@ -108,63 +145,114 @@ std::optional<std::string> groups_csv(const std::string& runs_csv_text) {
       key_cols.push_back(i);
     }
   }
-  // Groups in the order of their first case.
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<std::size_t>> members;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
+  const auto key_of = [&](const std::vector<std::string>& row) {
     std::string key;
-    for (std::size_t c : key_cols) key += csv_field(rows[r].at(c)) + ",";
-    auto [it, fresh] = members.try_emplace(key);
-    if (fresh) order.push_back(key);
-    it->second.push_back(r);
+    for (std::size_t c : key_cols) key += csv_field(row.at(c)) + ",";
+    return key;
+  };
+  // Pass 1: each row's group, the groups in the order of their first case. Only a hash of each key is kept;
+  // the passes below compare the keys themselves, so a collision is an error, never a wrong group.
+  struct Group {
+    std::uint64_t first_offset{0}, first_row{0}, last_row{0}, rows{0};
+  };
+  std::vector<Group> groups;
+  std::vector<std::uint32_t> row_group;
+  std::unordered_map<std::uint64_t, std::uint32_t> by_hash;
+  for (std::uint64_t r = 0; rec.next(f); ++r) {
+    const auto [it, fresh] = by_hash.try_emplace(fnv1a64(key_of(f)), static_cast<std::uint32_t>(groups.size()));
+    if (fresh) groups.push_back({rec.record_offset(), r, r, 0});
+    Group& g = groups[it->second];
+    g.last_row = r;
+    ++g.rows;
+    row_group.push_back(it->second);
   }
-  std::string out = "group";
-  for (std::size_t c : key_cols) out += "," + csv_field(head[c]);
-  out += ",runs,ok,false_alarm_rate,miss_rate";
+  std::string line = "group";
+  for (std::size_t c : key_cols) line += "," + csv_field(head[c]);
+  line += ",runs,ok,false_alarm_rate,miss_rate";
   for (std::size_t c : metric_cols)
-    for (const char* st : {"mean", "sd", "min", "p5", "p50", "p95", "max"}) out += "," + head[c] + "_" + st;
-  out += "\n";
+    for (const char* st : {"mean", "sd", "min", "p5", "p50", "p95", "max"}) line += "," + head[c] + "_" + st;
+  out(line + "\n");
   const auto fa_col = col("fdi_false_alarms"), miss_col = col("fdi_missed");
-  std::size_t g = 0;
-  for (const auto& key : order) {
-    const auto& idx = members[key];
-    std::vector<std::size_t> ok;
-    for (std::size_t r : idx)
-      if (rows[r].at(*status_col) == "ok") ok.push_back(r);
-    out += std::to_string(g++) + "," + key + std::to_string(idx.size()) + "," + std::to_string(ok.size());
-    // Fraction of the ok runs with a fault detector that had at least one false alarm / missed fault.
-    for (const auto& cc : {fa_col, miss_col}) {
-      std::size_t n = 0, hit = 0;
-      for (std::size_t r : ok) {
-        const auto v = cc ? parse_double(rows[r].at(*cc)) : std::nullopt;
-        if (!v) continue;
-        ++n;
-        hit += *v > 0;
-      }
-      out += "," + (n ? format_number(static_cast<double>(hit) / static_cast<double>(n)) : std::string());
+  struct Stats {
+    std::string key;
+    std::size_t runs{0}, ok{0}, rate_n[2]{0, 0}, rate_hit[2]{0, 0};
+    std::vector<std::vector<double>> x;  // per metric column, over the ok runs
+  };
+  // Then blocks of groups whose values fit the budget, each read from its first row to its last.
+  const std::size_t row_bytes = (metric_cols.size() + 1) * sizeof(double);
+  for (std::size_t g0 = 0; g0 < groups.size();) {
+    std::size_t g1 = g0, bytes = 0;
+    std::uint64_t last_row = 0;
+    while (g1 < groups.size() && (g1 == g0 || bytes + groups[g1].rows * row_bytes <= budget_bytes)) {
+      bytes += groups[g1].rows * row_bytes;
+      last_row = std::max(last_row, groups[g1].last_row);
+      ++g1;
     }
-    for (std::size_t c : metric_cols) {
-      std::vector<double> x;
-      for (std::size_t r : ok)
-        if (const auto v = parse_double(rows[r].at(c))) x.push_back(*v);
-      if (x.empty()) {
-        out += ",,,,,,,";
-        continue;
-      }
-      std::sort(x.begin(), x.end());
-      double mean = 0;
-      for (double v : x) mean += v;
-      mean /= static_cast<double>(x.size());
-      double ss = 0;
-      for (double v : x) ss += (v - mean) * (v - mean);
-      const std::string sd = x.size() > 1 ? format_number(std::sqrt(ss / static_cast<double>(x.size() - 1))) : "";
-      out += "," + format_number(mean) + "," + sd + "," + format_number(x.front()) + "," +
-             format_number(percentile(x, 0.05)) + "," + format_number(percentile(x, 0.5)) + "," +
-             format_number(percentile(x, 0.95)) + "," + format_number(x.back());
+    std::vector<Stats> st(g1 - g0);
+    for (std::size_t g = g0; g < g1; ++g) {  // exact capacity: the budget is what is held
+      st[g - g0].x.resize(metric_cols.size());
+      for (auto& x : st[g - g0].x) x.reserve(groups[g].rows);
     }
-    out += "\n";
+    rec.seek(groups[g0].first_offset);
+    for (std::uint64_t r = groups[g0].first_row; r <= last_row; ++r) {
+      if (!rec.next(f)) throw OutputError(runs_csv + ": changed while groups.csv was computed");
+      const std::uint32_t gid = row_group[r];
+      if (gid < g0 || gid >= g1) continue;
+      Stats& s = st[gid - g0];
+      std::string key = key_of(f);
+      if (s.runs == 0)
+        s.key = std::move(key);
+      else if (key != s.key)
+        throw OutputError("groups.csv: two groups of " + runs_csv + " share a 64-bit key hash; please report this");
+      ++s.runs;
+      if (f.at(*status_col) != "ok") continue;
+      ++s.ok;
+      // Fraction of the ok runs with a fault detector that had at least one false alarm / missed fault.
+      const std::optional<std::size_t> rate_cols[2] = {fa_col, miss_col};
+      for (int k = 0; k < 2; ++k)
+        if (const auto v = rate_cols[k] ? parse_double(f.at(*rate_cols[k])) : std::nullopt) {
+          ++s.rate_n[k];
+          s.rate_hit[k] += *v > 0;
+        }
+      for (std::size_t m = 0; m < metric_cols.size(); ++m)
+        if (const auto v = parse_double(f.at(metric_cols[m]))) s.x[m].push_back(*v);
+    }
+    for (std::size_t g = g0; g < g1; ++g) {
+      Stats& s = st[g - g0];
+      line = std::to_string(g) + "," + s.key + std::to_string(s.runs) + "," + std::to_string(s.ok);
+      for (int k = 0; k < 2; ++k)
+        line += "," + (s.rate_n[k] ? format_number(static_cast<double>(s.rate_hit[k]) / static_cast<double>(s.rate_n[k]))
+                                   : std::string());
+      for (auto& x : s.x) {
+        if (x.empty()) {
+          line += ",,,,,,,";
+          continue;
+        }
+        std::sort(x.begin(), x.end());
+        double mean = 0;
+        for (double v : x) mean += v;
+        mean /= static_cast<double>(x.size());
+        double ss = 0;
+        for (double v : x) ss += (v - mean) * (v - mean);
+        const std::string sd = x.size() > 1 ? format_number(std::sqrt(ss / static_cast<double>(x.size() - 1))) : "";
+        line += "," + format_number(mean) + "," + sd + "," + format_number(x.front()) + "," +
+                format_number(percentile(x, 0.05)) + "," + format_number(percentile(x, 0.5)) + "," +
+                format_number(percentile(x, 0.95)) + "," + format_number(x.back());
+      }
+      out(line + "\n");
+    }
+    g0 = g1;
   }
-  return out;
+  return true;
 }
+
+namespace detail {
+bool write_groups_file(const fs::path& runs_csv, const fs::path& groups_csv) {
+  AtomicFile g(groups_csv.string());
+  if (!write_groups_csv(runs_csv.string(), [&](std::string_view s) { g.write(s); })) return false;
+  g.commit();
+  return true;
+}
+}  // namespace detail
 
 }  // namespace ftcsim::io

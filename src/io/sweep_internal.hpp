@@ -65,6 +65,8 @@ void remove_stale_temporaries_below(const std::filesystem::path& dir);
 std::string read_all(const std::filesystem::path& p, const char* what);
 // Parses JSON after checking its nesting depth (kMaxJsonDepth); InputError naming `where` otherwise.
 nlohmann::ordered_json parse_json(const std::string& text, const std::string& where);
+// groups.csv from a runs.csv, written atomically; false (nothing written) when it has no seed column.
+bool write_groups_file(const std::filesystem::path& runs_csv, const std::filesystem::path& groups_csv);
 // sweep.json: the inputs plus `failed`.
 std::string manifest_text(nlohmann::ordered_json inputs, std::size_t failed);
 // The first key path where two manifests differ ("" when equal), for a one-line reason.

@@ -198,7 +198,6 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   remove_stale_temporaries(out);
   AtomicFile csv_out((out / "runs.csv").string()), jsonl_out((out / "runs.jsonl").string());
   csv_out.write(header);
-  std::string csv_text = seeded ? header : std::string();
   std::size_t failed = 0;
   std::string line, jline;
   std::vector<std::string> raw, value;
@@ -229,7 +228,6 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     ++r.rows;
     csv_out.write(line + "\n");
     jsonl_out.write(jline + "\n");
-    if (seeded) csv_text += line + "\n";
   }
   for (std::size_t s = 0; s < count; ++s) {
     Reader& r = readers[s];
@@ -245,18 +243,11 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   manifest["shard"] = {{"index", 1}, {"count", 1}, {"cases", total}};
   ordered_json ordered;  // the key order of an unsharded run's sweep.json
   for (const char* k : {"ftcsim", "sweep", "shard", "columns"}) ordered[k] = manifest[k];
-  std::optional<std::string> groups;
-  if (seeded) groups = groups_csv(csv_text);
   std::error_code ec;
   fs::remove(out / "sweep.json", ec);
   csv_out.commit();
   jsonl_out.commit();
-  {
-    std::vector<std::pair<std::string, std::string>> files;
-    if (groups) files.emplace_back((out / "groups.csv").string(), *groups);
-    write_files_atomic(files);
-  }
-  if (!groups) fs::remove(out / "groups.csv", ec);
+  if (!seeded || !write_groups_file(out / "runs.csv", out / "groups.csv")) fs::remove(out / "groups.csv", ec);
   fs::remove(out / "runs.json", ec);
   AtomicFile m((out / "sweep.json").string());
   m.write(manifest_text(ordered, failed));

@@ -32,16 +32,12 @@ using namespace detail;
 namespace {
 
 // Moves the finished files into place; sweep.json goes last and marks the directory complete.
-void publish(const fs::path& dir, const fs::path& part, const std::string& manifest, const std::optional<std::string>& groups,
-             bool per_run) {
+// `seeded`: the grid varies the seed, so groups.csv is computed from the new runs.csv.
+void publish(const fs::path& dir, const fs::path& part, const std::string& manifest, bool seeded, bool per_run) {
   std::error_code ec;
   fs::remove(dir / "sweep.json", ec);  // from here until the end the directory is incomplete
-  {
-    std::vector<std::pair<std::string, std::string>> files;
-    if (groups) files.emplace_back((dir / "groups.csv").string(), *groups);
-    write_files_atomic(files);
-  }
-  if (!groups) fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
+  if (!seeded || !write_groups_file(part / "runs.csv", dir / "groups.csv"))
+    fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
   fs::remove(dir / "runs.json", ec);                // the format before runs.jsonl
   for (const char* f : {"runs.csv", "runs.jsonl"})
     if (std::rename((part / f).c_str(), (dir / f).c_str()) != 0)
@@ -188,12 +184,9 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
   csv.close();
   jsonl.close();
   // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
-  // (Read back only when the grid varies the seed: it holds every row in memory.)
-  std::optional<std::string> groups;
   const auto& extra = sw.extra_columns;
-  if (opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end())
-    groups = groups_csv(read_all(part / "runs.csv", "the sweep's rows"));
-  publish(dir, part, manifest_text(inputs, t.failed), groups, opt.per_run_dir.has_value());
+  const bool seeded = opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end();
+  publish(dir, part, manifest_text(inputs, t.failed), seeded, opt.per_run_dir.has_value());
   return t;
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -124,9 +125,14 @@ nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard);
 // A JSON value as its runs.csv field (arrays joined by ';', null empty, strings quoted as needed).
 std::string csv_value(const nlohmann::ordered_json& v);
 
-// groups.csv from runs.csv, when the sweep varies simulation.seed (else nothing): one row per group of cases
-// that differ only in the seed, with mean, sd, min, p5, p50, p95 and max of every metric over its ok runs.
-std::optional<std::string> groups_csv(const std::string& runs_csv_text);
+// groups.csv from the runs.csv file at `runs_csv`, when the sweep varies simulation.seed (else false, nothing
+// written): one row per group of cases that differ only in the seed, with mean, sd, min, p5, p50, p95 and max
+// of every metric over its ok runs. Handed to `out` a line at a time; memory is 4 bytes a row plus the values
+// of the groups in hand (at most `budget_bytes` of them, re-reading the file per block of groups; one group
+// at least).
+inline constexpr std::size_t kGroupStatsBudgetBytes = std::size_t{32} << 20;
+bool write_groups_csv(const std::string& runs_csv, const std::function<void(std::string_view)>& out,
+                      std::size_t budget_bytes = kGroupStatsBudgetBytes);
 
 // Case i of the grid, read and planned as the sweep runs it; InputError with its message when it is invalid.
 PreparedRun prepare_sweep_case(const Sweep& sweep, std::size_t index);
