@@ -484,3 +484,22 @@ TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whate
   CHECK(p95 == Approx(19.5));
   CHECK_FALSE(lines >> id);
 }
+
+TEST_CASE("a move that fails while publishing leaves the directory marked incomplete, and a rerun repairs it") {
+  const fs::path d = dir_for("publish");
+  const std::string sw = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml", out = (d / "o").string();
+  REQUIRE(sh(kBin + " sweep " + sw + " -q --out " + (d / "ref").string()) == 0);
+  // A directory in the place of runs.jsonl makes its rename fail after runs.csv has moved (root included).
+  fs::create_directories(d / "o/runs.jsonl/blocker");
+  CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " 2>" + (d / "err").string()) == 1);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("cannot move") && Catch::Contains("runs.jsonl"));
+  CHECK(fs::exists(d / "o/runs.csv"));
+  CHECK_FALSE(fs::exists(d / "o/sweep.json"));  // the new runs.csv beside no runs.jsonl is never complete
+  CHECK(sh(kBin + " merge " + out + " --out " + (d / "m").string() + " 2>/dev/null") == 2);
+  fs::remove_all(d / "o/runs.jsonl");
+  CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " --resume 2>" + (d / "err2").string()) == 2);
+  CHECK_THAT(slurp(d / "err2"), Catch::Contains("had begun moving its files into place"));
+  REQUIRE(sh(kBin + " sweep " + sw + " -q --out " + out) == 0);
+  for (const char* f : {"runs.csv", "runs.jsonl", "sweep.json"}) CHECK(slurp(d / "o" / f) == slurp(d / "ref" / f));
+  CHECK_FALSE(fs::exists(d / "o/.sweep-partial"));
+}

@@ -179,15 +179,11 @@ def check(out_dir, seeds=100):
     print(f"fdi: every promised number holds ({seeds} seeds)")
 
 
-def replace_block(path, block):
-    blocks.replace_block(path, block, BEGIN)
-
-
 def readme(out_dir):
     with open(os.path.join(out_dir, "summary.md")) as f:
         block = f.read()
-    replace_block(os.path.join(ROOT, "README.md"), block)
-    replace_block(os.path.join(ROOT, "docs", "fdi.md"), block)
+    blocks.replace_block(os.path.join(ROOT, "README.md"), block, BEGIN)
+    blocks.replace_block(os.path.join(ROOT, "docs", "fdi.md"), block, BEGIN)
 
 
 if __name__ == "__main__":

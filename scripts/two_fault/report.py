@@ -485,16 +485,12 @@ def draw(runs_dir, out_dir):
             figures.gnuplot(s + "unset multiplot", os.path.join(out_dir, f"{task}_config{cfg}"))
 
 
-def replace_block(path, block):
-    blocks.replace_block(path, block, BEGIN)
-
-
 def readme(out_dir):
     with open(os.path.join(out_dir, "summary.md")) as f:
         block = f.read()
-    replace_block(os.path.join(ROOT, "README.md"), block)
+    blocks.replace_block(os.path.join(ROOT, "README.md"), block, BEGIN)
     with open(os.path.join(out_dir, "cases.md")) as f:
-        replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block + "\n" + f.read())
+        blocks.replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block + "\n" + f.read(), BEGIN)
 
 
 if __name__ == "__main__":

@@ -101,6 +101,10 @@ std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& s
     line.clear();
   }
   // The CSV: its header, then records; a record ends at a newline outside quotes.
+  if (!fs::exists(csv_path))
+    throw InputError("--resume: " + csv_path.string() +
+                     " is missing: the interrupted run had begun moving its files into place; start the sweep "
+                     "again without --resume");
   std::ifstream cin(csv_path, std::ios::binary);
   std::vector<std::uintmax_t> csv_end;
   std::string rec;
