@@ -6,6 +6,7 @@
 #include "ftcsim/core/kinematics.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 using namespace ftcsim;
 
@@ -115,4 +116,29 @@ TEST_CASE("wheel numbers and names parse alike") {
   CHECK(parse_wheel("4") == 3);
   CHECK_FALSE(parse_wheel("5").has_value());
   CHECK_FALSE(parse_wheel("left").has_value());
+}
+
+TEST_CASE("A partly healthy wheel: its command is 4 lambda / (1 + 3 lambda^2) of the healthy one (docs/model.md)") {
+  // The minimum-norm command of B H k = xi, with H = diag(lambda on wheel i, 1 elsewhere), computed here with
+  // Eigen's complete orthogonal decomposition, against the closed form derived in docs/model.md.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> size(0.05, 0.6), twist(-1.0, 1.0);
+  for (int c = 1; c <= 4; ++c)
+    for (int trial = 0; trial < 5; ++trial) {
+      const Kinematics k = make_kinematics(preset(c, 0.05, size(rng), size(rng)));
+      const Vec3 xi(twist(rng), twist(rng), twist(rng));
+      const Vec4 q0 = k.B.completeOrthogonalDecomposition().pseudoInverse() * xi;
+      for (int i = 0; i < 4; ++i)
+        for (double lambda : {0.1, 0.3, 1.0 / std::sqrt(3.0), 0.9}) {
+          Vec4 h = Vec4::Ones();
+          h(i) = lambda;
+          const Eigen::Matrix<double, 3, 4> BH = k.B * h.asDiagonal();
+          const Vec4 kc = BH.completeOrthogonalDecomposition().pseudoInverse() * xi;
+          const double f = 1 + 3 * lambda * lambda;
+          CHECK(kc(i) == Approx(4 * lambda / f * q0(i)).margin(1e-12));
+          for (int j = 0; j < 4; ++j)  // every other wheel moves by the same amount, along n = (1, -1, -1, 1)
+            if (j != i) CHECK(std::abs(kc(j) - q0(j)) == Approx(std::abs(q0(i)) * (1 - lambda * lambda) / f).margin(1e-12));
+          CHECK((BH * kc - xi).norm() < 1e-12);
+        }
+    }
 }

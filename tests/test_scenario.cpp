@@ -253,3 +253,32 @@ TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and
   // The default resolves explicitly too.
   CHECK(load(kCircle).resolved_yaml.find("los_axis: body_x") != std::string::npos);
 }
+
+TEST_CASE("wheels by short name in any case, a health in per cent, and sizes typed in the wrong unit") {
+  // FL, RL, RR, FR and the full names, in any case, are wheels 1..4 (as numbered in the paper's eq. 2).
+  const std::pair<const char*, int> names[] = {{"FL", 0}, {"rl", 1}, {"Rr", 2}, {"fr", 3}, {"FRONT_LEFT", 0},
+                                               {"Rear_Right", 2}, {"4", 3}};
+  for (const auto& [name, wheel] : names) {
+    INFO(name);
+    const PreparedRun r = load(kMinimal + "faults: [{wheel: " + name + ", health: 0, onset: 1}]\n");
+    REQUIRE(r.scenario.faults.size() == 1);
+    CHECK(r.scenario.faults[0].wheel == wheel);
+  }
+  CHECK_THAT(error_of(kMinimal + "faults: [{wheel: FX, onset: 1}]\n"),
+             Catch::Contains("s.yaml:3:18") && Catch::Contains("no such wheel") && Catch::Contains("FL, RL, RR, FR"));
+  // A health of 30 is read as a percentage slip; 1.5 and 150 get no guess.
+  CHECK_THAT(error_of(kMinimal + "faults: [{wheel: 1, health: 30, onset: 1}]\n"),
+             Catch::Contains("faults.0.health: health out of range; did you mean 0.3?"));
+  CHECK_THAT(error_of(kMinimal + "faults: [{wheel: 1, health: 150, onset: 1}]\n"),
+             !Catch::Contains("did you mean") && Catch::Contains("health out of range"));
+  // 47.5 typed for 47.5 mm: a warning at its line, and the run still runs as written.
+  const PreparedRun big = load("robot: {wheel_radius: 47.5}\n" + kMinimal);
+  REQUIRE(big.warnings.size() == 1);
+  CHECK_THAT(big.warnings[0], Catch::Contains("s.yaml:1:23") && Catch::Contains("robot.wheel_radius") &&
+                                  Catch::Contains("implausible") && Catch::Contains("did you mean 0.0475 (47.5 mm)?"));
+  CHECK(big.scenario.robot.wheel_radius_m == 47.5);
+  const PreparedRun tiny = load("robot: {half_width: 0.0002}\n" + kMinimal);
+  REQUIRE(tiny.warnings.size() == 1);
+  CHECK_THAT(tiny.warnings[0], Catch::Contains("robot.half_width") && Catch::Contains("did you mean 0.2?"));
+  CHECK(load(kCircle).warnings.empty());
+}

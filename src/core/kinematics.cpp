@@ -1,5 +1,7 @@
 #include "ftcsim/core/kinematics.hpp"
 
+#include <cctype>
+
 #include <string>
 
 #include "ftcsim/core/error.hpp"
@@ -8,8 +10,14 @@ namespace ftcsim {
 
 std::optional<int> parse_wheel(std::string_view text) {
   if (text.size() == 1 && text[0] >= '1' && text[0] <= '4') return text[0] - '1';
+  auto same = [](std::string_view a, std::string_view b) {  // ASCII, ignoring case
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    return true;
+  };
   for (int i = 0; i < kWheels; ++i)
-    if (text == kWheelNames[i]) return i;
+    if (same(text, kWheelNames[i]) || same(text, kWheelShortNames[i])) return i;
   return std::nullopt;
 }
 

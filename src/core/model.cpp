@@ -227,6 +227,18 @@ Model make_model(const Scenario& s) {
   require_positive("robot.wheel_radius", rb.wheel_radius_m);
   require_positive("robot.half_length", rb.half_length_m);
   require_positive("robot.half_width", rb.half_width_m);
+  // Sizes no mecanum robot has are most likely a unit slip (47.5 typed for 47.5 mm): warned, never changed.
+  auto plausible = [&](const char* key, double v_m, double lo_m, double hi_m) {
+    if (v_m >= lo_m && v_m <= hi_m) return;
+    const bool big = v_m > hi_m;  // else too small, by the same factor, most likely
+    p.warnings.push_back({key, format_number(v_m) + " m is implausible for a mecanum robot (expected " + format_number(lo_m) +
+                                   " .. " + format_number(hi_m) + " m); did you mean " +
+                                   (big ? format_number(v_m / 1000) + " (" + format_number(v_m) + " mm)?"
+                                        : format_number(v_m * 1000) + "?")});
+  };
+  plausible("robot.wheel_radius", rb.wheel_radius_m, limits::kPlausibleWheelRadiusMin_m, limits::kPlausibleWheelRadiusMax_m);
+  plausible("robot.half_length", rb.half_length_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
+  plausible("robot.half_width", rb.half_width_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
   Geometry g{rb.wheel_radius_m, rb.half_length_m, rb.half_width_m, {}};
   const char* layout_key = rb.configuration == 0 ? "robot.roller_angles_deg" : "robot.configuration";
   if (rb.configuration != 0) {
@@ -398,13 +410,18 @@ Model make_model(const Scenario& s) {
     }
     if (fs.wheel < 0 || fs.wheel >= kWheels)
       throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
-                          "1..4 or front_left, rear_left, rear_right, front_right");
+                          "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
     FaultEvent e;
     e.spec = fs;
     if (fs.kind != FaultKind::stuck) {
       require_finite(key + ".health", fs.health);
       if (fs.health < 0 || fs.health > 1)
-        throw ScenarioError(key + ".health", "health out of range", format_number(fs.health), "0 <= health <= 1");
+        throw ScenarioError(key + ".health",
+                            fs.health >= limits::kHealthPercentHintMin && fs.health <= 100
+                                ? "health out of range; did you mean " + format_number(fs.health / 100) +
+                                      "? (health is a fraction, not a percentage)"
+                                : std::string("health out of range"),
+                            format_number(fs.health), "0 <= health <= 1");
     }
     switch (fs.kind) {
       case FaultKind::step: break;

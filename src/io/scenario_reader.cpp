@@ -367,12 +367,12 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       const std::string ki = k + "." + std::to_string(i);
       Fields f(doc, fl[i], ki,
                {"wheel", "type", "health", "onset", "duration", "period", "duty", "speed", "detection_delay"});
-      f.require("wheel", "wheel: 1..4 or front_left | rear_left | rear_right | front_right");
+      f.require("wheel", "wheel: 1..4 or front_left | rear_left | rear_right | front_right (or FL | RL | RR | FR)");
       const YAML::Node w = f.get("wheel");
       const std::string wtext = read_string(doc, w, f.key("wheel"));
       const auto idx = parse_wheel(wtext);
       if (!idx)
-        doc.fail(f.key("wheel"), w, "no such wheel", describe(w), "1..4 or front_left, rear_left, rear_right, front_right");
+        doc.fail(f.key("wheel"), w, "no such wheel", describe(w), "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
       FaultSpec fs;
       fs.wheel = *idx;
       if (f.has("type"))

@@ -97,7 +97,7 @@ std::vector<std::vector<int>> read_wheel_item(const Document& doc, const YAML::N
       const std::string k = key + "." + std::to_string(i);
       const std::string t = read_string(doc, item[i], k);
       const auto w = parse_wheel(t);
-      if (!w) doc.fail(k, item[i], "no such wheel", describe(item[i]), "1..4 or front_left, rear_left, rear_right, front_right");
+      if (!w) doc.fail(k, item[i], "no such wheel", describe(item[i]), "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
       if (std::find(ws.begin(), ws.end(), *w) != ws.end())
         doc.fail(k, item[i], "the same wheel appears twice", describe(item[i]), "each wheel at most once");
       ws.push_back(*w);

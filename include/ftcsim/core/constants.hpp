@@ -23,6 +23,13 @@ inline constexpr double kEulerUnstableKpDt = 2.0;
 inline constexpr double kRk4UnstableKpDt = 2.785;
 // Euler's error factor 1 - Kp dt turns negative beyond this: the error changes sign every step [-].
 inline constexpr double kEulerOscillatesKpDt = 1.0;
+// A health from this up to 100 is taken for a percentage in the error's hint (1.5 is more likely a typo) [-].
+inline constexpr double kHealthPercentHintMin = 2.0;
+// Robot sizes outside these get a warning (a unit slip, most likely): wheel radius and L, d [m].
+inline constexpr double kPlausibleWheelRadiusMin_m = 0.005;
+inline constexpr double kPlausibleWheelRadiusMax_m = 1.0;
+inline constexpr double kPlausibleHalfSizeMin_m = 0.01;
+inline constexpr double kPlausibleHalfSizeMax_m = 10.0;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
 // Inside this distance of the LOS point the last LOS heading is kept [m].

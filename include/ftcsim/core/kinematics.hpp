@@ -17,7 +17,9 @@ namespace ftcsim {
 // Wheel numbers as in the paper's eq. (2); index = number - 1.
 inline constexpr std::array<std::string_view, kWheels> kWheelNames{"front_left", "rear_left", "rear_right",
                                                                    "front_right"};
-// Parses "1".."4" or a wheel name; returns the 0-based index.
+// The short names, as front-left / rear-left / rear-right / front-right.
+inline constexpr std::array<std::string_view, kWheels> kWheelShortNames{"FL", "RL", "RR", "FR"};
+// Parses "1".."4", a wheel name or its short name (names in any case); returns the 0-based index.
 std::optional<int> parse_wheel(std::string_view text);
 
 // Roller-angle sign patterns s_i = tan(gamma_i) of the configuration presets 1..4 (docs/model.md:
