@@ -279,6 +279,7 @@ TEST_CASE("wheels by short name in any case, a health in per cent, and sizes typ
   CHECK(big.scenario.robot.wheel_radius_m == 47.5);
   const PreparedRun tiny = load("robot: {half_width: 0.0002}\n" + kMinimal);
   REQUIRE(tiny.warnings.size() == 1);
-  CHECK_THAT(tiny.warnings[0], Catch::Contains("robot.half_width") && Catch::Contains("did you mean 0.2?"));
+  CHECK_THAT(tiny.warnings[0], Catch::Contains("robot.half_width") && Catch::Contains("implausible") &&
+                                   !Catch::Contains("did you mean"));
   CHECK(load(kCircle).warnings.empty());
 }

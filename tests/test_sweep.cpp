@@ -385,6 +385,9 @@ void check_planned_equals_parsed(const Sweep& sw, std::size_t max_cases) {
     INFO("case " << planned[i].index);
     CHECK(planned[i].csv_row == reference[i].csv_row);
     CHECK(planned[i].json_row == reference[i].json_row);
+    if (planned[i].status == CaseStatus::invalid) continue;
+    // The warnings, with their locations (not in the rows).
+    CHECK(prepare_sweep_case(sw, planned[i].index).warnings == prepare_sweep_case(parsed, planned[i].index).warnings);
   }
 }
 }  // namespace
@@ -406,9 +409,10 @@ TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or
   const auto sw = load_sweep(write(d / "s.yaml", kSmallBase +
                                                      "  sensors: {encoders: {noise: 0.05}}\n"
                                                      "  controller: {health: estimated}\n"
+                                                     "  robot: {half_width: 0.005}\n"
                                                      "grid:\n"
                                                      "  controller.allocation: [pinv, weighted_pinv, wls]\n"
-                                                     "  controller.gain: [1, 2.5]\n"
+                                                     "  controller.gain: [1, 2.5, 60]\n"
                                                      "  trajectory.heading: [fixed, tangent]\n"
                                                      "  trajectory.heading_rad: [0.5]\n"
                                                      "  faults: {wheels: [single], health: [0.0, 0.5], onset: [2.0]}\n"
@@ -417,6 +421,14 @@ TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or
                                  .string(),
                              {"robot.max_wheel_speed=12"});
   check_planned_equals_parsed(sw, 1000);
+  // Warnings from the base (an implausible half width) and from a grid value (Kp dt = 0.6 or 1.2): located in
+  // the sweep file, at the base key or at the grid value.
+  // Case 322: weighted_pinv, gain 60, heading fixed, wheel 1 at health 0, dt 0.02, seed 3 (mixed radix
+  // 3, 3, 2, 1, 8, 2, 2).
+  const auto w = prepare_sweep_case(sw, 322).warnings;
+  REQUIRE(w.size() == 2);
+  CHECK_THAT(w[0], Catch::Contains("s.yaml:7:") && Catch::Contains("base.robot.half_width"));
+  CHECK_THAT(w[1], Catch::Contains("s.yaml:10:") && Catch::Contains("base.controller.gain") && Catch::Contains("Kp dt = 1.2"));
   const auto rows = run_sweep(sw, SweepOptions{});
   std::size_t invalid = 0;
   for (const auto& r : rows) invalid += r.status == CaseStatus::invalid;

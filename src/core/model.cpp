@@ -230,11 +230,11 @@ Model make_model(const Scenario& s) {
   // Sizes no mecanum robot has are most likely a unit slip (47.5 typed for 47.5 mm): warned, never changed.
   auto plausible = [&](const char* key, double v_m, double lo_m, double hi_m) {
     if (v_m >= lo_m && v_m <= hi_m) return;
-    const bool big = v_m > hi_m;  // else too small, by the same factor, most likely
+    // Too big is most likely millimetres; too small has no one likely slip, so no guess.
     p.warnings.push_back({key, format_number(v_m) + " m is implausible for a mecanum robot (expected " + format_number(lo_m) +
-                                   " .. " + format_number(hi_m) + " m); did you mean " +
-                                   (big ? format_number(v_m / 1000) + " (" + format_number(v_m) + " mm)?"
-                                        : format_number(v_m * 1000) + "?")});
+                                   " .. " + format_number(hi_m) + " m)" +
+                                   (v_m > hi_m ? "; did you mean " + format_number(v_m / 1000) + " (" + format_number(v_m) + " mm)?"
+                                               : std::string())});
   };
   plausible("robot.wheel_radius", rb.wheel_radius_m, limits::kPlausibleWheelRadiusMin_m, limits::kPlausibleWheelRadiusMax_m);
   plausible("robot.half_length", rb.half_length_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);

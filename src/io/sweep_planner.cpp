@@ -74,7 +74,8 @@ struct CasePlanner {
   Scenario base;
   std::vector<Axis> axes;
   std::vector<std::size_t> section_axes[kSections];  // the (non-seed) axes that change each section
-  // Sections changed by more than one axis: read once per combination of their values.
+  // Sections changed by more than one axis: read once per combination of their values. The mutex also guards
+  // every use of base_doc's nodes from the worker threads (clones, locations): yaml-cpp is not thread-safe.
   mutable std::mutex memo_mutex;
   mutable std::map<std::vector<std::size_t>, std::optional<SectionValue>> memo[kSections];
 };
@@ -187,7 +188,10 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
     std::string where;  // as Document::where: the last value whose key holds this one, else the base file
     for (auto it = c.overrides.rbegin(); it != c.overrides.rend() && where.empty(); ++it)
       if (under(key, join_key(sw.base_prefix, it->key))) where = it->location;
-    if (where.empty()) where = pl->base_doc.where(key);
+    if (where.empty()) {
+      std::lock_guard<std::mutex> lock(pl->memo_mutex);
+      where = pl->base_doc.where(key);
+    }
     r.warnings.push_back(where + ": " + key + ": " + w.message);
   }
   p.scenario = std::move(s);

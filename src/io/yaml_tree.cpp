@@ -331,7 +331,10 @@ std::string Document::where(const std::string& key) const {
           const YAML::Node& ccur = cur;
           return ccur[part];
         }
-        if (cur.IsSequence() && is_index(part) && std::stoul(part) < cur.size()) return cur[std::stoul(part)];
+        if (cur.IsSequence() && is_index(part) && std::stoul(part) < cur.size()) {
+          const YAML::Node& ccur = cur;  // const: a non-const operator[] writes into the node
+          return ccur[std::stoul(part)];
+        }
         return YAML::Node(YAML::NodeType::Undefined);
       }();
       if (!next.IsDefined()) break;
