@@ -48,6 +48,7 @@ add_library(ftcsim_core
   src/core/allocation/cgi.cpp
   src/core/allocation/wls.cpp
   src/core/allocation/direct.cpp
+  src/core/paths.cpp
   src/core/number_text.cpp
   src/core/error.cpp)
 target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
@@ -58,6 +59,7 @@ add_library(ftcsim::core ALIAS ftcsim_core)
 add_library(ftcsim_io
   src/io/yaml_tree.cpp
   src/io/scenario_reader.cpp
+  src/io/reference_csv.cpp
   src/io/scenario_writer.cpp
   src/io/outputs.cpp
   src/io/atomic_file.cpp

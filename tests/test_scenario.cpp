@@ -283,3 +283,38 @@ TEST_CASE("wheels by short name in any case, a health in per cent, and sizes typ
                                    !Catch::Contains("did you mean"));
   CHECK(load(kCircle).warnings.empty());
 }
+
+TEST_CASE("waypoint and CSV scenarios resolve to a text that reads back the same and runs the same") {
+  for (const char* name : {"square_waypoints", "csv_reference"}) {
+    INFO(name);
+    const PreparedRun a = prepare_file(std::string(FTCSIM_SOURCE_DIR) + "/scenarios/examples/" + name + ".yaml", {});
+    const PreparedRun b = load(a.resolved_yaml);
+    CHECK(b.resolved_yaml == a.resolved_yaml);
+    CHECK(b.sha256 == a.sha256);
+    const RunResult ra = simulate(a.model), rb = simulate(b.model);
+    CHECK(ra.metrics.rms == rb.metrics.rms);
+    CHECK(ra.metrics.rms(3) > 0);
+  }
+  // The CSV's 41 rows are inlined, exactly: the resolved scenario needs no file.
+  const PreparedRun c = prepare_file(std::string(FTCSIM_SOURCE_DIR) + "/scenarios/examples/csv_reference.yaml", {});
+  const auto& tb = *std::get<Sampled>(c.model.trajectory).table;
+  CHECK(tb.t_s.size() == 41);
+  CHECK(tb.eta[1](1) == 0.099335);
+  CHECK(c.resolved_yaml.find("    - [1, 0.2, 0.099335, 0.455642]\n") != std::string::npos);
+}
+
+TEST_CASE("the blend radius of a waypoint path can be swept, and a changed CSV changes the scenario hash") {
+  const std::string base =
+      "trajectory: {type: waypoints, points: [[0, 0], [2, 0], [2, 2]], max_speed: 0.3, max_acceleration: 0.5}\n"
+      "simulation: {duration: 20, dt: 0.01}\n";
+  const PreparedRun stop = load(base);
+  Document d = Document::load_text(base, "s.yaml");
+  d.apply_set("trajectory.blend_radius=0.2");
+  const PreparedRun blend = prepare(d, d.root());
+  CHECK(std::get<Waypoints>(blend.model.trajectory).plan->end_time_s <
+        std::get<Waypoints>(stop.model.trajectory).plan->end_time_s);
+  CHECK(blend.sha256 != stop.sha256);
+  const std::string samples_a = "trajectory: {type: csv, samples: [[0, 0, 0, 0], [1, 1, 0, 0]]}\nsimulation: {duration: 1}\n";
+  const std::string samples_b = "trajectory: {type: csv, samples: [[0, 0, 0, 0], [1, 1, 0.5, 0]]}\nsimulation: {duration: 1}\n";
+  CHECK(load(samples_a).sha256 != load(samples_b).sha256);
+}

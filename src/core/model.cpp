@@ -58,6 +58,23 @@ void validate_trajectory(const Trajectory& tr) {
           if (x.heading == HeadingMode::tangent && x.velocity_m_s.norm() == 0)
             throw ScenarioError("trajectory.heading", "a tangent heading needs a non-zero velocity", "velocity [0, 0]",
                                 "heading: fixed, or a non-zero velocity");
+        } else if constexpr (std::is_same_v<T, Waypoints>) {
+          for (std::size_t i = 0; i < x.points.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+              require_finite("trajectory.points." + std::to_string(i) + "." + std::to_string(c), x.points[i](c));
+          require_positive("trajectory.max_speed", x.max_speed_m_s);
+          require_positive("trajectory.max_acceleration", x.max_acceleration_m_s2);
+          require_nonnegative("trajectory.blend_radius", x.blend_radius_m);
+          require_finite("trajectory.heading_rad", x.heading_rad);
+        } else if constexpr (std::is_same_v<T, Sampled>) {
+          if (!x.table) throw ScenarioError("trajectory", "no samples", "", "a file or samples");
+          for (std::size_t i = 0; i < x.table->t_s.size(); ++i) {
+            const std::string k = "trajectory.samples." + std::to_string(i);
+            require_finite(k + ".0", x.table->t_s[i]);
+            for (int c = 0; c < 3; ++c) require_finite(k + "." + std::to_string(c + 1), x.table->eta[i](c));
+            if (!x.table->eta_dot.empty())
+              for (int c = 0; c < 3; ++c) require_finite(k + "." + std::to_string(c + 4), x.table->eta_dot[i](c));
+          }
         } else {
           require_finite("trajectory.center", x.center_m);
           require_positive("trajectory.amplitude.0", x.amplitude_m.x());
@@ -335,6 +352,34 @@ Model make_model(const Scenario& s) {
         if constexpr (requires { x.derive(); }) x.derive();
       },
       p.trajectory);
+  const double duration_s = s.simulation.duration_s;
+  if (const auto* w = std::get_if<Waypoints>(&p.trajectory); w && duration_s < w->plan->end_time_s)
+    p.warnings.push_back({"simulation.duration", "the run ends at " + format_number(duration_s) +
+                                                     " s, before the path does (at " +
+                                                     format_significant(w->plan->end_time_s, 6) + " s)"});
+  if (const auto* sm = std::get_if<Sampled>(&p.trajectory); sm && duration_s < sm->table->t_s.back())
+    p.warnings.push_back({"simulation.duration", "the run ends at " + format_number(duration_s) +
+                                                     " s, before the reference's last sample (t = " +
+                                                     format_number(sm->table->t_s.back()) + " s)"});
+  if (const auto* sm = std::get_if<Sampled>(&p.trajectory)) {
+    // A wrapped heading column (3.1, then -3.1) is interpolated as written: almost a full turn.
+    const SampleTable& tb = *sm->table;
+    std::size_t jumps = 0, first = 0;
+    for (std::size_t i = 0; i + 1 < tb.eta.size(); ++i)
+      if (std::abs(tb.eta[i + 1](2) - tb.eta[i](2)) > limits::kSampledHeadingJump_rad && jumps++ == 0) first = i;
+    if (jumps > 0) {
+      const bool from_file = !tb.source.empty();
+      const std::string where = from_file ? " (" + tb.source + " line " + std::to_string(tb.source_line[first + 1]) + ")"
+                                          : std::string();
+      p.warnings.push_back(
+          {from_file ? std::string("trajectory.file") : "trajectory.samples." + std::to_string(first + 1),
+           "psi changes by " + format_significant(tb.eta[first + 1](2) - tb.eta[first](2), 4) + " rad from t = " +
+               format_number(tb.t_s[first]) + " s to t = " + format_number(tb.t_s[first + 1]) + " s" + where +
+               (jumps > 1 ? ", and " + std::to_string(jumps - 1) + " more such step(s)" : std::string()) +
+               "; the heading is interpolated as written, so the robot turns that far: unwrap the angles "
+               "(numpy.unwrap) if this is a wrap at +-pi"});
+    }
+  }
   p.reference_stands_still =
       std::holds_alternative<Setpoint>(p.trajectory) ||
       (std::holds_alternative<Line>(p.trajectory) && std::get<Line>(p.trajectory).velocity_m_s.norm() == 0);

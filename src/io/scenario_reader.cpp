@@ -147,16 +147,95 @@ PerWheel read_per_wheel(const Document& doc, const YAML::Node& n, const std::str
   return v;
 }
 
-HeadingMode read_heading(const Document& doc, const Fields& f, double* heading_rad) {
+HeadingMode read_heading(const Document& doc, const Fields& f, double* heading_rad, bool per_waypoint = false) {
   HeadingMode h = HeadingMode::fixed;
-  if (f.has("heading"))
-    h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
-                                 {{"fixed", HeadingMode::fixed}, {"tangent", HeadingMode::tangent}});
-  if (h == HeadingMode::tangent && f.has("heading_rad"))
+  if (f.has("heading")) {
+    if (per_waypoint)
+      h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
+                                   {{"fixed", HeadingMode::fixed},
+                                    {"tangent", HeadingMode::tangent},
+                                    {"waypoints", HeadingMode::waypoints}});
+    else
+      h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
+                                   {{"fixed", HeadingMode::fixed}, {"tangent", HeadingMode::tangent}});
+  }
+  if (h != HeadingMode::fixed && f.has("heading_rad"))
     doc.fail(f.key("heading_rad"), f.get("heading_rad"), "heading_rad is only used with heading: fixed",
-             describe(f.get("heading_rad")), "no heading_rad with heading: tangent");
+             describe(f.get("heading_rad")), std::string("no heading_rad with heading: ") + to_string(h));
   *heading_rad = f.number("heading_rad", 0.0);
   return h;
+}
+
+Waypoints read_waypoints(const Document& doc, const YAML::Node& node, const std::string& key) {
+  Fields f(doc, node, key, {"type", "points", "max_speed", "max_acceleration", "blend_radius", "heading", "heading_rad"});
+  Waypoints w;
+  w.heading = read_heading(doc, f, &w.heading_rad, true);
+  const bool with_psi = w.heading == HeadingMode::waypoints;
+  const char* shape = with_psi ? "[x m, y m, psi rad] (heading: waypoints)" : "[x m, y m]";
+  f.require("points", "points: a list of [x m, y m]");
+  const YAML::Node pts = f.get("points");
+  if (!pts.IsSequence() || pts.size() < 2)
+    doc.fail(f.key("points"), pts, "wrong type or length", describe(pts), std::string("a list of 2 or more ") + shape);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::string k = join_key(f.key("points"), std::to_string(i));
+    const YAML::Node p = pts[i];
+    const std::size_t width = with_psi ? 3 : 2;
+    if (!p.IsSequence() || p.size() != width) {
+      const char* why = p.IsSequence() && p.size() == 3 ? "psi is only used with heading: waypoints"
+                        : p.IsSequence() && p.size() == 2 && with_psi ? "heading: waypoints needs psi at every waypoint"
+                                                                        : "wrong type or length";
+      doc.fail(k, p, why, describe(p), shape);
+    }
+    Vec3 v = Vec3::Zero();
+    for (std::size_t c = 0; c < width; ++c) v(static_cast<int>(c)) = read_number(doc, p[c], k + "." + std::to_string(c));
+    w.points.push_back(v);
+  }
+  w.max_speed_m_s = f.required_number("max_speed", "max_speed [m/s] > 0");
+  w.max_acceleration_m_s2 = f.required_number("max_acceleration", "max_acceleration [m/s^2] > 0");
+  w.blend_radius_m = f.number("blend_radius", 0.0);
+  return w;
+}
+
+Sampled read_sampled(const Document& doc, const YAML::Node& node, const std::string& key) {
+  Fields f(doc, node, key, {"type", "file", "samples", "interpolation"});
+  Sampled sm;
+  if (f.has("interpolation"))
+    sm.interpolation = read_choice<Interpolation>(doc, f.get("interpolation"), f.key("interpolation"),
+                                                  {{"linear", Interpolation::linear}, {"cubic", Interpolation::cubic}});
+  if (f.has("file") == f.has("samples"))
+    doc.fail(f.key("file"), node, f.has("file") ? "give file or samples, not both" : "missing file or samples", "",
+             "file: a CSV with columns t, x, y, psi (relative to this file), or samples: [[t, x, y, psi], ...]");
+  if (f.has("file")) {
+    const std::string name = read_string(doc, f.get("file"), f.key("file"));
+    try {
+      sm.table = std::make_shared<const SampleTable>(read_reference_csv(name, doc.source()));
+    } catch (const InputError& e) {
+      // The CSV's own location comes first; the scenario key that named it follows.
+      throw InputError(std::string(e.what()) + " [named by " + doc.where(f.key("file"), f.get("file")) + ": " +
+                       f.key("file") + "]");
+    }
+    return sm;
+  }
+  const YAML::Node rows = f.get("samples");
+  constexpr const char* kRow = "[t s, x m, y m, psi rad] or [t, x, y, psi, x_dot m/s, y_dot m/s, psi_dot rad/s]";
+  if (!rows.IsSequence() || rows.size() < 2)
+    doc.fail(f.key("samples"), rows, "wrong type or length", describe(rows), std::string("a list of 2 or more ") + kRow);
+  auto tb = std::make_shared<SampleTable>();
+  std::size_t width = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string k = join_key(f.key("samples"), std::to_string(i));
+    const YAML::Node r = rows[i];
+    if (!r.IsSequence() || (r.size() != 4 && r.size() != 7) || (width != 0 && r.size() != width))
+      doc.fail(k, r, "wrong type or length", describe(r), width ? "a row of " + std::to_string(width) + " numbers, like the first" : kRow);
+    width = r.size();
+    double v[7];
+    for (std::size_t c = 0; c < width; ++c) v[c] = read_number(doc, r[c], k + "." + std::to_string(c));
+    tb->t_s.push_back(v[0]);
+    tb->eta.emplace_back(v[1], v[2], v[3]);
+    if (width == 7) tb->eta_dot.emplace_back(v[4], v[5], v[6]);
+  }
+  sm.table = std::move(tb);
+  return sm;
 }
 
 Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const std::string& key) {
@@ -164,11 +243,12 @@ Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const st
   if (!node.IsMap()) doc.fail(key, node, "wrong type", describe(node), "a mapping with a 'type' key");
   const YAML::Node type_node = node["type"];
   if (!type_node.IsDefined())
-    doc.fail(join_key(key, "type"), node, "missing required key 'type'", "", "setpoint | circle | line | figure_eight");
-  enum class T { setpoint, circle, line, figure_eight };
+    doc.fail(join_key(key, "type"), node, "missing required key 'type'", "",
+             "setpoint | circle | line | figure_eight | waypoints | csv");
+  enum class T { setpoint, circle, line, figure_eight, waypoints, csv };
   const T type = read_choice<T>(doc, type_node, join_key(key, "type"),
                                 {{"setpoint", T::setpoint}, {"circle", T::circle}, {"line", T::line},
-                                 {"figure_eight", T::figure_eight}});
+                                 {"figure_eight", T::figure_eight}, {"waypoints", T::waypoints}, {"csv", T::csv}});
   switch (type) {
     case T::setpoint: {
       Fields f(doc, node, key, {"type", "target"});
@@ -218,6 +298,8 @@ Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const st
       e.heading = read_heading(doc, f, &e.heading_rad);
       return e;
     }
+    case T::waypoints: return read_waypoints(doc, node, key);
+    case T::csv: return read_sampled(doc, node, key);
   }
   return Setpoint{};
 }

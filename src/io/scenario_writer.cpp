@@ -136,6 +136,29 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
           line("  start: " + vec(t.start_m.data(), 2) + "  # [m]");
           line("  velocity: " + vec(t.velocity_m_s.data(), 2) + "  # [m/s]");
           heading(t.heading, t.heading_rad);
+        } else if constexpr (std::is_same_v<T, Waypoints>) {
+          const bool psi = t.heading == HeadingMode::waypoints;
+          line(std::string("  points:  # ") + (psi ? "[x m, y m, psi rad]" : "[x m, y m]") + "; the path is " +
+               format_significant(t.plan->length_m, 6) + " m long and ends at " +
+               format_significant(t.plan->end_time_s, 6) + " s");
+          for (const Vec3& q : t.points) line("    - " + vec(q.data(), psi ? 3 : 2));
+          line("  max_speed: " + num(t.max_speed_m_s) + "  # [m/s]");
+          line("  max_acceleration: " + num(t.max_acceleration_m_s2) + "  # [m/s^2]");
+          line("  blend_radius: " + num(t.blend_radius_m) + "  # [m]" +
+               (t.blend_radius_m > 0 ? "" : "; 0: stops at every waypoint"));
+          heading(t.heading, t.heading_rad);
+        } else if constexpr (std::is_same_v<T, Sampled>) {
+          const SampleTable& tb = *t.table;
+          const bool v = !tb.eta_dot.empty();
+          line(std::string("  interpolation: ") + to_string(t.interpolation));
+          line("  samples:  # [t s, x m, y m, psi rad" + std::string(v ? ", x_dot m/s, y_dot m/s, psi_dot rad/s]" : "]") +
+               "; " + std::to_string(tb.t_s.size()) + " rows");
+          for (std::size_t i = 0; i < tb.t_s.size(); ++i) {
+            double row[7] = {tb.t_s[i], tb.eta[i](0), tb.eta[i](1), tb.eta[i](2), 0, 0, 0};
+            if (v)
+              for (int j = 0; j < 3; ++j) row[4 + j] = tb.eta_dot[i](j);
+            line("    - " + vec(row, v ? 7 : 4));
+          }
         } else {
           line("  center: " + vec(t.center_m.data(), 2) + "  # [m]");
           line("  amplitude: " + vec(t.amplitude_m.data(), 2) + "  # [m]");
@@ -143,7 +166,7 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
           heading(t.heading, t.heading_rad);
         }
       },
-      s.trajectory);
+      p.trajectory);  // derived: a waypoint path carries its plan
   line("initial_pose: " + vec(p.eta0.data(), 3) + "  # [x m, y m, psi rad]");
   if (s.sensors.present) {
     const SensorSpec& d = s.sensors;

@@ -16,10 +16,8 @@
 
 namespace ftcsim::io {
 
-namespace {
-
-std::string compose(const std::string& loc, const std::string& key, const std::string& problem,
-                    const std::string& got, const std::string& expected) {
+std::string input_message(const std::string& loc, const std::string& key, const std::string& problem,
+                          const std::string& got, const std::string& expected) {
   std::string m = loc + ": ";
   if (!key.empty()) m += key + ": ";
   m += problem;
@@ -31,6 +29,13 @@ std::string compose(const std::string& loc, const std::string& key, const std::s
     m += ")";
   }
   return m;
+}
+
+namespace {
+
+std::string compose(const std::string& loc, const std::string& key, const std::string& problem,
+                    const std::string& got, const std::string& expected) {
+  return input_message(loc, key, problem, got, expected);
 }
 
 std::string at(const std::string& source, int line0, int col0) {

@@ -53,6 +53,18 @@ inline constexpr double kDefaultSteadyWindowFraction = 0.1;
 // |gamma| of every configuration preset [deg]; the presets differ only in the signs.
 inline constexpr double kPresetRollerAngle_deg = 45.0;
 
+// --- paths (docs/trajectories.md) ---
+// A waypoint whose turn is below this is passed straight, without a blend arc [rad].
+inline constexpr double kStraightTurn_rad = 1e-9;
+// A turn within this of pi reverses the path: no blend arc can take it [rad].
+inline constexpr double kReversalTurnMargin_rad = 1e-6;
+// Largest reference CSV file read [bytes], and most rows.
+inline constexpr std::size_t kMaxReferenceFileBytes = 64u * 1024u * 1024u;
+inline constexpr std::size_t kMaxReferenceRows = 2'000'000;
+// Consecutive psi samples further apart than this get a warning: the heading is interpolated as written,
+// so a wrapped angle (3.1 then -3.1) turns the robot almost a full turn [rad].
+inline constexpr double kSampledHeadingJump_rad = 3.14159265358979323846;
+
 // --- actuators and allocation (docs/allocation.md) ---
 // A wheel whose motor speed is within this relative distance of omega_max counts as saturated.
 inline constexpr double kSaturationRelTol = 1e-9;

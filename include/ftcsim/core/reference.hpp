@@ -4,12 +4,16 @@
 #include <numbers>
 #include <variant>
 
+#include "ftcsim/core/paths.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
 
-enum class HeadingMode { fixed, tangent };
-inline constexpr const char* to_string(HeadingMode h) { return h == HeadingMode::fixed ? "fixed" : "tangent"; }
+// waypoints: given per waypoint and interpolated along the path (type waypoints only).
+enum class HeadingMode { fixed, tangent, waypoints };
+inline constexpr const char* to_string(HeadingMode h) {
+  return h == HeadingMode::fixed ? "fixed" : h == HeadingMode::tangent ? "tangent" : "waypoints";
+}
 
 inline constexpr double kPi = std::numbers::pi;
 
@@ -105,10 +109,10 @@ struct FigureEight {
   }
 };
 
-using Trajectory = std::variant<Setpoint, Circle, Line, FigureEight>;
+using Trajectory = std::variant<Setpoint, Circle, Line, FigureEight, Waypoints, Sampled>;
 
 // The scenario's `type` of each alternative, in variant order.
-inline constexpr const char* kTrajectoryTypes[] = {"setpoint", "circle", "line", "figure_eight"};
+inline constexpr const char* kTrajectoryTypes[] = {"setpoint", "circle", "line", "figure_eight", "waypoints", "csv"};
 inline const char* trajectory_type(const Trajectory& t) { return kTrajectoryTypes[t.index()]; }
 
 inline Reference reference_at(const Trajectory& tr, double t) {

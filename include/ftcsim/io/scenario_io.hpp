@@ -16,6 +16,11 @@ Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::s
 // make_model with each ScenarioError turned into an InputError at the offending key's location.
 Model plan_scenario(const Document& doc, const Scenario& s, const std::string& key_prefix = "");
 
+// A reference CSV (columns t, x, y, psi and optionally x_dot, y_dot, psi_dot, by name, in any order). `file` is
+// taken relative to the directory of `relative_to` (the scenario that names it) unless it is absolute. Throws
+// InputError at FILE:LINE:COL.
+SampleTable read_reference_csv(const std::string& file, const std::string& relative_to);
+
 // The scenario with every default explicit, as canonical YAML: running it gives the same result.
 std::string resolved_yaml(const Scenario& s, const Model& p);
 
