@@ -64,6 +64,23 @@ TEST_CASE("the common layout (preset 2) matches Modern Robotics' H(0)") {
   CHECK((W - expected / a).norm() < kTol);
 }
 
+TEST_CASE("the common layout (preset 2) matches WPILib's MecanumDriveKinematics") {
+  const double a = 0.05, L = 0.3, d = 0.2;
+  const Mat43 W = inverse_kinematics_W(preset(2, a, L, d));
+  // WPILib setInverseKinematics, rows on (vx, vy, omega) in m/s of wheel rim speed: FL [1, -1, -(x + y)],
+  // FR [1, 1, x - y], RL [1, 1, x - y], RR [1, -1, -(x + y)] at the wheel's (x, y); reordered to wheels 1..4.
+  auto row = [](double x, double y, bool plus) {
+    return plus ? Eigen::RowVector3d(1, 1, x - y) : Eigen::RowVector3d(1, -1, -(x + y));
+  };
+  Mat43 expected;
+  expected.row(0) = row(L, d, false);    // front_left
+  expected.row(1) = row(-L, d, true);    // rear_left
+  expected.row(2) = row(-L, -d, false);  // rear_right
+  expected.row(3) = row(L, -d, true);    // front_right
+  CHECK((W - expected / a).norm() < kTol);
+  for (const auto& [name, p] : kConfigurationNames) CHECK(p == 2);
+}
+
 TEST_CASE("rank-deficient layouts are rejected") {
   Geometry same = preset(1);
   same.gamma_rad = {kPi / 4, kPi / 4, kPi / 4, kPi / 4};

@@ -318,3 +318,14 @@ TEST_CASE("the blend radius of a waypoint path can be swept, and a changed CSV c
   const std::string samples_b = "trajectory: {type: csv, samples: [[0, 0, 0, 0], [1, 1, 0.5, 0]]}\nsimulation: {duration: 1}\n";
   CHECK(load(samples_a).sha256 != load(samples_b).sha256);
 }
+
+TEST_CASE("configuration by name: standard, ros2, wpilib and modern_robotics are preset 2, in any case") {
+  for (const char* name : {"standard", "ROS2", "wpilib", "WPILib", "modern_robotics", "Modern_Robotics"}) {
+    INFO(name);
+    const PreparedRun r = load(std::string("robot: {configuration: ") + name + "}\n" + kMinimal);
+    CHECK(r.scenario.robot.configuration == 2);
+    CHECK(r.resolved_yaml == load("robot: {configuration: 2}\n" + kMinimal).resolved_yaml);
+  }
+  CHECK_THAT(error_of("robot: {configuration: ros}\n" + kMinimal), Catch::Contains("did you mean 'ros2'?"));
+  CHECK_THAT(error_of("robot: {configuration: x}\n" + kMinimal), Catch::Contains("unknown configuration name"));
+}

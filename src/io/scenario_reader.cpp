@@ -418,11 +418,28 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       doc.fail(f.key("roller_angles_deg"), f.get("roller_angles_deg"), "give configuration or roller_angles_deg, not both",
                "", "one of them");
     if (f.has("configuration")) {
-      const long long c = read_integer(doc, f.get("configuration"), f.key("configuration"));
-      if (c < 1 || c > 4)
-        doc.fail(f.key("configuration"), f.get("configuration"), "unknown configuration preset", describe(f.get("configuration")),
-                 "1, 2, 3 or 4, or robot.roller_angles_deg");
-      r.configuration = static_cast<int>(c);
+      const YAML::Node cn = f.get("configuration");
+      constexpr const char* kPresets =
+          "1, 2, 3 or 4, or standard (= 2, the layout of ROS 2, WPILib and Modern Robotics; also ros2, wpilib, "
+          "modern_robotics), or robot.roller_angles_deg";
+      const bool word = cn.IsScalar() && !cn.Scalar().empty() && std::isalpha(static_cast<unsigned char>(cn.Scalar()[0]));
+      if (word) {
+        std::string v = read_string(doc, cn, f.key("configuration"));
+        for (char& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        r.configuration = 0;
+        for (const auto& [name, preset] : kConfigurationNames)
+          if (v == name) r.configuration = preset;
+        if (r.configuration == 0) {
+          const std::string guess = closest(v, {"standard", "ros2", "wpilib", "modern_robotics"});
+          doc.fail(f.key("configuration"), cn,
+                   "unknown configuration name" + (guess.empty() ? std::string() : "; did you mean '" + guess + "'?"),
+                   describe(cn), kPresets);
+        }
+      } else {
+        const long long c = read_integer(doc, cn, f.key("configuration"));
+        if (c < 1 || c > 4) doc.fail(f.key("configuration"), cn, "unknown configuration preset", describe(cn), kPresets);
+        r.configuration = static_cast<int>(c);
+      }
     } else if (f.has("roller_angles_deg")) {
       const YAML::Node a = f.get("roller_angles_deg");
       const std::string k = f.key("roller_angles_deg");

@@ -31,6 +31,15 @@ inline constexpr std::array<std::array<double, kWheels>, 4> kConfigurationSigns{
     {+1, +1, -1, -1},
 }};
 
+// Names for a preset: the layout of ROS 2's mecanum_drive_controller, WPILib's MecanumDriveKinematics and
+// Modern Robotics' eq. (13.10) is preset 2 (docs/model.md derives it).
+struct ConfigurationName {
+  std::string_view name;
+  int preset;
+};
+inline constexpr std::array<ConfigurationName, 4> kConfigurationNames{
+    {{"standard", 2}, {"ros2", 2}, {"wpilib", 2}, {"modern_robotics", 2}}};
+
 // Roller angles of preset c (1..4) [deg]: s_i * kPresetRollerAngle_deg.
 inline std::array<double, kWheels> preset_roller_angles_deg(int c) {
   std::array<double, kWheels> deg{};
