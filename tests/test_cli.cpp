@@ -155,3 +155,23 @@ TEST_CASE("cli: --version and --help") {
   CHECK(h.code == 0);
   CHECK_THAT(h.out, Catch::Contains("--set") && Catch::Contains("--timeseries") && Catch::Contains("--out"));
 }
+
+TEST_CASE("cli: --every N writes every Nth row of the full time series, and the last row") {
+  const fs::path full = scratch("every_full"), sparse = scratch("every_sparse");
+  const std::string sc = "scenarios/examples/square_waypoints.yaml --set simulation.dt=0.01";
+  REQUIRE(ftcsim("run " + sc + " -q --timeseries --out '" + full.string() + "'").code == 0);
+  REQUIRE(ftcsim("run " + sc + " -q --timeseries --every 700 --out '" + sparse.string() + "'").code == 0);
+  std::vector<std::string> a, b;
+  std::istringstream fa(slurp(full / "timeseries.csv")), fb(slurp(sparse / "timeseries.csv"));
+  for (std::string l; std::getline(fa, l);) a.push_back(l);
+  for (std::string l; std::getline(fb, l);) b.push_back(l);
+  // 3000 steps: the header, k = 0, 700, ..., 2800, and k = 3000.
+  REQUIRE(a.size() == 3002);
+  REQUIRE(b.size() == 1 + 5 + 1);
+  CHECK(b[0] == a[0]);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(b[1 + i] == a[1 + 700 * i]);
+  CHECK(b.back() == a.back());
+  CHECK(slurp(full / "summary.json") == slurp(sparse / "summary.json"));  // the metrics use every sample
+  CHECK(ftcsim("run " + sc + " -q --every 10 --out '" + sparse.string() + "'").code == 2);
+  CHECK(ftcsim("run " + sc + " -q --timeseries --every 0 --out '" + sparse.string() + "'").code == 2);
+}

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "ftcsim/core/error.hpp"
@@ -29,7 +30,13 @@ void setup_run(CLI::App& app, RunOptions& o) {
   app.add_option("--set", o.sets, kSetHelp)->type_name("KEY=VALUE");
   app.add_option("--out", o.out_dir, "Write summary.json, summary.csv and scenario.resolved.yaml into DIR")
       ->type_name("DIR");
-  app.add_flag("--timeseries", o.timeseries, "Also stream timeseries.csv (every sample) into --out DIR");
+  auto* ts = app.add_flag("--timeseries", o.timeseries, "Also stream timeseries.csv (every sample) into --out DIR");
+  app.add_option("--every", o.every,
+                 "With --timeseries: write every Nth sample (t = 0, N dt, 2 N dt, ...) and the last one; the "
+                 "metrics still use every sample")
+      ->type_name("N")
+      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()))
+      ->needs(ts);
   app.add_flag("--json", o.json, "Print the summary JSON on stdout instead of the table");
   app.add_flag("-q,--quiet", o.quiet, "Print nothing on stdout");
 }
@@ -44,6 +51,7 @@ Exit run_run(const RunOptions& o) {
   io::RunOutputs outs;
   if (!o.out_dir.empty()) outs.out_dir = o.out_dir;
   outs.timeseries = o.timeseries;
+  outs.timeseries_every = o.every;
   const io::RunReport rep = io::execute(prepared, outs);
   if (rep.result.status != RunStatus::ok) {
     std::fprintf(stderr, "error: %s: %s; nothing was written\n", o.scenario.c_str(),

@@ -20,6 +20,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::string out_dir;
   bool timeseries{false};
+  std::int64_t every{1};
   bool json{false};
   bool quiet{false};
 };

@@ -494,8 +494,8 @@ inline char* put(char* p, char* end, double v) {
 }
 }  // namespace
 
-TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& p)
-    : f_(f), sensors_(p.sensors.present), fdi_(p.health_mode == HealthMode::estimated) {
+TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& p, std::int64_t every)
+    : f_(f), sensors_(p.sensors.present), fdi_(p.health_mode == HealthMode::estimated), every_(every), last_k_(p.steps) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -518,6 +518,7 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& p)
 TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
+  if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
   constexpr int kValues = 37;
   constexpr int kExtraMax = 7 + 8;                           // sensors, then fdi
   constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator

@@ -51,7 +51,7 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
   std::optional<AtomicFile> ts;
   if (out.timeseries) {
     ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
-    TimeseriesWriter w(ts->file(), *rep.model);
+    TimeseriesWriter w(ts->file(), *rep.model, out.timeseries_every);
     rep.result = simulate(run.model, w);
     w.flush();
   } else {

@@ -77,7 +77,8 @@ class TimeseriesWriter {
   static constexpr bool kWantsSamples = true;
   // The columns depend on the model: sensors add the measured pose and wheel speeds, health estimated adds
   // lambda_hat and the CUSUM statistics.
-  TimeseriesWriter(std::FILE* f, const Model& p);
+  // every: write samples k = 0, every, 2 every, ... and always the last one (k = N).
+  TimeseriesWriter(std::FILE* f, const Model& p, std::int64_t every = 1);
   ~TimeseriesWriter();
   void sample(const Sample& s);
   void flush();  // throws OutputError on a write error
@@ -85,6 +86,7 @@ class TimeseriesWriter {
  private:
   std::FILE* f_;
   bool sensors_{false}, fdi_{false};
+  std::int64_t every_{1}, last_k_{0};
   fmt::memory_buffer buf_;
   bool failed_{false};
 };

@@ -27,6 +27,7 @@ PreparedRun prepare_file(const std::string& path, const std::vector<std::string>
 struct RunOutputs {
   std::optional<std::string> out_dir;  // write summary.json/.csv and scenario.resolved.yaml here
   bool timeseries{false};              // also timeseries.csv (needs out_dir)
+  std::int64_t timeseries_every{1};    // every Nth sample, and the last
 };
 
 // Runs and writes the outputs atomically; nothing is written when the run fails numerically.
