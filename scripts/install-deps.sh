@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs ftcsim's build dependencies from Debian 12 packages; with --test also what only the tests use (a
-# local Slurm cluster: slurmctld, slurmd, slurm-client, munge). Idempotent; needs root (or sudo).
+# local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report headless).
+# Idempotent; needs root (or sudo).
 set -euo pipefail
 extra=()
-[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge)
+[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge chromium)
 packages=(
   build-essential cmake git
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2

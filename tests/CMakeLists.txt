@@ -64,6 +64,10 @@ add_test(NAME slurm_array_job_and_merge_on_a_local_cluster
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_cluster.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm_array_job_and_merge_on_a_local_cluster PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
+add_test(NAME report_renders_in_headless_chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(report_renders_in_headless_chromium PROPERTIES SKIP_RETURN_CODE 77)
+
 add_test(NAME core_includes_no_io_or_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers.sh ${CMAKE_SOURCE_DIR})
 
@@ -71,4 +75,5 @@ set_tests_properties(sweep_shard_scripts paper_tables_match_committed_results
   allocation_limits_never_exceeded_and_tables_match two_fault_numbers_hold_and_tables_match every_example_runs
   bad_and_good_input_files interrupt_leaves_no_partial_file figures_are_valid_png_and_svg
   fdi_numbers_hold_with_20_seeds core_includes_no_io_or_cli slurm_array_job_and_merge_on_a_local_cluster
+  report_renders_in_headless_chromium
   PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})

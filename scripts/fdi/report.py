@@ -27,7 +27,7 @@ MIN_ONSET_SPEED_RAD_S = 1.0  # the promise holds for a wheel turning at least th
 ESTIMATE_TOL = 0.02         # |lambda_hat - lambda| 1 s after the onset ...
 ESTIMATE_MIN = 95           # ... in at least this many of 100 seeds
 RMS_RATIO_MAX = 1.5         # median RMS with estimated health <= this x median with true health
-WHEELS = ["front_left", "rear_left", "rear_right", "front_right"]
+from ftcsim_names import WHEELS  # noqa: E402
 
 
 def load(path):

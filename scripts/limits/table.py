@@ -11,7 +11,8 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-WHEELS = ["front_left", "rear_left", "rear_right", "front_right"]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from ftcsim_names import WHEELS  # noqa: E402
 METHODS = [("pinv", "none"), ("pinv", "scale"), ("weighted_pinv", "none"), ("weighted_pinv", "scale"),
            ("cgi", None), ("wls", None), ("direct", None)]
 BEGIN = "<!-- BEGIN GENERATED: scripts/limits/table.py -->"

@@ -16,6 +16,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from ftcsim_names import case_dir  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PUBLISHED = os.path.join(ROOT, "results", "paper", "published")
 PAIR_LABEL = {
@@ -248,7 +251,7 @@ def tables(runs_dir, out_dir):
     # 3. steady state (time series of the table 1 runs)
     ts = {}
     for r in t12:
-        d = os.path.join(runs_dir, "table12", "cases", f"{r['case']:06d}")
+        d = case_dir(os.path.join(runs_dir, "table12"), r["case"])
         with open(os.path.join(d, "summary.json")) as f:
             begin = json.load(f)["steady_window_begin_s"]
         ts[(r["allocation"], r["failed_wheels"][0])] = steady_stats(os.path.join(d, "timeseries.csv"), begin)

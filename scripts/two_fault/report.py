@@ -29,7 +29,7 @@ import blocks  # noqa: E402  (README and docs blocks)
 import paper  # noqa: E402  (published tables, objective)
 import figures  # noqa: E402  (gnuplot helper)
 
-PAIRS = ["front", "rear", "left", "right", "primary_diagonal", "secondary_diagonal"]
+from ftcsim_names import PAIRS  # noqa: E402
 LAWS = {"auto": "los", "unicycle": "unicycle"}
 BEGIN = "<!-- BEGIN GENERATED: scripts/two_fault/report.py -->"
 END = "<!-- END GENERATED -->"
@@ -59,8 +59,7 @@ def load_runs(sweep_dir):
     return runs
 
 
-def case_dir(sweep_dir, case):
-    return figures.case_dir(sweep_dir, case)
+from ftcsim_names import case_dir  # noqa: E402,F811
 
 
 def series(sweep_dir, case):

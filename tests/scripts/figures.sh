@@ -24,4 +24,48 @@ for name in path errors wheel_speeds; do
   fi
 done
 [[ $fail -eq 0 ]] && echo "figures: path, errors, wheel_speeds written as valid PNG and SVG"
+# The same inputs give the same bytes.
+bash "$src/scripts/plot-figures.sh" "$work/run" "$work/again"
+diff -r "$work/run/figures" "$work/again" >/dev/null || { echo "FAIL: a second drawing differs"; fail=1; }
+# Several runs overlaid; a partial fault is labelled with its health; names are drawn as written.
+"$bin" run "$src/scenarios/examples/square_waypoints.yaml" -q --timeseries --out "$work/sq1"
+"$bin" run "$src/scenarios/examples/square_waypoints.yaml" -q --timeseries --set controller.allocation=pinv --out "$work/sq2"
+bash "$src/scripts/plot-figures.sh" "$work/sq1" "$work/sq2" --out "$work/overlay"
+for name in path errors wheel_speeds; do
+  [[ -s $work/overlay/$name.png && -s $work/overlay/$name.svg ]] || { echo "FAIL: overlay $name missing"; fail=1; }
+done
+grep -q 'square_waypoints (sq2)' "$work/overlay/path.svg" || { echo "FAIL: the overlay does not name the second run"; fail=1; }
+bash "$src/scripts/plot-figures.sh" "$work/sq1"
+grep -q '(health 0.3)' "$work/sq1/figures/wheel_speeds.svg" || { echo "FAIL: wheel 3 at 30 % is not labelled (health 0.3)"; fail=1; }
+grep -q '(failed)' "$work/sq1/figures/wheel_speeds.svg" && { echo "FAIL: a 30 % wheel is labelled (failed)"; fail=1; }
+grep -q '>square_waypoints<' "$work/sq1/figures/errors.svg" || { echo "FAIL: an underscore was not drawn as written"; fail=1; }
+# A straight path keeps a readable y axis, and a 30,000-row series is cut to at most 4 rows per pixel column.
+python3 - "$src" "$work/sq1" <<'PY' || fail=1
+import os, sys
+sys.path.insert(0, os.path.join(sys.argv[1], "scripts", "plot"))
+import figures, tempfile
+figures.Series.tmp = tempfile.mkdtemp()
+run = sys.argv[2]
+s = figures.series(run)
+cols = ["e_x_m", "e_y_m", "e_psi_rad", "e_pos_m"]
+rows = sum(1 for _ in open(s.against_time(cols))) - 1
+bound = 4 * figures.PLOT_WIDTH_PX * len(cols) + 2
+ok = len(s.rows) == 30001 and rows <= bound
+for c in cols:  # the envelope of every column is kept exactly
+    full = s.values(c)
+    dec = [float(r.split(",")[s.col[c]]) for r in open(s.against_time(cols)).read().splitlines()[1:]]
+    ok = ok and min(dec) == min(full) and max(dec) == max(full)
+print(f"decimation: {len(s.rows)} rows -> {rows} (bound {bound}); envelope kept: {ok}")
+(x0, x1), (y0, y1) = figures.path_ranges([run])
+# the shipped square is square; a line along x gets a y span of at least MIN_PATH_SPAN of its x span
+s.rows = [[r[0]] + r[1:] for r in s.rows]
+for k, r in enumerate(s.rows):
+    for name in ("y_m", "y_d_m"):
+        r[s.col[name]] = "0"
+figures._series[run] = s
+(lx0, lx1), (ly0, ly1) = figures.path_ranges([run])
+line_ok = (ly1 - ly0) >= figures.MIN_PATH_SPAN * (lx1 - lx0) * 0.999
+print(f"path ranges: square {x1 - x0:.3f} x {y1 - y0:.3f} m; a straight line {lx1 - lx0:.3f} x {ly1 - ly0:.3f} m: {line_ok}")
+sys.exit(0 if ok and line_ok else 1)
+PY
 exit $fail

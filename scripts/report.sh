@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# One self-contained HTML page (report.html, figures inline, works offline) and its Markdown twin (report.md,
+# figures/*.svg) from an ftcsim output directory (docs/report.md).
+#   scripts/report.sh DIR [--out REPORT_DIR] [--bin FTCSIM] [--top N]
+#     DIR: a finished `ftcsim sweep --out DIR`, or an `ftcsim run --out DIR` (with --timeseries for figures)
+set -euo pipefail
+[[ $# -ge 1 && $1 != -h && $1 != --help ]] || { sed -n '2,5p' "$0" >&2; [[ $# -ge 1 ]] && exit 0; exit 2; }
+exec python3 "$(dirname "$0")/report/report.py" "$@"

@@ -1,0 +1,491 @@
+#!/usr/bin/env python3
+"""One self-contained HTML page and its Markdown twin from an ftcsim output directory (docs/report.md).
+
+  report.py DIR [--out REPORT_DIR] [--bin FTCSIM] [--top N]
+
+DIR is a finished `ftcsim sweep --out DIR` (sweep.json, runs.csv[, groups.csv][, cases/]) or an
+`ftcsim run --out DIR` (summary.json[, timeseries.csv]). REPORT_DIR (default DIR/report) gets report.html, with
+every figure inline and no network access, and report.md with the same content, its figures in figures/*.svg.
+Stdlib only; the same inputs give the same bytes.
+"""
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import svg  # noqa: E402
+from ftcsim_names import WHEELS, case_dir  # noqa: E402
+METRIC = "rms_pos_m"  # the figure of merit the report sorts and maps by
+TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
+WORST_BARS = 15
+MAX_MAPS = 12  # heat maps drawn at most; more combinations are pooled
+
+
+class ReportError(Exception):
+    pass
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+class Page:
+    """Collects sections once and writes them as HTML and as Markdown."""
+
+    def __init__(self, title):
+        self.title = title
+        self.html, self.md, self.figures = [], [f"# {title}\n"], []
+
+    def heading(self, text, anchor):
+        self.html.append(f"<h2 id='{anchor}'>{html.escape(text)}</h2>")
+        self.md.append(f"\n## {text}\n")
+
+    def para(self, text):
+        self.html.append(f"<p>{html.escape(text)}</p>")
+        self.md.append(f"\n{text}\n")
+
+    def table(self, header, rows, sortable=False, numeric=()):
+        cls = " class='sortable'" if sortable else ""
+        h = ["<div class='scroll'><table%s><thead><tr>" % cls]
+        for i, c in enumerate(header):
+            kind = "num" if i in numeric else "text"
+            h.append(f"<th data-kind='{kind}'>{html.escape(c)}</th>")
+        h.append("</tr></thead><tbody>")
+        for r in rows:
+            h.append("<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in r) + "</tr>")
+        h.append("</tbody></table></div>")
+        self.html.append("".join(h))
+        md_cell = lambda v: str(v).replace("|", "\\|").replace("\n", " ")
+        self.md.append("\n| " + " | ".join(md_cell(c) for c in header) + " |\n|" + "---|" * len(header) + "\n" +
+                       "".join("| " + " | ".join(md_cell(v) for v in r) + " |\n" for r in rows))
+
+    def figure(self, name, svg_text, caption):
+        self.figures.append((name, svg_text))
+        self.html.append(f"<figure>{svg_text}<figcaption>{html.escape(caption)}</figcaption></figure>")
+        self.md.append(f"\n![{caption}](figures/{name}.svg)\n\n{caption}\n")
+
+    def write(self, out_dir):
+        os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
+        for name, text in self.figures:
+            atomic_write(os.path.join(out_dir, "figures", name + ".svg"), text)
+        atomic_write(os.path.join(out_dir, "report.md"), "".join(self.md))
+        atomic_write(os.path.join(out_dir, "report.html"), HTML_HEAD.replace("@TITLE@", html.escape(self.title)) +
+                     f"<h1>{html.escape(self.title)}</h1>\n" + "\n".join(self.html) + HTML_TAIL)
+
+
+def atomic_write(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+HTML_HEAD = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>@TITLE@</title>
+<style>
+body { font-family: 'DejaVu Sans', Arial, sans-serif; margin: 24px auto; max-width: 1200px; color: #222; }
+table { border-collapse: collapse; font-size: 12px; margin: 8px 0; }
+th, td { border: 1px solid #ccc; padding: 3px 6px; text-align: right; white-space: nowrap; }
+th { background: #f3f3f3; cursor: pointer; }
+td:first-child, th:first-child { text-align: left; }
+.scroll { max-height: 520px; overflow: auto; }
+figure { margin: 12px 0; display: inline-block; vertical-align: top; }
+figcaption { font-size: 12px; color: #555; max-width: 760px; }
+th.asc::after { content: ' \\25B2'; } th.desc::after { content: ' \\25BC'; }
+</style>
+<script>
+window.reportErrors = [];
+window.addEventListener('error', function (e) { window.reportErrors.push(String(e.message)); });
+</script>
+</head><body>
+"""
+
+HTML_TAIL = """
+<script>
+// Sortable tables: click a header; numbers sort as numbers, a blank or '-' last.
+document.querySelectorAll('table.sortable').forEach(function (table) {
+  var heads = table.querySelectorAll('th');
+  heads.forEach(function (th, col) {
+    th.addEventListener('click', function () {
+      var asc = !th.classList.contains('asc');
+      heads.forEach(function (h) { h.classList.remove('asc', 'desc'); });
+      th.classList.add(asc ? 'asc' : 'desc');
+      var num = th.dataset.kind === 'num';
+      var body = table.tBodies[0];
+      var rows = Array.prototype.slice.call(body.rows);
+      rows.sort(function (a, b) {
+        var x = a.cells[col].textContent, y = b.cells[col].textContent;
+        if (num) {
+          var u = parseFloat(x), v = parseFloat(y);
+          if (isNaN(u)) return isNaN(v) ? 0 : 1;
+          if (isNaN(v)) return -1;
+          return asc ? u - v : v - u;
+        }
+        return asc ? x.localeCompare(y) : y.localeCompare(x);
+      });
+      rows.forEach(function (r) { body.appendChild(r); });
+    });
+  });
+});
+// What a browser test checks: every figure drawn with a size, every table filled, no script error.
+(function () {
+  var figs = document.querySelectorAll('figure svg'), drawn = 0;
+  figs.forEach(function (s) { var b = s.getBoundingClientRect(); if (b.width > 0 && b.height > 0) drawn++; });
+  var rows = 0;
+  document.querySelectorAll('table tbody').forEach(function (t) { rows += t.rows.length; });
+  document.body.setAttribute('data-figures', figs.length + '/' + drawn);
+  document.body.setAttribute('data-table-rows', String(rows));
+  document.body.setAttribute('data-errors', String(window.reportErrors.length));
+  document.body.setAttribute('data-rendered', 'yes');
+})();
+</script>
+</body></html>
+"""
+
+
+# --- inputs ---
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        raise ReportError(f"{path}: cannot read: {e}")
+
+
+def read_csv(path):
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            r = csv.reader(f)
+            header = next(r)
+            return header, [dict(zip(header, row)) for row in r]
+    except (OSError, StopIteration, csv.Error) as e:
+        raise ReportError(f"{path}: cannot read: {e}")
+
+
+def find_ftcsim(given):
+    if given:
+        return given
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = os.path.join(here, "..", "..", "build", "ftcsim")
+    return os.path.normpath(built) if os.path.exists(built) else shutil.which("ftcsim")
+
+
+def fault_set(row):
+    names = row.get("failed_wheel_names", "")
+    return names.replace(";", "+") if names else "none"
+
+
+def case_label(row, extra, short=False):
+    parts = [f"case {row['case']}", f"config {row.get('configuration', '?')}", fault_set(row),
+             row.get("allocation", "")]
+    parts += [row[c] if short else f"{c}={row[c]}" for c in extra if row.get(c, "") != ""]
+    return (" · " if short else ", ").join(p for p in parts if p)
+
+
+def descriptive_columns(header):
+    """The columns that say what a case is: those before `status`."""
+    return header[1:header.index("status")] if "status" in header else header[1:]
+
+
+# --- per-case figures ---
+
+def timeseries_of(case_dir, ftcsim, tmp):
+    """A case's timeseries.csv: written by --per-run --timeseries, or run again from its resolved scenario."""
+    ts = os.path.join(case_dir, "timeseries.csv")
+    if os.path.exists(ts):
+        return ts, None
+    scen = os.path.join(case_dir, "scenario.resolved.yaml")
+    if not os.path.exists(scen):
+        return None, "no cases/ directory: run the sweep with --per-run for these figures"
+    if not ftcsim:
+        return None, "ftcsim not found (give --bin)"
+    steps = read_json(os.path.join(case_dir, "summary.json")).get("steps", 0)
+    every = max(1, int(steps) // TIMESERIES_ROWS)
+    out = os.path.join(tmp, os.path.basename(case_dir))
+    r = subprocess.run([ftcsim, "run", scen, "-q", "--timeseries", "--every", str(every), "--out", out],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        return None, f"re-running the case failed: {r.stderr.strip()}"
+    return os.path.join(out, "timeseries.csv"), None
+
+
+def load_series(path):
+    with open(path, newline="") as f:
+        rd = csv.reader(f)
+        header = next(rd)
+        cols = {h: [] for h in header}
+        for row in rd:
+            for h, v in zip(header, row):
+                cols[h].append(float(v) if v not in ("", "nan") else float("nan"))
+    return cols
+
+
+def case_figures(page, name, ts_path, title):
+    c = load_series(ts_path)
+    t = c["t_s"]
+    onsets = []
+    for w, wheel in enumerate(WHEELS):
+        h = c[f"health_{w + 1}_{wheel}"]
+        for k in range(1, len(h)):
+            if h[k] != h[k - 1]:
+                onsets.append((t[k], f"{wheel} {svg.fmt(h[k], 2)}"))
+    page.figure(f"{name}_path", svg.lines_plot(
+        [(c["x_d_m"], c["y_d_m"], "reference", "#555", "5 3"), (c["x_m"], c["y_m"], "robot", svg.COLORS[0], None)],
+        "x [m]", "y [m]", f"{title}: path", equal=True), f"{title}: the reference and the robot's path")
+    page.figure(f"{name}_error", svg.lines_plot(
+        [(t, c["e_pos_m"], "position error [m]", svg.COLORS[1], None),
+         (t, [abs(v) for v in c["e_psi_rad"]], "|heading error| [rad]", svg.COLORS[2], None)],
+        "t [s]", "error", f"{title}: errors", vlines=onsets), f"{title}: position and heading error; dashed lines mark health changes")
+    series = []
+    for w, wheel in enumerate(WHEELS):
+        series.append((t, c[f"qdot_{w + 1}_{wheel}_rad_s"], f"{wheel} commanded", svg.COLORS[w], "4 2"))
+        series.append((t, c[f"omega_{w + 1}_{wheel}_rad_s"], f"{wheel} delivered", svg.COLORS[w], None))
+    page.figure(f"{name}_wheels", svg.lines_plot(series, "t [s]", "wheel speed [rad/s]", f"{title}: wheel speeds",
+                                                 vlines=onsets), f"{title}: commanded (dashed) and delivered wheel speeds")
+    series = [(t, c[f"health_known_{w + 1}_{wheel}"], f"{wheel} known", svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)]
+    series += [(t, [0.02 * w + v * 0.5 for v in c[f"saturated_{w + 1}_{wheel}"]], f"{wheel} saturated (0/0.5)", svg.COLORS[w], "2 2")
+               for w, wheel in enumerate(WHEELS) if any(c[f"saturated_{w + 1}_{wheel}"])]
+    series.append((t, [0.5 * v for v in c["line_of_sight"]], "line of sight on (0.5)", "#000", "6 3"))
+    page.figure(f"{name}_health", svg.lines_plot(series, "t [s]", "[-]", f"{title}: known health, saturation, guidance"),
+                f"{title}: the health the controller knows, saturation flags and the LOS flag (offset to stay visible)")
+    page.figure(f"{name}_xi_c", svg.lines_plot(
+        [(t, c["xi_c_u_m_s"], "u [m/s]", svg.COLORS[0], None), (t, c["xi_c_v_m_s"], "v [m/s]", svg.COLORS[1], None),
+         (t, c["xi_c_r_rad_s"], "r [rad/s]", svg.COLORS[2], None)], "t [s]", "xi_c", f"{title}: twist command xi_c"),
+        f"{title}: the twist command of eq. (12)")
+
+
+# --- sweep ---
+
+def sweep_report(d, out, ftcsim, top):
+    manifest = read_json(os.path.join(d, "sweep.json"))
+    header, rows = read_csv(os.path.join(d, "runs.csv"))
+    sw = manifest.get("sweep", {})
+    page = Page(f"ftcsim sweep report: {sw.get('name', os.path.basename(d))}")
+    page.heading("Manifest", "manifest")
+    fc = manifest.get("ftcsim", {})
+    shard = manifest.get("shard", {})
+    page.table(["item", "value"], [
+        ["ftcsim version", fc.get("version", "")], ["ftcsim commit", fc.get("commit", "")],
+        ["sweep", sw.get("name", "")], ["sweep file", sw.get("file", "")], ["sweep sha256", sw.get("sha256", "")],
+        ["base file", sw.get("base_file", "")], ["base sha256", sw.get("base_sha256", "")],
+        ["--set", " ".join(sw.get("sets", [])) or "(none)"], ["cases", sw.get("cases_total", len(rows))],
+        ["shard", f"{shard.get('index', 1)}/{shard.get('count', 1)}"], ["directory", d]])
+
+    status = {}
+    for r in rows:
+        status[r["status"]] = status.get(r["status"], 0) + 1
+    ok = [r for r in rows if r["status"] == "ok" and number(r.get(METRIC)) is not None]
+    page.para("Cases by status: " + ", ".join(f"{k} {v}" for k, v in sorted(status.items())) + ".")
+    desc = descriptive_columns(header)
+    fixed = {"configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health",
+             "onset_s", "allocation", "desaturation"}
+    extra = [c for c in desc if c not in fixed and len({r.get(c, "") for r in rows}) > 1]
+
+    # Heat maps: fault set x configuration, one per allocation; a cell is the median over its cases.
+    if ok:
+        page.heading("RMS position error by fault set and configuration", "heatmaps")
+        aggregated = [c for c in desc if c not in ("configuration", "failed_wheels", "failed_wheel_names", "allocation",
+                                                   "fault_count", "active_pair")
+                      and len({r.get(c, "") for r in rows}) > 1]
+        # One map per allocation and per combination of the other columns that vary, up to MAX_MAPS maps;
+        # beyond that, those columns are pooled into the median.
+        candidates = [c for c in aggregated if c != "simulation.seed"]  # the seed is always pooled
+        combos = sorted({tuple(r.get(c, "") for c in candidates) for r in rows})
+        split = candidates if len(combos) * len({r.get("allocation", "") for r in rows}) <= MAX_MAPS else []
+        pooled = [c for c in aggregated if c not in split]
+        page.para("Each cell is the median of rms_pos_m [m] over the ok cases with that fault set and configuration"
+                  + (f", pooled over {', '.join(pooled)}" if pooled else "") +
+                  "; ✗n: n cases not ok; grey: no ok case. The colour scale is logarithmic and shared by the maps.")
+        allocs = sorted({(r.get("allocation", ""),) + tuple(r.get(c, "") for c in split) for r in rows})
+        alloc_of = lambda r: (r.get("allocation", ""),) + tuple(r.get(c, "") for c in split)
+        title_of = lambda a: f"allocation {a[0]}" + "".join(f", {c}={v}" for c, v in zip(split, a[1:]))
+        name_of = lambda a: "_".join(["heatmap"] + [str(v).replace("/", "-").replace(" ", "") for v in a])
+        configs = sorted({r.get("configuration", "") for r in rows}, key=lambda v: (number(v) is None, number(v) or 0, v))
+        sets = sorted({fault_set(r) for r in rows}, key=lambda s: (s != "none", s.count("+"), s))
+        cells = {}
+        for r in rows:
+            cells.setdefault((alloc_of(r), fault_set(r), r.get("configuration", "")), []).append(r)
+        vals = [number(r[METRIC]) for r in ok if number(r[METRIC]) > 0]
+        lo, hi = (min(vals), max(vals)) if vals else (1e-6, 1.0)
+        for a in allocs:
+            def cell(fs, cfg, a=a):
+                group = cells.get((a, fs, cfg), [])
+                good = [number(r[METRIC]) for r in group if r["status"] == "ok" and number(r[METRIC]) is not None]
+                if not good:
+                    return None, "", f"{fs}, configuration {cfg}: no ok case of {len(group)}"
+                m = statistics.median(good)
+                bad = len(group) - len(good)
+                return m, svg.fmt(m, 2) + (f" ✗{bad}" if bad else ""), (
+                    f"{fs}, configuration {cfg}, {title_of(a)}: median {svg.fmt(m, 4)} m over {len(good)} ok case(s)"
+                    + (f", {bad} not ok" if bad else "") + f"; range {svg.fmt(min(good), 3)}..{svg.fmt(max(good), 3)} m")
+            page.figure(name_of(a), svg.heatmap(sets, configs, cell, f"rms_pos_m [m], {title_of(a)}", "m", lo, hi),
+                        f"Median RMS position error, {title_of(a)}: rows are the failed wheels, columns the configuration")
+        page.table(["maps", "fault set"] + [f"config {c}" for c in configs],
+                   [[title_of(a), fs] + [svg.fmt(statistics.median([number(r[METRIC]) for r in cells.get((a, fs, c), [])
+                                                          if r["status"] == "ok"]), 3)
+                               if any(r["status"] == "ok" for r in cells.get((a, fs, c), [])) else "–" for c in configs]
+                    for a in allocs for fs in sets])
+
+        page.heading("Worst cases", "worst")
+        worst = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))[:WORST_BARS]
+        page.figure("worst_cases", svg.bars([case_label(r, extra, short=True) for r in worst], [number(r[METRIC]) for r in worst],
+                                            f"The {len(worst)} largest RMS position errors", "rms_pos_m [m]"),
+                    f"The {len(worst)} ok cases with the largest rms_pos_m")
+
+    # The case table: the worst `top` cases by the metric, then any case that is not ok.
+    page.heading("Cases", "cases")
+    ranked = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))
+    shown = ranked[:top] + [r for r in rows if r not in ok][:top]
+    page.para(f"{len(shown)} of {len(rows)} cases: the {min(top, len(ranked))} with the largest {METRIC} and up to {top} "
+              "that are not ok. Click a header to sort. Every case is in runs.csv.")
+    cols = ["case"] + [c for c in ("configuration", "failed_wheel_names", "health", "onset_s", "allocation") if c in header]
+    cols += extra + ["status", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m", "rms_psi_rad"]
+    sat_cols = [c for c in header if c.startswith("saturated_time_")]
+    has_sat = any(number(r.get(c)) for r in rows for c in sat_cols)
+    has_fdi = any(r.get("fdi_alarms", "") not in ("", "0") or r.get("fdi_detections", "") not in ("",) for r in rows) \
+        and "fdi_detections" in header and any(r.get("fdi_detections", "") != "" for r in rows)
+    if has_sat:
+        cols += ["saturated_time_s (sum)", "twist_shortfall_rms"]
+    if has_fdi:
+        cols += ["fdi_detections", "fdi_false_alarms", "detection_delay_max_s"]
+    numeric_cols = {i for i, c in enumerate(cols) if c not in ("failed_wheel_names", "allocation", "status", "health", "onset_s") and c not in extra}
+
+    def value(r, c):
+        if c == "saturated_time_s (sum)":
+            return svg.fmt(sum(number(r.get(s)) or 0 for s in sat_cols), 4)
+        v = r.get(c, "")
+        n = number(v)
+        return svg.fmt(n, 4) if n is not None and c not in ("case", "configuration") and not c.startswith("fdi_") else v
+    page.table(cols, [[value(r, c) for c in cols] for r in shown], sortable=True, numeric=numeric_cols)
+
+    if has_sat:
+        page.heading("Saturation", "saturation")
+        lines = []
+        for a in sorted({r.get("allocation", "") for r in rows}):
+            group = [r for r in rows if r.get("allocation") == a and r["status"] == "ok"]
+            if not group:
+                continue
+            sat = [sum(number(r.get(s)) or 0 for s in sat_cols) for r in group]
+            short = [number(r.get("twist_shortfall_rms")) or 0 for r in group]
+            lines.append([a, len(group), sum(1 for v in sat if v > 0), svg.fmt(statistics.mean(sat), 4),
+                          svg.fmt(max(sat), 4), svg.fmt(statistics.mean(short), 4)])
+        page.table(["allocation", "ok cases", "cases with saturation", "mean saturated time [s] (all wheels)",
+                    "max saturated time [s]", "mean twist shortfall rms"], lines)
+    if has_fdi:
+        page.heading("Fault detection", "detection")
+        key = "controller.health" if "controller.health" in header else None
+        lines = []
+        for k in sorted({r.get(key, "") for r in rows}) if key else [""]:
+            group = [r for r in rows if (not key or r.get(key) == k) and r["status"] == "ok"]
+            delays = [number(r.get("detection_delay_mean_s")) for r in group if number(r.get("detection_delay_mean_s")) is not None]
+            lines.append([k or "all", len(group), sum(int(number(r.get("fdi_detections")) or 0) for r in group),
+                          sum(int(number(r.get("fdi_missed")) or 0) for r in group),
+                          sum(int(number(r.get("fdi_false_alarms")) or 0) for r in group),
+                          svg.fmt(statistics.mean(delays), 4) if delays else "–",
+                          svg.fmt(max(delays), 4) if delays else "–"])
+        page.table([key or "cases", "ok cases", "detections", "missed", "false alarms", "mean detection delay [s]",
+                    "max of the mean delays [s]"], lines)
+
+    groups_path = os.path.join(d, "groups.csv")
+    if os.path.exists(groups_path):
+        gh, groups = read_csv(groups_path)
+        page.heading("Monte Carlo bands", "bands")
+        keys = gh[1:gh.index("runs")] if "runs" in gh else []
+        varying = [k for k in keys if len({g.get(k, "") for g in groups}) > 1] or keys[:1]
+        label = lambda g: f"group {g.get('group', '')}: " + ", ".join(
+            f"{k}={g[k]}" for k in varying if g.get(k, "") != "")
+        stats = [{s: number(g.get(f"{METRIC}_{s}")) for s in ("mean", "sd", "p5", "p50", "p95")} for g in groups]
+        page.figure("monte_carlo_bands", svg.bands([label(g) for g in groups], stats, "rms_pos_m over the seeds of each group",
+                                                   "rms_pos_m [m]"),
+                    "Each group of cases that differ only in the seed (groups.csv)")
+        page.table(["group", "runs", "ok"] + [f"{METRIC}_{s}" for s in ("mean", "sd", "p5", "p50", "p95")],
+                   [[label(g), g.get("runs", ""), g.get("ok", "")] + [svg.fmt(number(g.get(f"{METRIC}_{s}")), 4)
+                                                                      for s in ("mean", "sd", "p5", "p50", "p95")]
+                    for g in groups])
+
+    if ok:
+        page.heading("Worst and best case", "per-case")
+        worst, best = ranked[0], ranked[-1]
+        with tempfile.TemporaryDirectory() as tmp:
+            for tag, r in (("worst", worst), ("best", best)):
+                ts, why = timeseries_of(case_dir(d, r["case"]), ftcsim, tmp)
+                title = f"{tag} case {r['case']}"
+                page.para(f"The {tag} case: {case_label(r, extra)}; rms_pos_m {svg.fmt(number(r[METRIC]), 4)} m.")
+                if ts:
+                    case_figures(page, f"{tag}_case", ts, title)
+                else:
+                    page.para(f"No figures for the {tag} case: {why}.")
+    return page
+
+
+# --- run ---
+
+def run_report(d, out):
+    s = read_json(os.path.join(d, "summary.json"))
+    sc = s.get("scenario", {})
+    page = Page(f"ftcsim run report: {sc.get('name') or os.path.basename(os.path.normpath(d))}")
+    page.heading("Manifest", "manifest")
+    fc = s.get("ftcsim", {})
+    page.table(["item", "value"], [["ftcsim version", fc.get("version", "")], ["ftcsim commit", fc.get("commit", "")],
+                                   ["scenario", sc.get("name", "")], ["scenario file", sc.get("file", "")],
+                                   ["scenario sha256", sc.get("sha256", "")], ["status", s.get("status", "")],
+                                   ["steps", s.get("steps", "")], ["dt [s]", s.get("dt_s", "")],
+                                   ["duration [s]", s.get("duration_s", "")], ["directory", d]])
+    m = s.get("metrics", {})
+    page.heading("Tracking errors", "errors")
+    units = {"x": "m", "y": "m", "psi": "rad", "pos": "m"}
+    page.table(["statistic"] + [f"{c} [{u}]" for c, u in units.items()],
+               [[k] + [svg.fmt(m[k].get(c), 6) for c in units] for k in m if isinstance(m[k], dict)])
+    if s.get("warnings"):
+        page.para("Warnings: " + "; ".join(map(str, s["warnings"])))
+    ts = os.path.join(d, "timeseries.csv")
+    if os.path.exists(ts):
+        page.heading("Time series", "timeseries")
+        case_figures(page, "run", ts, "run")
+    else:
+        page.para("No timeseries.csv: run with --timeseries (and --every N for long runs) for the figures.")
+    return page
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("dir", help="an ftcsim sweep or run output directory")
+    ap.add_argument("--out", help="report directory (default DIR/report)")
+    ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default build/ftcsim)")
+    ap.add_argument("--top", type=int, default=200, help="cases in the table (default 200)")
+    a = ap.parse_args()
+    d = a.dir.rstrip("/") or "/"
+    out = a.out or os.path.join(d, "report")
+    try:
+        if os.path.exists(os.path.join(d, "sweep.json")):
+            page = sweep_report(d, out, find_ftcsim(a.bin), a.top)
+        elif os.path.exists(os.path.join(d, ".sweep-partial")) or os.path.exists(os.path.join(d, "runs.csv")):
+            raise ReportError(f"{d}: the sweep has not finished (no sweep.json); finish it with ftcsim sweep --resume")
+        elif os.path.exists(os.path.join(d, "summary.json")):
+            page = run_report(d, out)
+        else:
+            raise ReportError(f"{d}: not an ftcsim output directory (expected sweep.json or summary.json)")
+        page.write(out)
+    except ReportError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {os.path.join(out, 'report.html')} and report.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The report opens in headless Chromium: every figure drawn, the case table filled, no script error, a
+# screenshot that is not blank (and a blank page judged blank), no network needed; the same inputs give the same
+# bytes; an unfinished sweep is refused. Skips (77) when Chromium is not installed (install-deps.sh --test).
+set -uo pipefail
+bin=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+browser=$(command -v chromium || command -v chromium-browser || true)
+[[ -n $browser ]] || { echo "skip: chromium not installed (scripts/install-deps.sh --test installs it)"; exit 77; }
+# No network: a proxy nobody listens on.
+chrome() { timeout 120 "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbars --proxy-server=127.0.0.1:9 \
+  --user-data-dir="$work/profile" "$@" 2>>"$work/chromium.err"; }
+
+"$bin" sweep "$src/scenarios/sweeps/two_fault_saturation.yaml" --set simulation.dt=0.01 --per-run -q --out "$work/sweep" ||
+  { echo "FAIL: sweep"; exit 1; }
+python3 "$src/scripts/report/report.py" "$work/sweep" --bin "$bin" >/dev/null || { echo "FAIL: report"; exit 1; }
+html=$work/sweep/report/report.html
+cp -r "$work/sweep/report" "$work/first"
+python3 "$src/scripts/report/report.py" "$work/sweep" --bin "$bin" >/dev/null
+check "the same inputs give the same bytes" "diff -r '$work/first' '$work/sweep/report' >/dev/null"
+check "the page references nothing on the network" \
+  "! grep -Eo '(src|href)=[\"'\''][a-z]+://' '$html' | grep -q ."
+figures=$(grep -o '<figure>' "$html" | wc -l)
+check "the page has figures ($figures)" "[[ $figures -ge 10 ]]"
+check "the Markdown twin links every figure" "[[ \$(grep -c '](figures/' '$work/sweep/report/report.md') -eq $figures ]]"
+
+chrome --dump-dom "file://$html" >"$work/dom.html"
+body=$(grep -o '<body[^>]*>' "$work/dom.html" | head -1)
+echo "    $body"
+check "the script ran to the end" "[[ '$body' == *'data-rendered=\"yes\"'* ]]"
+check "no script error" "[[ '$body' == *'data-errors=\"0\"'* ]]"
+check "every figure has a size ($figures/$figures)" "[[ '$body' == *'data-figures=\"$figures/$figures\"'* ]]"
+check "the tables have rows" "[[ '$body' =~ data-table-rows=\\\"([0-9]+)\\\" ]] && (( BASH_REMATCH[1] >= 48 ))"
+check "no console error" "! grep -qi 'uncaught' '$work/chromium.err'"
+
+chrome --screenshot="$work/shot.png" --window-size=1250,2600 "file://$html" >/dev/null
+read -r w h frac colours < <(python3 "$src/tests/scripts/png_stats.py" "$work/shot.png")
+echo "    screenshot ${w}x${h}: non-white fraction $frac, $colours colours"
+check "the screenshot is not blank" "python3 -c 'import sys; sys.exit(not ($frac > 0.05 and $colours > 50))'"
+echo '<!DOCTYPE html><html><body></body></html>' >"$work/blank.html"
+chrome --screenshot="$work/blank.png" --window-size=1250,2600 "file://$work/blank.html" >/dev/null
+read -r _ _ bfrac bcolours < <(python3 "$src/tests/scripts/png_stats.py" "$work/blank.png")
+check "a blank page is judged blank ($bfrac, $bcolours colours)" "python3 -c 'import sys; sys.exit(not ($bfrac < 0.001))'"
+
+# A run directory with a time series.
+"$bin" run "$src/scenarios/examples/square_waypoints.yaml" --set simulation.dt=0.01 -q --timeseries --every 5 --out "$work/run"
+python3 "$src/scripts/report/report.py" "$work/run" >/dev/null
+chrome --dump-dom "file://$work/run/report/report.html" >"$work/dom_run.html"
+rbody=$(grep -o '<body[^>]*>' "$work/dom_run.html" | head -1)
+check "a run report renders its 5 figures" "[[ '$rbody' == *'data-figures=\"5/5\"'* && '$rbody' == *'data-errors=\"0\"'* ]]"
+
+# Refusals: exit 2 and one line.
+mkdir -p "$work/partial" && touch "$work/partial/runs.csv"
+python3 "$src/scripts/report/report.py" "$work/partial" 2>"$work/err"; rc=$?
+check "an unfinished sweep is refused (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'has not finished' '$work/err'"
+python3 "$src/scripts/report/report.py" "$work/nothing" 2>"$work/err"; rc=$?
+check "a directory that is not an output is refused (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'not an ftcsim output' '$work/err'"
+exit $fail
