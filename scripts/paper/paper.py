@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Paper reproduction: published tables vs ftcsim's (docs/paper-reproduction.md). Standard library only.
 
-  paper.py search {1,3,4} FTCSIM       rank the assumptions of one table (writes results/paper/search/)
-  paper.py tables RUNS_DIR OUT_DIR     write table1-4.csv, tables.json, comparison.csv/.md, claims from
-                                       RUNS_DIR/{table12,table3,table4}/runs.jsonl (+ table12 time series)
-  paper.py docs RESULTS_DIR            refresh the generated blocks of docs/paper-reproduction.md and README.md
-  paper.py check COMMITTED FRESH       fail when FRESH's table files differ from COMMITTED beyond 1e-9
+  paper.py search {1,3,4} FTCSIM [--out DIR]   rank the assumptions of one table (default results/paper/search/)
+  paper.py tables RUNS_DIR OUT_DIR             write table1-4.csv, tables.json, comparison.csv/.md, claims from
+                                               RUNS_DIR/{table12,table3,table4}/runs.jsonl (+ table12 time series)
+  paper.py docs RESULTS_DIR                    refresh the generated blocks of docs/paper-reproduction.md, README.md
+  paper.py check COMMITTED FRESH               fail when FRESH's table files differ from COMMITTED beyond 1e-9
 """
+import argparse
 import csv
 import json
 import math
@@ -31,7 +32,36 @@ PAIR_LABEL = {
 }
 ALLOC_LABEL = {"pinv": "With fault with pseudo inverse", "weighted_pinv": "With fault with weighted pseudo inverse"}
 T12_COLUMNS = [f"Actuator-{w} failure {c}" for w in range(1, 5) for c in ("x_e", "y_e")]
-REL_TOL = 1e-9
+REL_TOL = 1e-9  # two ftcsim values this close are the same value
+# A cell matches when |ftcsim - published| <= half a unit of its last printed digit, or (the second count) when
+# it is within MATCH_REL_TOL of the published value.
+MATCH_REL_TOL = 0.10
+# A relative difference is reported only where half a printed unit is at most this fraction of the value:
+# 0.006 printed is 0.0055..0.0065, so a relative difference on it means little.
+REL_DIFF_MIN_PRECISION = 0.05
+# The steady-state claim: max |x_e|, |y_e| of the weighted runs within this band [m] counts as "about 0.0005 m".
+STEADY_STATE_BAND_M = (0.00025, 0.001)
+# "No steady state": pinv's final error range is at least this multiple of the weighted one.
+NO_STEADY_STATE_FACTOR = 10
+
+# What was tuned to each published cell (docs/paper-reproduction.md, "Which cells are predictions"):
+# (table, row test, column test) -> (class, why); the first rule that applies wins.
+CELL_CLASSES = [
+    (2, lambda row: row == ALLOC_LABEL["weighted_pinv"], lambda col: col.endswith("x_e"), "inconsistent",
+     "the weighted closed loop does not depend on which wheel failed, yet the printed signs differ"),
+    (1, lambda row: row == ALLOC_LABEL["weighted_pinv"], lambda col: True, "fitted",
+     "the initial offset e0 was solved to give these RMS values"),
+    (1, lambda row: row == ALLOC_LABEL["pinv"], lambda col: True, "fitted",
+     "L, d and the heading mode were searched to match these cells (paper.py search 1)"),
+    (2, lambda row: row == ALLOC_LABEL["weighted_pinv"], lambda col: True, "fitted",
+     "the signs of e0 were chosen to give these signs"),
+    (2, lambda row: row == ALLOC_LABEL["pinv"], lambda col: True, "predicted", "nothing was tuned to Table 2"),
+    (3, lambda row: True, lambda col: True, "fitted",
+     "the set-point and run length were searched over all 48 cells (paper.py search 3)"),
+    (4, lambda row: True, lambda col: True, "fitted",
+     "the onset and LOS lookahead were searched over all 48 cells (paper.py search 4)"),
+]
+CLASSES = ("predicted", "fitted", "inconsistent")
 
 
 def num(x):
@@ -105,7 +135,7 @@ SEARCH_PARAMS = {
 }
 
 
-def search(table, ftcsim):
+def search(table, ftcsim, out_dir=None):
     sweep = os.path.join(ROOT, "scenarios", "paper", "search", f"table{table}.yaml")
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([ftcsim, "sweep", sweep, "-q", "--out", tmp], check=True)
@@ -122,7 +152,7 @@ def search(table, ftcsim):
         pub = published(table)
         score = {k: log_objective(ours_two_fault(g), pub) for k, g in groups.items()}
     ranked = sorted(score.items(), key=lambda kv: (kv[1], kv[0]))
-    out_dir = os.path.join(ROOT, "results", "paper", "search")
+    out_dir = out_dir or os.path.join(ROOT, "results", "paper", "search")
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, f"table{table}.csv")
     with open(path + ".tmp", "w", newline="") as f:
@@ -194,6 +224,84 @@ def steady_stats(ts_path, window_begin_s):
     return mx, my, lo, hi
 
 
+def cell_class(t, row, col):
+    """(class, why) of a published cell: the first rule of CELL_CLASSES that applies."""
+    for table, row_test, col_test, cls, why in CELL_CLASSES:
+        if table == t and row_test(row) and col_test(col):
+            return cls, why
+    raise ValueError(f"table {t}: no class for {row} / {col}")
+
+
+def half_unit(text):
+    """Half a unit of the last printed digit: 0.006 -> 0.0005."""
+    return 0.5 * 10.0 ** -(len(text.split(".")[1]) if "." in text else 0)
+
+
+def compare_cell(p, text, o):
+    hu = half_unit(text)
+    diff = abs(o - p)
+    return {"abs_diff": diff, "half_unit": hu, "match_print": diff <= hu * (1 + 1e-12),
+            "match_rel": diff <= MATCH_REL_TOL * abs(p),
+            "rel_diff": diff / abs(p) if hu <= REL_DIFF_MIN_PRECISION * abs(p) else None,
+            "log_ratio": math.log(o / p) if o * p > 0 else None}
+
+
+def class_summary(cells):
+    """Counts and log-ratio statistics of a list of compared cells."""
+    logs = [c["log_ratio"] for c in cells if c["log_ratio"] is not None]
+    rms = math.sqrt(sum(v * v for v in logs) / len(logs)) if logs else None
+    return {"cells": len(cells), "match_half_unit": sum(c["match_print"] for c in cells),
+            "match_rel_10_percent": sum(c["match_rel"] for c in cells),
+            "mean_log_ratio": statistics.mean(logs) if logs else None, "rms_log_ratio": rms,
+            "typical_factor": math.exp(rms) if rms is not None else None,
+            "sign_differs": sum(c["log_ratio"] is None for c in cells)}
+
+
+def verdict(c):
+    """The one word a claim's result is printed as."""
+    if c["holds"] is None:
+        return "reported"
+    if c.get("by_construction"):
+        return "holds, by construction" if c["holds"] else "fails"
+    return "holds" if c["holds"] else "fails"
+
+
+def inconsistencies(pubs):
+    """The paper's internal contradictions, each with its argument, as (title, argument) pairs."""
+    out = []
+    w2 = [pubs[2][(ALLOC_LABEL["weighted_pinv"], f"Actuator-{w} failure x_e")][1] for w in range(1, 5)]
+    out.append(("Table 2: the weighted means differ in sign across actuators",
+                f"x_e = {', '.join(w2)} for actuators 1-4. With the weighted pseudo-inverse, B H (B H)^+ = I (eq. 15), "
+                "so the closed loop, and with it every error statistic, does not depend on which wheel failed; "
+                "Table 1's weighted row is indeed identical across actuators. No model can give these four values."))
+    c3 = {tuple(rows) for _, rows in coincidences(pubs[3])}
+    c4 = {tuple(rows) for _, rows in coincidences(pubs[4])}
+    short = lambda rows: " = ".join(f"cfg {r.split('|')[0]} {r.split('|')[1].replace('Both ', '').replace(' wheels are active', '')}"
+                                    for r in rows)
+    only3, only4 = sorted(c3 - c4), sorted(c4 - c3)
+    out.append(("Tables 3 and 4 repeat different rows",
+                "Rows printed with identical values in the set-point task only: " + "; ".join(map(short, only3)) +
+                ". In the circle task only: " + "; ".join(map(short, only4)) + ". A repeat caused by the platform, "
+                "identical kinematics after the fault, would give identical errors in any task, so it would appear "
+                "in both tables; these cannot all come from the platform."))
+    f = (pubs[3][("3|Both front wheels are active", "X_e_RMS")], pubs[3][("3|Both front wheels are active", "Y_e_RMS")])
+    l = (pubs[3][("3|Both left side wheels are active", "X_e_RMS")], pubs[3][("3|Both left side wheels are active", "Y_e_RMS")])
+    rr = (pubs[3][("3|Both rear wheels are active", "X_e_RMS")], pubs[3][("3|Both rear wheels are active", "Y_e_RMS")])
+    ri = (pubs[3][("3|Both right side wheels are active", "X_e_RMS")], pubs[3][("3|Both right side wheels are active", "Y_e_RMS")])
+    out.append(("Table 3, configuration 3: the left row is the front row with X and Y swapped, but rear and right are not",
+                f"front (X, Y) = ({f[0][1]}, {f[1][1]}), left = ({l[0][1]}, {l[1][1]}); rear = ({rr[0][1]}, {rr[1][1]}), "
+                f"right = ({ri[0][1]}, {ri[1][1]}). Swapping X and Y is a mirror in the diagonal; on a platform it takes "
+                "the front pair to the left pair and the rear pair to the right pair together, so if it explained the "
+                "first equality it would give the second."))
+    out.append(("Eq. (10) and the text disagree on lambda = 0",
+                "Eq. (10) requires 0 < lambda <= 1, while the text uses lambda = 0 for a non-functional actuator."))
+    out.append(("Section 5.3.1 names a configuration that does not exist",
+                "It refers to \"wheel configuration 6\" (Fig. 5), but only four configurations are defined."))
+    out.append(("Section 5.2's \"about 0.8 per cent\" has no base we can identify",
+                "0.008 m RMS of y over the 13 m path is 0.06 %."))
+    return out
+
+
 def tables(runs_dir, out_dir):
     os.makedirs(out_dir, exist_ok=True)
     t12 = load_runs(os.path.join(runs_dir, "table12", "runs.jsonl"))
@@ -201,32 +309,41 @@ def tables(runs_dir, out_dir):
     t4 = load_runs(os.path.join(runs_dir, "table4", "runs.jsonl"))
     ours = {1: ours_t12(t12, "rms"), 2: ours_t12(t12, "mean"), 3: ours_two_fault(t3), 4: ours_two_fault(t4)}
     pubs = {t: published(t) for t in (1, 2, 3, 4)}
-    doc = {"tables": {}, "comparison": {}, "claims": []}
+    doc = {"tables": {}, "comparison": {}, "claims": [], "inconsistencies": []}
+    opt = lambda v: "" if v is None else num(v)
 
-    comp_rows = [["table", "row", "column", "published", "ftcsim", "abs_diff", "rel_diff"]]
+    comp_rows = [["table", "row", "column", "class", "published", "ftcsim", "abs_diff", "half_unit", "match_half_unit",
+                  "match_rel_10_percent", "rel_diff", "log_ratio"]]
     summary = []
+    everything = []
     for t in (1, 2, 3, 4):
         rows = table_rows(t, ours[t])
         write_csv(os.path.join(out_dir, f"table{t}.csv"), rows)
         doc["tables"][f"table{t}"] = [dict(zip(rows[0], r)) for r in rows[1:]]
-        rels = []
         cells = []
         for (row, col), (p, text) in pubs[t].items():
             o = ours[t][(row, col)]
-            rel = abs(o - p) / abs(p)
-            rels.append(rel)
-            comp_rows.append([str(t), row, col, text, num(o), num(abs(o - p)), num(rel)])
-            cells.append({"row": row, "column": col, "published": p, "ftcsim": o, "rel_diff": rel})
-        s = {"table": t, "cells": len(rels), "median_rel_diff": statistics.median(rels), "worst_rel_diff": max(rels),
-             "within_10_percent": sum(r <= 0.10 for r in rels), "within_50_percent": sum(r <= 0.50 for r in rels)}
+            cls, why = cell_class(t, row, col)
+            c = {"row": row, "column": col, "class": cls, "why": why, "published": p, "printed": text, "ftcsim": o,
+                 **compare_cell(p, text, o)}
+            cells.append(c)
+            comp_rows.append([str(t), row, col, cls, text, num(o), num(c["abs_diff"]), num(c["half_unit"]),
+                              "yes" if c["match_print"] else "no", "yes" if c["match_rel"] else "no",
+                              opt(c["rel_diff"]), opt(c["log_ratio"])])
+        everything += [(t, c) for c in cells]
+        s = {"table": t, "all": class_summary(cells),
+             **{cls: class_summary([c for c in cells if c["class"] == cls]) for cls in CLASSES}}
         summary.append(s)
         doc["comparison"][f"table{t}"] = {"summary": s, "cells": cells}
+    totals = {cls: class_summary([c for _, c in everything if c["class"] == cls]) for cls in CLASSES}
+    doc["comparison"]["totals"] = totals
     write_csv(os.path.join(out_dir, "comparison.csv"), comp_rows)
 
     claims = []
 
-    def claim(name, holds, detail):
-        claims.append({"claim": name, "holds": holds if holds is None else bool(holds), "detail": detail})
+    def claim(name, holds, detail, by_construction=False):
+        claims.append({"claim": name, "holds": holds if holds is None else bool(holds), "detail": detail,
+                       "by_construction": by_construction})
 
     # 1. weighted errors identical whichever actuator fails
     for stat, t in (("rms", 1), ("mean", 2)):
@@ -257,12 +374,13 @@ def tables(runs_dir, out_dir):
         ts[(r["allocation"], r["failed_wheels"][0])] = steady_stats(os.path.join(d, "timeseries.csv"), begin)
     w_max = max(max(ts[("weighted_pinv", w)][:2]) for w in range(1, 5))
     claim("with weighted_pinv the steady-state error is about 0.0005 m in x and y",
-          0.00025 <= w_max <= 0.001,
-          f"max |x_e|, |y_e| over the last 10 % of the run: {w_max:.6f} m (all four actuators)")
+          STEADY_STATE_BAND_M[0] <= w_max <= STEADY_STATE_BAND_M[1],
+          f"max |x_e|, |y_e| over the last 10 % of the run: {w_max:.6f} m (all four actuators); dt = 0.1 s was "
+          "chosen to give this Euler lag, so it is no test of the model", by_construction=True)
     p_var = [ts[("pinv", w)][3] - ts[("pinv", w)][2] for w in range(1, 5)]
     w_var = [ts[("weighted_pinv", w)][3] - ts[("weighted_pinv", w)][2] for w in range(1, 5)]
     claim("with one fault and pinv no steady state is reached (the error still varies at the end)",
-          min(p_var) > 10 * max(w_var),
+          min(p_var) > NO_STEADY_STATE_FACTOR * max(w_var),
           f"range of the position error over the last 10 %: pinv {min(p_var):.4f} .. {max(p_var):.4f} m, "
           f"weighted_pinv {min(w_var):.2e} .. {max(w_var):.2e} m")
     # 4. set-point errors larger than trajectory errors
@@ -296,30 +414,64 @@ def tables(runs_dir, out_dir):
         claim(f"Table {t}: rows that the paper prints with identical values are identical in ftcsim",
               reproduced == len(groups), f"{reproduced} of {len(groups)} coincidences reproduced: " + "; ".join(lines))
     doc["claims"] = claims
+    doc["inconsistencies"] = [{"title": a, "argument": b} for a, b in inconsistencies(pubs)]
 
     write_text(os.path.join(out_dir, "tables.json"), json.dumps(doc, indent=1) + "\n")
 
     md = ["# Paper reproduction: ftcsim vs the published Tables 1-4", "",
           "Generated by `scripts/reproduce-paper.sh`; do not edit. Assumptions: docs/paper-reproduction.md.", "",
-          "## Summary", "",
-          "| table | cells | median rel. diff | worst rel. diff | within 10 % | within 50 % |",
-          "|---|---|---|---|---|---|"]
-    for s in summary:
-        md.append(f"| {s['table']} | {s['cells']} | {s['median_rel_diff']:.1%} | {s['worst_rel_diff']:.1%} | "
-                  f"{s['within_10_percent']} | {s['within_50_percent']} |")
-    md += ["", "## The paper's claims, checked on these results", "", "| claim | holds | numbers |", "|---|---|---|"]
+          "## Summary", ""] + summary_lines(doc) + [
+          "", "## The paper's claims, checked on these results", "", "| claim | verdict | numbers |", "|---|---|---|"]
     for c in claims:
-        verdict = "reported" if c["holds"] is None else "holds" if c["holds"] else "fails"
-        md.append(f"| {c['claim']} | {verdict} | {c['detail']} |")
-    md += ["", "## Every cell", "", "| table | row | column | published | ftcsim | rel. diff |", "|---|---|---|---|---|---|"]
+        md.append(f"| {c['claim']} | {verdict(c)} | {c['detail']} |")
+    md += ["", "## Where the paper contradicts itself", ""] + inconsistency_lines(doc)
+    md += ["", "## Every cell", "",
+           "| table | row | column | class | published | ftcsim | within half a unit | within 10 % | rel. diff | ln(ftcsim/published) |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in comp_rows[1:]:
-        md.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {float(r[4]):.4g} | {float(r[6]):.1%} |")
+        rel = f"{float(r[10]):.1%}" if r[10] else "at print precision"
+        lr = f"{float(r[11]):+.3f}" if r[11] else "sign differs"
+        md.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {float(r[5]):.4g} | {r[8]} | {r[9]} | {rel} | {lr} |")
     write_text(os.path.join(out_dir, "comparison.md"), "\n".join(md) + "\n")
     for s in summary:
-        print(f"table {s['table']}: median rel. diff {s['median_rel_diff']:.1%}, worst {s['worst_rel_diff']:.1%}, "
-              f"{s['within_10_percent']}/{s['cells']} within 10 %, {s['within_50_percent']}/{s['cells']} within 50 %")
+        a = s["all"]
+        print(f"table {s['table']}: " + ", ".join(f"{cls} {s[cls]['cells']}" for cls in CLASSES) +
+              f"; {a['match_half_unit']}/{a['cells']} within half a printed unit, typical factor {fmt_factor(a)}")
+    t = totals["predicted"]
+    print(f"predicted cells: {t['cells']}, {t['match_half_unit']} within half a printed unit, "
+          f"{t['match_rel_10_percent']} within 10 %, typical factor {fmt_factor(t)}")
     for c in claims:
-        print(f"{'reported' if c['holds'] is None else 'holds' if c['holds'] else 'FAILS'}: {c['claim']}")
+        print(f"{verdict(c)}: {c['claim']}")
+
+
+def fmt_factor(s):
+    return "–" if s["typical_factor"] is None else f"{s['typical_factor']:.2f}"
+
+
+def fmt_log(v):
+    return "–" if v is None else f"{v:+.2f}"
+
+
+def summary_lines(doc, classes=CLASSES):
+    """The per-table, per-class summary as Markdown table lines, then the totals."""
+    lines = ["| table | class | cells | within half a printed unit | within 10 % | mean ln(ftcsim/published) | "
+             "typical factor exp(rms ln) | sign differs |", "|---|---|---|---|---|---|---|---|"]
+    for t in (1, 2, 3, 4):
+        s = doc["comparison"][f"table{t}"]["summary"]
+        for cls in classes:
+            c = s[cls]
+            if c["cells"]:
+                lines.append(f"| {t} | {cls} | {c['cells']} | {c['match_half_unit']} | {c['match_rel_10_percent']} | "
+                             f"{fmt_log(c['mean_log_ratio'])} | {fmt_factor(c)} | {c['sign_differs']} |")
+    for cls in classes:
+        c = doc["comparison"]["totals"][cls]
+        lines.append(f"| all | {cls} | {c['cells']} | {c['match_half_unit']} | {c['match_rel_10_percent']} | "
+                     f"{fmt_log(c['mean_log_ratio'])} | {fmt_factor(c)} | {c['sign_differs']} |")
+    return lines
+
+
+def inconsistency_lines(doc):
+    return [f"{i}. **{x['title']}.** {x['argument']}" for i, x in enumerate(doc["inconsistencies"], 1)]
 
 
 # ---------------------------------------------------------------- docs blocks
@@ -331,19 +483,18 @@ def docs(results_dir):
     """Replaces the generated blocks of docs/paper-reproduction.md and README.md with the current figures."""
     with open(os.path.join(results_dir, "tables.json")) as f:
         doc = json.load(f)
-    rows = ["| table | cells | median rel. diff | worst rel. diff | within 10 % | within 50 % |", "|---|---|---|---|---|---|"]
-    for t in (1, 2, 3, 4):
-        s = doc["comparison"][f"table{t}"]["summary"]
-        rows.append(f"| {t} | {s['cells']} | {s['median_rel_diff']:.1%} | {s['worst_rel_diff']:.1%} | "
-                    f"{s['within_10_percent']} | {s['within_50_percent']} |")
-    claims = ["| claim | verdict |", "|---|---|"]
-    for c in doc["claims"]:
-        claims.append(f"| {c['claim']} | {'reported' if c['holds'] is None else 'holds' if c['holds'] else 'fails'} |")
+    claims = ["| claim | verdict |", "|---|---|"] + [f"| {c['claim']} | {verdict(c)} |" for c in doc["claims"]]
+    full_claims = ["| claim | verdict | numbers |", "|---|---|---|"] + [
+        f"| {c['claim']} | {verdict(c)} | {c['detail']} |" for c in doc["claims"]]
+    t = doc["comparison"]["totals"]
+    counts = (f"Of the {sum(t[c]['cells'] for c in CLASSES)} published cells, {t['predicted']['cells']} are predictions "
+              f"(nothing was tuned to them), {t['fitted']['cells']} were fitted, and for {t['inconsistent']['cells']} the "
+              "paper's own values contradict each other (docs/paper-reproduction.md, \"Which cells are predictions\").")
     targets = {
-        os.path.join(ROOT, "docs", "paper-reproduction.md"): rows + [""] + ["| claim | verdict | numbers |", "|---|---|---|"] +
-        [f"| {c['claim']} | {'reported' if c['holds'] is None else 'holds' if c['holds'] else 'fails'} | {c['detail']} |"
-         for c in doc["claims"]],
-        os.path.join(ROOT, "README.md"): rows + [""] + claims,
+        os.path.join(ROOT, "docs", "paper-reproduction.md"): [counts, ""] + summary_lines(doc) + [""] + full_claims +
+        ["", "The paper's contradictions, with the argument for each:", ""] + inconsistency_lines(doc),
+        os.path.join(ROOT, "README.md"): [counts + " The predicted cells:", ""] + summary_lines(doc, ("predicted",)) +
+        [""] + claims,
     }
     for path, lines in targets.items():
         with open(path) as f:
@@ -380,15 +531,32 @@ def check(committed, fresh):
     print("results/paper matches a fresh regeneration within 1e-9")
 
 
-if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "search":
-        search(int(sys.argv[2]), sys.argv[3])
-    elif len(sys.argv) == 4 and sys.argv[1] == "tables":
-        tables(sys.argv[2], sys.argv[3])
-    elif len(sys.argv) == 3 and sys.argv[1] == "docs":
-        docs(sys.argv[2])
-    elif len(sys.argv) == 4 and sys.argv[1] == "check":
-        check(sys.argv[2], sys.argv[3])
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], epilog=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("search", help="rank the assumptions of one table")
+    p.add_argument("table", type=int, choices=sorted(SEARCH_PARAMS))
+    p.add_argument("ftcsim", help="the ftcsim binary")
+    p.add_argument("--out", help="directory for tableN.csv (default results/paper/search)")
+    p = sub.add_parser("tables", help="tables, comparison and claims from a runs directory")
+    p.add_argument("runs_dir")
+    p.add_argument("out_dir")
+    p = sub.add_parser("docs", help="refresh the generated blocks of the docs and README")
+    p.add_argument("results_dir")
+    p = sub.add_parser("check", help="compare regenerated tables with the committed ones")
+    p.add_argument("committed")
+    p.add_argument("fresh")
+    a = ap.parse_args()
+    if a.command == "search":
+        search(a.table, a.ftcsim, a.out)
+    elif a.command == "tables":
+        tables(a.runs_dir, a.out_dir)
+    elif a.command == "docs":
+        docs(a.results_dir)
     else:
-        print(__doc__, file=sys.stderr)
-        sys.exit(2)
+        check(a.committed, a.fresh)
+
+
+if __name__ == "__main__":
+    main()
