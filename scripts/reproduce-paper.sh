@@ -11,7 +11,7 @@ bin=${FTCSIM:-build/ftcsim}
 runs=$(mktemp -d)
 trap 'rm -rf "$runs"' EXIT
 if [[ $out == results/paper ]]; then
-  for t in 1 3 4; do python3 scripts/paper/paper.py search "$t" "$bin"; done
+  for t in 1 3 4 1wide 3wide; do python3 scripts/paper/paper.py search "$t" "$bin"; done
 fi
 "$bin" sweep scenarios/paper/table12.yaml -q --per-run --timeseries --out "$runs/table12"
 "$bin" sweep scenarios/paper/table3.yaml -q --per-run --timeseries --out "$runs/table3"

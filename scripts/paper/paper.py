@@ -128,10 +128,14 @@ def log_objective(ours, pub):
 
 # ---------------------------------------------------------------- search
 
+# The searches, by name: scenarios/paper/search/tableNAME.yaml, the parameters it varies; the published table is
+# the name's first digit. The "wide" searches widen the grids to test whether an optimum is interior.
 SEARCH_PARAMS = {
-    1: ["trajectory.heading", "robot.half_length", "robot.half_width"],
-    3: ["trajectory.target", "simulation.duration"],
-    4: ["onset_s", "controller.lookahead"],
+    "1": ["trajectory.heading", "robot.half_length", "robot.half_width"],
+    "3": ["trajectory.target", "simulation.duration"],
+    "4": ["onset_s", "controller.lookahead"],
+    "1wide": ["trajectory.heading", "robot.half_length", "robot.half_width"],
+    "3wide": ["trajectory.target", "simulation.duration", "robot.half_length"],
 }
 
 
@@ -141,15 +145,16 @@ def search(table, ftcsim, out_dir=None):
         subprocess.run([ftcsim, "sweep", sweep, "-q", "--out", tmp], check=True)
         runs = load_runs(os.path.join(tmp, "runs.jsonl"))
     params = SEARCH_PARAMS[table]
+    number = int(table[0])
     groups = {}
     for r in runs:
         key = tuple(json.dumps(r[p]) if not isinstance(r[p], str) else r[p] for p in params)
         groups.setdefault(key, []).append(r)
-    if table == 1:
+    if number == 1:
         pub = {k: v for k, v in published(1).items() if k[0] == ALLOC_LABEL["pinv"]}
         score = {k: log_objective(ours_t12(g, "rms"), pub) for k, g in groups.items()}
     else:
-        pub = published(table)
+        pub = published(number)
         score = {k: log_objective(ours_two_fault(g), pub) for k, g in groups.items()}
     ranked = sorted(score.items(), key=lambda kv: (kv[1], kv[0]))
     out_dir = out_dir or os.path.join(ROOT, "results", "paper", "search")
@@ -536,7 +541,7 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
     p = sub.add_parser("search", help="rank the assumptions of one table")
-    p.add_argument("table", type=int, choices=sorted(SEARCH_PARAMS))
+    p.add_argument("table", choices=sorted(SEARCH_PARAMS))
     p.add_argument("ftcsim", help="the ftcsim binary")
     p.add_argument("--out", help="directory for tableN.csv (default results/paper/search)")
     p = sub.add_parser("tables", help="tables, comparison and claims from a runs directory")

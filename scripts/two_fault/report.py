@@ -255,7 +255,7 @@ def at_grid_edge(groups, params, point):
 
 def best_over_search(search_dir, t, pub):
     """(mean ln^2 at the best point, the point as text, the parameters at the grid's edge) of one search."""
-    params = paper.SEARCH_PARAMS[t]
+    params = paper.SEARCH_PARAMS[str(t)]
     groups = {}
     for r in paper.load_runs(os.path.join(search_dir, "runs.jsonl")):
         groups.setdefault(tuple(json.dumps(r[p]) for p in params), []).append(r)
