@@ -175,3 +175,20 @@ TEST_CASE("cli: --every N writes every Nth row of the full time series, and the 
   CHECK(ftcsim("run " + sc + " -q --every 10 --out '" + sparse.string() + "'").code == 2);
   CHECK(ftcsim("run " + sc + " -q --timeseries --every 0 --out '" + sparse.string() + "'").code == 2);
 }
+
+TEST_CASE("cli: sweep --print-case N prints the case's resolved scenario, whose hash is its scenario_sha256") {
+  const fs::path dir = scratch("print_case");
+  const std::string sweep = "scenarios/sweeps/two_fault_saturation.yaml --set simulation.dt=0.05";
+  REQUIRE(ftcsim("sweep " + sweep + " -q --per-run --out '" + dir.string() + "'").code == 0);
+  for (int c : {0, 17, 47}) {
+    const Result r = ftcsim("sweep " + sweep + " --print-case " + std::to_string(c));
+    REQUIRE(r.code == 0);
+    char name[16];
+    std::snprintf(name, sizeof name, "%06d", c);
+    CHECK(r.out == slurp(dir / "cases" / name / "scenario.resolved.yaml"));
+  }
+  const Result past = ftcsim("sweep " + sweep + " --print-case 48");
+  CHECK(past.code == 2);
+  CHECK_THAT(past.err, Catch::Contains("has 48 case(s), 0 .. 47"));
+  CHECK(ftcsim("sweep " + sweep + " --print-case 1 --dry-run").code == 2);
+}

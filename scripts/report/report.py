@@ -10,10 +10,12 @@ Stdlib only; the same inputs give the same bytes.
 """
 import argparse
 import csv
+import hashlib
 import html
 import json
 import math
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -202,19 +204,37 @@ def descriptive_columns(header):
 
 # --- per-case figures ---
 
-def timeseries_of(case_dir, ftcsim, tmp):
-    """A case's timeseries.csv: written by --per-run --timeseries, or run again from its resolved scenario."""
-    ts = os.path.join(case_dir, "timeseries.csv")
+def timeseries_of(sweep_dir, manifest, row, ftcsim, tmp):
+    """A case's timeseries.csv: written by --per-run --timeseries, or run again from its resolved scenario, which
+    is cases/NNNNNN/scenario.resolved.yaml (--per-run) or what `ftcsim sweep --print-case` prints for it."""
+    d = case_dir(sweep_dir, row["case"])
+    ts = os.path.join(d, "timeseries.csv")
     if os.path.exists(ts):
         return ts, None
-    scen = os.path.join(case_dir, "scenario.resolved.yaml")
-    if not os.path.exists(scen):
-        return None, "no cases/ directory: run the sweep with --per-run for these figures"
     if not ftcsim:
         return None, "ftcsim not found (give --bin)"
-    steps = read_json(os.path.join(case_dir, "summary.json")).get("steps", 0)
-    every = max(1, int(steps) // TIMESERIES_ROWS)
-    out = os.path.join(tmp, os.path.basename(case_dir))
+    scen = os.path.join(d, "scenario.resolved.yaml")
+    if not os.path.exists(scen):
+        sw = manifest.get("sweep", {})
+        if not os.path.exists(sw.get("file", "")):
+            return None, (f"no cases/ directory, and the sweep file {sw.get('file', '?')} is not found from here: run "
+                          "the report where the sweep was run, or the sweep with --per-run")
+        cmd = [ftcsim, "sweep", sw["file"], "--print-case", str(row["case"])]
+        for s in sw.get("sets", []):
+            cmd += ["--set", s]
+        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        if r.returncode != 0:
+            return None, f"ftcsim sweep --print-case failed: {r.stderr.decode(errors='replace').strip()}"
+        if hashlib.sha256(r.stdout).hexdigest() != row.get("scenario_sha256"):
+            return None, (f"{sw['file']} has changed since the sweep ran: its case {row['case']} no longer has the "
+                          "scenario hash in runs.csv")
+        scen = os.path.join(tmp, f"case_{int(row['case']):06d}.yaml")
+        with open(scen, "wb") as f:
+            f.write(r.stdout)
+    with open(scen, encoding="utf-8") as f:
+        m = re.search(r"# \[s\], (\d+) steps", f.read())
+    every = max(1, int(m.group(1)) // TIMESERIES_ROWS) if m else 1
+    out = os.path.join(tmp, f"run_{int(row['case']):06d}")
     r = subprocess.run([ftcsim, "run", scen, "-q", "--timeseries", "--every", str(every), "--out", out],
                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
@@ -421,7 +441,7 @@ def sweep_report(d, out, ftcsim, top):
         worst, best = ranked[0], ranked[-1]
         with tempfile.TemporaryDirectory() as tmp:
             for tag, r in (("worst", worst), ("best", best)):
-                ts, why = timeseries_of(case_dir(d, r["case"]), ftcsim, tmp)
+                ts, why = timeseries_of(d, manifest, r, ftcsim, tmp)
                 title = f"{tag} case {r['case']}"
                 page.para(f"The {tag} case: {case_label(r, extra)}; rms_pos_m {svg.fmt(number(r[METRIC]), 4)} m.")
                 if ts:

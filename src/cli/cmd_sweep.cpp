@@ -46,10 +46,26 @@ void setup_sweep(CLI::App& app, SweepOptions& o) {
       ->needs(out)
       ->excludes(dry);
   app.add_flag("-q,--quiet", o.quiet, "No progress or closing line on stderr");
+  app.add_option("--print-case", o.print_case,
+                 "Print case N's resolved scenario (what --per-run writes as cases/NNNNNN/scenario.resolved.yaml; its "
+                 "SHA-256 is the case's scenario_sha256) and stop; 'ftcsim run' runs it alone")
+      ->type_name("N")
+      ->excludes(dry)
+      ->excludes(out)
+      ->excludes(per_run);
 }
 
 Exit run_sweep(const SweepOptions& o) {
   const io::Shard shard = io::parse_shard(o.shard);
+  if (o.print_case) {
+    const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
+    if (*o.print_case >= sw.case_count)
+      throw io::InputError("sweep: --print-case " + std::to_string(*o.print_case) + ": " + o.sweep + " has " +
+                           std::to_string(sw.case_count) + " case(s), 0 .. " + std::to_string(sw.case_count - 1));
+    const io::PreparedRun r = io::prepare_sweep_case(sw, *o.print_case);
+    std::fwrite(r.resolved_yaml.data(), 1, r.resolved_yaml.size(), stdout);
+    return Exit::ok;
+  }
   if (!o.dry_run && o.out_dir.empty()) throw io::InputError("sweep: --out DIR is required (or use --dry-run)");
   const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
   if (o.dry_run) {

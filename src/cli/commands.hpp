@@ -1,5 +1,6 @@
 // Subcommands: each has an options struct, setup_x(CLI::App&) and run_x(const XOptions&).
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,7 @@ struct SweepOptions {
   bool timeseries{false};
   bool quiet{false};
   bool resume{false};
+  std::optional<std::size_t> print_case;  // print this case's resolved scenario and stop
 };
 void setup_sweep(CLI::App& app, SweepOptions& o);
 Exit run_sweep(const SweepOptions& o);

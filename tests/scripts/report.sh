@@ -46,6 +46,17 @@ chrome --screenshot="$work/blank.png" --window-size=1250,2600 "file://$work/blan
 read -r _ _ bfrac bcolours < <(python3 "$src/tests/scripts/png_stats.py" "$work/blank.png")
 check "a blank page is judged blank ($bfrac, $bcolours colours)" "python3 -c 'import sys; sys.exit(not ($bfrac < 0.001))'"
 
+# Without --per-run the worst and best cases are re-run from `ftcsim sweep --print-case`, checked by their hash.
+(cd "$src" && "$bin" sweep scenarios/sweeps/two_fault_saturation.yaml --set simulation.dt=0.01 -q --out "$work/plain")
+(cd "$src" && python3 scripts/report/report.py "$work/plain" --bin "$bin" >/dev/null)
+plain_figures=$(grep -o '<figure>' "$work/plain/report/report.html" | wc -l)
+check "a sweep without --per-run gets the same $figures figures ($plain_figures)" "[[ $plain_figures -eq $figures ]]"
+check "and the same per-case figures" "cmp -s '$work/plain/report/figures/worst_case_path.svg' '$work/sweep/report/figures/worst_case_path.svg'"
+sed -i 's/"simulation.dt=0.01"/"simulation.dt=0.02"/' "$work/plain/sweep.json"
+(cd "$src" && python3 scripts/report/report.py "$work/plain" --bin "$bin" >/dev/null)
+check "a sweep file that no longer gives the case's hash is named, not drawn" \
+  "grep -q 'no longer has the scenario hash' '$work/plain/report/report.html'"
+
 # A run directory with a time series.
 "$bin" run "$src/scenarios/examples/square_waypoints.yaml" --set simulation.dt=0.01 -q --timeseries --every 5 --out "$work/run"
 python3 "$src/scripts/report/report.py" "$work/run" >/dev/null
