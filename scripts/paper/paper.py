@@ -63,6 +63,19 @@ CELL_CLASSES = [
 ]
 CLASSES = ("predicted", "fitted", "inconsistent")
 
+# The paper's claims that tables() checks, by id; {stat} and {t} are filled in per statistic or table.
+CLAIMS = {
+    "weighted_same": "weighted_pinv {stat} errors are identical whichever actuator fails",
+    "published_weighted_same": "the published weighted_pinv means (Table 2) are themselves identical across actuators",
+    "weighted_below_pinv": "weighted_pinv RMS <= pinv RMS for every actuator (x and y)",
+    "steady_state": "with weighted_pinv the steady-state error is about 0.0005 m in x and y",
+    "pinv_no_steady_state": "with one fault and pinv no steady state is reached (the error still varies at the end)",
+    "setpoint_above_circle": "two-fault set-point errors (Table 3) are larger than the two-fault trajectory errors (Table 4)",
+    "pair_spread": "Table {t}: the spread of the two-fault results between wheel pairs (max/min of the RMS position "
+                   "error over the 6 pairs)",
+    "coincidences": "Table {t}: rows that the paper prints with identical values are identical in ftcsim",
+}
+
 
 def num(x):
     """Shortest text that reads back as the same float (as ftcsim writes)."""
@@ -346,8 +359,8 @@ def tables(runs_dir, out_dir):
 
     claims = []
 
-    def claim(name, holds, detail, by_construction=False):
-        claims.append({"claim": name, "holds": holds if holds is None else bool(holds), "detail": detail,
+    def claim(key, holds, detail, by_construction=False, **fill):
+        claims.append({"claim": CLAIMS[key].format(**fill), "holds": holds if holds is None else bool(holds), "detail": detail,
                        "by_construction": by_construction})
 
     # 1. weighted errors identical whichever actuator fails
@@ -355,11 +368,11 @@ def tables(runs_dir, out_dir):
         vals = {c: [ours[t][(ALLOC_LABEL["weighted_pinv"], f"Actuator-{w} failure {c}_e")] for w in range(1, 5)]
                 for c in ("x", "y")}
         spread = max((max(v) - min(v)) / max(abs(x) for x in v) for v in vals.values())
-        claim(f"weighted_pinv {stat} errors are identical whichever actuator fails", spread <= REL_TOL,
+        claim("weighted_same", spread <= REL_TOL,
               f"largest relative spread over the 4 actuators: {spread:.3g} (x {num(vals['x'][0])} m, "
-              f"y {num(vals['y'][0])} m)")
+              f"y {num(vals['y'][0])} m)", stat=stat)
     pub_w2 = [pubs[2][(ALLOC_LABEL['weighted_pinv'], c)][1] for c in T12_COLUMNS]
-    claim("the published weighted_pinv means (Table 2) are themselves identical across actuators",
+    claim("published_weighted_same",
           len(set(pub_w2[0::2])) == 1 and len(set(pub_w2[1::2])) == 1,
           "published x_e: " + ", ".join(pub_w2[0::2]) + "; y_e: " + ", ".join(pub_w2[1::2]) +
           " (the weighted dynamics do not depend on which wheel failed, so differing signs are an inconsistency)")
@@ -368,7 +381,7 @@ def tables(runs_dir, out_dir):
              if ours[1][(ALLOC_LABEL["weighted_pinv"], f"Actuator-{w} failure {c}_e")] >
              ours[1][(ALLOC_LABEL["pinv"], f"Actuator-{w} failure {c}_e")]]
     ratios = [ours[1][(ALLOC_LABEL["pinv"], c)] / ours[1][(ALLOC_LABEL["weighted_pinv"], c)] for c in T12_COLUMNS]
-    claim("weighted_pinv RMS <= pinv RMS for every actuator (x and y)", not worse,
+    claim("weighted_below_pinv", not worse,
           f"{8 - len(worse)} of 8 cells hold; pinv / weighted ratio {min(ratios):.2f} .. {max(ratios):.2f}")
     # 3. steady state (time series of the table 1 runs)
     ts = {}
@@ -378,20 +391,20 @@ def tables(runs_dir, out_dir):
             begin = json.load(f)["steady_window_begin_s"]
         ts[(r["allocation"], r["failed_wheels"][0])] = steady_stats(os.path.join(d, "timeseries.csv"), begin)
     w_max = max(max(ts[("weighted_pinv", w)][:2]) for w in range(1, 5))
-    claim("with weighted_pinv the steady-state error is about 0.0005 m in x and y",
+    claim("steady_state",
           STEADY_STATE_BAND_M[0] <= w_max <= STEADY_STATE_BAND_M[1],
           f"max |x_e|, |y_e| over the last 10 % of the run: {w_max:.6f} m (all four actuators); dt = 0.1 s was "
           "chosen to give this Euler lag, so it is no test of the model", by_construction=True)
     p_var = [ts[("pinv", w)][3] - ts[("pinv", w)][2] for w in range(1, 5)]
     w_var = [ts[("weighted_pinv", w)][3] - ts[("weighted_pinv", w)][2] for w in range(1, 5)]
-    claim("with one fault and pinv no steady state is reached (the error still varies at the end)",
+    claim("pinv_no_steady_state",
           min(p_var) > NO_STEADY_STATE_FACTOR * max(w_var),
           f"range of the position error over the last 10 %: pinv {min(p_var):.4f} .. {max(p_var):.4f} m, "
           f"weighted_pinv {min(w_var):.2e} .. {max(w_var):.2e} m")
     # 4. set-point errors larger than trajectory errors
     keys3 = sorted(ours[3])
     larger = sum(ours[3][k] > ours[4][k] for k in keys3)
-    claim("two-fault set-point errors (Table 3) are larger than the two-fault trajectory errors (Table 4)",
+    claim("setpoint_above_circle",
           larger == len(keys3), f"{larger} of {len(keys3)} cells (configuration, pair, component) hold; "
           f"published: {sum(pubs[3][k][0] > pubs[4][k][0] for k in keys3)} of {len(keys3)}")
     # 5. spread between wheel pairs
@@ -403,8 +416,7 @@ def tables(runs_dir, out_dir):
             o = [pos(ours[t], p) for p in PAIR_LABEL.values()]
             p = [pos({k: v[0] for k, v in pubs[t].items()}, q) for q in PAIR_LABEL.values()]
             parts.append(f"configuration {cfg}: ftcsim {max(o) / min(o):.2f}x, published {max(p) / min(p):.2f}x")
-        claim(f"Table {t}: the spread of the two-fault results between wheel pairs (max/min of the RMS position "
-              "error over the 6 pairs)", None, "; ".join(parts))
+        claim("pair_spread", None, "; ".join(parts), t=t)
     # 6. published coincidences
     for t in (3, 4):
         groups = coincidences(pubs[t])
@@ -416,8 +428,8 @@ def tables(runs_dir, out_dir):
             names = " = ".join(f"cfg {r.split('|')[0]} {r.split('|')[1].replace('Both ', '').replace(' wheels are active', '')}"
                                for r in rows)
             lines.append(f"{names} ({v[0]}/{v[1]}): {'reproduced' if ok else 'not reproduced'}")
-        claim(f"Table {t}: rows that the paper prints with identical values are identical in ftcsim",
-              reproduced == len(groups), f"{reproduced} of {len(groups)} coincidences reproduced: " + "; ".join(lines))
+        claim("coincidences", reproduced == len(groups),
+              f"{reproduced} of {len(groups)} coincidences reproduced: " + "; ".join(lines), t=t)
     doc["claims"] = claims
     doc["inconsistencies"] = [{"title": a, "argument": b} for a, b in inconsistencies(pubs)]
 
