@@ -469,18 +469,20 @@ def draw(runs_dir, out_dir):
         d = os.path.join(runs_dir, task)
         by_case = cases(d)
         for cfg in (1, 2, 3, 4):
-            s = (f"set multiplot layout 2,3 title 'Two failed wheels, {title}, configuration {cfg}: line of sight "
-                 f"(red), unicycle (blue), reference (gray), o: {mark}'\nunset key\nset size ratio -1\n")
+            head = (f"Two failed wheels, {title}, configuration {cfg}: line of sight (red), unicycle (blue), "
+                    f"reference (gray), o: {mark}")
+            s = f"set multiplot layout 2,3 title {figures.gq(head)}\nunset key\nset size ratio -1\n"
             for pair in PAIRS:
                 by = by_case[(cfg, pair)]
                 lo = figures.ts(case_dir(d, by["los"]["case"]))
                 un = figures.ts(case_dir(d, by["unicycle"]["case"]))
                 mode = summary(d, by["unicycle"]["case"])["phases"][-1]["axle"]["mode"].replace("_", " ")
-                s += (f"set title '{pair.replace('_', ' ')} active: {mode}'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
-                      f"plot '{lo}' using 'x_d_m':'y_d_m' with lines lw 4 lc rgb 'gray70' title 'reference', "
-                      f"'' every ::0::0 using 'x_d_m':'y_d_m' with points pt 6 ps 2 lc rgb 'black' title '{mark}', "
-                      f"'{lo}' using 'x_m':'y_m' with lines lw 1.5 lc rgb '#d62728' title 'line of sight', "
-                      f"'{un}' using 'x_m':'y_m' with lines lw 1.5 lc rgb '#1f77b4' title 'unicycle'\n")
+                q = figures.gq
+                s += (f"set title {q(pair.replace('_', ' ') + ' active: ' + mode)}\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+                      f"plot {q(lo)} using 'x_d_m':'y_d_m' with lines lw 4 lc rgb 'gray70' title 'reference', "
+                      f"'' every ::0::0 using 'x_d_m':'y_d_m' with points pt 6 ps 2 lc rgb 'black' title {q(mark)}, "
+                      f"{q(lo)} using 'x_m':'y_m' with lines lw 1.5 lc rgb '#d62728' title 'line of sight', "
+                      f"{q(un)} using 'x_m':'y_m' with lines lw 1.5 lc rgb '#1f77b4' title 'unicycle'\n")
             figures.gnuplot(s + "unset multiplot", os.path.join(out_dir, f"{task}_config{cfg}"))
 
 
