@@ -167,12 +167,22 @@ def read_json(path):
         raise ReportError(f"{path}: cannot read: {e}")
 
 
-def read_csv(path):
+# The runs.csv columns a sweep report reads besides the descriptive ones (those before `status`); the rest are
+# not kept, so that a large sweep's table fits in memory.
+RUN_COLUMNS = ("case", "status", "error", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m",
+               "rms_psi_rad", "twist_shortfall_rms", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
+               "detection_delay_max_s", "detection_delay_mean_s", "scenario_sha256")
+
+
+def read_csv(path, keep=None):
+    """(header, rows as dicts); keep(column) -> bool chooses the columns kept in the rows (default all)."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
             r = csv.reader(f)
             header = next(r)
-            return header, [dict(zip(header, row)) for row in r]
+            idx = [i for i, h in enumerate(header) if keep is None or keep(h)]
+            names = [header[i] for i in idx]
+            return header, [dict(zip(names, (row[i] for i in idx))) for row in r]
     except (OSError, StopIteration, csv.Error) as e:
         raise ReportError(f"{path}: cannot read: {e}")
 
@@ -291,7 +301,11 @@ def case_figures(page, name, ts_path, title):
 
 def sweep_report(d, out, ftcsim, top):
     manifest = read_json(os.path.join(d, "sweep.json"))
-    header, rows = read_csv(os.path.join(d, "runs.csv"))
+    columns = manifest.get("columns", [])
+    described = set(columns[1:columns.index("status")]) if "status" in columns else None
+    header, rows = read_csv(os.path.join(d, "runs.csv"),
+                            None if described is None else
+                            lambda c: c in described or c in RUN_COLUMNS or c.startswith("saturated_time_"))
     sw = manifest.get("sweep", {})
     page = Page(f"ftcsim sweep report: {sw.get('name', os.path.basename(d))}")
     page.heading("Manifest", "manifest")
@@ -334,7 +348,8 @@ def sweep_report(d, out, ftcsim, top):
         title_of = lambda a: f"allocation {a[0]}" + "".join(f", {c}={v}" for c, v in zip(split, a[1:]))
         name_of = lambda a: "_".join(["heatmap"] + [str(v).replace("/", "-").replace(" ", "") for v in a])
         configs = sorted({r.get("configuration", "") for r in rows}, key=lambda v: (number(v) is None, number(v) or 0, v))
-        sets = sorted({fault_set(r) for r in rows}, key=lambda s: (s != "none", s.count("+"), s))
+        order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
+        sets = sorted({fault_set(r) for r in rows}, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
         cells = {}
         for r in rows:
             cells.setdefault((alloc_of(r), fault_set(r), r.get("configuration", "")), []).append(r)
@@ -368,15 +383,14 @@ def sweep_report(d, out, ftcsim, top):
     # The case table: the worst `top` cases by the metric, then any case that is not ok.
     page.heading("Cases", "cases")
     ranked = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))
-    shown = ranked[:top] + [r for r in rows if r not in ok][:top]
+    shown = ranked[:top] + [r for r in rows if r["status"] != "ok" or number(r.get(METRIC)) is None][:top]
     page.para(f"{len(shown)} of {len(rows)} cases: the {min(top, len(ranked))} with the largest {METRIC} and up to {top} "
               "that are not ok. Click a header to sort. Every case is in runs.csv.")
     cols = ["case"] + [c for c in ("configuration", "failed_wheel_names", "health", "onset_s", "allocation") if c in header]
     cols += extra + ["status", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m", "rms_psi_rad"]
     sat_cols = [c for c in header if c.startswith("saturated_time_")]
     has_sat = any(number(r.get(c)) for r in rows for c in sat_cols)
-    has_fdi = any(r.get("fdi_alarms", "") not in ("", "0") or r.get("fdi_detections", "") not in ("",) for r in rows) \
-        and "fdi_detections" in header and any(r.get("fdi_detections", "") != "" for r in rows)
+    has_fdi = "fdi_detections" in header and any(r.get("fdi_detections", "") != "" for r in rows)
     if has_sat:
         cols += ["saturated_time_s (sum)", "twist_shortfall_rms"]
     if has_fdi:
