@@ -1,5 +1,7 @@
 #include "ftcsim/io/atomic_file.hpp"
 
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -28,6 +30,29 @@ namespace {
 std::atomic<TmpNode*> g_head{nullptr};
 std::atomic<bool> g_stopping{false};  // a signal arrived: no new temporaries
 std::atomic<int> g_creating{0};       // threads between their g_stopping check and their registration
+// How long the handler waits for the threads in that window to register [5 ms steps]. They only have mkstemp and
+// a list insertion left, but 200 threads on two cores under a sanitizer took over a second.
+constexpr int kSignalWaitSteps = 2000;
+
+// Blocks SIGINT and SIGTERM on this thread for its lifetime, so that the handler never runs on a thread inside
+// the window (it would wait for itself, and miss the file it is creating); a signal that arrives meanwhile is
+// handled by another thread, or on this one once the window is closed.
+class SignalsBlocked {
+ public:
+  SignalsBlocked() {
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &old_);
+  }
+  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  SignalsBlocked(const SignalsBlocked&) = delete;
+  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
 
 TmpNode* register_tmp(const std::string& p) {
   if (p.size() >= sizeof(TmpNode::path)) return nullptr;
@@ -55,8 +80,8 @@ void unregister_tmp(TmpNode* n) {
 
 extern "C" void on_signal(int sig) {
   g_stopping.store(true);
-  // Threads already creating a temporary register it first (at most 1 s): then every file is in the list.
-  for (int i = 0; i < 200 && g_creating.load() != 0; ++i) {
+  // Threads already creating a temporary register it first (at most 10 s): then every file is in the list.
+  for (int i = 0; i < kSignalWaitSteps && g_creating.load() != 0; ++i) {
     const timespec wait{0, 5'000'000};
     ::nanosleep(&wait, nullptr);
   }
@@ -77,6 +102,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
   std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::unique_ptr<char[]> buf(new char[tmpl.size() + 1]);
   std::memcpy(buf.get(), tmpl.c_str(), tmpl.size() + 1);
+  const SignalsBlocked blocked;  // until the temporary is registered
   g_creating.fetch_add(1);
   if (g_stopping.load()) {
     g_creating.fetch_sub(1);
