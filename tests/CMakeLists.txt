@@ -77,3 +77,7 @@ set_tests_properties(sweep_shard_scripts paper_tables_match_committed_results
   fdi_numbers_hold_with_20_seeds core_includes_no_io_or_cli slurm_array_job_and_merge_on_a_local_cluster
   report_renders_in_headless_chromium
   PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})
+
+add_test(NAME every_example_matches_the_previous_release
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/regression.sh $<TARGET_FILE:ftcsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(every_example_matches_the_previous_release PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})

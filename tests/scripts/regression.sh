@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Every shipped example, every paper base scenario and every good test input gives the same summary.json (less
+# the ftcsim version block) and the same timeseries.csv as the release recorded in
+# tests/data/regression/previous-release.sha256. The digests were recorded by the revision named in that file,
+# before the step loop was rewritten: they are the previous release's outputs, not this build's.
+# Usage: regression.sh BIN SRC [--record]   (--record rewrites the file from BIN; only for a release that is
+# meant to move a result, and the commit says why)
+set -uo pipefail
+bin=$(realpath "$1")
+src=$2
+record=${3:-}
+ref=tests/data/regression/previous-release.sha256
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$src" || exit 1
+# Relative paths: summary.json names the scenario file as given.
+files=(scenarios/examples/*.yaml scenarios/paper/*_base.yaml tests/data/good/*.yaml)
+: >"$work/now"
+fail=0
+for f in "${files[@]}"; do
+  rel=$f
+  d=$work/out/${rel//\//_}
+  if ! "$bin" run "$f" -q --out "$d" --timeseries 2>/dev/null; then
+    echo "FAIL $rel: exit code $?"; fail=1; continue
+  fi
+  # The version block names the build; everything after it is the result.
+  s=$(sed '/^  "ftcsim": {/,/^  },/d' "$d/summary.json" | sha256sum | cut -c1-64)
+  t=$(sha256sum <"$d/timeseries.csv" | cut -c1-64)
+  echo "$s $t $rel" >>"$work/now"
+done
+if [[ $record == --record ]]; then
+  { echo "# summary.json (less the version block) and timeseries.csv digests; recorded by $("$bin" --version 2>/dev/null | head -1)"
+    cat "$work/now"; } >"$ref"
+  echo "recorded $(wc -l <"$work/now") scenarios into $ref"
+  exit $fail
+fi
+n=0
+while read -r s t rel; do
+  [[ $s == "#" ]] && continue
+  now=$(grep " $rel\$" "$work/now" || true)
+  if [[ -z $now ]]; then echo "FAIL $rel: not run"; fail=1; continue; fi
+  read -r s2 t2 _ <<<"$now"
+  if [[ $s != "$s2" ]]; then echo "FAIL $rel: summary.json differs from the previous release"; fail=1; fi
+  if [[ $t != "$t2" ]]; then echo "FAIL $rel: timeseries.csv differs from the previous release"; fail=1; fi
+  n=$((n + 1))
+done <"$ref"
+echo "$n scenarios compared with the previous release"
+((n > 0)) || fail=1
+exit $fail
