@@ -148,8 +148,8 @@ TEST_CASE("a seeded run repeats exactly, and another seed changes only the noise
   s.faults = {fault(1, 0.3, 20.0)};
   s.simulation.seed = 11;
   const Model p = make_model(s);
-  REQUIRE(p.dynamic_health);
-  REQUIRE_FALSE(p.fast_path);
+  REQUIRE(p.stages.health_per_sample);
+  REQUIRE_FALSE(p.stages.linear_map);
   Trace a, b, c;
   const RunResult ra = simulate(p, a), rb = simulate(p, b);
   CHECK(ra.metrics.rms == rb.metrics.rms);
@@ -243,7 +243,7 @@ TEST_CASE("health delayed takes each event's own delay, and the old detection_de
   s.controller.health_given = true;
   s.faults = {f, g};
   const Model p = make_model(s);
-  REQUIRE(p.fast_path);  // steps only: the precomputed phases, no health stage
+  REQUIRE(p.stages.linear_map);  // steps only: the precomputed phases, no health stage
   std::vector<std::pair<double, Vec4>> known;
   for (const auto& ph : p.phases) known.emplace_back(ph.t_begin_s, ph.lambda_known);
   REQUIRE(known.size() == 5);  // 0, 2 (true), 2.5 (known), 3 (true), 4 (known)

@@ -81,6 +81,21 @@ TEST_CASE("the common layout (preset 2) matches WPILib's MecanumDriveKinematics"
   for (const auto& [name, p] : kConfigurationNames) CHECK(p == 2);
 }
 
+TEST_CASE("the common layout (preset 2) matches ROS 2's mecanum_drive_controller inverse kinematics") {
+  const double a = 0.05, L = 0.3, d = 0.2;
+  const Mat43 W = inverse_kinematics_W(preset(2, a, L, d));
+  // MecanumDriveController::update_and_write_commands with base_frame_offset 0, k = L + d
+  // (sum_of_robot_center_projection_on_X_Y_axis), wheel rates [rad/s] = row . (vx, vy, wz) / wheels_radius:
+  // FL (1, -1, -k), FR (1, 1, k), RR (1, -1, k), RL (1, 1, -k); its command interfaces are FL, FR, RR, RL.
+  const double k = L + d;
+  Mat43 expected;
+  expected.row(0) << 1, -1, -k;  // front_left
+  expected.row(1) << 1, 1, -k;   // rear_left
+  expected.row(2) << 1, -1, k;   // rear_right
+  expected.row(3) << 1, 1, k;    // front_right
+  CHECK((W - expected / a).norm() < kTol);
+}
+
 TEST_CASE("rank-deficient layouts are rejected") {
   Geometry same = preset(1);
   same.gamma_rad = {kPi / 4, kPi / 4, kPi / 4, kPi / 4};

@@ -184,7 +184,7 @@ TEST_CASE("actuator limits and allocation settings are read, resolved and read b
   CHECK(act.max_speed_rad_s == Vec4(10, 12, kUnlimited, 12));
   CHECK(act.max_accel_rad_s2 == Vec4::Constant(200));
   CHECK(act.lag_gain(0) == Approx(1 - std::exp(-a.model.dt_s / 0.05)));
-  CHECK_FALSE(a.model.fast_path);
+  CHECK_FALSE(a.model.stages.linear_map);
   CHECK(a.scenario.controller.wls.gamma == 1e7);
   CHECK(a.scenario.controller.wls.max_iterations == 100);  // the default
   const PreparedRun b = load(a.resolved_yaml);
@@ -195,10 +195,10 @@ TEST_CASE("actuator limits and allocation settings are read, resolved and read b
 
 TEST_CASE("no actuator key means ideal wheels and the fast path; unlimited means the same") {
   const PreparedRun a = load(kCircleOnly);
-  CHECK(a.model.fast_path);
+  CHECK(a.model.stages.linear_map);
   CHECK(a.model.actuators.ideal());
   const PreparedRun b = load(kCircleOnly + "robot: {max_wheel_speed: unlimited, motor_time_constant: 0}\n");
-  CHECK(b.model.fast_path);
+  CHECK(b.model.stages.linear_map);
   CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
 }
 
@@ -239,7 +239,7 @@ TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and
   CHECK(g.polar_h == 0.5);
   CHECK(g.capture_radius_m == 0.004);
   CHECK(a.model.phases.back().unicycle);
-  CHECK_FALSE(a.model.fast_path);
+  CHECK_FALSE(a.model.stages.linear_map);
   const PreparedRun b = load(a.resolved_yaml);
   CHECK(b.resolved_yaml == a.resolved_yaml);
   CHECK(b.model.unicycle.capture_radius_m == 0.004);

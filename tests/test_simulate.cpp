@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
+#include "ftcsim/core/error.hpp"
 #include "ftcsim/core/simulate.hpp"
 
 using namespace ftcsim;
@@ -267,10 +268,10 @@ TEST_CASE("with limits far above every command the sampled loop equals the fast 
     Scenario s = limited(a, Desaturation::none, 1e9);
     s.faults = {{2, 0.0, 20.0}};
     const Model general = make_model(s);
-    REQUIRE_FALSE(general.fast_path);
+    REQUIRE_FALSE(general.stages.linear_map);
     s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(kUnlimited);
     const Model fast = make_model(s);
-    REQUIRE(fast.fast_path);
+    REQUIRE(fast.stages.linear_map);
     const RunResult g = simulate(general), f = simulate(fast);
     INFO(to_string(a));
     for (int c = 0; c < 4; ++c) {
@@ -385,4 +386,128 @@ TEST_CASE("a run whose position error passes 1e6 m stops as diverged at that sam
   CHECK(r.fail_step == 8);
   CHECK(r.fail_time_s == Approx(0.08));
   CHECK(std::abs(rec.e.back()(1)) == Approx(0.1 * std::pow(9.0, 7)).epsilon(1e-9));
+}
+
+namespace {
+Scenario rk4_circle_one_fault(double dt_s) {
+  Scenario s = circle_base();
+  s.faults = {{2, 0.0, 20.0}};
+  s.simulation.integrator = Integrator::rk4;
+  s.simulation.dt_s = dt_s;
+  s.simulation.duration_s = 30.0;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("the default hold is continuous on the linear map and zero-order elsewhere") {
+  Scenario s = rk4_circle_one_fault(0.01);
+  CHECK(make_model(s).stages.hold == Hold::continuous);
+  s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(1e9);
+  CHECK(make_model(s).stages.hold == Hold::zero_order);
+}
+
+TEST_CASE("under Euler both holds integrate the same: the results are bit-identical") {
+  Scenario s = rk4_circle_one_fault(0.01);
+  s.simulation.integrator = Integrator::euler;
+  s.controller.hold = Hold::continuous;
+  const RunResult a = simulate(make_model(s));
+  s.controller.hold = Hold::zero_order;
+  const RunResult b = simulate(make_model(s));
+  CHECK(a.metrics.rms == b.metrics.rms);
+  CHECK(a.metrics.final == b.metrics.final);
+  CHECK(a.actuation.peak_commanded_rad_s == b.actuation.peak_commanded_rad_s);
+}
+
+TEST_CASE("with RK4 and the same zero-order hold, limits far above every command change nothing but rounding") {
+  // The O(dt) move an unreached limit used to cause came from switching the hold silently; declared, it is gone.
+  Scenario s = rk4_circle_one_fault(0.01);
+  s.controller.hold = Hold::zero_order;
+  const Model linear = make_model(s);
+  REQUIRE(linear.stages.linear_map);
+  s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(1e9);
+  const Model sampled = make_model(s);
+  REQUIRE_FALSE(sampled.stages.linear_map);
+  const RunResult a = simulate(linear), b = simulate(sampled);
+  for (int c = 0; c < 4; ++c) {
+    CHECK(b.metrics.rms(c) == Approx(a.metrics.rms(c)).epsilon(1e-10));
+    CHECK(b.metrics.max_abs(c) == Approx(a.metrics.max_abs(c)).epsilon(1e-10));
+  }
+}
+
+TEST_CASE("RK4: the zero-order hold departs from the continuous law by O(dt)") {
+  // Holding a continuous law over a step is a first-order approximation of it: halving dt halves the gap.
+  auto gap = [](double dt_s) {
+    Scenario s = rk4_circle_one_fault(dt_s);
+    s.controller.hold = Hold::continuous;
+    const RunResult c = simulate(make_model(s));
+    s.controller.hold = Hold::zero_order;
+    const RunResult z = simulate(make_model(s));
+    return std::abs(c.metrics.rms(3) - z.metrics.rms(3));
+  };
+  const double g1 = gap(0.02), g2 = gap(0.01), g3 = gap(0.005);
+  INFO("gaps " << g1 << " " << g2 << " " << g3);
+  CHECK(g1 > 0);
+  CHECK(g1 / g2 == Approx(2.0).epsilon(0.15));
+  CHECK(g2 / g3 == Approx(2.0).epsilon(0.15));
+}
+
+TEST_CASE("continuous is refused where a stage keeps state between samples, naming controller.hold") {
+  auto refused = [](Scenario s) {
+    s.controller.hold = Hold::continuous;
+    try {
+      make_model(s);
+    } catch (const ScenarioError& e) {
+      return e.key() == "controller.hold";
+    }
+    return false;
+  };
+  Scenario limits = rk4_circle_one_fault(0.01);
+  limits.robot.motor_time_constant_s.value = Vec4::Constant(0.05);
+  CHECK(refused(limits));
+  Scenario sensors = rk4_circle_one_fault(0.01);
+  sensors.sensors.present = true;
+  CHECK(refused(sensors));
+  Scenario ramp = rk4_circle_one_fault(0.01);
+  ramp.faults[0].kind = FaultKind::ramp;
+  ramp.faults[0].duration_s = 2.0;
+  CHECK(refused(ramp));
+  Scenario two = rk4_circle_one_fault(0.01);
+  two.faults.push_back({0, 0.0, 20.0});
+  two.controller.guidance = Guidance::unicycle;
+  CHECK(refused(two));
+  Scenario ok = rk4_circle_one_fault(0.01);
+  ok.controller.hold = Hold::continuous;
+  CHECK_NOTHROW(make_model(ok));
+}
+
+TEST_CASE("a known health seen before is never rebuilt: an intermittent fault reuses its two reconfigurations") {
+  Scenario s = circle_base();
+  s.simulation.duration_s = 20.0;
+  FaultSpec f{1, 0.0, 2.0};
+  f.kind = FaultKind::intermittent;
+  f.period_s = 1.0;
+  f.duty = 0.5;
+  s.faults = {f};
+  const Model m = make_model(s);
+  REQUIRE(m.stages.health_per_sample);
+  const RunResult r = simulate(m);
+  // On at 2.0, 3.0, ..., 20.0 s (the last sample) and off at 2.5, ..., 19.5 s: 37 changes of Hhat, and both
+  // healths are precomputed phases.
+  CHECK(r.fdi.reconfigurations == 37);
+  CHECK(r.reconfiguration_builds == 0);
+}
+
+TEST_CASE("a ramp builds one reconfiguration per distinct known health, and each once") {
+  Scenario s = circle_base();
+  s.simulation.dt_s = 0.01;
+  s.simulation.duration_s = 10.0;
+  FaultSpec f{1, 0.0, 2.0};
+  f.kind = FaultKind::ramp;
+  f.duration_s = 1.0;
+  s.faults = {f};
+  const RunResult r = simulate(make_model(s));
+  // Samples 2.01 .. 2.99 s lie strictly inside the ramp (99 healths); 2.0 s (health 1) and 3.0 s (health 0)
+  // are the precomputed phases.
+  CHECK(r.fdi.reconfigurations == 100);
+  CHECK(r.reconfiguration_builds == 99);
 }

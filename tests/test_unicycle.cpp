@@ -135,7 +135,7 @@ TEST_CASE("set-points: all 24 cases end within 0.02 m, with at most two yaw-rate
     for (auto pair : kPairs) {
       INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
       const Model p = make_model(setpoint_case(cfg, pair, Guidance::unicycle));
-      REQUIRE_FALSE(p.fast_path);
+      REQUIRE_FALSE(p.stages.linear_map);
       Recorder rec;
       REQUIRE(simulate(p, rec).status == RunStatus::ok);
       CHECK(rec.e_pos.back() < 0.02);
@@ -188,7 +188,7 @@ TEST_CASE("with rank 3 the unicycle guidance is eq. (12), bit for bit, on the fa
   Scenario s = circle_case(2, {1, 2}, Guidance::unicycle);
   s.faults = {{2, 0.0, 20.0}};  // one dead wheel: rank 3 throughout
   const Model pu = make_model(s);
-  REQUIRE(pu.fast_path);
+  REQUIRE(pu.stages.linear_map);
   REQUIRE(pu.warnings.size() == 1);
   CHECK(pu.warnings[0].key == "controller.guidance");
   s.controller.guidance = Guidance::automatic;

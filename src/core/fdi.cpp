@@ -11,19 +11,15 @@ namespace {
 
 double snap(const FdiParams& prm, double lambda) { return lambda < prm.dead_health ? 0.0 : lambda; }
 
-// A proposed Hhat keeps at least two working wheels and rank(B Hhat) >= 2 (the model's own limits).
-bool acceptable(const Mat34& B, const Vec4& H) {
-  int dead = 0;
-  for (int i = 0; i < kWheels; ++i) dead += H(i) == 0.0;
-  return dead <= 2 && matrix_rank(Mat34(B * H.asDiagonal())) >= 2;
-}
+// A proposed Hhat stays inside the model's scope (health_scope).
+bool acceptable(const Mat34& B, const Vec4& H) { return health_scope(B, H) == HealthScope::ok; }
 
 }  // namespace
 
 unsigned fdi_update(const FdiParams& prm, double sigma, double dt_s, const Mat34& B, const Vec4& m, const Vec4& omega_meas,
                 std::int64_t k_end, FdiState& s) {
   unsigned raised = 0;
-  const std::int64_t hold_steps = static_cast<std::int64_t>(std::ceil(prm.hold_s / dt_s - 1e-9));
+  const std::int64_t hold_steps = static_cast<std::int64_t>(std::ceil(prm.hold_s / dt_s - limits::kOnsetSlack_steps));
   for (int i = 0; i < kWheels; ++i) {
     FdiWheel& w = s.wheel[i];
     const double mi = m(i), yi = omega_meas(i);
@@ -65,9 +61,9 @@ unsigned fdi_update(const FdiParams& prm, double sigma, double dt_s, const Mat34
       ++s.alarm_count;
       if (s.alarms.size() < limits::kFdiMaxStoredAlarms) s.alarms.push_back({i, k_end});
     }
-    // Hhat_i takes the estimate once its standard error sigma sqrt(P) is below half the dead-wheel level (at
-    // once for a large, fast wheel), then follows it with the hysteresis and the hold.
-    const bool confident = sigma * std::sqrt(w.P) < 0.5 * prm.dead_health;
+    // Hhat_i takes the estimate once its standard error sigma sqrt(P) is below a fraction of the dead-wheel
+    // level (at once for a large, fast wheel), then follows it with the hysteresis and the hold.
+    const bool confident = sigma * std::sqrt(w.P) < limits::kFdiConfidentFraction * prm.dead_health;
     const bool due = w.pending ? confident
                                : w.alarmed && k_end - w.last_change_k >= hold_steps &&
                                      std::abs(w.lambda_hat - s.Hhat(i)) > prm.hysteresis;

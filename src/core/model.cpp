@@ -180,66 +180,27 @@ void validate_fdi(const FdiParams& f) {
     throw ScenarioError("controller.fdi.dead_health", "out of range", format_number(f.dead_health), "0 <= dead_health < 1");
 }
 
-}  // namespace
-
-WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known) {
-  WheelHealth h;
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultEvent& e = p.events[i];
-    if (e.spec.wheel == w && k >= (known ? e.k_known : e.k_on)) h.event = static_cast<int>(i);
+// The hold: as asked, or by default continuous where the allocation is a fixed linear map per phase (the paper's
+// continuous law) and zero-order elsewhere. Continuous is refused where a stage has state between samples.
+Hold hold_stage(const ControllerSpec& c, const Model& p, bool linear_map) {
+  if (!c.hold) return linear_map ? Hold::continuous : Hold::zero_order;
+  if (*c.hold == Hold::continuous && !linear_map) {
+    std::string why;
+    if (!p.actuators.ideal())
+      why = "the motors have state (a wheel-speed or acceleration limit, or a motor time constant)";
+    else if (p.stages.health_per_sample)
+      why = p.stages.sensors ? "the sensors sample the wheels at every step"
+                             : "the health changes within a phase (a ramp, intermittent or stuck fault)";
+    else
+      why = "the unicycle law has state (its engagement and capture)";
+    throw ScenarioError("controller.hold", "continuous evaluation needs a fixed linear allocation per phase, but " + why,
+                        "continuous", "zero_order, or no hold key (the default then is zero_order)");
   }
-  if (h.event < 0) return h;
-  const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
-  const double t = static_cast<double>(k) * p.dt_s;
-  const double t0 = known ? e.known_onset_s : e.spec.onset_s;
-  switch (e.spec.kind) {
-    case FaultKind::step: h.lambda = e.spec.health; break;
-    case FaultKind::ramp: {
-      const double frac = std::clamp((t - t0) / e.spec.duration_s, 0.0, 1.0);
-      h.lambda = frac >= 1.0 ? e.spec.health : e.prev_level + (e.spec.health - e.prev_level) * frac;
-      break;
-    }
-    case FaultKind::intermittent: {
-      const double x = std::max(0.0, (t - t0) / e.spec.period_s);
-      const double phase = x - std::floor(x + limits::kOnsetSlack_steps);  // a whole period counts as its start
-      h.lambda = phase < e.spec.duty - limits::kOnsetSlack_steps ? e.spec.health : e.prev_level;
-      break;
-    }
-    case FaultKind::stuck:
-      h.lambda = 0.0;
-      h.stuck = true;
-      h.stuck_speed_rad_s = e.spec.stuck_speed_rad_s;
-      break;
-  }
-  return h;
+  return *c.hold;
 }
 
-Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known) {
-  const Mat34& B = p.kin.B;
-  const bool knows = knows_health(p.allocation.method);
-  Phase ph;
-  ph.lambda = lambda;
-  ph.lambda_known = knows ? lambda_known : Vec4::Ones();
-  ph.alloc = make_allocation_problem(p.allocation, B, ph.lambda_known, p.actuators.max_speed_rad_s);
-  ph.allocation_rank = knows ? matrix_rank(Mat34(B * ph.lambda_known.asDiagonal())) : 3;
-  const Mat34 BH = B * lambda.asDiagonal();
-  ph.M = BH * ph.alloc.A;
-  ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
-  ph.effective_rank = matrix_rank(ph.M);
-  if (knows && ph.allocation_rank == 2) ph.axle = virtual_axle(Mat34(B * ph.lambda_known.asDiagonal()), p.half_diagonal_m);
-  switch (p.guidance) {
-    case Guidance::none: ph.line_of_sight = false; break;
-    case Guidance::line_of_sight: ph.line_of_sight = true; break;
-    case Guidance::automatic: ph.line_of_sight = knows && ph.allocation_rank < 3; break;
-    case Guidance::unicycle: ph.unicycle = ph.axle.mode != AxleMode::full; break;
-  }
-  if (ph.line_of_sight && p.los_axis == LosAxis::forward) ph.los_axis_rad = forward_axis_angle(ph.axle);
-  return ph;
-}
-
-Model make_model(const Scenario& s) {
-  Model p;
-  // Robot.
+// The robot: wheel sizes (with the plausibility warnings) and the roller layout: B and W.
+void build_geometry(const Scenario& s, Model& p) {
   const RobotSpec& rb = s.robot;
   require_positive("robot.wheel_radius", rb.wheel_radius_m);
   require_positive("robot.half_length", rb.half_length_m);
@@ -275,8 +236,10 @@ Model make_model(const Scenario& s) {
     }
   }
   p.kin = make_kinematics(g, layout_key);
+}
 
-  // Simulation.
+// The simulation clock: dt, the number of steps and the steady-state window.
+void build_clock(const Scenario& s, Model& p) {
   const SimulationSpec& sim = s.simulation;
   require_positive("simulation.dt", sim.dt_s);
   require_positive("simulation.duration", sim.duration_s);
@@ -300,8 +263,10 @@ Model make_model(const Scenario& s) {
     throw ScenarioError("simulation.steady_window", "longer than the run", format_number(window),
                         "at most duration = " + format_number(sim.duration_s));
   p.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, p.steps);
+}
 
-  // Controller.
+// The control law: Kp (with the stability warnings), lookahead, allocation and guidance settings.
+void build_controller(const Scenario& s, Model& p) {
   const ControllerSpec& c = s.controller;
   for (int i = 0; i < 3; ++i)
     require_positive(c.gain_is_scalar ? std::string("controller.gain") : "controller.gain." + std::to_string(i),
@@ -333,18 +298,24 @@ Model make_model(const Scenario& s) {
   validate_guidance(c);
   p.allocation = {c.allocation, c.desaturation, c.wls};
   p.unicycle = c.unicycle;
+}
 
-  // Actuators.
+// The motors in front of the wheels, and the warnings for options that need a limit.
+void build_actuators(const Scenario& s, Model& p) {
+  const RobotSpec& rb = s.robot;
+  const ControllerSpec& c = s.controller;
   p.actuators = make_actuators(rb, p.dt_s);
-  p.fast_path = p.actuators.ideal();
+  p.stages.linear_map = p.actuators.ideal();  // the phases may still rule it out
   if (!p.actuators.speed_limited && c.desaturation != Desaturation::none)
     p.warnings.push_back({"controller.desaturation", "has no effect without robot.max_wheel_speed (the wheels are unlimited)"});
   if (!p.actuators.speed_limited && limit_aware(c.allocation))
     p.warnings.push_back({"controller.allocation", std::string(to_string(c.allocation)) +
                                                        " without robot.max_wheel_speed is the weighted pseudo-inverse "
                                                        "(no limit to respect)"});
+}
 
-  // Trajectory and initial pose.
+// The trajectory (derived, with its warnings) and the initial pose.
+void build_reference(const Scenario& s, Model& p) {
   validate_trajectory(s.trajectory);
   p.trajectory = s.trajectory;
   std::visit(
@@ -389,11 +360,15 @@ Model make_model(const Scenario& s) {
   } else {
     p.eta0 = reference_at(p.trajectory, 0.0).eta_d;
   }
+}
 
-  // Health: the mode, the sensors and the FDI.
+// The known-health mode, the sensors and the FDI.
+void build_health(const Scenario& s, Model& p) {
+  const ControllerSpec& c = s.controller;
+  const SimulationSpec& sim = s.simulation;
   p.guidance = c.guidance;
   p.los_axis = c.los_axis;
-  p.half_diagonal_m = std::hypot(g.L_m, g.d_m);
+  p.half_diagonal_m = std::hypot(s.robot.half_length_m, s.robot.half_width_m);
   p.health_mode = c.health;
   if (!c.health_given && c.detection_delay_s > 0) p.health_mode = HealthMode::delayed;  // the old form
   if (c.health_given && c.health != HealthMode::delayed && c.detection_delay_s > 0)
@@ -424,8 +399,60 @@ Model make_model(const Scenario& s) {
         return f.onset_uniform_s || f.health_uniform;
       }))
     p.warnings.push_back({"simulation.seed", "random fault draws without a seed: seed 0 is used"});
+}
 
-  // Fault events.
+// Event f's draws (onset or health uniform on [a, b]): two uniforms from the event's own stream, always in this
+// order, so one draw never shifts another.
+void draw_fault(std::uint64_t seed, std::size_t f, const std::string& key, FaultSpec& fs) {
+  if (!fs.onset_uniform_s && !fs.health_uniform) return;
+  Rng rng(seed, kStreamFault0 + f);
+  const double u_onset = rng.uniform(), u_health = rng.uniform();
+  auto range = [&](const std::string& k, const Vec2& ab, double lo, double hi, const char* what) {
+    require_finite(k + ".uniform.0", ab.x());
+    require_finite(k + ".uniform.1", ab.y());
+    if (!(ab.x() <= ab.y()) || ab.x() < lo || ab.y() > hi)
+      throw ScenarioError(k + ".uniform", "range out of order or out of bounds",
+                          "[" + format_number(ab.x()) + ", " + format_number(ab.y()) + "]", what);
+  };
+  if (fs.onset_uniform_s) {
+    range(key + ".onset", *fs.onset_uniform_s, 0.0, kUnlimited, "[a, b] with 0 <= a <= b [s]");
+    fs.onset_s = fs.onset_uniform_s->x() + (fs.onset_uniform_s->y() - fs.onset_uniform_s->x()) * u_onset;
+  }
+  if (fs.health_uniform) {
+    range(key + ".health", *fs.health_uniform, 0.0, 1.0, "[a, b] with 0 <= a <= b <= 1");
+    fs.health = fs.health_uniform->x() + (fs.health_uniform->y() - fs.health_uniform->x()) * u_health;
+  }
+}
+
+// The health and the parameters of the event's profile.
+void validate_fault_profile(const std::string& key, const FaultSpec& fs) {
+  if (fs.kind != FaultKind::stuck) {
+    require_finite(key + ".health", fs.health);
+    if (fs.health < 0 || fs.health > 1)
+      throw ScenarioError(key + ".health",
+                          fs.health >= limits::kHealthPercentHintMin && fs.health <= 100
+                              ? "health out of range; did you mean " + format_number(fs.health / 100) +
+                                    "? (health is a fraction, not a percentage)"
+                              : std::string("health out of range"),
+                          format_number(fs.health), "0 <= health <= 1");
+  }
+  switch (fs.kind) {
+    case FaultKind::step: break;
+    case FaultKind::ramp: require_positive(key + ".duration", fs.duration_s); break;
+    case FaultKind::intermittent:
+      require_positive(key + ".period", fs.period_s);
+      require_finite(key + ".duty", fs.duty);
+      if (!(fs.duty > 0 && fs.duty < 1))
+        throw ScenarioError(key + ".duty", "duty out of range", format_number(fs.duty), "0 < duty < 1");
+      break;
+    case FaultKind::stuck: require_finite(key + ".speed", fs.stuck_speed_rad_s); break;
+  }
+}
+
+// The fault events with their sample indices, drawn from the seed where asked; the per-sample health stage.
+void build_fault_events(const Scenario& s, Model& p) {
+  const ControllerSpec& c = s.controller;
+  const SimulationSpec& sim = s.simulation;
   int last_of[kWheels] = {-1, -1, -1, -1};
   bool dynamic = p.health_mode == HealthMode::estimated || s.sensors.present;
   std::vector<double> onset_max;  // per event: the latest its onset can be drawn [s]
@@ -433,52 +460,13 @@ Model make_model(const Scenario& s) {
     FaultSpec fs = s.faults[f];
     const std::string key = "faults." + std::to_string(f);
     onset_max.push_back(fs.onset_uniform_s ? fs.onset_uniform_s->y() : fs.onset_s);
-    if (fs.onset_uniform_s || fs.health_uniform) {
-      // Two uniforms from the event's own stream, always in this order, so one draw never shifts another.
-      Rng rng(sim.seed, kStreamFault0 + f);
-      const double u_onset = rng.uniform(), u_health = rng.uniform();
-      auto range = [&](const std::string& k, const Vec2& ab, double lo, double hi, const char* what) {
-        require_finite(k + ".uniform.0", ab.x());
-        require_finite(k + ".uniform.1", ab.y());
-        if (!(ab.x() <= ab.y()) || ab.x() < lo || ab.y() > hi)
-          throw ScenarioError(k + ".uniform", "range out of order or out of bounds",
-                              "[" + format_number(ab.x()) + ", " + format_number(ab.y()) + "]", what);
-      };
-      if (fs.onset_uniform_s) {
-        range(key + ".onset", *fs.onset_uniform_s, 0.0, kUnlimited, "[a, b] with 0 <= a <= b [s]");
-        fs.onset_s = fs.onset_uniform_s->x() + (fs.onset_uniform_s->y() - fs.onset_uniform_s->x()) * u_onset;
-      }
-      if (fs.health_uniform) {
-        range(key + ".health", *fs.health_uniform, 0.0, 1.0, "[a, b] with 0 <= a <= b <= 1");
-        fs.health = fs.health_uniform->x() + (fs.health_uniform->y() - fs.health_uniform->x()) * u_health;
-      }
-    }
+    draw_fault(sim.seed, f, key, fs);
     if (fs.wheel < 0 || fs.wheel >= kWheels)
       throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
                           "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
     FaultEvent e;
     e.spec = fs;
-    if (fs.kind != FaultKind::stuck) {
-      require_finite(key + ".health", fs.health);
-      if (fs.health < 0 || fs.health > 1)
-        throw ScenarioError(key + ".health",
-                            fs.health >= limits::kHealthPercentHintMin && fs.health <= 100
-                                ? "health out of range; did you mean " + format_number(fs.health / 100) +
-                                      "? (health is a fraction, not a percentage)"
-                                : std::string("health out of range"),
-                            format_number(fs.health), "0 <= health <= 1");
-    }
-    switch (fs.kind) {
-      case FaultKind::step: break;
-      case FaultKind::ramp: require_positive(key + ".duration", fs.duration_s); break;
-      case FaultKind::intermittent:
-        require_positive(key + ".period", fs.period_s);
-        require_finite(key + ".duty", fs.duty);
-        if (!(fs.duty > 0 && fs.duty < 1))
-          throw ScenarioError(key + ".duty", "duty out of range", format_number(fs.duty), "0 < duty < 1");
-        break;
-      case FaultKind::stuck: require_finite(key + ".speed", fs.stuck_speed_rad_s); break;
-    }
+    validate_fault_profile(key, fs);
     dynamic = dynamic || fs.kind != FaultKind::step;
     require_nonnegative(key + ".onset", fs.onset_s);
     if (fs.onset_s > sim.duration_s)
@@ -519,8 +507,16 @@ Model make_model(const Scenario& s) {
     last_of[fs.wheel] = static_cast<int>(p.events.size());
     p.events.push_back(e);
   }
-  p.dynamic_health = dynamic;
+  p.stages.health_per_sample = dynamic;
+  p.stages.sensors = s.sensors.present;
+  p.stages.pose_noise = s.sensors.present && (s.sensors.pose_noise_m > 0 || s.sensors.pose_noise_rad > 0);
+  p.stages.estimator = p.health_mode == HealthMode::estimated;
+}
 
+// The health phases: a precomputed phase at every sample where H or Hhat changes, checked for at most two dead
+// wheels and rank(B H) >= 2; the linear-map stage and the hold.
+void build_phases(const Scenario& s, Model& p) {
+  const ControllerSpec& c = s.controller;
   std::vector<std::int64_t> bounds{0};
   for (const FaultEvent& e : p.events) {
     bounds.push_back(e.k_on);
@@ -549,27 +545,107 @@ Model make_model(const Scenario& s) {
         known(w) = wheel_health(p, w, k, true).lambda;
     }
     const double t_k = static_cast<double>(k) * p.dt_s;
-    int dead = 0;
-    for (int i = 0; i < kWheels; ++i) dead += worst(i) == 0.0;
-    if (dead > 2)
+    const HealthScope scope = health_scope(B, worst);
+    if (scope == HealthScope::too_many_dead) {
+      const int dead = static_cast<int>((worst.array() == 0.0).count());
       throw ScenarioError("faults", "fewer than two working wheels from t = " + format_number(t_k) + " s",
                           std::to_string(dead) + " wheels with health 0 (or stuck)",
                           "at most two failed wheels (three faults are outside the model's scope)");
-    if (matrix_rank(Mat34(B * worst.asDiagonal())) < 2)
+    }
+    if (scope == HealthScope::cannot_steer)
       throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
                           "rank(B H) < 2", "rank(B H) >= 2");
     Phase ph = make_phase(p, lambda, known);
     ph.k_begin = k;
     ph.t_begin_s = t_k;
-    p.fast_path = p.fast_path && !ph.unicycle && !dynamic;
+    p.stages.linear_map = p.stages.linear_map && !ph.unicycle && !p.stages.health_per_sample;
     p.phases.push_back(ph);
   }
+  p.stages.hold = hold_stage(c, p, p.stages.linear_map);
   if (c.guidance == Guidance::unicycle && p.health_mode != HealthMode::estimated && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
     p.warnings.push_back({"controller.guidance", !knows_health(c.allocation)
                                                      ? "unicycle never engages with allocation pinv (it does not know "
                                                        "the health); eq. (12) runs throughout"
                                                      : "unicycle never engages: the known health never leaves two "
                                                        "working wheels; eq. (12) runs throughout"});
+}
+
+}  // namespace
+
+WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known) {
+  WheelHealth h;
+  for (std::size_t i = 0; i < p.events.size(); ++i) {
+    const FaultEvent& e = p.events[i];
+    if (e.spec.wheel == w && k >= (known ? e.k_known : e.k_on)) h.event = static_cast<int>(i);
+  }
+  if (h.event < 0) return h;
+  const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
+  const double t = static_cast<double>(k) * p.dt_s;
+  const double t0 = known ? e.known_onset_s : e.spec.onset_s;
+  switch (e.spec.kind) {
+    case FaultKind::step: h.lambda = e.spec.health; break;
+    case FaultKind::ramp: {
+      const double frac = std::clamp((t - t0) / e.spec.duration_s, 0.0, 1.0);
+      h.lambda = frac >= 1.0 ? e.spec.health : e.prev_level + (e.spec.health - e.prev_level) * frac;
+      break;
+    }
+    case FaultKind::intermittent: {
+      const double x = std::max(0.0, (t - t0) / e.spec.period_s);
+      const double phase = x - std::floor(x + limits::kOnsetSlack_steps);  // a whole period counts as its start
+      h.lambda = phase < e.spec.duty - limits::kOnsetSlack_steps ? e.spec.health : e.prev_level;
+      break;
+    }
+    case FaultKind::stuck:
+      h.lambda = 0.0;
+      h.stuck = true;
+      h.stuck_speed_rad_s = e.spec.stuck_speed_rad_s;
+      break;
+  }
+  return h;
+}
+
+Vec4 reconfiguration_key(const Model& p, const Vec4& lambda_known) {
+  return knows_health(p.allocation.method) ? lambda_known : Vec4::Ones();
+}
+
+Reconfiguration make_reconfiguration(const Model& p, const Vec4& lambda_known) {
+  const Mat34& B = p.kin.B;
+  const bool knows = knows_health(p.allocation.method);
+  Reconfiguration rc;
+  rc.lambda_known = reconfiguration_key(p, lambda_known);
+  rc.alloc = make_allocation_problem(p.allocation, B, rc.lambda_known, p.actuators.max_speed_rad_s);
+  rc.allocation_rank = knows ? matrix_rank(Mat34(B * rc.lambda_known.asDiagonal())) : 3;
+  if (knows && rc.allocation_rank == 2) rc.axle = virtual_axle(Mat34(B * rc.lambda_known.asDiagonal()), p.half_diagonal_m);
+  switch (p.guidance) {
+    case Guidance::none: rc.line_of_sight = false; break;
+    case Guidance::line_of_sight: rc.line_of_sight = true; break;
+    case Guidance::automatic: rc.line_of_sight = knows && rc.allocation_rank < 3; break;
+    case Guidance::unicycle: rc.unicycle = rc.axle.mode != AxleMode::full; break;
+  }
+  if (rc.line_of_sight && p.los_axis == LosAxis::forward) rc.los_axis_rad = forward_axis_angle(rc.axle);
+  return rc;
+}
+
+Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known) {
+  Phase ph;
+  static_cast<Reconfiguration&>(ph) = make_reconfiguration(p, lambda_known);
+  ph.lambda = lambda;
+  ph.M = Mat34(p.kin.B * lambda.asDiagonal()) * ph.alloc.A;
+  ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
+  ph.effective_rank = matrix_rank(ph.M);
+  return ph;
+}
+
+Model make_model(const Scenario& s) {
+  Model p;
+  build_geometry(s, p);
+  build_clock(s, p);
+  build_controller(s, p);
+  build_actuators(s, p);
+  build_reference(s, p);
+  build_health(s, p);
+  build_fault_events(s, p);
+  build_phases(s, p);
   return p;
 }
 

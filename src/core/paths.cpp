@@ -20,7 +20,7 @@ std::string point_text(const Vec3& p) { return "[" + format_number(p.x()) + ", "
 // v rounded down to `digits` significant digits, so that the value a message suggests is accepted.
 double round_down(double v, int digits) {
   const double unit = std::pow(10.0, std::floor(std::log10(v)) - (digits - 1));
-  return std::floor(v / unit * (1 + 1e-12)) * unit;
+  return std::floor(v / unit * (1 + limits::kPathRelTol)) * unit;
 }
 
 // Appends the speed phases of one piece: from v0 up towards its limit and down to v1 at +-a (a trapezoid, or a
@@ -133,7 +133,7 @@ void Waypoints::derive() {
         worst = j;
       }
     }
-    if (r > r_fit * (1 + 1e-12))
+    if (r > r_fit * (1 + limits::kPathRelTol))
       throw ScenarioError("trajectory.blend_radius",
                           "the blend arcs do not fit: at points." + std::to_string(worst) + " and points." +
                               std::to_string(worst + 1) + " they need " +

@@ -524,7 +524,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
   if (top.has("controller")) {
     Fields f(doc, top.get("controller"), top.key("controller"),
              {"allocation", "desaturation", "wls", "gain", "guidance", "los_axis", "unicycle", "health",
-              "detection_delay", "fdi", "lookahead"});
+              "detection_delay", "fdi", "lookahead", "hold"});
     ControllerSpec& c = s.controller;
     if (f.has("allocation"))
       c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
@@ -607,6 +607,9 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
     c.detection_delay_s = f.number("detection_delay", 0.0);
     c.lookahead_s = f.number("lookahead", 0.0);
+    if (f.has("hold"))
+      c.hold = read_choice<Hold>(doc, f.get("hold"), f.key("hold"),
+                                 {{"continuous", Hold::continuous}, {"zero_order", Hold::zero_order}});
   }
 
   s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));

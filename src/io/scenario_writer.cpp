@@ -111,6 +111,8 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
     line("    dead_health: " + num(d.dead_health) + "  # [-]");
   }
   line("  lookahead: " + num(c.lookahead_s) + "  # [s]");
+  // Only when given: by default the hold follows from the actuators, guidance and health (docs/model.md).
+  if (c.hold) line(std::string("  hold: ") + to_string(*c.hold));
   line("trajectory:");
   std::visit(
       [&](const auto& t) {

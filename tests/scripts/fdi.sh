@@ -7,8 +7,8 @@ set -euo pipefail
 bin=$1
 src=$2
 work=$(mktemp -d)
-sweep=$src/scenarios/sweeps/.fdi_detection_test.$$.yaml  # beside the original, so that its base path resolves
-trap 'rm -rf "$work" "$sweep"' EXIT
+sweep=$work/fdi_detection_20.yaml  # tests write only under their temporary directory
+trap 'rm -rf "$work"' EXIT
 cd "$src"
 FTCSIM=$bin FTCSIM_FDI_SEEDS=20 bash scripts/fdi.sh "$work/out"
 for f in detection.csv healthy.csv monte_carlo.csv summary.md; do
@@ -16,7 +16,9 @@ for f in detection.csv healthy.csv monte_carlo.csv summary.md; do
 done
 echo "fdi: the promised numbers hold with 20 seeds"
 
-sed "s/seed: {count: 100, first: 1}/seed: {count: 20, first: 1}/" scenarios/sweeps/fdi_detection.yaml >"$sweep"
+sed -e "s/seed: {count: 100, first: 1}/seed: {count: 20, first: 1}/" \
+  -e "s|^base: \.\./examples/|base: $PWD/scenarios/examples/|" scenarios/sweeps/fdi_detection.yaml >"$sweep"
+grep -q "^base: /" "$sweep" || { echo "FAIL: the copy's base is not absolute"; exit 1; }
 "$bin" sweep "$sweep" -q --jobs 2 --out "$work/j2"
 "$bin" sweep "$sweep" -q --jobs 1 --out "$work/j1"
 for i in 1 2 3; do "$bin" sweep "$sweep" -q --jobs 2 --shard "$i/3" --out "$work/s$i"; done

@@ -1,4 +1,4 @@
-// Stage 5, the actuators: per wheel, the command k goes through a first-order motor lag, an acceleration
+// The actuators: per wheel, the command k goes through a first-order motor lag, an acceleration
 // limit and a speed clip; the wheel then delivers omega = lambda m (docs/model.md, "Actuators").
 #pragma once
 #include <algorithm>

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <cstddef>
+#include <numbers>
 
 namespace ftcsim::limits {
 
@@ -54,6 +55,9 @@ inline constexpr double kDefaultSteadyWindowFraction = 0.1;
 inline constexpr double kPresetRollerAngle_deg = 45.0;
 
 // --- paths (docs/trajectories.md) ---
+// Relative slack of a path's fit checks and of the rounding of a suggested value, so that a value the message
+// suggests is accepted [-].
+inline constexpr double kPathRelTol = 1e-12;
 // A waypoint whose turn is below this is passed straight, without a blend arc [rad].
 inline constexpr double kStraightTurn_rad = 1e-9;
 // A turn within this of pi reverses the path: no blend arc can take it [rad].
@@ -63,7 +67,8 @@ inline constexpr std::size_t kMaxReferenceFileBytes = 64u * 1024u * 1024u;
 inline constexpr std::size_t kMaxReferenceRows = 2'000'000;
 // Consecutive psi samples further apart than this get a warning: the heading is interpolated as written,
 // so a wrapped angle (3.1 then -3.1) turns the robot almost a full turn [rad].
-inline constexpr double kSampledHeadingJump_rad = 3.14159265358979323846;
+// A sampled reference whose psi column steps by more than this between two rows gets the wrap warning [rad].
+inline constexpr double kSampledHeadingJump_rad = std::numbers::pi;
 
 // --- actuators and allocation (docs/allocation.md) ---
 // A wheel whose motor speed is within this relative distance of omega_max counts as saturated.
@@ -71,6 +76,10 @@ inline constexpr double kSaturationRelTol = 1e-9;
 // A phase whose delivered map B H A is within this of I (entrywise) delivers xi_c exactly, up to rounding: the
 // fast path counts its twist shortfall as 0 instead of summing rounding noise.
 inline constexpr double kExactTwistTol = 1e-12;
+// Reconfigurations a run keeps beyond the model's phases (state.hpp, ReconfigurationCache): an intermittent
+// fault or an estimate needs a few; a ramp's Hhat never repeats, so more would only hold memory (about 4 KB each
+// with wls) [-].
+inline constexpr std::size_t kReconfigurationCacheSize = 64;
 // cgi: each pass fixes at least one wheel, so four passes always finish.
 inline constexpr int kCgiMaxIterations = 4;
 // wls: a step is feasible up to this relative overshoot of a bound (then clipped onto it).
@@ -85,12 +94,18 @@ inline constexpr double kDirectNullTol = 1e-12;
 inline constexpr double kDirectFeasibilityTol = 1e-12;
 
 // --- two failed wheels (docs/two-fault-control.md) ---
+// The model's scope: at most this many dead wheels, and rank(B H) at least kMinSteeringRank (kinematics.hpp,
+// health_scope); a third dead wheel leaves a single direction of motion.
+inline constexpr int kMaxDeadWheels = 2;
+inline constexpr int kMinSteeringRank = 2;
 // |(c_u, c_v)| <= this (c a unit vector): the constraint is r = 0, the platform can only translate.
 inline constexpr double kTranslationOnlyTol = 1e-9;
 // |rho| below this fraction of the half diagonal sqrt(L^2 + d^2): the axle point counts as the centre.
 inline constexpr double kAxleAtCentreRel = 1e-3;
 // A captured set-point is released when the distance grows past this multiple of the capture radius.
 inline constexpr double kCaptureReleaseFactor = 2.0;
+// sin(a)/a is its series 1 - a^2/6 below this |a|: the next term, a^4/120, is under 1e-18 there [rad].
+inline constexpr double kSincSeriesBelow_rad = 1e-4;
 // Two unit constraint vectors c within this (entrywise) are the same constraint: the unicycle law stays engaged.
 inline constexpr double kSameConstraintTol = 1e-9;
 // Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].
@@ -117,6 +132,8 @@ inline constexpr double kFdiDefaultDeadHealth = 0.05;
 inline constexpr double kFdiInitialCovariance = 1e6;
 // Alarms kept with their times in a run's output (the count is always complete).
 inline constexpr std::size_t kFdiMaxStoredAlarms = 1000;
+// Hhat_i takes a wheel's estimate once its standard error is below this fraction of dead_health [-].
+inline constexpr double kFdiConfidentFraction = 0.5;
 // lambda_hat is compared with lambda this long after each onset [s].
 inline constexpr double kFdiEstimateCheck_s = 1.0;
 

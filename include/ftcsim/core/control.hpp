@@ -1,4 +1,4 @@
-// Stage 3, the control law of eq. (12): xi_c = J(psi)^T [eta_d_dot + Kp (eta_d - eta)], heading error wrapped.
+// The control law of eq. (12): xi_c = J(psi)^T [eta_d_dot + Kp (eta_d - eta)], heading error wrapped.
 #pragma once
 #include "ftcsim/core/guidance.hpp"
 #include "ftcsim/core/reference.hpp"

@@ -50,8 +50,8 @@ struct FdiState {
 };
 
 // One encoder measurement: m are the motor speeds over the step (the controller's motor model, which is exact
-// here), omega_meas the measured wheel speeds, sigma the residual's standard deviation [rad/s], Hhat_used the
-// health the step was allocated with, k_end the sample at which the measurement arrives. Updates s.Hhat
+// here) [rad/s], omega_meas the measured wheel speeds [rad/s], sigma_rad_s the residual's standard deviation,
+// B the forward kinematics, k_end the sample at which the measurement arrives. Updates s.Hhat
 // (never to fewer than two working wheels, nor to rank(B Hhat) < 2). Returns the alarms raised (bit w: wheel w).
 unsigned fdi_update(const FdiParams& prm, double sigma_rad_s, double dt_s, const Mat34& B, const Vec4& m,
                 const Vec4& omega_meas, std::int64_t k_end, FdiState& s);

@@ -1,4 +1,4 @@
-// Stage 2, guidance: the heading reference that eq. (12) tracks. Either the trajectory's heading, or the
+// Guidance: the heading reference that eq. (12) tracks. Either the trajectory's heading, or the
 // line-of-sight (LOS) heading toward the aim point when the platform is under-actuated (docs/model.md).
 #pragma once
 #include <cmath>

@@ -1,5 +1,5 @@
-// Stage 7, the integrator: one fixed step of eta_dot = J(psi) xi. With an actuator model the controller is
-// sampled, so the delivered twist xi is held over the step (zero-order hold; docs/model.md).
+// The integrator stage: one fixed step of eta_dot = J(psi) xi, with the delivered twist xi held over the step
+// (zero-order hold), or, for a continuous law, the closed loop evaluated at every stage (simulate.hpp).
 #pragma once
 #include <cmath>
 
@@ -9,6 +9,13 @@ namespace ftcsim {
 
 enum class Integrator { euler, rk4 };
 inline constexpr const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
+
+// How the command is held between two samples (docs/model.md, "One step").
+enum class Hold {
+  continuous,  // the law is evaluated at every integrator stage (a continuous controller; linear map only)
+  zero_order,  // the command and the delivered twist are held over the step (a sampled controller)
+};
+inline constexpr const char* to_string(Hold h) { return h == Hold::continuous ? "continuous" : "zero_order"; }
 
 // eta after one step of dt_s under the body twist xi held constant; cpsi/spsi are cos/sin of eta(2).
 template <Integrator kIntegrator>

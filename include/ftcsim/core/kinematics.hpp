@@ -9,7 +9,6 @@
 #include <Eigen/SVD>
 
 #include "ftcsim/core/constants.hpp"
-#include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
@@ -100,6 +99,17 @@ inline Mat43 weighted_pinv(const Mat34& B, const Vec4& lambda, int* rank = nullp
   for (int w = 0; w < kWheels; ++w)
     if (lambda(w) == 0.0) X.row(w).setZero();
   return X;
+}
+
+// Whether a health H = diag(lambda) is inside the model's scope: at most limits::kMaxDeadWheels wheels at 0, and
+// rank(B H) >= limits::kMinSteeringRank. The one statement of the rule, for the fault schedule and the FDI alike.
+enum class HealthScope { ok, too_many_dead, cannot_steer };
+inline HealthScope health_scope(const Mat34& B, const Vec4& lambda) {
+  int dead = 0;
+  for (int i = 0; i < kWheels; ++i) dead += lambda(i) == 0.0;
+  if (dead > limits::kMaxDeadWheels) return HealthScope::too_many_dead;
+  if (matrix_rank(Mat34(B * lambda.asDiagonal())) < limits::kMinSteeringRank) return HealthScope::cannot_steer;
+  return HealthScope::ok;
 }
 
 // Forward kinematics xi = B k (eq. 3), B = W^+ (3x4). Throws ScenarioError if rank(W) < 3.

@@ -1,4 +1,4 @@
-// Stage 8, the metrics: tracking-error statistics and actuation statistics, streamed over the samples.
+// The metrics: tracking-error statistics and actuation statistics, streamed over the samples.
 #pragma once
 #include <array>
 #include <cstdint>

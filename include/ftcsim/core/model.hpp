@@ -14,21 +14,27 @@
 
 namespace ftcsim {
 
-// A stretch of samples over which the true health H and the known health Hhat are constant.
-struct Phase {
-  std::int64_t k_begin{0};  // first sample of the phase
-  double t_begin_s{0.0};
-  Vec4 lambda{Vec4::Ones()};        // true health, diag of H (eq. 10)
-  Vec4 lambda_known{Vec4::Ones()};  // health the controller knows, diag of Hhat
+// What the controller does for one known health Hhat: the allocation, the guidance and the virtual axle. A pure
+// function of Hhat (make_reconfiguration), so it is built once per distinct Hhat and reused.
+struct Reconfiguration {
+  Vec4 lambda_known{Vec4::Ones()};  // health the controller knows, diag of Hhat [-], 4 x 1 (ones for pinv)
   AllocationProblem alloc;          // allocation for Hhat and the speed limits; alloc.A is the linear map
-  Mat3 M{Mat3::Identity()};         // fast path: achieved body twist xi = B H A xi_c
-  bool delivers_exactly{true};      // |M - I| <= kExactTwistTol: xi = xi_c, the shortfall is 0 (fast path)
   int allocation_rank{3};           // rank of B (pinv) or of B Hhat (the other methods)
-  int effective_rank{3};            // rank of B H A
   bool line_of_sight{false};        // LOS heading guidance active
   double los_axis_rad{0.0};         // body angle of the axis LOS points at the aim (0: body +x) [rad]
   bool unicycle{false};             // the unicycle law replaces eq. (12) (guidance unicycle, rank(B Hhat) = 2)
   VirtualAxle axle;                 // constraint and virtual axle of B Hhat (mode full when rank 3)
+};
+
+// A stretch of samples over which the true health H and the known health Hhat are constant: the reconfiguration
+// for Hhat, and what the true H makes of it.
+struct Phase : Reconfiguration {
+  std::int64_t k_begin{0};     // first sample of the phase
+  double t_begin_s{0.0};       // its time [s]
+  Vec4 lambda{Vec4::Ones()};   // true health, diag of H (eq. 10) [-], 4 x 1
+  Mat3 M{Mat3::Identity()};    // linear map: achieved body twist xi = B H A xi_c [-], 3 x 3
+  bool delivers_exactly{true};  // |M - I| <= kExactTwistTol: xi = xi_c, the shortfall is 0 (linear map)
+  int effective_rank{3};        // rank of B H A
 };
 
 // One validated fault event with its sample indices.
@@ -40,6 +46,22 @@ struct FaultEvent {
   double known_onset_s{0};  // onset + delay (health delayed), else onset [s]
   double prev_level{1.0};   // the wheel's level before the event (1 for its first)
   double level() const { return spec.kind == FaultKind::stuck ? prev_level : spec.health; }
+};
+
+// The variant of each stage of step(), chosen once by make_model (as MuJoCo's disable flags): the step branches
+// on these flags, never on names, and a stage a scenario does not use costs nothing.
+struct Stages {
+  // Allocator, actuators and plant as one fixed linear map per phase, xi = M xi_c with M = B H A precomputed
+  // (ideal actuators, a linear allocation and no unicycle phase: the paper's model); else allocate() and
+  // actuate() at every sample.
+  bool linear_map{true};
+  // The health stage: H and Hhat evaluated at every sample (ramp, intermittent or stuck events, sensors,
+  // estimated health); else the precomputed phases.
+  bool health_per_sample{false};
+  bool sensors{false};    // encoders (and the pose sensor) measure at every sample
+  bool pose_noise{false}; // the controller sees a noisy pose
+  bool estimator{false};  // the FDI estimates Hhat from the encoders (health estimated)
+  Hold hold{Hold::continuous};
 };
 
 // A wheel's true (or known) state at one sample.
@@ -70,14 +92,11 @@ struct Model {
   bool reference_stands_still{false};  // a set-point (or a line at zero velocity): the polar law and the capture
   ActuatorModel actuators;    // ideal unless a limit or a lag is set
   AllocationSpec allocation;  // as the scenario asks; each phase's alloc.method is the one in effect
-  // Ideal actuators and no unicycle phase: every method is a fixed linear map per phase, and the precomputed
-  // loop runs.
-  bool fast_path{true};
-  std::vector<Phase> phases;  // sorted by k_begin, phases[0].k_begin == 0 (unused when dynamic_health)
-  // The health stage of the general loop: with ramp, intermittent or stuck events, estimated health or
-  // sensors, H and Hhat are evaluated at every sample and the allocation is rebuilt when Hhat changes.
-  bool dynamic_health{false};
-  std::vector<FaultEvent> events;  // every wheel's events in time order (wheel by wheel)
+  Stages stages;               // which variant of each stage runs (chosen here, once)
+  // Sorted by k_begin, phases[0].k_begin == 0. With health per sample they validate the schedule and seed the
+  // reconfiguration cache; the step evaluates H and Hhat itself.
+  std::vector<Phase> phases;
+  std::vector<FaultEvent> events;  // the events in file order (each wheel's own in time order)
   HealthMode health_mode{HealthMode::true_health};
   FdiParams fdi;
   SensorSpec sensors;
@@ -92,7 +111,11 @@ struct Model {
 // Wheel w at sample k: the true state, or (known) the state the controller knows with health true or delayed.
 WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known);
 
-// The allocation, guidance and axle of a phase in which the controller knows lambda_known.
+// The allocation, guidance and axle for the known health lambda_known (ones for the fault-unaware pinv).
+Reconfiguration make_reconfiguration(const Model& p, const Vec4& lambda_known);
+// The health the reconfiguration is keyed by: lambda_known, or ones for a method that does not use it.
+Vec4 reconfiguration_key(const Model& p, const Vec4& lambda_known);
+// A phase: the reconfiguration for lambda_known under the true health lambda.
 Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known);
 
 // Validates the scenario (throws ScenarioError naming the key) and builds the model.

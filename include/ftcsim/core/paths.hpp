@@ -1,4 +1,4 @@
-// Stage 1, the reference, for paths given as data: a polyline through waypoints with a trapezoidal speed
+// The reference, for paths given as data: a polyline through waypoints with a trapezoidal speed
 // profile and optional circular blends, and a sampled reference (t, x, y, psi) interpolated linearly or with a
 // cubic spline. Both have analytic pose, velocity and acceleration (docs/trajectories.md).
 #pragma once

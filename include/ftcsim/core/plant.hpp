@@ -1,4 +1,4 @@
-// Stage 6, the plant: the paper's least-squares kinematics xi = B omega (eq. 3) and eta_dot = J(psi) xi (eq. 5).
+// The plant: the paper's least-squares kinematics xi = B omega (eq. 3) and eta_dot = J(psi) xi (eq. 5).
 #pragma once
 #include "ftcsim/core/types.hpp"
 

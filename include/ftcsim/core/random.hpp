@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ftcsim/core/types.hpp"
+
 namespace ftcsim {
 
 // Stream numbers: one per random source, fixed forever (changing one changes every seeded result).
@@ -53,7 +55,7 @@ class Rng {
     const double u1 = static_cast<double>((next() >> 11) + 1) * 0x1.0p-53;
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.283185307179586 * u2;  // 2 pi
+    const double a = 2.0 * kPi * u2;
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);

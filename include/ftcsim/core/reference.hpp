@@ -1,4 +1,4 @@
-// Stage 1, the reference: trajectories with analytic pose eta_d(t) and velocity eta_d_dot(t).
+// The reference: trajectories with analytic pose eta_d(t) and velocity eta_d_dot(t).
 #pragma once
 #include <cmath>
 #include <numbers>
@@ -14,8 +14,6 @@ enum class HeadingMode { fixed, tangent, waypoints };
 inline constexpr const char* to_string(HeadingMode h) {
   return h == HeadingMode::fixed ? "fixed" : h == HeadingMode::tangent ? "tangent" : "waypoints";
 }
-
-inline constexpr double kPi = std::numbers::pi;
 
 struct Reference {
   Vec3 eta_d;      // desired pose [m, m, rad]

@@ -83,6 +83,7 @@ struct ControllerSpec {
   FdiParams fdi;
   bool fdi_given{false};  // the scenario has an fdi section (only valid with health estimated)
   double lookahead_s{0.0};  // LOS aims at the reference point at t + lookahead
+  std::optional<Hold> hold;  // default: continuous where the allocation is a fixed linear map, else zero_order
 };
 
 struct SimulationSpec {

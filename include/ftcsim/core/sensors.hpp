@@ -1,4 +1,4 @@
-// Stage 0, the sensors (docs/fdi.md, "Sensors"): the encoders measure each wheel's delivered speed over a step,
+// The sensors (docs/fdi.md, "Sensors"): the encoders measure each wheel's delivered speed over a step,
 // optionally counted in ticks, plus Gaussian noise; the pose sensor adds Gaussian noise to eta. The controller
 // sees only these; the metrics stay on the true pose.
 #pragma once
@@ -6,7 +6,6 @@
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/random.hpp"
-#include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {

@@ -1,8 +1,8 @@
-// The closed loop: reference -> guidance -> control law (eq. 12) -> allocator -> actuators -> plant ->
-// integrator, with the metrics streamed at every sample. Two loops share the stages:
-//   - the fast path (ideal actuators): the allocation of each phase is one linear map A, so the plant is the
-//     precomputed xi = B H A xi_c; with RK4 the controller is evaluated at every stage (a continuous law);
-//   - step() for everything else: a sampled controller whose command and delivered twist are held over the step.
+// The closed loop, one step(model, state) as MuJoCo's mj_step: health -> reference -> metrics -> sensors ->
+// guidance and control law (eq. 12) -> allocator -> actuators -> plant -> estimator -> integrator. The variant of
+// each stage is chosen once by make_model (Model::stages); simulate() picks the matching instantiation of the one
+// loop, so a stage a scenario does not use costs nothing per step. The paper's model is the linear-map variant of
+// the allocator and plant: xi = B H A xi_c precomputed per phase (docs/model.md, "One step").
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -32,12 +32,13 @@ struct RunResult {
   ActuationStats actuation;
   std::int64_t wls_solves{0}, wls_iterations{0}, allocation_fallbacks{0};
   std::int64_t unicycle_engagements{0}, unicycle_flips{0};  // engagements, and those that reversed the axis
-  bool dynamic_health{false};  // the health stage ran (then fdi holds its log)
+  bool dynamic_health{false};  // the health ran per sample (then fdi holds its log)
   FdiLog fdi;
   Vec4 lambda_hat{Vec4::Ones()};    // final RLS estimates (health estimated)
   Vec4 Hhat_final{Vec4::Ones()};    // final known health
   Vec4 lambda_final{Vec4::Ones()};  // final true health (0 for a stuck wheel)
   std::int64_t alarm_count{0}, rejected_updates{0};
+  std::int64_t reconfiguration_builds{0};  // health per sample: reconfigurations built in the run (cache misses)
 };
 
 // What an observer sees at each sample t_k (before the step).
@@ -80,7 +81,7 @@ inline Eigen::Array4d tracking_error(const Reference& r, const Vec3& eta, Vec3& 
   return {e(0), e(1), e(2), std::sqrt(e(0) * e(0) + e(1) * e(1))};
 }
 
-// Closed-loop pose rate of the fast path at (t, eta), for the inner RK4 stages.
+// Closed-loop pose rate of a continuous law at (t, eta) on the linear map, for the inner RK4 stages.
 template <class Traj>
 inline Vec3 closed_loop_rate(const Model& p, const Traj& traj, const Phase& ph, double t, const Vec3& eta,
                              LosState& los) {
@@ -90,87 +91,28 @@ inline Vec3 closed_loop_rate(const Model& p, const Traj& traj, const Phase& ph, 
   return pose_rate(Vec3(ph.M * control_law(p.Kp, r, h, eta, c, s)), c, s);
 }
 
-template <class Traj, Integrator kIntegrator, class Observer>
-RunResult run_fast(const Model& p, const Traj& traj, Observer& obs) {
-  RunResult res;
-  // The accumulators are locals, not State members, so that they stay in registers.
-  ErrorAccumulator acc;
-  ActuationAccumulator act;
-  Eigen::Array4d phase_peak = Eigen::Array4d::Zero();  // peak |k| in the current phase
-  Vec3 eta = p.eta0;
-  LosState los{eta(2)};
-  std::size_t iph = 0;
-  const Phase* ph = &p.phases[0];
-  std::int64_t next_k = p.phases.size() > 1 ? p.phases[1].k_begin : std::numeric_limits<std::int64_t>::max();
-  const double dt = p.dt_s;
-  const std::int64_t N = p.steps;
-
-  for (std::int64_t k = 0;; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (k == next_k) {
-      act.fold_phase(phase_peak, ph->lambda);
-      phase_peak.setZero();
-      ph = &p.phases[++iph];
-      next_k = iph + 1 < p.phases.size() ? p.phases[iph + 1].k_begin : std::numeric_limits<std::int64_t>::max();
-    }
-    const Reference r = traj.at(t);
-    Vec3 e;
-    const Eigen::Array4d e4 = tracking_error(r, eta, e);
-    acc.add(e4, k >= p.k_steady_begin);
-    if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]] {
-      res.status = RunStatus::diverged;
-      res.fail_step = k;
-      res.fail_time_s = t;
-      break;
-    }
-
-    const double c = std::cos(eta(2)), s = std::sin(eta(2));
-    const HeadingReference h = heading_reference(ph->line_of_sight, traj, r, t, p.lookahead_s, ph->los_axis_rad, eta, los, true);
-    const Vec3 xi_c = control_law(p.Kp, r, h, eta, c, s);
-    const Vec4 q = ph->alloc.A * xi_c;
-    const Vec3 xi = ph->M * xi_c;
-    phase_peak = phase_peak.max(q.array().abs());
-    if (!ph->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
-      act.add_shortfall(xi_c - xi);
-    if constexpr (Observer::kWantsSamples) {
-      const Vec4 omega = ph->lambda.cwiseProduct(q);
-      obs.sample(Sample{k, t, eta, r.eta_d, e, e4(3), h.psi_c_rad, xi_c, q, omega, ph->lambda, ph->lambda_known, 0u,
-                        ph->line_of_sight, false});
-    }
-    if (k == N) break;
-
-    const Vec3 k1 = pose_rate(xi, c, s);
-    if constexpr (kIntegrator == Integrator::euler) {
-      eta += dt * k1;  // explicit Euler, as the paper's MATLAB loop
-    } else {
-      const Vec3 k2 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k1, los);
-      const Vec3 k3 = closed_loop_rate(p, traj, *ph, t + 0.5 * dt, eta + 0.5 * dt * k2, los);
-      const Vec3 k4 = closed_loop_rate(p, traj, *ph, t + dt, eta + dt * k3, los);
-      eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
-    if (diverged(eta)) {
-      res.status = RunStatus::diverged;
-      res.fail_step = k + 1;
-      res.fail_time_s = static_cast<double>(k + 1) * dt;
-      break;
-    }
+// The reconfiguration for the known health: a precomputed phase's, one built earlier in the run, or a new one.
+inline const Reconfiguration& reconfiguration_for(const Model& p, const Vec4& known, ReconfigurationCache& cache) {
+  const Vec4 key = reconfiguration_key(p, known);
+  for (const Phase& ph : p.phases)
+    if (ph.lambda_known == key) return ph;
+  for (const Reconfiguration& rc : cache.built)
+    if (rc.lambda_known == key) return rc;
+  ++cache.builds;
+  if (cache.built.size() < limits::kReconfigurationCacheSize) {
+    cache.built.push_back(make_reconfiguration(p, key));
+    return cache.built.back();
   }
-  act.fold_phase(phase_peak, ph->lambda);
-  act.n = acc.n;
-  res.samples = acc.n;
-  res.metrics = acc.stats();
-  res.actuation = act.stats(dt);
-  return res;
+  Reconfiguration& slot = cache.built[cache.next_evict];
+  cache.next_evict = (cache.next_evict + 1) % cache.built.size();
+  slot = make_reconfiguration(p, key);
+  return slot;
 }
 
-}  // namespace detail
-
-namespace detail {
-
-// Stage 1 of the dynamic loop, the health: the true lambda at sample k (stuck wheels in `stuck`, with their
-// speeds), and the allocation for the known health, rebuilt only when that changes.
-inline const Phase& health_stage(const Model& p, std::int64_t k, State& st, Vec4& lambda, unsigned& stuck,
-                                 Vec4& stuck_speed) {
+// The health stage per sample: the true lambda at sample k (stuck wheels in `stuck`, with their speeds), and the
+// reconfiguration for the known health, looked up again only when that changes.
+inline const Reconfiguration& health_per_sample(const Model& p, std::int64_t k, State& st, Vec4& lambda,
+                                                unsigned& stuck, Vec4& stuck_speed) {
   Vec4 known;
   for (int w = 0; w < kWheels; ++w) {
     const WheelHealth h = wheel_health(p, w, k, false);
@@ -179,23 +121,23 @@ inline const Phase& health_stage(const Model& p, std::int64_t k, State& st, Vec4
       stuck |= 1u << w;
       stuck_speed(w) = h.stuck_speed_rad_s;
     }
-    known(w) = p.health_mode == HealthMode::estimated ? st.fdi.Hhat(w) : wheel_health(p, w, k, true).lambda;
+    known(w) = p.stages.estimator ? st.fdi.Hhat(w) : wheel_health(p, w, k, true).lambda;
   }
-  if (known != st.dyn_known) {
-    if (st.dyn_known(0) >= 0) ++st.log.reconfigurations;
-    st.dyn = make_phase(p, lambda, known);
-    st.dyn_known = known;
-    st.log.min_allocation_rank = std::min(st.log.min_allocation_rank, st.dyn.allocation_rank);
-    st.log.line_of_sight_used = st.log.line_of_sight_used || st.dyn.line_of_sight;
+  if (known != st.known) {
+    if (st.known(0) >= 0) ++st.log.reconfigurations;
+    st.known_rc = &reconfiguration_for(p, known, st.cache);
+    st.known = known;
+    st.log.min_allocation_rank = std::min(st.log.min_allocation_rank, st.known_rc->allocation_rank);
+    st.log.line_of_sight_used = st.log.line_of_sight_used || st.known_rc->line_of_sight;
   }
-  return st.dyn;
+  return *st.known_rc;
 }
 
 // The encoders, the detector, and the per-event records (all after the step's actuation).
 inline void sense_and_detect(const Model& p, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st) {
-  if (p.sensors.present) st.omega_meas = measure_wheels(p.sensors, p.dt_s, omega, st.enc);
+  if (p.stages.sensors) st.omega_meas = measure_wheels(p.sensors, p.dt_s, omega, st.enc);
   unsigned raised = 0;
-  if (p.health_mode == HealthMode::estimated && k < p.steps)
+  if (p.stages.estimator && k < p.steps)
     raised = fdi_update(p.fdi, p.encoder_sigma_rad_s, p.dt_s, p.kin.B, st.m, st.omega_meas, k + 1, st.fdi);
   for (std::size_t i = 0; i < p.events.size(); ++i) {
     const FaultEvent& e = p.events[i];
@@ -223,116 +165,157 @@ inline void sense_and_detect(const Model& p, std::int64_t k, const Vec4& omega, 
   }
 }
 
+inline bool fail(State& st, std::int64_t k) {
+  st.status = RunStatus::diverged;
+  st.fail_step = k;
+  return false;
+}
+
 }  // namespace detail
 
-// One sample of the general loop (as MuJoCo's mj_step): measures the error at t_k, computes and allocates the
-// command, runs the motors, and, unless k is the last sample, integrates to t_{k+1}. Returns false when the
-// run is over (the last sample, or a diverged state: then res says so).
-template <class Traj, Integrator kIntegrator, class Observer>
-inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs, RunResult& res) {
+// The variant of the loop a model runs: the allocator and plant as a linear map or not, and the hold. The
+// trajectory type and the integrator are the other two template choices.
+template <bool kLinearMap, Hold kHold>
+struct Variant {
+  static constexpr bool linear_map = kLinearMap;
+  static constexpr Hold hold = kHold;
+  static_assert(kLinearMap || kHold == Hold::zero_order, "a continuous law needs the linear map");
+};
+
+// One sample (as MuJoCo's mj_step): the health at t_k, the error at t_k, the command, its allocation and the
+// wheels, the sensors and the estimator, and, unless k is the last sample, the integration to t_{k+1}. Returns
+// false when the run is over: the last sample, or a diverged state (then st.status says so).
+template <class Traj, Integrator kIntegrator, class V, class Observer>
+[[gnu::always_inline]] inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs) {
   const std::int64_t k = st.k;
-  const double t = static_cast<double>(k) * p.dt_s;
+  const double dt = p.dt_s;
+  const double t = static_cast<double>(k) * dt;
+
+  // Health: the precomputed phase, or H and Hhat evaluated now.
   Vec4 lambda;
   unsigned stuck = 0;
   Vec4 stuck_speed = Vec4::Zero();
-  const Phase* php;
-  if (p.dynamic_health) [[unlikely]] {
-    php = &detail::health_stage(p, k, st, lambda, stuck, stuck_speed);
+  const Reconfiguration* rcp;
+  const Phase* php = nullptr;
+  if (!V::linear_map && p.stages.health_per_sample) [[unlikely]] {
+    rcp = &detail::health_per_sample(p, k, st, lambda, stuck, stuck_speed);
   } else {
-    while (st.phase + 1 < p.phases.size() && p.phases[st.phase + 1].k_begin <= k) ++st.phase;
+    if (k == st.next_phase_k) [[unlikely]] {
+      if constexpr (V::linear_map) {
+        st.actuation.fold_phase(st.phase_peak_cmd, p.phases[st.phase].lambda);
+        st.phase_peak_cmd.setZero();
+      }
+      ++st.phase;
+      st.next_phase_k =
+          st.phase + 1 < p.phases.size() ? p.phases[st.phase + 1].k_begin : std::numeric_limits<std::int64_t>::max();
+    }
     php = &p.phases[st.phase];
+    rcp = php;
     lambda = php->lambda;
   }
-  const Phase& ph = *php;
+  const Reconfiguration& rc = *rcp;
 
+  // Reference and tracking error (metrics on the true pose).
   const Reference r = traj.at(t);
   Vec3 e;
   const Eigen::Array4d e4 = detail::tracking_error(r, st.eta, e);
   st.errors.add(e4, k >= p.k_steady_begin);
-  if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]] {
-    res.status = RunStatus::diverged;
-    res.fail_step = k;
-    res.fail_time_s = t;
-    return false;
+  if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]]
+    return detail::fail(st, k);
+
+  // Pose sensor: the controller sees the measured pose; the plant moves with the true one.
+  const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
+  Vec3 eta_c = st.eta;
+  double cc = c, sc = s;
+  if (!V::linear_map && p.stages.pose_noise) [[unlikely]] {
+    eta_c = measure_pose(p.sensors, st.eta, st.pose_rng);
+    cc = std::cos(eta_c(2));
+    sc = std::sin(eta_c(2));
   }
 
-  // The controller sees the measured pose; the plant moves with the true one.
-  const bool pose_noise = p.sensors.pose_noise_m > 0 || p.sensors.pose_noise_rad > 0;
-  const Vec3 eta_c = pose_noise ? measure_pose(p.sensors, st.eta, st.pose_rng) : st.eta;
-  const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
-  const double cc = pose_noise ? std::cos(eta_c(2)) : c, sc = pose_noise ? std::sin(eta_c(2)) : s;
+  // Guidance and control law.
   Vec3 xi_c;
   double psi_c;
-  if (ph.unicycle) {
+  if (!V::linear_map && rc.unicycle) {
     const UnicycleCommand u =
-        unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
+        unicycle_command(p.unicycle, p.Kp, rc.axle, rc.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
                          p.reference_stands_still, traj, r, t, eta_c, cc, sc, st.uni);
     xi_c = u.xi_c;
     psi_c = u.psi_c_rad;
   } else {
-    st.uni.engaged = false;
-    const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, ph.los_axis_rad, eta_c,
-                                                 st.los, true);
+    if constexpr (!V::linear_map) st.uni.engaged = false;
+    const HeadingReference h =
+        heading_reference(rc.line_of_sight, traj, r, t, p.lookahead_s, rc.los_axis_rad, eta_c, st.los, true);
     xi_c = control_law(p.Kp, r, h, eta_c, cc, sc);
     psi_c = h.psi_c_rad;
   }
-  const Vec4 q = allocate(ph.alloc, xi_c, st.alloc);
-  ActuatorFlags flags;
-  Vec4 omega = actuate(p.actuators, p.dt_s, q, lambda, st.m, flags);
-  if (stuck != 0) [[unlikely]]
-    for (int w = 0; w < kWheels; ++w)
-      if ((stuck >> w) & 1u) omega(w) = stuck_speed(w);  // a stuck wheel ignores its motor
-  const Vec3 xi = body_twist(p.kin.B, omega);
-  st.actuation.add(q, omega, xi_c - xi);
-  if (p.dynamic_health) [[unlikely]]
-    detail::sense_and_detect(p, k, omega, lambda, st);
-  if constexpr (Observer::kWantsSamples)
-    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, q, omega, lambda, ph.lambda_known,
-                      flags.saturated, ph.line_of_sight, ph.unicycle, p.sensors.present ? &eta_c : nullptr,
-                      p.sensors.present ? &st.omega_meas : nullptr,
-                      p.health_mode == HealthMode::estimated ? &st.fdi : nullptr});
-  if (k == p.steps) return false;
-  st.actuation.add_flags(flags.saturated, flags.rate_limited);
 
-  st.eta = step_held_twist<kIntegrator>(st.eta, xi, p.dt_s, c, s);
-  ++st.k;
-  if (detail::diverged(st.eta)) {
-    res.status = RunStatus::diverged;
-    res.fail_step = st.k;
-    res.fail_time_s = static_cast<double>(st.k) * p.dt_s;
-    return false;
+  // Allocator, actuators and plant.
+  Vec4 q, omega;
+  Vec3 xi;
+  ActuatorFlags flags;
+  if constexpr (V::linear_map) {
+    q = rc.alloc.A * xi_c;
+    xi = php->M * xi_c;
+    st.phase_peak_cmd = st.phase_peak_cmd.max(q.array().abs());  // omega = lambda k: folded per phase
+    if (!php->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
+      st.actuation.add_shortfall(xi_c - xi);
+    if constexpr (Observer::kWantsSamples) omega = lambda.cwiseProduct(q);
+  } else {
+    q = allocate(rc.alloc, xi_c, st.alloc);
+    omega = actuate(p.actuators, dt, q, lambda, st.m, flags);
+    if (stuck != 0) [[unlikely]]
+      for (int w = 0; w < kWheels; ++w)
+        if ((stuck >> w) & 1u) omega(w) = stuck_speed(w);  // a stuck wheel ignores its motor
+    xi = body_twist(p.kin.B, omega);
+    st.actuation.add(q, omega, xi_c - xi);
+    // Encoders and estimator.
+    if (p.stages.health_per_sample) [[unlikely]]
+      detail::sense_and_detect(p, k, omega, lambda, st);
   }
+
+  if constexpr (Observer::kWantsSamples)
+    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, q, omega, lambda, rc.lambda_known,
+                      flags.saturated, rc.line_of_sight, !V::linear_map && rc.unicycle,
+                      p.stages.sensors ? &eta_c : nullptr, p.stages.sensors ? &st.omega_meas : nullptr,
+                      p.stages.estimator ? &st.fdi : nullptr});
+  if (k == p.steps) return false;
+  if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited);
+
+  // Integrator.
+  if constexpr (V::hold == Hold::continuous && kIntegrator == Integrator::rk4) {
+    const Vec3 k1 = pose_rate(xi, c, s);
+    const Vec3 k2 = detail::closed_loop_rate(p, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k1, st.los);
+    const Vec3 k3 = detail::closed_loop_rate(p, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k2, st.los);
+    const Vec3 k4 = detail::closed_loop_rate(p, traj, *php, t + dt, st.eta + dt * k3, st.los);
+    st.eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  } else {
+    st.eta = step_held_twist<kIntegrator>(st.eta, xi, dt, c, s);  // Euler: the same for both holds
+  }
+  ++st.k;
+  if (detail::diverged(st.eta)) return detail::fail(st, st.k);
   return true;
 }
 
+// What the run did, from its final state.
+RunResult run_result(const Model& p, const State& st);
+
 namespace detail {
 
-template <class Traj, Integrator kIntegrator, class Observer>
-RunResult run_general(const Model& p, const Traj& traj, Observer& obs) {
-  RunResult res;
+// The one step loop. Flattened: everything step() calls that the compiler can see is inlined into it (GCC's
+// heuristics otherwise leave Eigen's small products as calls once the step has grown).
+template <class Traj, Integrator kIntegrator, class V, class Observer>
+[[gnu::flatten]] RunResult run(const Model& p, const Traj& traj, Observer& obs) {
   State st = initial_state(p);
-  while (step<Traj, kIntegrator>(p, traj, st, obs, res)) {
+  while (step<Traj, kIntegrator, V>(p, traj, st, obs)) {
   }
-  res.samples = st.errors.n;
-  res.metrics = st.errors.stats();
-  res.actuation = st.actuation.stats(p.dt_s);
-  res.wls_solves = st.alloc.solves;
-  res.wls_iterations = st.alloc.iterations;
-  res.allocation_fallbacks = st.alloc.fallbacks;
-  res.unicycle_engagements = st.uni.engagements;
-  res.unicycle_flips = st.uni.flips;
-  if (p.dynamic_health) {
-    res.dynamic_health = true;
-    res.fdi = std::move(st.log);
-    for (int w = 0; w < kWheels; ++w) {
-      res.lambda_hat(w) = st.fdi.wheel[static_cast<std::size_t>(w)].lambda_hat;
-      res.lambda_final(w) = wheel_health(p, w, st.k, false).lambda;
-    }
-    res.Hhat_final = st.dyn_known;
-    res.alarm_count = st.fdi.alarm_count;
-    res.rejected_updates = st.fdi.rejected_updates;
-  }
-  return res;
+  return run_result(p, st);
+}
+
+template <class Traj, class V, class Observer>
+RunResult run(const Model& p, const Traj& traj, Observer& obs) {
+  return p.integrator == Integrator::euler ? run<Traj, Integrator::euler, V>(p, traj, obs)
+                                           : run<Traj, Integrator::rk4, V>(p, traj, obs);
 }
 
 }  // namespace detail
@@ -343,11 +326,11 @@ RunResult simulate(const Model& p, Observer& obs) {
   return std::visit(
       [&](const auto& traj) {
         using T = std::decay_t<decltype(traj)>;
-        if (p.fast_path)
-          return p.integrator == Integrator::euler ? detail::run_fast<T, Integrator::euler>(p, traj, obs)
-                                                   : detail::run_fast<T, Integrator::rk4>(p, traj, obs);
-        return p.integrator == Integrator::euler ? detail::run_general<T, Integrator::euler>(p, traj, obs)
-                                                 : detail::run_general<T, Integrator::rk4>(p, traj, obs);
+        if (!p.stages.linear_map) return detail::run<T, Variant<false, Hold::zero_order>>(p, traj, obs);
+        // Euler integrates the same under both holds: one instantiation serves both.
+        if (p.stages.hold == Hold::continuous || p.integrator == Integrator::euler)
+          return detail::run<T, Variant<true, Hold::continuous>>(p, traj, obs);
+        return detail::run<T, Variant<true, Hold::zero_order>>(p, traj, obs);
       },
       p.trajectory);
 }

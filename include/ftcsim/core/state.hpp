@@ -27,29 +27,50 @@ struct FdiLog {
   std::vector<FdiAlarm> false_alarms;       // alarms on a wheel without a fault in effect (first few)
   std::int64_t false_alarm_count{0};
   std::int64_t repeat_alarms{0};            // further alarms while a detected event is in effect
-  std::int64_t reconfigurations{0};         // allocation rebuilds for a new Hhat (after the first)
+  std::int64_t reconfigurations{0};         // changes of Hhat after the first sample (each a new allocation)
   int min_allocation_rank{3};
   bool line_of_sight_used{false};
 };
 
+// Reconfigurations built during a run for known healths that no precomputed phase has, kept so that an Hhat seen
+// before (an intermittent fault, an estimate that returns) is never rebuilt. Bounded: a ramp's Hhat changes at every
+// sample and never repeats, so the oldest entry gives way (docs/model.md, "One step").
+struct ReconfigurationCache {
+  std::vector<Reconfiguration> built;  // in the order built, at most limits::kReconfigurationCacheSize
+  std::size_t next_evict{0};           // the entry the next build replaces once the cache is full
+  std::int64_t builds{0};              // make_reconfiguration calls in this run
+};
+
 struct State {
-  std::int64_t k{0};        // current sample index; t_k = k dt
-  std::size_t phase{0};     // index into Model::phases of the phase at sample k
-  Vec3 eta{Vec3::Zero()};   // pose [m, m, rad]
-  Vec4 m{Vec4::Zero()};     // motor speeds before the wheel health [rad/s], 4 x 1
-  LosState los;             // held LOS heading [rad]
-  UnicycleState uni;        // engagement, forward-axis sign and capture of the unicycle law
-  AllocatorState alloc;     // warm start, working set and counters of the allocator
-  ErrorAccumulator errors;  // tracking-error statistics
-  ActuationAccumulator actuation;  // wheel-speed, saturation and shortfall statistics
-  // The health stage (Model::dynamic_health only).
-  Phase dyn;              // allocation and guidance for the known health dyn_known
-  Vec4 dyn_known{Vec4::Constant(-1.0)};  // -1: not built yet
-  FdiState fdi;
-  EncoderState enc;
-  Rng pose_rng;
-  Vec4 omega_meas{Vec4::Zero()};  // the last encoder measurement [rad/s]
-  FdiLog log;
+  // Clock and phase.
+  std::int64_t k{0};                 // current sample index; t_k = k dt
+  std::size_t phase{0};              // index into Model::phases of the phase at sample k (precomputed health)
+  std::int64_t next_phase_k{0};      // first sample of the next phase (INT64_MAX: none)
+  // Plant.
+  Vec3 eta{Vec3::Zero()};            // pose [m, m, rad], 3 x 1
+  Vec4 m{Vec4::Zero()};              // motor speeds before the wheel health [rad/s], 4 x 1
+  // Guidance and control law.
+  LosState los;                      // held LOS heading [rad]
+  UnicycleState uni;                 // engagement, forward-axis sign and capture of the unicycle law
+  // Allocator.
+  AllocatorState alloc;              // wls warm start [rad/s], working set, counters
+  // Health per sample (Model::stages.health_per_sample only).
+  const Reconfiguration* known_rc{nullptr};  // the reconfiguration for the current Hhat
+  Vec4 known{Vec4::Constant(-1.0)};  // the Hhat known_rc was chosen for [-], 4 x 1; -1: none yet
+  ReconfigurationCache cache;        // reconfigurations beyond Model::phases
+  // Sensors and estimator.
+  EncoderState enc;                  // wheel angles [rad], tick counts, one RNG stream per encoder
+  Rng pose_rng;                      // the pose sensor's stream
+  Vec4 omega_meas{Vec4::Zero()};     // the last encoder measurement [rad/s], 4 x 1
+  FdiState fdi;                      // CUSUM and RLS per wheel, the Hhat they give
+  FdiLog log;                        // detections against the true events (bookkeeping, not seen by the controller)
+  // Metrics.
+  ErrorAccumulator errors;           // tracking-error statistics [m, m, rad, m]
+  ActuationAccumulator actuation;    // wheel-speed, saturation and shortfall statistics
+  Eigen::Array4d phase_peak_cmd{Eigen::Array4d::Zero()};  // linear map: peak |k| in the current phase [rad/s]
+  // End of the run.
+  RunStatus status{RunStatus::ok};
+  std::int64_t fail_step{-1};        // sample at which the run diverged, or -1
 };
 
 // The state at t = 0: the model's initial pose, motors at rest.
@@ -57,7 +78,8 @@ inline State initial_state(const Model& model) {
   State st;
   st.eta = model.eta0;
   st.los.held_rad = model.eta0(2);
-  if (model.dynamic_health) {
+  st.next_phase_k = model.phases.size() > 1 ? model.phases[1].k_begin : std::numeric_limits<std::int64_t>::max();
+  if (model.stages.health_per_sample) {
     for (int w = 0; w < kWheels; ++w) st.enc.rng[w] = Rng(model.seed, kStreamEncoder0 + static_cast<std::uint64_t>(w));
     st.pose_rng = Rng(model.seed, kStreamPose);
     st.log.active = model.health_mode == HealthMode::estimated;

@@ -1,6 +1,7 @@
 // Fixed-size Eigen types used throughout the core.
 #pragma once
 #include <limits>
+#include <numbers>
 
 #include <Eigen/Core>
 
@@ -15,6 +16,7 @@ using Mat34 = Eigen::Matrix<double, 3, 4>;
 using Mat43 = Eigen::Matrix<double, 4, 3>;
 
 inline constexpr int kWheels = 4;
+inline constexpr double kPi = std::numbers::pi;
 // An absent limit.
 inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 

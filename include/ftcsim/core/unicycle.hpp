@@ -46,7 +46,9 @@ struct UnicycleCommand {
 };
 
 namespace detail {
-inline double sinc(double a) { return std::abs(a) < 1e-4 ? 1.0 - a * a / 6.0 : std::sin(a) / a; }
+inline double sinc(double a) {
+  return std::abs(a) < limits::kSincSeriesBelow_rad ? 1.0 - a * a / 6.0 : std::sin(a) / a;
+}
 // Capture with hysteresis: true while the set-point counts as reached.
 inline bool captured(UnicycleState& st, double dist_m, double capture_radius_m) {
   if (st.captured) {

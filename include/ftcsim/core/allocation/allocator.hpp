@@ -1,4 +1,4 @@
-// Stage 4, the allocator: wheel commands k from the body twist command xi_c, knowing the health Hhat and the
+// The allocator: wheel commands k from the body twist command xi_c, knowing the health Hhat and the
 // wheel-speed limits. One problem per health phase is precomputed at plan time; the per-step solve is
 // allocate(). Methods and equations: docs/allocation.md.
 #pragma once
