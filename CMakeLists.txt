@@ -11,6 +11,7 @@ endif()
 option(FTCSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FTCSIM_BUILD_BENCH "Build the Google Benchmark benchmarks" ON)
 option(FTCSIM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FTCSIM_WERROR "Treat compiler warnings as errors (scripts/test.sh, and so CI, turns it on)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -18,11 +19,15 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 # Warnings as an unexported interface target.
 add_library(ftcsim_warnings INTERFACE)
 target_compile_options(ftcsim_warnings INTERFACE -Wall -Wextra -pedantic -Wshadow -Wconversion -Wno-sign-conversion
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 false positive in std::string operator+ (GCC bug 105651)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>  # GCC 12 false positive in std::string operator+ (GCC bug 105651)
+  $<$<BOOL:${FTCSIM_WERROR}>:-Werror>)
 
 if(FTCSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -31,9 +36,9 @@ endif()
 
 # Version and commit, refreshed on every build (not only at configure time).
 add_custom_target(ftcsim_version_info
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/version.cpp
-          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
-  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/version.cpp
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/version.cpp
   COMMENT "ftcsim version info")
 
 # Layer 1: the core model. Eigen only, no I/O.
@@ -51,8 +56,10 @@ add_library(ftcsim_core
   src/core/paths.cpp
   src/core/number_text.cpp
   src/core/error.cpp)
-target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>)
-target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE ftcsim_warnings)
+target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ftcsim_warnings>)
+set_target_properties(ftcsim_core PROPERTIES EXPORT_NAME core)
 add_library(ftcsim::core ALIAS ftcsim_core)
 
 # Layer 2: YAML in, CSV/JSON out.
@@ -74,16 +81,28 @@ add_library(ftcsim_io
   src/io/sweep_dir.cpp
   src/io/sweep_writer.cpp
   src/io/sweep_merge.cpp
-  ${CMAKE_BINARY_DIR}/generated/version.cpp)
+  ${PROJECT_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
 # yaml-cpp is public: its types appear in include/ftcsim/io/yaml_tree.hpp.
 target_link_libraries(ftcsim_io PUBLIC ftcsim::core fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
-                      PRIVATE Threads::Threads ftcsim_warnings)
+                      PRIVATE Threads::Threads OpenSSL::Crypto ftcsim_warnings)
 add_library(ftcsim::io ALIAS ftcsim_io)
 
 # Layer 3: the thin CLI.
 add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_sweep.cpp)
 target_link_libraries(ftcsim PRIVATE ftcsim::io CLI11::CLI11 ftcsim_warnings)
+
+# Installed: the CLI, and the core with its headers and a package config, so that another CMake project can
+# find_package(ftcsim) and link ftcsim::core (docs/model.md, "Using the core from another project").
+install(TARGETS ftcsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ftcsim_core EXPORT ftcsimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ftcsim/core DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ftcsim)
+install(EXPORT ftcsimTargets NAMESPACE ftcsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftcsim)
+configure_package_config_file(cmake/ftcsimConfig.cmake.in ${PROJECT_BINARY_DIR}/ftcsimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftcsim)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ftcsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ftcsimConfig.cmake ${PROJECT_BINARY_DIR}/ftcsimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftcsim)
 
 if(FTCSIM_BUILD_TESTS)
   enable_testing()
@@ -91,7 +110,7 @@ if(FTCSIM_BUILD_TESTS)
 endif()
 if(FTCSIM_BUILD_BENCH)
   find_package(benchmark QUIET)
-  if(benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  if(benchmark_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
   else()
     message(STATUS "Google Benchmark not found: bench/ is skipped")

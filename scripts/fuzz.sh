@@ -29,7 +29,7 @@ srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*.cpp "$out/version.cpp" "
 if [[ ! -x $bin ]] || [[ -n $(find src include fuzz -newer "$bin" -print -quit) ]]; then
   echo "fuzz: building $bin" >&2
   clang++-14 -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -Iinclude -I/usr/include/eigen3 "${srcs[@]}" -lyaml-cpp -lfmt -lpthread -o "$bin"
+    -Iinclude -I/usr/include/eigen3 "${srcs[@]}" -lyaml-cpp -lfmt -lcrypto -lpthread -o "$bin"
 fi
 seeds=$(mktemp -d)
 trap 'rm -rf "$seeds"' EXIT

@@ -7,7 +7,7 @@ extra=()
 [[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge chromium)
 packages=(
   build-essential cmake git
-  libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2
+  libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2 libssl-dev
   libbenchmark-dev
   parallel
   python3

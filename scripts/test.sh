@@ -8,11 +8,11 @@ part() { echo "test.sh: $1: $((SECONDS - start)) s"; start=$SECONDS; }
 start=$SECONDS
 scripts/install-deps.sh --test
 part "install"
-scripts/build.sh
+scripts/build.sh -DFTCSIM_WERROR=ON
 part "Release build"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 part "tests (Release)"
-cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_WERROR=ON -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan -j"$(nproc)"
 part "ASan+UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -9,26 +9,16 @@
 using ftcsim::io::csv_field;
 using ftcsim::io::sha256_hex;
 
-TEST_CASE("SHA-256 matches the FIPS 180-4 test vectors, with and without the SHA extensions") {
-  using ftcsim::io::detail::sha256_hex_portable;
-  for (auto* f : {&sha256_hex, &sha256_hex_portable}) {
-    CHECK(f("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-    CHECK(f("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-    CHECK(f("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
-          "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-    CHECK(f(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  }
-  // Every tail length (0..63 bytes after whole blocks, one or two padding blocks) on both paths.
-  std::string text;
-  for (int n = 0; n < 300; ++n) {
-    CHECK(sha256_hex(text) == sha256_hex_portable(text));
-    text += static_cast<char>((n * 131 + 7) & 0xff);
-  }
+TEST_CASE("SHA-256 matches the FIPS 180-4 test vectors") {
+  CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   // sha256sum of bytes 0x00..0xff (printf "$(printf '\\x%02x' $(seq 0 255))" | sha256sum).
   std::string all;
   for (int b = 0; b < 256; ++b) all += static_cast<char>(b);
   CHECK(sha256_hex(all) == "40aff2e9d2d8922e47afd4648e6967497158785fbd1da870e7110266bf944880");
-  INFO("SHA extensions used: " << ftcsim::io::detail::sha256_has_hardware());
 }
 
 TEST_CASE("CSV fields are quoted only when needed") {
