@@ -99,9 +99,9 @@ TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
           const Reference r = reference_at(p.trajectory, t);
           const UnicycleCommand cmd = std::visit(
               [&](const auto& tr) {
-                return unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, false,
-                                        p.reference_stands_still, tr, r, t, eta, std::cos(eta(2)), std::sin(eta(2)),
-                                        st);
+                return unicycle_command(UnicyclePlatform{p.unicycle, p.Kp, ph.axle, ph.alloc.A,
+                                                         p.actuators.max_speed_rad_s, false, p.reference_stands_still},
+                                        tr, UnicycleSample{r, t, eta, std::cos(eta(2)), std::sin(eta(2))}, st);
               },
               p.trajectory);
           CHECK(std::abs(ph.axle.c.dot(cmd.xi_c)) <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
@@ -120,8 +120,11 @@ TEST_CASE("translation_only (constraint r = 0): eq. (12)'s translation with no y
   const Reference r{Vec3(1.0, -2.0, 0.5), Vec3(0.1, 0.2, 0.0)};
   const Vec3 eta(0.5, -1.0, 0.3);
   UnicycleState st;
-  const UnicycleCommand u = unicycle_command(UnicycleGains{}, Kp, ax, Mat43::Zero(), Vec4::Constant(kUnlimited), false,
-                                             false, Circle{}, r, 0.0, eta, std::cos(eta(2)), std::sin(eta(2)), st);
+  const UnicycleGains gains;
+  const Mat43 A = Mat43::Zero();
+  const Vec4 unlimited = Vec4::Constant(kUnlimited);
+  const UnicycleCommand u = unicycle_command(UnicyclePlatform{gains, Kp, ax, A, unlimited, false, false}, Circle{},
+                                             UnicycleSample{r, 0.0, eta, std::cos(eta(2)), std::sin(eta(2))}, st);
   const Vec3 w(0.1 + 2 * 0.5, 0.2 + 3 * -1.0, 0.0);
   const Vec3 expected = J(eta(2)).transpose() * w;
   CHECK(u.xi_c(2) == 0.0);
@@ -245,8 +248,9 @@ Recorder run_with_pose_noise(const Model& p, double sigma_xy, double sigma_psi, 
     if (ph.unicycle) {
       xi_c = std::visit(
           [&](const auto& tr) {
-            return unicycle_command(p.unicycle, p.Kp, ph.axle, ph.alloc.A, p.actuators.max_speed_rad_s, false,
-                                    p.reference_stands_still, tr, r, t, meas, c, s, ust)
+            return unicycle_command(UnicyclePlatform{p.unicycle, p.Kp, ph.axle, ph.alloc.A,
+                                                     p.actuators.max_speed_rad_s, false, p.reference_stands_still},
+                                    tr, UnicycleSample{r, t, meas, c, s}, ust)
                 .xi_c;
           },
           p.trajectory);

@@ -237,9 +237,10 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   Vec3 xi_c;
   double psi_c;
   if (!V::linear_map && rc.unicycle) {
-    const UnicycleCommand u =
-        unicycle_command(p.unicycle, p.Kp, rc.axle, rc.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
-                         p.reference_stands_still, traj, r, t, eta_c, cc, sc, st.uni);
+    const UnicycleCommand u = unicycle_command(
+        UnicyclePlatform{p.unicycle, p.Kp, rc.axle, rc.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
+                         p.reference_stands_still},
+        traj, UnicycleSample{r, t, eta_c, cc, sc}, st.uni);
     xi_c = u.xi_c;
     psi_c = u.psi_c_rad;
   } else {

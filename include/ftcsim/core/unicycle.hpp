@@ -60,13 +60,38 @@ inline bool captured(UnicycleState& st, double dist_m, double capture_radius_m) 
 }
 }  // namespace detail
 
-// One sample of the law. A is the exact allocation (B Hhat)^+ of the phase, used only to scale the twist so that
-// the wheel speeds it implies stay within max_speed (the direction is kept). stands_still: a set-point reference.
+// What the law knows of the platform over a phase.
+struct UnicyclePlatform {
+  const UnicycleGains& gains;
+  const Vec3& Kp;              // eq. (12)'s gain, for the centre look-ahead law [1/s]
+  const VirtualAxle& axle;     // constraint c and virtual axle of B Hhat
+  const Mat43& A;              // the exact allocation (B Hhat)^+, used only to scale the twist into the limits
+  const Vec4& max_speed_rad_s; // wheel-speed limits [rad/s]
+  bool speed_limited;          // any of them finite
+  bool stands_still;           // a set-point reference (the polar law and the capture)
+};
+
+// What it sees at one sample.
+struct UnicycleSample {
+  const Reference& r;  // reference at t
+  double t_s;          // sample time [s]
+  const Vec3& eta;     // the pose the controller sees [m, m, rad]
+  double cpsi, spsi;   // cos and sin of eta(2)
+};
+
+// One sample of the law: the twist command within the limits (the direction kept when scaled).
 template <class Traj>
-inline UnicycleCommand unicycle_command(const UnicycleGains& g, const Vec3& Kp, const VirtualAxle& ax,
-                                        const Mat43& A, const Vec4& max_speed_rad_s, bool speed_limited,
-                                        bool stands_still, const Traj& traj, const Reference& r, double t,
-                                        const Vec3& eta, double c, double s, UnicycleState& st) {
+inline UnicycleCommand unicycle_command(const UnicyclePlatform& pf, const Traj& traj, const UnicycleSample& in,
+                                        UnicycleState& st) {
+  const UnicycleGains& g = pf.gains;
+  const Vec3& Kp = pf.Kp;
+  const VirtualAxle& ax = pf.axle;
+  const Mat43& A = pf.A;
+  const Vec4& max_speed_rad_s = pf.max_speed_rad_s;
+  const bool speed_limited = pf.speed_limited, stands_still = pf.stands_still;
+  const Reference& r = in.r;
+  const double t = in.t_s, c = in.cpsi, s = in.spsi;
+  const Vec3& eta = in.eta;
   UnicycleCommand out{Vec3::Zero(), eta(2), 1.0};
   const Vec2 p = eta.head<2>();
   // Engage on the first sample of an under-actuated stretch, or when the constraint changes (a new pair of dead
