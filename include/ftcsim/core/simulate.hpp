@@ -21,6 +21,17 @@
 #include "ftcsim/core/state.hpp"
 #include "ftcsim/core/unicycle.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FTCSIM_FLATTEN
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FTCSIM_FLATTEN
+#endif
+#endif
+#ifndef FTCSIM_FLATTEN
+#define FTCSIM_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace ftcsim {
 
 struct RunResult {
@@ -303,10 +314,11 @@ RunResult run_result(const Model& p, const State& st);
 
 namespace detail {
 
-// The one step loop. Flattened: everything step() calls that the compiler can see is inlined into it (GCC's
-// heuristics otherwise leave Eigen's small products as calls once the step has grown).
+// The one step loop. Flattened: everything step() calls that the compiler can see is inlined into it (GCC 12
+// otherwise leaves Eigen's small products as calls once the step has grown: 22 instructions a step). Not under
+// the sanitizers, where a flattened loop takes minutes per file to compile and speed does not matter.
 template <class Traj, Integrator kIntegrator, class V, class Observer>
-[[gnu::flatten]] RunResult run(const Model& p, const Traj& traj, Observer& obs) {
+FTCSIM_FLATTEN RunResult run(const Model& p, const Traj& traj, Observer& obs) {
   State st = initial_state(p);
   while (step<Traj, kIntegrator, V>(p, traj, st, obs)) {
   }

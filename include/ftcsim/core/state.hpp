@@ -55,7 +55,9 @@ struct State {
   // Allocator.
   AllocatorState alloc;              // wls warm start [rad/s], working set, counters
   // Health per sample (Model::stages.health_per_sample only).
-  const Reconfiguration* known_rc{nullptr};  // the reconfiguration for the current Hhat
+  // The reconfiguration for the current Hhat: into Model::phases or into `cache` below, so a copy of a State
+  // mid-run would still point into the original's cache (start copies from initial_state).
+  const Reconfiguration* known_rc{nullptr};
   Vec4 known{Vec4::Constant(-1.0)};  // the Hhat known_rc was chosen for [-], 4 x 1; -1: none yet
   ReconfigurationCache cache;        // reconfigurations beyond Model::phases
   // Sensors and estimator.
