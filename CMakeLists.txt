@@ -11,7 +11,7 @@ endif()
 option(FTCSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FTCSIM_BUILD_BENCH "Build the Google Benchmark benchmarks" ON)
 option(FTCSIM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(FTCSIM_WERROR "Treat compiler warnings as errors (scripts/test.sh, and so CI, turns it on)" OFF)
+option(FTCSIM_WERROR "Treat compiler warnings as errors (scripts/test.sh, and so CI, turns it on for the Release build)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

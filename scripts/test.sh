@@ -12,7 +12,9 @@ scripts/build.sh -DFTCSIM_WERROR=ON
 part "Release build"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 part "tests (Release)"
-cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_WERROR=ON -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# Warnings are errors in the Release build only: under -fsanitize GCC 12 reports -Wmaybe-uninitialized inside
+# libstdc++ (std::function in std::regex), a false positive of the instrumented code.
+cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_WERROR=OFF -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan -j"$(nproc)"
 part "ASan+UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
