@@ -64,32 +64,39 @@ add_library(ftcsim::core ALIAS ftcsim_core)
 
 # Layer 2: YAML in, CSV/JSON out.
 add_library(ftcsim_io
-  src/io/yaml_tree.cpp
-  src/io/scenario_reader.cpp
-  src/io/reference_csv.cpp
-  src/io/scenario_writer.cpp
-  src/io/outputs.cpp
-  src/io/atomic_file.cpp
-  src/io/sha256.cpp
-  src/io/json_text.cpp
-  src/io/run.cpp
-  src/io/sweep_grid.cpp
-  src/io/sweep_case.cpp
-  src/io/sweep_planner.cpp
-  src/io/sweep_runner.cpp
-  src/io/sweep_groups.cpp
-  src/io/sweep_dir.cpp
-  src/io/sweep_writer.cpp
-  src/io/sweep_merge.cpp
+  # format: scenario and sweep files, the reference CSV, the CSV reader
+  src/io/format/yaml_tree.cpp
+  src/io/format/scenario_reader.cpp
+  src/io/format/scenario_writer.cpp
+  src/io/format/csv.cpp
+  src/io/format/reference_csv.cpp
+  src/io/format/sweep_grid.cpp
+  src/io/format/sha256.cpp
+  src/io/format/text.cpp
+  src/io/format/fields.cpp
+  # output: summaries, time series, tables, manifests
+  src/io/output/outputs.cpp
+  src/io/output/atomic_file.cpp
+  src/io/output/json_text.cpp
+  src/io/output/run.cpp
+  # batch: sweep planning, running, writing, groups, merging, locking
+  src/io/batch/sweep_case.cpp
+  src/io/batch/sweep_planner.cpp
+  src/io/batch/sweep_runner.cpp
+  src/io/batch/sweep_groups.cpp
+  src/io/batch/sweep_dir.cpp
+  src/io/batch/sweep_writer.cpp
+  src/io/batch/sweep_merge.cpp
   ${PROJECT_BINARY_DIR}/generated/version.cpp)
 add_dependencies(ftcsim_io ftcsim_version_info)
-# yaml-cpp is public: its types appear in include/ftcsim/io/yaml_tree.hpp.
+# yaml-cpp is public: its types appear in include/ftcsim/io/format/yaml_tree.hpp.
 target_link_libraries(ftcsim_io PUBLIC ftcsim::core fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
                       PRIVATE Threads::Threads OpenSSL::Crypto ftcsim_warnings)
 add_library(ftcsim::io ALIAS ftcsim_io)
 
 # Layer 3: the thin CLI.
-add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_sweep.cpp)
+add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_validate.cpp src/cli/cmd_sweep.cpp
+                      src/cli/cmd_merge.cpp)
 target_link_libraries(ftcsim PRIVATE ftcsim::io CLI11::CLI11 ftcsim_warnings)
 
 # Installed: the CLI, and the core with its headers and a package config, so that another CMake project can

@@ -181,10 +181,8 @@ void BM_two_fault_unicycle_kanayama(benchmark::State& st) { run_two_fault(st, 2,
 void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
   Scenario s = table1();
   s.controller.health = mode;
-  s.controller.health_given = true;
   s.sensors.present = sensors;
   s.simulation.seed = 1;
-  s.simulation.seed_given = true;
   const Model p = make_model(s);
   RunResult r;
   for (auto _ : st) benchmark::DoNotOptimize(r = simulate(p));

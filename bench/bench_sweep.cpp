@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ftcsim/core/simulate.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 namespace fs = std::filesystem;
 

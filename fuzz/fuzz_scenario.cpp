@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "ftcsim/core/simulate.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/run.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/run.hpp"
 
 namespace {
 constexpr std::int64_t kMaxFuzzSteps = 20000;  // keeps each input fast; the full range is validated anyway

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 namespace {
 constexpr std::size_t kMaxListed = 16;  // cases read and planned per input

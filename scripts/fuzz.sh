@@ -25,7 +25,7 @@ version=$(sed -n 's/^project(ftcsim VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)
 # The same version and commit as build/ftcsim, so that merge accepts the seed shards it wrote.
 cmake -DSRC="$PWD" -DOUT="$out/version.cpp" -DVERSION="$version" -P cmake/version.cmake
 bin=$out/fuzz_$target
-srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*.cpp "$out/version.cpp" "fuzz/fuzz_$target.cpp")
+srcs=(src/core/*.cpp src/core/allocation/*.cpp src/io/*/*.cpp "$out/version.cpp" "fuzz/fuzz_$target.cpp")
 if [[ ! -x $bin ]] || [[ -n $(find src include fuzz -newer "$bin" -print -quit) ]]; then
   echo "fuzz: building $bin" >&2
   clang++-14 -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \

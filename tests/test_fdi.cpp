@@ -30,7 +30,6 @@ Scenario circle(double duration) {
   s.controller.allocation = Allocation::weighted_pinv;
   s.controller.gain = Vec3::Constant(2.0);
   s.controller.health = HealthMode::estimated;
-  s.controller.health_given = true;
   s.sensors.present = true;
   Circle c;
   c.radius_m = 2.0;
@@ -39,7 +38,7 @@ Scenario circle(double duration) {
   s.initial_pose = Vec3(2.1, -0.1, 0.1);
   s.simulation.dt_s = 0.001;
   s.simulation.duration_s = duration;
-  s.simulation.seed_given = true;
+  s.simulation.seed = 0;
   return s;
 }
 
@@ -112,7 +111,7 @@ TEST_CASE("encoders count ticks over each step and the residual sigma includes t
 TEST_CASE("CUSUM alarms at the sample its arithmetic predicts, and the estimate restarts at the change point") {
   FdiParams prm;  // kappa 2, h 7
   FdiState st;
-  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}, "k").B;
+  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}).B;
   // Wheel 0 delivers 0.4 m with sigma 1: r = (1 - 0.4) m = 0.6 m. At m = 5 the statistic grows by 3 - 2 = 1 per
   // sample and passes 7 at the 8th.
   const Vec4 m(5.0, 5.0, 5.0, 5.0);
@@ -136,7 +135,7 @@ TEST_CASE("the detector refuses an estimate that would leave fewer than two work
   FdiParams prm;
   FdiState st;
   st.Hhat = Vec4(0.0, 0.0, 1.0, 1.0);
-  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}, "k").B;
+  const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}).B;
   for (int k = 0; k < 50; ++k) fdi_update(prm, 0.05, 0.001, B, Vec4::Constant(5.0), Vec4(0, 0, 0, 5.0), k + 1, st);
   CHECK(st.wheel[2].alarmed);
   CHECK(st.Hhat(2) == 1.0);
@@ -230,17 +229,15 @@ TEST_CASE("fault profiles: several events per wheel, ramp, intermittent and stuc
 TEST_CASE("health delayed takes each event's own delay, and the old detection_delay is its alias") {
   Scenario s = circle(10.0);
   s.sensors.present = false;
-  s.controller.health_given = false;
+  s.controller.health.reset();  // not given: a detection delay means health delayed
   s.controller.detection_delay_s = 0.5;
   FaultSpec f = fault(0, 0.0, 2.0);
   FaultSpec g = fault(1, 0.5, 3.0);
   g.detection_delay_s = 1.0;
-  s.controller.health = HealthMode::true_health;
   s.faults = {f};
   const Model old = make_model(s);
   CHECK(old.health_mode == HealthMode::delayed);
   s.controller.health = HealthMode::delayed;
-  s.controller.health_given = true;
   s.faults = {f, g};
   const Model p = make_model(s);
   REQUIRE(p.stages.linear_map);  // steps only: the precomputed phases, no health stage

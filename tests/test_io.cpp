@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/json_text.hpp"
-#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/output/json_text.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 
 #include <limits>
 

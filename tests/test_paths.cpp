@@ -154,28 +154,28 @@ TEST_CASE("Waypoint headings: tangent follows the arcs, waypoints are met at the
 }
 
 TEST_CASE("Waypoint paths that cannot be planned name the key and the fix") {
-  auto fails = [](Waypoints w, const std::string& key, const std::string& text) {
+  auto fails = [](Waypoints w, Field key, const std::string& text) {
     try {
       w.derive();
       FAIL("no error");
     } catch (const ScenarioError& e) {
-      CHECK(e.key() == key);
-      CHECK_THAT(e.message(), Catch::Contains(text));
+      CHECK(e.field() == key);
+      CHECK_THAT(e.problem() + " (" + e.expected() + ")", Catch::Contains(text));
     }
   };
   Waypoints w = square(0.0);
   w.plan.reset();
   w.points[2] = w.points[1];
-  fails(w, "trajectory.points.2", "zero length");
+  fails(w, Field(FieldId::trajectory_points, 2), "zero length");
   w = square(0.0);
   w.blend_radius_m = 1.5;  // the middle sides are 2 m and carry a 1 r cut at each end
-  fails(w, "trajectory.blend_radius", "at most 1 m");
+  fails(w, FieldId::trajectory_blend_radius, "at most 1 m");
   w = square(0.0);
   w.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0)};
   w.blend_radius_m = 0.1;
-  fails(w, "trajectory.points.1", "turns back on itself");
+  fails(w, Field(FieldId::trajectory_points, 1), "turns back on itself");
   w.points = {Vec3(0, 0, 0)};
-  fails(w, "trajectory.points", "at least 2");
+  fails(w, FieldId::trajectory_points, "at least 2");
 }
 
 TEST_CASE("Sampled references: linear reproduces a line, Hermite a cubic, the spline interpolates its knots") {

@@ -1,8 +1,11 @@
 // Scenario loading: every default, and each kind of bad input names the key and the line.
 #include <catch2/catch.hpp>
 
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/run.hpp"
+#include <set>
+
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
+#include "ftcsim/io/output/run.hpp"
 
 using namespace ftcsim;
 using namespace ftcsim::io;
@@ -185,8 +188,8 @@ TEST_CASE("actuator limits and allocation settings are read, resolved and read b
   CHECK(act.max_accel_rad_s2 == Vec4::Constant(200));
   CHECK(act.lag_gain(0) == Approx(1 - std::exp(-a.model.dt_s / 0.05)));
   CHECK_FALSE(a.model.stages.linear_map);
-  CHECK(a.scenario.controller.wls.gamma == 1e7);
-  CHECK(a.scenario.controller.wls.max_iterations == 100);  // the default
+  CHECK(a.scenario.controller.wls->gamma == 1e7);
+  CHECK(a.scenario.controller.wls->max_iterations == 100);  // the default
   const PreparedRun b = load(a.resolved_yaml);
   CHECK(b.resolved_yaml == a.resolved_yaml);
   CHECK(b.model.actuators.max_speed_rad_s == act.max_speed_rad_s);
@@ -328,4 +331,31 @@ TEST_CASE("configuration by name: standard, ros2, wpilib and modern_robotics are
   }
   CHECK_THAT(error_of("robot: {configuration: ros}\n" + kMinimal), Catch::Contains("did you mean 'ros2'?"));
   CHECK_THAT(error_of("robot: {configuration: x}\n" + kMinimal), Catch::Contains("unknown configuration name"));
+}
+
+TEST_CASE("io names the core's fields as the file does, and spells out hints and mentions") {
+  using ftcsim::io::error_message;
+  using ftcsim::io::field_key;
+  CHECK(field_key(Field(FieldId::fault_onset_uniform, 1).at(0)) == "faults.1.onset.uniform.0");
+  CHECK(field_key(Field(FieldId::trajectory_samples, 3).at(2)) == "trajectory.samples.3.2");
+  CHECK(field_key(Field(FieldId::robot_max_wheel_speed).at(2)) == "robot.max_wheel_speed.2");
+  CHECK(field_key(FieldId::controller_fdi_dead_health) == "controller.fdi.dead_health");
+  CHECK(field_key(FieldId::simulation_steady_window) == "simulation.steady_window");
+  std::set<std::string> keys;
+  for (int i = 1; i < static_cast<int>(FieldId::count_); ++i) {
+    const std::string k = field_key(Field(static_cast<FieldId>(i), 0));
+    CHECK(!k.empty());
+    CHECK(k.find('#') == std::string::npos);
+    keys.insert(k);
+  }
+  CHECK(keys.size() == static_cast<std::size_t>(FieldId::count_) - 1);  // one key per id
+  const ScenarioError e(Field(FieldId::fault_health, 0), "health out of range", "30", "0 <= health <= 1",
+                        Hint{HintKind::fraction_not_percent, 30});
+  CHECK(error_message(e) ==
+        "faults.0.health: health out of range; did you mean 0.3? (health is a fraction, not a percentage) (got 30; "
+        "expected 0 <= health <= 1)");
+  const ScenarioError m(FieldId::robot_configuration, "unknown configuration preset", "7", "1 .. 4, or {0}", Hint{},
+                        {FieldId::robot_roller_angles_deg});
+  CHECK(error_message(m) ==
+        "robot.configuration: unknown configuration preset (got 7; expected 1 .. 4, or robot.roller_angles_deg)");
 }

@@ -233,7 +233,13 @@ TEST_CASE("duration over dt may differ from an integer only by the rounding of t
   CHECK(make_model(s).steps == 10'000'000);
   s.simulation.duration_s = 1e8;
   s.simulation.dt_s = 1.01;  // 99,009,900.99 steps: a fraction of a step, refused (found by fuzzing)
-  CHECK_THROWS_WITH(make_model(s), Catch::Contains("simulation.dt: duration / dt must be a whole number"));
+  try {
+    make_model(s);
+    FAIL("a fraction of a step was accepted");
+  } catch (const ScenarioError& e) {
+    CHECK(e.field() == Field(FieldId::simulation_dt));
+    CHECK_THAT(e.problem(), Catch::Contains("duration / dt must be a whole number"));
+  }
 }
 
 namespace {
@@ -457,7 +463,7 @@ TEST_CASE("continuous is refused where a stage keeps state between samples, nami
     try {
       make_model(s);
     } catch (const ScenarioError& e) {
-      return e.key() == "controller.hold";
+      return e.field().id == FieldId::controller_hold;
     }
     return false;
   };

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 using namespace ftcsim::io;
 namespace fs = std::filesystem;

@@ -193,7 +193,7 @@ TEST_CASE("with rank 3 the unicycle guidance is eq. (12), bit for bit, on the fa
   const Model pu = make_model(s);
   REQUIRE(pu.stages.linear_map);
   REQUIRE(pu.warnings.size() == 1);
-  CHECK(pu.warnings[0].key == "controller.guidance");
+  CHECK(pu.warnings[0].field == Field(FieldId::controller_guidance));
   s.controller.guidance = Guidance::automatic;
   const Model pa = make_model(s);
   Recorder a, b;
@@ -307,7 +307,7 @@ TEST_CASE("with 2 mm / 2 mrad pose noise the unicycle law tracks, does not chatt
       }
       // Set-point: a capture radius above the noise (10 mm, released at 20 mm) stops the robot for good.
       Scenario sp = setpoint_case(cfg, pair, Guidance::unicycle);
-      sp.controller.unicycle.capture_radius_m = 0.01;
+      sp.controller.unicycle.emplace().capture_radius_m = 0.01;
       const Recorder setpoint = run_with_pose_noise(make_model(sp), kSigmaXy_m, kSigmaPsi_rad, seed + 50);
       CHECK(setpoint.e_pos.back() < 0.02);
       CHECK(setpoint.sign_changes(20.0) <= 2);
@@ -320,7 +320,6 @@ TEST_CASE("LOS with los_axis forward turns the achievable axis, and equals body_
   Scenario s = circle_case(2, {1, 4}, Guidance::line_of_sight);
   const Model bx = make_model(s);
   s.controller.los_axis = LosAxis::forward;
-  s.controller.los_axis_given = true;
   const Model fw = make_model(s);
   CHECK(fw.phases.back().los_axis_rad == 0.0);
   Recorder a, b;
@@ -330,6 +329,5 @@ TEST_CASE("LOS with los_axis forward turns the achievable axis, and equals body_
   // Side pair: the axis is body y.
   Scenario side = circle_case(2, {1, 2}, Guidance::line_of_sight);
   side.controller.los_axis = LosAxis::forward;
-  side.controller.los_axis_given = true;
   CHECK(std::abs(make_model(side).phases.back().los_axis_rad) == Approx(kPi / 2));
 }

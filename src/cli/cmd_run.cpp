@@ -7,22 +7,13 @@
 #include "commands.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/run.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/run.hpp"
 
 namespace ftcsim::cli {
 
-namespace {
-constexpr const char* kSetHelp =
-    "Override a scenario key with a YAML value, e.g. --set controller.gain=3 or "
-    "--set 'faults=[{wheel: 2, health: 0, onset: 20}]'. Lists are indexed by number (faults.0.health). Repeatable.";
 
-void print_warnings(const io::PreparedRun& r) {
-  for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-}
-}  // namespace
-
-void setup_run(CLI::App& app, RunOptions& o) {
+void setup_run(CLI::App& app, RunArgs& o) {
   app.description(
       "Simulate one scenario: closed-loop kinematics of a four-mecanum robot with actuator faults. Prints the RMS, "
       "mean, max, final and steady-state tracking errors.");
@@ -41,7 +32,7 @@ void setup_run(CLI::App& app, RunOptions& o) {
   app.add_flag("-q,--quiet", o.quiet, "Print nothing on stdout");
 }
 
-Exit run_run(const RunOptions& o) {
+Exit run_run(const RunArgs& o) {
   if (o.timeseries && o.out_dir.empty()) {
     std::fprintf(stderr, "error: --timeseries needs --out DIR to write timeseries.csv into\n");
     return Exit::invalid;
@@ -61,26 +52,6 @@ Exit run_run(const RunOptions& o) {
   if (!o.quiet) {
     const std::string text = o.json ? io::summary_json(rep) : io::summary_table(rep);
     std::fwrite(text.data(), 1, text.size(), stdout);
-  }
-  return Exit::ok;
-}
-
-void setup_validate(CLI::App& app, ValidateOptions& o) {
-  app.description("Check a scenario without running it: every key, type, range and the wheel layout's rank.");
-  app.add_option("scenario", o.scenario, "Scenario YAML file")->required();
-  app.add_option("--set", o.sets, kSetHelp)->type_name("KEY=VALUE");
-  app.add_flag("--print-resolved", o.print_resolved, "Print the scenario with every default made explicit");
-}
-
-Exit run_validate(const ValidateOptions& o) {
-  const io::PreparedRun r = io::prepare_file(o.scenario, o.sets);
-  print_warnings(r);
-  if (o.print_resolved) {
-    std::fwrite(r.resolved_yaml.data(), 1, r.resolved_yaml.size(), stdout);
-  } else {
-    std::printf("ok: %s: %lld steps of %s s, %zu health phase(s), scenario sha256 %s\n", o.scenario.c_str(),
-                static_cast<long long>(r.model.steps), format_number(r.model.dt_s).c_str(), r.model.phases.size(),
-                r.sha256.c_str());
   }
   return Exit::ok;
 }

@@ -9,13 +9,13 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 namespace ftcsim::cli {
 
-void setup_sweep(CLI::App& app, SweepOptions& o) {
+void setup_sweep(CLI::App& app, SweepArgs& o) {
   app.description(
       "Run every case of a sweep file (a base scenario x a grid of values; docs/sweep-format.md) in parallel and "
       "write one row per case to DIR/runs.csv and DIR/runs.jsonl, then DIR/sweep.json, which marks DIR complete. "
@@ -55,7 +55,7 @@ void setup_sweep(CLI::App& app, SweepOptions& o) {
       ->excludes(per_run);
 }
 
-Exit run_sweep(const SweepOptions& o) {
+Exit run_sweep(const SweepArgs& o) {
   const io::Shard shard = io::parse_shard(o.shard);
   if (o.print_case) {
     const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
@@ -104,24 +104,6 @@ Exit run_sweep(const SweepOptions& o) {
   if (t.failed) {
     std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s\n", t.failed, t.cases,
                  csv.c_str());
-    return Exit::cases_failed;
-  }
-  return Exit::ok;
-}
-
-void setup_merge(CLI::App& app, MergeOptions& o) {
-  app.description(
-      "Join the output directories of 'ftcsim sweep --shard I/N' runs into exactly the runs.csv, runs.jsonl and "
-      "sweep.json that one unsharded run writes. Every input is checked first; any doubt is exit 2 with the reason.");
-  app.add_option("dirs", o.dirs, "Shard output directories (all N of them)")->required();
-  app.add_option("--out", o.out_dir, "Directory for the merged files (not an input, nor inside one)")->required()->type_name("DIR");
-}
-
-Exit run_merge(const MergeOptions& o) {
-  const io::SweepTotals t = io::merge_shards(o.dirs, o.out_dir);
-  if (t.failed) {
-    std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s/runs.csv\n", t.failed,
-                 t.cases, o.out_dir.c_str());
     return Exit::cases_failed;
   }
   return Exit::ok;

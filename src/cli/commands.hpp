@@ -1,10 +1,14 @@
-// Subcommands: each has an options struct, setup_x(CLI::App&) and run_x(const XOptions&).
+// Subcommands, one file each (cmd_x.cpp): an arguments struct XArgs, setup_x(CLI::App&, XArgs&) and
+// run_x(const XArgs&).
 #pragma once
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "ftcsim/io/output/run.hpp"
 
 namespace ftcsim::cli {
 
@@ -16,7 +20,17 @@ enum class Exit : int {
   cases_failed = 4,  // a sweep finished, but some cases failed
 };
 
-struct RunOptions {
+// The --set help of run and validate.
+inline constexpr const char* kSetHelp =
+    "Override a scenario key with a YAML value, e.g. --set controller.gain=3 or "
+    "--set 'faults=[{wheel: 2, health: 0, onset: 20}]'. Lists are indexed by number (faults.0.health). Repeatable.";
+
+// The scenario's warnings on stderr, one line each.
+inline void print_warnings(const io::PreparedRun& r) {
+  for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+struct RunArgs {
   std::string scenario;
   std::vector<std::string> sets;
   std::string out_dir;
@@ -25,22 +39,18 @@ struct RunOptions {
   bool json{false};
   bool quiet{false};
 };
-void setup_run(CLI::App& app, RunOptions& o);
-Exit run_run(const RunOptions& o);
+void setup_run(CLI::App& app, RunArgs& o);
+Exit run_run(const RunArgs& o);
 
-struct ValidateOptions {
+struct ValidateArgs {
   std::string scenario;
   std::vector<std::string> sets;
   bool print_resolved{false};
 };
-void setup_validate(CLI::App& app, ValidateOptions& o);
-Exit run_validate(const ValidateOptions& o);
+void setup_validate(CLI::App& app, ValidateArgs& o);
+Exit run_validate(const ValidateArgs& o);
 
-}  // namespace ftcsim::cli
-
-namespace ftcsim::cli {
-
-struct SweepOptions {
+struct SweepArgs {
   std::string sweep;
   std::vector<std::string> sets;
   unsigned jobs{0};  // 0: all cores
@@ -53,14 +63,14 @@ struct SweepOptions {
   bool resume{false};
   std::optional<std::size_t> print_case;  // print this case's resolved scenario and stop
 };
-void setup_sweep(CLI::App& app, SweepOptions& o);
-Exit run_sweep(const SweepOptions& o);
+void setup_sweep(CLI::App& app, SweepArgs& o);
+Exit run_sweep(const SweepArgs& o);
 
-struct MergeOptions {
+struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out_dir;
 };
-void setup_merge(CLI::App& app, MergeOptions& o);
-Exit run_merge(const MergeOptions& o);
+void setup_merge(CLI::App& app, MergeArgs& o);
+Exit run_merge(const MergeArgs& o);
 
 }  // namespace ftcsim::cli

@@ -3,9 +3,9 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/version.hpp"
 
 int main(int argc, char** argv) {
   using ftcsim::cli::Exit;
@@ -18,12 +18,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("ftcsim ") + ftcsim::version() + " (" + ftcsim::git_commit() + ")");
   app.require_subcommand(1);
 
-  ftcsim::cli::RunOptions run_opts;
-  ftcsim::cli::ValidateOptions validate_opts;
+  ftcsim::cli::RunArgs run_opts;
+  ftcsim::cli::ValidateArgs validate_opts;
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario and print its error table");
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it");
-  ftcsim::cli::SweepOptions sweep_opts;
-  ftcsim::cli::MergeOptions merge_opts;
+  ftcsim::cli::SweepArgs sweep_opts;
+  ftcsim::cli::MergeArgs merge_opts;
   CLI::App* sweep = app.add_subcommand("sweep", "Run every case of a sweep grid in parallel, optionally one shard");
   CLI::App* merge = app.add_subcommand("merge", "Join sharded sweep outputs into the files of one unsharded sweep");
   ftcsim::cli::setup_run(*run, run_opts);

@@ -37,7 +37,7 @@ Mat43 inverse_kinematics_W(const Geometry& g) {
   return W / g.a_m;
 }
 
-Kinematics make_kinematics(const Geometry& g, const char* layout_key) {
+Kinematics make_kinematics(const Geometry& g, FieldId layout_key) {
   Kinematics k{g, inverse_kinematics_W(g), Mat34::Zero()};
   int rank = 0;
   k.B = pinv(k.W, &rank);

@@ -15,19 +15,19 @@ namespace {
 
 using std::isfinite;
 
-void require_finite(const std::string& key, double v) {
+void require_finite(Field key, double v) {
   if (!isfinite(v)) throw ScenarioError(key, "must be a finite number", format_number(v), "a finite number");
 }
-void require_positive(const std::string& key, double v) {
+void require_positive(Field key, double v) {
   require_finite(key, v);
   if (!(v > 0)) throw ScenarioError(key, "must be positive", format_number(v), "a number > 0");
 }
-void require_nonnegative(const std::string& key, double v) {
+void require_nonnegative(Field key, double v) {
   require_finite(key, v);
   if (v < 0) throw ScenarioError(key, "must not be negative", format_number(v), "a number >= 0");
 }
-void require_finite(const std::string& key, const Vec2& v) {
-  for (int i = 0; i < 2; ++i) require_finite(key + "." + std::to_string(i), v(i));
+void require_finite(Field key, const Vec2& v) {
+  for (int i = 0; i < 2; ++i) require_finite(key.at(i), v(i));
 }
 
 // First sample k with k*dt >= t (within a tiny slack so that 20.0 / 0.001 lands on k = 20000).
@@ -41,46 +41,46 @@ void validate_trajectory(const Trajectory& tr) {
       [](const auto& x) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Setpoint>) {
-          for (int i = 0; i < 3; ++i) require_finite("trajectory.target." + std::to_string(i), x.target(i));
+          for (int i = 0; i < 3; ++i) require_finite(Field(FieldId::trajectory_target, i), x.target(i));
         } else if constexpr (std::is_same_v<T, Circle>) {
-          require_finite("trajectory.center", x.center_m);
-          require_positive("trajectory.radius", x.radius_m);
+          require_finite(FieldId::trajectory_center, x.center_m);
+          require_positive(FieldId::trajectory_radius, x.radius_m);
           if (x.period_s != 0)
-            require_positive("trajectory.period", x.period_s);
+            require_positive(FieldId::trajectory_period, x.period_s);
           else
-            require_positive("trajectory.speed", x.speed_m_s);
-          require_finite("trajectory.phase_rad", x.phase_rad);
-          require_finite("trajectory.heading_rad", x.heading_rad);
+            require_positive(FieldId::trajectory_speed, x.speed_m_s);
+          require_finite(FieldId::trajectory_phase_rad, x.phase_rad);
+          require_finite(FieldId::trajectory_heading_rad, x.heading_rad);
         } else if constexpr (std::is_same_v<T, Line>) {
-          require_finite("trajectory.start", x.start_m);
-          require_finite("trajectory.velocity", x.velocity_m_s);
-          require_finite("trajectory.heading_rad", x.heading_rad);
+          require_finite(FieldId::trajectory_start, x.start_m);
+          require_finite(FieldId::trajectory_velocity, x.velocity_m_s);
+          require_finite(FieldId::trajectory_heading_rad, x.heading_rad);
           if (x.heading == HeadingMode::tangent && x.velocity_m_s.norm() == 0)
-            throw ScenarioError("trajectory.heading", "a tangent heading needs a non-zero velocity", "velocity [0, 0]",
+            throw ScenarioError(FieldId::trajectory_heading, "a tangent heading needs a non-zero velocity", "velocity [0, 0]",
                                 "heading: fixed, or a non-zero velocity");
         } else if constexpr (std::is_same_v<T, Waypoints>) {
           for (std::size_t i = 0; i < x.points.size(); ++i)
             for (int c = 0; c < 3; ++c)
-              require_finite("trajectory.points." + std::to_string(i) + "." + std::to_string(c), x.points[i](c));
-          require_positive("trajectory.max_speed", x.max_speed_m_s);
-          require_positive("trajectory.max_acceleration", x.max_acceleration_m_s2);
-          require_nonnegative("trajectory.blend_radius", x.blend_radius_m);
-          require_finite("trajectory.heading_rad", x.heading_rad);
+              require_finite(Field(FieldId::trajectory_points, static_cast<std::int64_t>(i)).at(c), x.points[i](c));
+          require_positive(FieldId::trajectory_max_speed, x.max_speed_m_s);
+          require_positive(FieldId::trajectory_max_acceleration, x.max_acceleration_m_s2);
+          require_nonnegative(FieldId::trajectory_blend_radius, x.blend_radius_m);
+          require_finite(FieldId::trajectory_heading_rad, x.heading_rad);
         } else if constexpr (std::is_same_v<T, Sampled>) {
-          if (!x.table) throw ScenarioError("trajectory", "no samples", "", "a file or samples");
+          if (!x.table) throw ScenarioError(FieldId::trajectory, "no samples", "", "a file or samples");
           for (std::size_t i = 0; i < x.table->t_s.size(); ++i) {
-            const std::string k = "trajectory.samples." + std::to_string(i);
-            require_finite(k + ".0", x.table->t_s[i]);
-            for (int c = 0; c < 3; ++c) require_finite(k + "." + std::to_string(c + 1), x.table->eta[i](c));
+            const Field k(FieldId::trajectory_samples, static_cast<std::int64_t>(i));
+            require_finite(k.at(0), x.table->t_s[i]);
+            for (int c = 0; c < 3; ++c) require_finite(k.at(c + 1), x.table->eta[i](c));
             if (!x.table->eta_dot.empty())
-              for (int c = 0; c < 3; ++c) require_finite(k + "." + std::to_string(c + 4), x.table->eta_dot[i](c));
+              for (int c = 0; c < 3; ++c) require_finite(k.at(c + 4), x.table->eta_dot[i](c));
           }
         } else {
-          require_finite("trajectory.center", x.center_m);
-          require_positive("trajectory.amplitude.0", x.amplitude_m.x());
-          require_positive("trajectory.amplitude.1", x.amplitude_m.y());
-          require_positive("trajectory.period", x.period_s);
-          require_finite("trajectory.heading_rad", x.heading_rad);
+          require_finite(FieldId::trajectory_center, x.center_m);
+          require_positive(Field(FieldId::trajectory_amplitude, 0), x.amplitude_m.x());
+          require_positive(Field(FieldId::trajectory_amplitude, 1), x.amplitude_m.y());
+          require_positive(FieldId::trajectory_period, x.period_s);
+          require_finite(FieldId::trajectory_heading_rad, x.heading_rad);
         }
       },
       tr);
@@ -88,19 +88,19 @@ void validate_trajectory(const Trajectory& tr) {
 
 // A per-wheel parameter: every entry must satisfy `check`; the key names the entry when it was a list.
 template <class Check>
-void require_per_wheel(const std::string& key, const PerWheel& v, Check check) {
-  for (int w = 0; w < kWheels; ++w) check(v.per_wheel ? key + "." + std::to_string(w) : key, v.value(w));
+void require_per_wheel(Field key, const PerWheel& v, Check check) {
+  for (int w = 0; w < kWheels; ++w) check(v.per_wheel ? key.at(w) : key, v.value(w));
 }
 
 ActuatorModel make_actuators(const RobotSpec& rb, double dt_s) {
   ActuatorModel a;
-  auto positive_or_unlimited = [](const std::string& key, double v) {
+  auto positive_or_unlimited = [](Field key, double v) {
     if (std::isnan(v) || !(v > 0))
       throw ScenarioError(key, "must be positive", format_number(v), "a number > 0 [per wheel], or unlimited");
   };
-  require_per_wheel("robot.max_wheel_speed", rb.max_wheel_speed_rad_s, positive_or_unlimited);
-  require_per_wheel("robot.max_wheel_acceleration", rb.max_wheel_acceleration_rad_s2, positive_or_unlimited);
-  require_per_wheel("robot.motor_time_constant", rb.motor_time_constant_s, require_nonnegative);
+  require_per_wheel(FieldId::robot_max_wheel_speed, rb.max_wheel_speed_rad_s, positive_or_unlimited);
+  require_per_wheel(FieldId::robot_max_wheel_acceleration, rb.max_wheel_acceleration_rad_s2, positive_or_unlimited);
+  require_per_wheel(FieldId::robot_motor_time_constant, rb.motor_time_constant_s, require_nonnegative);
   a.max_speed_rad_s = rb.max_wheel_speed_rad_s.value;
   a.max_accel_rad_s2 = rb.max_wheel_acceleration_rad_s2.value;
   a.time_constant_s = rb.motor_time_constant_s.value;
@@ -114,41 +114,41 @@ ActuatorModel make_actuators(const RobotSpec& rb, double dt_s) {
 
 void validate_allocation(const ControllerSpec& c) {
   if (limit_aware(c.allocation) && c.desaturation != Desaturation::none)
-    throw ScenarioError("controller.desaturation",
+    throw ScenarioError(FieldId::controller_desaturation,
                         std::string("desaturation applies to pinv and weighted_pinv only; ") + to_string(c.allocation) +
                             " respects the limits itself",
                         to_string(c.desaturation), "no desaturation key with allocation " + std::string(to_string(c.allocation)));
-  if (c.wls_given && c.allocation != Allocation::wls)
-    throw ScenarioError("controller.wls", "wls settings given, but the allocation is not wls",
+  if (c.wls && c.allocation != Allocation::wls)
+    throw ScenarioError(FieldId::controller_wls, "wls settings given, but the allocation is not wls",
                         std::string("allocation ") + to_string(c.allocation), "allocation: wls, or no wls key");
-  const WlsParams& w = c.wls;
-  require_positive("controller.wls.gamma", w.gamma);
-  for (int i = 0; i < 3; ++i) require_nonnegative("controller.wls.twist_weight." + std::to_string(i), w.twist_weight(i));
+  const WlsParams w = c.wls.value_or(WlsParams{});
+  require_positive(FieldId::controller_wls_gamma, w.gamma);
+  for (int i = 0; i < 3; ++i) require_nonnegative(Field(FieldId::controller_wls_twist_weight, i), w.twist_weight(i));
   if (w.twist_weight.maxCoeff() == 0.0)
-    throw ScenarioError("controller.wls.twist_weight", "all twist weights are zero: wls would command nothing",
+    throw ScenarioError(FieldId::controller_wls_twist_weight, "all twist weights are zero: wls would command nothing",
                         "[0, 0, 0]", "at least one weight > 0");
   if (w.max_iterations < 1 || w.max_iterations > limits::kWlsMaxIterationsLimit)
-    throw ScenarioError("controller.wls.max_iterations", "out of range", std::to_string(w.max_iterations),
+    throw ScenarioError(FieldId::controller_wls_max_iterations, "out of range", std::to_string(w.max_iterations),
                         "1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
 }
 
 void validate_guidance(const ControllerSpec& c) {
   const bool los_capable = c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight;
-  if (c.los_axis_given && !los_capable)
-    throw ScenarioError("controller.los_axis", "los_axis applies to line-of-sight guidance only",
+  if (c.los_axis && !los_capable)
+    throw ScenarioError(FieldId::controller_los_axis, "los_axis applies to line-of-sight guidance only",
                         std::string("guidance ") + to_string(c.guidance),
                         "guidance auto or line_of_sight, or no los_axis key");
-  if (c.unicycle_given && c.guidance != Guidance::unicycle)
-    throw ScenarioError("controller.unicycle", "unicycle gains given, but the guidance is not unicycle",
+  if (c.unicycle && c.guidance != Guidance::unicycle)
+    throw ScenarioError(FieldId::controller_unicycle, "unicycle gains given, but the guidance is not unicycle",
                         std::string("guidance ") + to_string(c.guidance), "guidance: unicycle, or no unicycle key");
-  const UnicycleGains& g = c.unicycle;
-  require_positive("controller.unicycle.k_x", g.k_x_1_s);
-  require_positive("controller.unicycle.k_y", g.k_y_1_m2);
-  require_positive("controller.unicycle.k_theta", g.k_theta_1_m);
-  require_positive("controller.unicycle.polar_gamma", g.polar_gamma_1_s);
-  require_positive("controller.unicycle.polar_k", g.polar_k_1_s);
-  require_nonnegative("controller.unicycle.polar_h", g.polar_h);
-  require_positive("controller.unicycle.capture_radius", g.capture_radius_m);
+  const UnicycleGains g = c.unicycle.value_or(UnicycleGains{});
+  require_positive(FieldId::controller_unicycle_k_x, g.k_x_1_s);
+  require_positive(FieldId::controller_unicycle_k_y, g.k_y_1_m2);
+  require_positive(FieldId::controller_unicycle_k_theta, g.k_theta_1_m);
+  require_positive(FieldId::controller_unicycle_polar_gamma, g.polar_gamma_1_s);
+  require_positive(FieldId::controller_unicycle_polar_k, g.polar_k_1_s);
+  require_nonnegative(FieldId::controller_unicycle_polar_h, g.polar_h);
+  require_positive(FieldId::controller_unicycle_capture_radius, g.capture_radius_m);
 }
 
 // Body angle of the forward axis, with the sign closest to body +x (LOS with los_axis: forward).
@@ -160,24 +160,24 @@ double forward_axis_angle(const VirtualAxle& ax) {
 }
 
 void validate_sensors(const SensorSpec& sn) {
-  require_nonnegative("sensors.encoders.noise", sn.encoder_noise_rad_s);
-  require_nonnegative("sensors.encoders.ticks_per_revolution", sn.encoder_ticks_per_rev);
-  require_nonnegative("sensors.pose.noise_xy", sn.pose_noise_m);
-  require_nonnegative("sensors.pose.noise_psi", sn.pose_noise_rad);
+  require_nonnegative(FieldId::sensors_encoders_noise, sn.encoder_noise_rad_s);
+  require_nonnegative(FieldId::sensors_encoders_ticks_per_revolution, sn.encoder_ticks_per_rev);
+  require_nonnegative(FieldId::sensors_pose_noise_xy, sn.pose_noise_m);
+  require_nonnegative(FieldId::sensors_pose_noise_psi, sn.pose_noise_rad);
 }
 
 void validate_fdi(const FdiParams& f) {
-  require_nonnegative("controller.fdi.cusum_drift", f.cusum_drift);
-  require_positive("controller.fdi.cusum_threshold", f.cusum_threshold);
-  require_positive("controller.fdi.forgetting", f.forgetting);
+  require_nonnegative(FieldId::controller_fdi_cusum_drift, f.cusum_drift);
+  require_positive(FieldId::controller_fdi_cusum_threshold, f.cusum_threshold);
+  require_positive(FieldId::controller_fdi_forgetting, f.forgetting);
   if (f.forgetting > 1)
-    throw ScenarioError("controller.fdi.forgetting", "out of range", format_number(f.forgetting), "0 < forgetting <= 1");
-  require_positive("controller.fdi.min_excitation", f.min_excitation_rad_s);
-  require_nonnegative("controller.fdi.hysteresis", f.hysteresis);
-  require_nonnegative("controller.fdi.hold", f.hold_s);
-  require_nonnegative("controller.fdi.dead_health", f.dead_health);
+    throw ScenarioError(FieldId::controller_fdi_forgetting, "out of range", format_number(f.forgetting), "0 < forgetting <= 1");
+  require_positive(FieldId::controller_fdi_min_excitation, f.min_excitation_rad_s);
+  require_nonnegative(FieldId::controller_fdi_hysteresis, f.hysteresis);
+  require_nonnegative(FieldId::controller_fdi_hold, f.hold_s);
+  require_nonnegative(FieldId::controller_fdi_dead_health, f.dead_health);
   if (!(f.dead_health < 1))
-    throw ScenarioError("controller.fdi.dead_health", "out of range", format_number(f.dead_health), "0 <= dead_health < 1");
+    throw ScenarioError(FieldId::controller_fdi_dead_health, "out of range", format_number(f.dead_health), "0 <= dead_health < 1");
 }
 
 // The hold: as asked, or by default continuous where the allocation is a fixed linear map per phase (the paper's
@@ -193,7 +193,7 @@ Hold hold_stage(const ControllerSpec& c, const Model& p, bool linear_map) {
                              : "the health changes within a phase (a ramp, intermittent or stuck fault)";
     else
       why = "the unicycle law has state (its engagement and capture)";
-    throw ScenarioError("controller.hold", "continuous evaluation needs a fixed linear allocation per phase, but " + why,
+    throw ScenarioError(FieldId::controller_hold, "continuous evaluation needs a fixed linear allocation per phase, but " + why,
                         "continuous", "zero_order, or no hold key (the default then is zero_order)");
   }
   return *c.hold;
@@ -202,32 +202,32 @@ Hold hold_stage(const ControllerSpec& c, const Model& p, bool linear_map) {
 // The robot: wheel sizes (with the plausibility warnings) and the roller layout: B and W.
 void build_geometry(const Scenario& s, Model& p) {
   const RobotSpec& rb = s.robot;
-  require_positive("robot.wheel_radius", rb.wheel_radius_m);
-  require_positive("robot.half_length", rb.half_length_m);
-  require_positive("robot.half_width", rb.half_width_m);
+  require_positive(FieldId::robot_wheel_radius, rb.wheel_radius_m);
+  require_positive(FieldId::robot_half_length, rb.half_length_m);
+  require_positive(FieldId::robot_half_width, rb.half_width_m);
   // Sizes no mecanum robot has are most likely a unit slip (47.5 typed for 47.5 mm): warned, never changed.
-  auto plausible = [&](const char* key, double v_m, double lo_m, double hi_m) {
+  auto plausible = [&](FieldId key, double v_m, double lo_m, double hi_m) {
     if (v_m >= lo_m && v_m <= hi_m) return;
     // Too big is most likely millimetres; too small has no one likely slip, so no guess.
-    p.warnings.push_back({key, format_number(v_m) + " m is implausible for a mecanum robot (expected " + format_number(lo_m) +
-                                   " .. " + format_number(hi_m) + " m)" +
-                                   (v_m > hi_m ? "; did you mean " + format_number(v_m / 1000) + " (" + format_number(v_m) + " mm)?"
-                                               : std::string())});
+    p.warnings.push_back({key,
+                          format_number(v_m) + " m is implausible for a mecanum robot (expected " + format_number(lo_m) +
+                              " .. " + format_number(hi_m) + " m)",
+                          v_m > hi_m ? Hint{HintKind::metres_not_millimetres, v_m} : Hint{}});
   };
-  plausible("robot.wheel_radius", rb.wheel_radius_m, limits::kPlausibleWheelRadiusMin_m, limits::kPlausibleWheelRadiusMax_m);
-  plausible("robot.half_length", rb.half_length_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
-  plausible("robot.half_width", rb.half_width_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
+  plausible(FieldId::robot_wheel_radius, rb.wheel_radius_m, limits::kPlausibleWheelRadiusMin_m, limits::kPlausibleWheelRadiusMax_m);
+  plausible(FieldId::robot_half_length, rb.half_length_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
+  plausible(FieldId::robot_half_width, rb.half_width_m, limits::kPlausibleHalfSizeMin_m, limits::kPlausibleHalfSizeMax_m);
   Geometry g{rb.wheel_radius_m, rb.half_length_m, rb.half_width_m, {}};
-  const char* layout_key = rb.configuration == 0 ? "robot.roller_angles_deg" : "robot.configuration";
+  const FieldId layout_key = rb.configuration == 0 ? FieldId::robot_roller_angles_deg : FieldId::robot_configuration;
   if (rb.configuration != 0) {
     if (rb.configuration < 1 || rb.configuration > 4)
       throw ScenarioError(layout_key, "unknown configuration preset", std::to_string(rb.configuration),
-                          "1, 2, 3 or 4, or robot.roller_angles_deg");
+                          "1, 2, 3 or 4, or {0}", Hint{}, {FieldId::robot_roller_angles_deg});
     const auto deg = preset_roller_angles_deg(rb.configuration);
     for (int i = 0; i < kWheels; ++i) g.gamma_rad[i] = deg[i] * kPi / 180.0;
   } else {
     for (int i = 0; i < kWheels; ++i) {
-      const std::string key = std::string(layout_key) + "." + std::to_string(i);
+      const Field key = Field(layout_key, i);
       const double deg = rb.roller_angles_deg[i];
       require_finite(key, deg);
       if (!(std::abs(deg) < limits::kMaxRollerAngle_deg))
@@ -241,26 +241,26 @@ void build_geometry(const Scenario& s, Model& p) {
 // The simulation clock: dt, the number of steps and the steady-state window.
 void build_clock(const Scenario& s, Model& p) {
   const SimulationSpec& sim = s.simulation;
-  require_positive("simulation.dt", sim.dt_s);
-  require_positive("simulation.duration", sim.duration_s);
+  require_positive(FieldId::simulation_dt, sim.dt_s);
+  require_positive(FieldId::simulation_duration, sim.duration_s);
   const double ratio = sim.duration_s / sim.dt_s;
   if (!(ratio <= static_cast<double>(limits::kMaxSteps)))
-    throw ScenarioError("simulation.duration", "too many steps", format_number(ratio) + " steps",
+    throw ScenarioError(FieldId::simulation_duration, "too many steps", format_number(ratio) + " steps",
                         "duration / dt <= " + std::to_string(limits::kMaxSteps));
   const double n_round = std::round(ratio);
   const double step_tol =
       std::max(limits::kStepRatioAbsTol, limits::kStepRatioUlps * std::numeric_limits<double>::epsilon() * ratio);
   if (n_round < 1 || std::abs(ratio - n_round) > step_tol)
-    throw ScenarioError("simulation.dt", "duration / dt must be a whole number of steps",
+    throw ScenarioError(FieldId::simulation_dt, "duration / dt must be a whole number of steps",
                         format_number(sim.duration_s) + " / " + format_number(sim.dt_s) + " = " + format_number(ratio),
                         "an integer, up to the rounding of the division");
   p.dt_s = sim.dt_s;
   p.steps = static_cast<std::int64_t>(n_round);
   p.integrator = sim.integrator;
   const double window = sim.steady_window_or_default();
-  require_positive("simulation.steady_window", window);
+  require_positive(FieldId::simulation_steady_window, window);
   if (window > sim.duration_s * (1 + limits::kStepRatioAbsTol))
-    throw ScenarioError("simulation.steady_window", "longer than the run", format_number(window),
+    throw ScenarioError(FieldId::simulation_steady_window, "longer than the run", format_number(window),
                         "at most duration = " + format_number(sim.duration_s));
   p.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, p.steps);
 }
@@ -269,7 +269,7 @@ void build_clock(const Scenario& s, Model& p) {
 void build_controller(const Scenario& s, Model& p) {
   const ControllerSpec& c = s.controller;
   for (int i = 0; i < 3; ++i)
-    require_positive(c.gain_is_scalar ? std::string("controller.gain") : "controller.gain." + std::to_string(i),
+    require_positive(c.gain_is_scalar ? Field(FieldId::controller_gain) : Field(FieldId::controller_gain, i),
                      c.gain(i));
   p.Kp = c.gain;
   {
@@ -279,25 +279,25 @@ void build_controller(const Scenario& s, Model& p) {
     auto g4 = [](double v) { return format_significant(v, 4); };
     const std::string what = "Kp dt = " + g4(x) + " with " + to_string(p.integrator) + ": ";
     if (x >= unstable)
-      p.warnings.push_back({"controller.gain", what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
+      p.warnings.push_back({FieldId::controller_gain, what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
                                                    format_number(unstable) + "); use dt < " +
                                                    g4(unstable / c.gain.maxCoeff()) + " s" +
                                                    (euler ? " or integrator rk4" : "")});
     else if (euler && x >= limits::kEulerOscillatesKpDt)
-      p.warnings.push_back({"controller.gain", what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
+      p.warnings.push_back({FieldId::controller_gain, what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
                                                    "every step (at Kp dt >= 1); use dt < " +
                                                    g4(limits::kEulerOscillatesKpDt / c.gain.maxCoeff()) + " s"});
   }
-  require_nonnegative("controller.detection_delay", c.detection_delay_s);
-  require_nonnegative("controller.lookahead", c.lookahead_s);
+  require_nonnegative(FieldId::controller_detection_delay, c.detection_delay_s);
+  require_nonnegative(FieldId::controller_lookahead, c.lookahead_s);
   p.lookahead_s = c.lookahead_s;
   if (c.lookahead_s > 0 && (c.guidance == Guidance::none || c.guidance == Guidance::unicycle))
-    p.warnings.push_back({"controller.lookahead", std::string("applies to line-of-sight guidance only; unused with guidance ") +
+    p.warnings.push_back({FieldId::controller_lookahead, std::string("applies to line-of-sight guidance only; unused with guidance ") +
                                                       to_string(c.guidance)});
   validate_allocation(c);
   validate_guidance(c);
-  p.allocation = {c.allocation, c.desaturation, c.wls};
-  p.unicycle = c.unicycle;
+  p.allocation = {c.allocation, c.desaturation, c.wls.value_or(WlsParams{})};
+  p.unicycle = c.unicycle.value_or(UnicycleGains{});
 }
 
 // The motors in front of the wheels, and the warnings for options that need a limit.
@@ -307,11 +307,12 @@ void build_actuators(const Scenario& s, Model& p) {
   p.actuators = make_actuators(rb, p.dt_s);
   p.stages.linear_map = p.actuators.ideal();  // the phases may still rule it out
   if (!p.actuators.speed_limited && c.desaturation != Desaturation::none)
-    p.warnings.push_back({"controller.desaturation", "has no effect without robot.max_wheel_speed (the wheels are unlimited)"});
+    p.warnings.push_back({FieldId::controller_desaturation, "has no effect without {0} (the wheels are unlimited)", Hint{},
+                          {FieldId::robot_max_wheel_speed}});
   if (!p.actuators.speed_limited && limit_aware(c.allocation))
-    p.warnings.push_back({"controller.allocation", std::string(to_string(c.allocation)) +
-                                                       " without robot.max_wheel_speed is the weighted pseudo-inverse "
-                                                       "(no limit to respect)"});
+    p.warnings.push_back({FieldId::controller_allocation, std::string(to_string(c.allocation)) +
+                                                       " without {0} is the weighted pseudo-inverse (no limit to respect)",
+                          Hint{}, {FieldId::robot_max_wheel_speed}});
 }
 
 // The trajectory (derived, with its warnings) and the initial pose.
@@ -325,11 +326,11 @@ void build_reference(const Scenario& s, Model& p) {
       p.trajectory);
   const double duration_s = s.simulation.duration_s;
   if (const auto* w = std::get_if<Waypoints>(&p.trajectory); w && duration_s < w->plan->end_time_s)
-    p.warnings.push_back({"simulation.duration", "the run ends at " + format_number(duration_s) +
+    p.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
                                                      " s, before the path does (at " +
                                                      format_significant(w->plan->end_time_s, 6) + " s)"});
   if (const auto* sm = std::get_if<Sampled>(&p.trajectory); sm && duration_s < sm->table->t_s.back())
-    p.warnings.push_back({"simulation.duration", "the run ends at " + format_number(duration_s) +
+    p.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
                                                      " s, before the reference's last sample (t = " +
                                                      format_number(sm->table->t_s.back()) + " s)"});
   if (const auto* sm = std::get_if<Sampled>(&p.trajectory)) {
@@ -343,7 +344,7 @@ void build_reference(const Scenario& s, Model& p) {
       const std::string where = from_file ? " (" + tb.source + " line " + std::to_string(tb.source_line[first + 1]) + ")"
                                           : std::string();
       p.warnings.push_back(
-          {from_file ? std::string("trajectory.file") : "trajectory.samples." + std::to_string(first + 1),
+          {from_file ? Field(FieldId::trajectory_file) : Field(FieldId::trajectory_samples, static_cast<std::int64_t>(first + 1)),
            "psi changes by " + format_significant(tb.eta[first + 1](2) - tb.eta[first](2), 4) + " rad from t = " +
                format_number(tb.t_s[first]) + " s to t = " + format_number(tb.t_s[first + 1]) + " s" + where +
                (jumps > 1 ? ", and " + std::to_string(jumps - 1) + " more such step(s)" : std::string()) +
@@ -355,7 +356,7 @@ void build_reference(const Scenario& s, Model& p) {
       std::holds_alternative<Setpoint>(p.trajectory) ||
       (std::holds_alternative<Line>(p.trajectory) && std::get<Line>(p.trajectory).velocity_m_s.norm() == 0);
   if (s.initial_pose) {
-    for (int i = 0; i < 3; ++i) require_finite("initial_pose." + std::to_string(i), (*s.initial_pose)(i));
+    for (int i = 0; i < 3; ++i) require_finite(Field(FieldId::initial_pose, i), (*s.initial_pose)(i));
     p.eta0 = *s.initial_pose;
   } else {
     p.eta0 = reference_at(p.trajectory, 0.0).eta_d;
@@ -367,85 +368,84 @@ void build_health(const Scenario& s, Model& p) {
   const ControllerSpec& c = s.controller;
   const SimulationSpec& sim = s.simulation;
   p.guidance = c.guidance;
-  p.los_axis = c.los_axis;
+  p.los_axis = c.los_axis.value_or(LosAxis::body_x);
   p.half_diagonal_m = std::hypot(s.robot.half_length_m, s.robot.half_width_m);
-  p.health_mode = c.health;
-  if (!c.health_given && c.detection_delay_s > 0) p.health_mode = HealthMode::delayed;  // the old form
-  if (c.health_given && c.health != HealthMode::delayed && c.detection_delay_s > 0)
-    p.warnings.push_back({"controller.detection_delay", std::string("applies to health delayed only; unused with health ") +
-                                                            to_string(c.health)});
-  if (c.fdi_given && c.health != HealthMode::estimated)
-    throw ScenarioError("controller.fdi", "fdi settings given, but the health is not estimated",
+  p.health_mode = c.health.value_or(c.detection_delay_s > 0 ? HealthMode::delayed : HealthMode::true_health);
+  if (p.health_mode != HealthMode::delayed && c.detection_delay_s > 0)
+    p.warnings.push_back({FieldId::controller_detection_delay, std::string("applies to health delayed only; unused with health ") +
+                                                            to_string(p.health_mode)});
+  if (c.fdi && p.health_mode != HealthMode::estimated)
+    throw ScenarioError(FieldId::controller_fdi, "fdi settings given, but the health is not estimated",
                         std::string("health ") + to_string(p.health_mode), "health: estimated, or no fdi key");
   validate_sensors(s.sensors);
-  validate_fdi(c.fdi);
+  p.fdi = c.fdi.value_or(FdiParams{});
+  validate_fdi(p.fdi);
   p.sensors = s.sensors;
-  p.fdi = c.fdi;
-  p.seed = sim.seed;
+  p.seed = sim.seed.value_or(0);
   p.encoder_sigma_rad_s = s.sensors.present ? encoder_sigma(s.sensors, p.dt_s) : 0.0;
   if (p.health_mode == HealthMode::estimated && !(p.encoder_sigma_rad_s > 0))
-    throw ScenarioError("controller.health", "estimated health needs wheel encoders with noise or ticks",
-                        s.sensors.present ? "sensors.encoders with noise 0 and no ticks" : "no sensors section",
-                        "a sensors section (encoder noise defaults to " +
-                            format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)");
+    throw ScenarioError(FieldId::controller_health, "estimated health needs wheel encoders with noise or ticks",
+                        s.sensors.present ? "{0} with noise 0 and no ticks" : "no {1} section",
+                        "a {1} section (encoder noise defaults to " +
+                            format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)",
+                        Hint{}, {FieldId::sensors_encoders, FieldId::sensors});
   if (p.health_mode != HealthMode::true_health && !knows_health(c.allocation))
-    p.warnings.push_back({"controller.health", std::string("allocation pinv does not use the known health; health ") +
+    p.warnings.push_back({FieldId::controller_health, std::string("allocation pinv does not use the known health; health ") +
                                                    to_string(p.health_mode) + " changes nothing but the outputs"});
-  if (s.sensors.present && !sim.seed_given && (s.sensors.encoder_noise_rad_s > 0 || s.sensors.pose_noise_m > 0 ||
+  if (s.sensors.present && !sim.seed && (s.sensors.encoder_noise_rad_s > 0 || s.sensors.pose_noise_m > 0 ||
                                                s.sensors.pose_noise_rad > 0))
-    p.warnings.push_back({"simulation.seed", "noisy sensors without a seed: seed 0 is used"});
+    p.warnings.push_back({FieldId::simulation_seed, "noisy sensors without a seed: seed 0 is used"});
 
-  if (!sim.seed_given && std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) {
+  if (!sim.seed && std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) {
         return f.onset_uniform_s || f.health_uniform;
       }))
-    p.warnings.push_back({"simulation.seed", "random fault draws without a seed: seed 0 is used"});
+    p.warnings.push_back({FieldId::simulation_seed, "random fault draws without a seed: seed 0 is used"});
 }
 
 // Event f's draws (onset or health uniform on [a, b]): two uniforms from the event's own stream, always in this
 // order, so one draw never shifts another.
-void draw_fault(std::uint64_t seed, std::size_t f, const std::string& key, FaultSpec& fs) {
+void draw_fault(std::uint64_t seed, std::size_t f, FaultSpec& fs) {
+  const auto fi = static_cast<std::int64_t>(f);
   if (!fs.onset_uniform_s && !fs.health_uniform) return;
   Rng rng(seed, kStreamFault0 + f);
   const double u_onset = rng.uniform(), u_health = rng.uniform();
-  auto range = [&](const std::string& k, const Vec2& ab, double lo, double hi, const char* what) {
-    require_finite(k + ".uniform.0", ab.x());
-    require_finite(k + ".uniform.1", ab.y());
+  auto range = [&](FieldId k, const Vec2& ab, double lo, double hi, const char* what) {
+    require_finite(Field(k, fi).at(0), ab.x());
+    require_finite(Field(k, fi).at(1), ab.y());
     if (!(ab.x() <= ab.y()) || ab.x() < lo || ab.y() > hi)
-      throw ScenarioError(k + ".uniform", "range out of order or out of bounds",
+      throw ScenarioError(Field(k, fi), "range out of order or out of bounds",
                           "[" + format_number(ab.x()) + ", " + format_number(ab.y()) + "]", what);
   };
   if (fs.onset_uniform_s) {
-    range(key + ".onset", *fs.onset_uniform_s, 0.0, kUnlimited, "[a, b] with 0 <= a <= b [s]");
+    range(FieldId::fault_onset_uniform, *fs.onset_uniform_s, 0.0, kUnlimited, "[a, b] with 0 <= a <= b [s]");
     fs.onset_s = fs.onset_uniform_s->x() + (fs.onset_uniform_s->y() - fs.onset_uniform_s->x()) * u_onset;
   }
   if (fs.health_uniform) {
-    range(key + ".health", *fs.health_uniform, 0.0, 1.0, "[a, b] with 0 <= a <= b <= 1");
+    range(FieldId::fault_health_uniform, *fs.health_uniform, 0.0, 1.0, "[a, b] with 0 <= a <= b <= 1");
     fs.health = fs.health_uniform->x() + (fs.health_uniform->y() - fs.health_uniform->x()) * u_health;
   }
 }
 
 // The health and the parameters of the event's profile.
-void validate_fault_profile(const std::string& key, const FaultSpec& fs) {
+void validate_fault_profile(std::int64_t f, const FaultSpec& fs) {
   if (fs.kind != FaultKind::stuck) {
-    require_finite(key + ".health", fs.health);
+    require_finite(Field(FieldId::fault_health, f), fs.health);
     if (fs.health < 0 || fs.health > 1)
-      throw ScenarioError(key + ".health",
+      throw ScenarioError(Field(FieldId::fault_health, f), "health out of range", format_number(fs.health), "0 <= health <= 1",
                           fs.health >= limits::kHealthPercentHintMin && fs.health <= 100
-                              ? "health out of range; did you mean " + format_number(fs.health / 100) +
-                                    "? (health is a fraction, not a percentage)"
-                              : std::string("health out of range"),
-                          format_number(fs.health), "0 <= health <= 1");
+                              ? Hint{HintKind::fraction_not_percent, fs.health}
+                              : Hint{});
   }
   switch (fs.kind) {
     case FaultKind::step: break;
-    case FaultKind::ramp: require_positive(key + ".duration", fs.duration_s); break;
+    case FaultKind::ramp: require_positive(Field(FieldId::fault_duration, f), fs.duration_s); break;
     case FaultKind::intermittent:
-      require_positive(key + ".period", fs.period_s);
-      require_finite(key + ".duty", fs.duty);
+      require_positive(Field(FieldId::fault_period, f), fs.period_s);
+      require_finite(Field(FieldId::fault_duty, f), fs.duty);
       if (!(fs.duty > 0 && fs.duty < 1))
-        throw ScenarioError(key + ".duty", "duty out of range", format_number(fs.duty), "0 < duty < 1");
+        throw ScenarioError(Field(FieldId::fault_duty, f), "duty out of range", format_number(fs.duty), "0 < duty < 1");
       break;
-    case FaultKind::stuck: require_finite(key + ".speed", fs.stuck_speed_rad_s); break;
+    case FaultKind::stuck: require_finite(Field(FieldId::fault_speed, f), fs.stuck_speed_rad_s); break;
   }
 }
 
@@ -458,26 +458,26 @@ void build_fault_events(const Scenario& s, Model& p) {
   std::vector<double> onset_max;  // per event: the latest its onset can be drawn [s]
   for (std::size_t f = 0; f < s.faults.size(); ++f) {
     FaultSpec fs = s.faults[f];
-    const std::string key = "faults." + std::to_string(f);
+    const auto fi = static_cast<std::int64_t>(f);
     onset_max.push_back(fs.onset_uniform_s ? fs.onset_uniform_s->y() : fs.onset_s);
-    draw_fault(sim.seed, f, key, fs);
+    draw_fault(p.seed, f, fs);
     if (fs.wheel < 0 || fs.wheel >= kWheels)
-      throw ScenarioError(key + ".wheel", "no such wheel", std::to_string(fs.wheel + 1),
+      throw ScenarioError(Field(FieldId::fault_wheel, fi), "no such wheel", std::to_string(fs.wheel + 1),
                           "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
     FaultEvent e;
     e.spec = fs;
-    validate_fault_profile(key, fs);
+    validate_fault_profile(fi, fs);
     dynamic = dynamic || fs.kind != FaultKind::step;
-    require_nonnegative(key + ".onset", fs.onset_s);
+    require_nonnegative(Field(FieldId::fault_onset, fi), fs.onset_s);
     if (fs.onset_s > sim.duration_s)
-      p.warnings.push_back({key + ".onset", "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
+      p.warnings.push_back({Field(FieldId::fault_onset, fi), "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
                                                 format_number(sim.duration_s) + " s); this fault never acts"});
     if (fs.detection_delay_s) {
       if (p.health_mode != HealthMode::delayed)
-        throw ScenarioError(key + ".detection_delay", "a detection delay applies to health delayed only",
-                            std::string("health ") + to_string(p.health_mode),
-                            "controller.health: delayed, or no detection_delay key");
-      require_nonnegative(key + ".detection_delay", *fs.detection_delay_s);
+        throw ScenarioError(Field(FieldId::fault_detection_delay, fi), "a detection delay applies to health delayed only",
+                            std::string("health ") + to_string(p.health_mode), "{0}: delayed, or no detection_delay key",
+                            Hint{}, {FieldId::controller_health});
+      require_nonnegative(Field(FieldId::fault_detection_delay, fi), *fs.detection_delay_s);
     }
     const double delay =
         p.health_mode == HealthMode::delayed ? fs.detection_delay_s.value_or(c.detection_delay_s) : 0.0;
@@ -492,13 +492,13 @@ void build_fault_events(const Scenario& s, Model& p) {
           onset_max[static_cast<std::size_t>(prev)] + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
       const double earliest = fs.onset_uniform_s ? fs.onset_uniform_s->x() : fs.onset_s;
       if (!(e.k_on > q.k_on) || earliest < busy_until)
-        throw ScenarioError(key + ".onset", "events of one wheel must not overlap",
+        throw ScenarioError(Field(FieldId::fault_onset, fi), "events of one wheel must not overlap",
                             "onset " + format_number(earliest) + " s after " + to_string(q.spec.kind) +
                                 " at " + format_number(onset_max[static_cast<std::size_t>(prev)]) + " s",
                             std::string(q.spec.kind == FaultKind::ramp ? "onset >= " : "onset > ") +
                                 format_number(busy_until) + " s (each wheel's events in time order)");
       if (!(e.k_known > q.k_known))
-        throw ScenarioError(key + ".detection_delay", "the detection delays reorder this wheel's events",
+        throw ScenarioError(Field(FieldId::fault_detection_delay, fi), "the detection delays reorder this wheel's events",
                             "known at " + format_number(e.known_onset_s) + " s, the previous event at " +
                                 format_number(q.known_onset_s) + " s",
                             "each event known after the previous one");
@@ -548,12 +548,12 @@ void build_phases(const Scenario& s, Model& p) {
     const HealthScope scope = health_scope(B, worst);
     if (scope == HealthScope::too_many_dead) {
       const int dead = static_cast<int>((worst.array() == 0.0).count());
-      throw ScenarioError("faults", "fewer than two working wheels from t = " + format_number(t_k) + " s",
+      throw ScenarioError(FieldId::faults, "fewer than two working wheels from t = " + format_number(t_k) + " s",
                           std::to_string(dead) + " wheels with health 0 (or stuck)",
                           "at most two failed wheels (three faults are outside the model's scope)");
     }
     if (scope == HealthScope::cannot_steer)
-      throw ScenarioError("faults", "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
+      throw ScenarioError(FieldId::faults, "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
                           "rank(B H) < 2", "rank(B H) >= 2");
     Phase ph = make_phase(p, lambda, known);
     ph.k_begin = k;
@@ -563,7 +563,7 @@ void build_phases(const Scenario& s, Model& p) {
   }
   p.stages.hold = hold_stage(c, p, p.stages.linear_map);
   if (c.guidance == Guidance::unicycle && p.health_mode != HealthMode::estimated && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
-    p.warnings.push_back({"controller.guidance", !knows_health(c.allocation)
+    p.warnings.push_back({FieldId::controller_guidance, !knows_health(c.allocation)
                                                      ? "unicycle never engages with allocation pinv (it does not know "
                                                        "the health); eq. (12) runs throughout"
                                                      : "unicycle never engages: the known health never leaves two "

@@ -14,7 +14,7 @@ namespace {
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 Vec2 left_normal(const Vec2& u) { return {-u.y(), u.x()}; }
-std::string point_key(std::size_t i) { return "trajectory.points." + std::to_string(i); }
+Field point_key(std::size_t i) { return Field(FieldId::trajectory_points, static_cast<std::int64_t>(i)); }
 std::string point_text(const Vec3& p) { return "[" + format_number(p.x()) + ", " + format_number(p.y()) + "]"; }
 
 // v rounded down to `digits` significant digits, so that the value a message suggests is accepted.
@@ -97,7 +97,7 @@ PathPoint locate(const PathPlan& plan, double t) {
 void Waypoints::derive() {
   const std::size_t n = points.size();
   if (n < 2)
-    throw ScenarioError("trajectory.points", "a path needs at least 2 waypoints", std::to_string(n) + " waypoint(s)",
+    throw ScenarioError(FieldId::trajectory_points, "a path needs at least 2 waypoints", std::to_string(n) + " waypoint(s)",
                         "a list of 2 or more [x m, y m] points");
   const double r = blend_radius_m, vmax = max_speed_m_s, amax = max_acceleration_m_s2;
   const bool blend = r > 0;
@@ -134,7 +134,7 @@ void Waypoints::derive() {
       }
     }
     if (r > r_fit * (1 + limits::kPathRelTol))
-      throw ScenarioError("trajectory.blend_radius",
+      throw ScenarioError(FieldId::trajectory_blend_radius,
                           "the blend arcs do not fit: at points." + std::to_string(worst) + " and points." +
                               std::to_string(worst + 1) + " they need " +
                               format_significant(cut[worst] + cut[worst + 1], 6) + " m of a segment " +
@@ -251,11 +251,11 @@ void Sampled::derive() {
   const SampleTable& tb = *table;
   const std::size_t n = tb.t_s.size();
   if (n < 2)
-    throw ScenarioError("trajectory.samples", "a sampled reference needs at least 2 rows", std::to_string(n) + " row(s)",
+    throw ScenarioError(FieldId::trajectory_samples, "a sampled reference needs at least 2 rows", std::to_string(n) + " row(s)",
                         "2 or more rows of t, x, y, psi");
   for (std::size_t i = 0; i + 1 < n; ++i)
     if (!(tb.t_s[i + 1] > tb.t_s[i]))
-      throw ScenarioError("trajectory.samples." + std::to_string(i + 1), "t does not increase",
+      throw ScenarioError(Field(FieldId::trajectory_samples, static_cast<std::int64_t>(i + 1)), "t does not increase",
                           format_number(tb.t_s[i + 1]) + " s after " + format_number(tb.t_s[i]) + " s",
                           "strictly increasing times");
   second_derivative.reset();

@@ -24,6 +24,26 @@ while IFS= read -r f; do
     bad "${f#"$src"/}" "io includes no cli"
   fi
 done < <(find "$src/include/ftcsim/io" "$src/src/io" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
+# io is three parts, each depending only downward: format <- output <- batch.
+for d in "$src/include/ftcsim/io" "$src/src/io"; do
+  while IFS= read -r f; do bad "${f#"$src"/}" "io files live in format/, output/ or batch/"; done < <(find "$d" -maxdepth 1 -type f)
+done
+for part in format output; do
+  case $part in format) above='output|batch' ;; output) above='batch' ;; esac
+  while IFS= read -r f; do
+    if grep -nE "^[[:space:]]*#[[:space:]]*include[[:space:]]*\"(ftcsim/io/)?($above)/|^[[:space:]]*#[[:space:]]*include[[:space:]]*\"sweep_internal" "$f"; then
+      bad "${f#"$src"/}" "io/$part includes only io/$part, the layers below it and core"
+    fi
+  done < <(find "$src/include/ftcsim/io/$part" "$src/src/io/$part" -type f | sort)
+done
+# The core knows no file format: no string in it names a scenario section or a key under one (io/format/fields.cpp
+# names the core's fields).
+sections='robot|faults|controller|trajectory|initial_pose|sensors|simulation'
+while IFS= read -r f; do
+  hit=$(grep -v '^[[:space:]]*#[[:space:]]*include' "$f" | grep -oE '"([^"\\]|\\.)*"' |
+    grep -E "(^\"|[^a-z_])($sections)(\.|:| section)" | head -1)
+  [[ -z $hit ]] || bad "${f#"$src"/}" "core names a scenario key: $hit"
+done < <(find "$src/include/ftcsim/core" "$src/src/core" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
 n=$(find "$src/include/ftcsim/core" "$src/src/core" -type f | wc -l)
 [[ $n -gt 10 ]] || bad "$src" "found only $n core files: wrong source dir?"
 echo "layers: $n core files checked, $fail problem(s)"

@@ -49,7 +49,7 @@ inline constexpr std::size_t kMaxYamlNodes = 200'000;
 inline constexpr std::size_t kMaxSweepCases = 10'000'000;
 
 // --- defaults written once ---
-// Steady-state window when simulation.steady_window is absent: this fraction of the duration.
+// Steady-state window when the scenario gives none: this fraction of the duration.
 inline constexpr double kDefaultSteadyWindowFraction = 0.1;
 // |gamma| of every configuration preset [deg]; the presets differ only in the signs.
 inline constexpr double kPresetRollerAngle_deg = 45.0;

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/field.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
@@ -118,6 +119,6 @@ struct Kinematics {
   Mat43 W;
   Mat34 B;
 };
-Kinematics make_kinematics(const Geometry& g, const char* layout_key = "robot");
+Kinematics make_kinematics(const Geometry& g, FieldId layout_key = FieldId::robot);
 
 }  // namespace ftcsim

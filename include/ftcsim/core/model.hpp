@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ftcsim/core/actuators.hpp"
+#include "ftcsim/core/error.hpp"
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/kinematics.hpp"
 #include "ftcsim/core/scenario.hpp"
@@ -73,11 +74,6 @@ struct WheelHealth {
 };
 
 // A problem that does not stop the run, e.g. an onset after the end.
-struct Warning {
-  std::string key;
-  std::string message;
-};
-
 struct Model {
   Kinematics kin;
   Trajectory trajectory;

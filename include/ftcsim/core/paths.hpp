@@ -54,7 +54,7 @@ struct Waypoints {
   double heading_rad{0};  // heading: fixed
   std::shared_ptr<const PathPlan> plan;  // derived by derive()
 
-  // Plans the path; throws ScenarioError ("trajectory.points.3", ...) when it cannot be planned.
+  // Plans the path; throws ScenarioError (field trajectory_points, index 3, ...) when it cannot be planned.
   void derive();
   Reference at(double t) const;
   Vec2 accel_m_s2(double t) const;

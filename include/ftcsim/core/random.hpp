@@ -1,5 +1,5 @@
 // Reproducible randomness (docs/fdi.md, "Random streams"): every stream is xoshiro256** seeded from
-// simulation.seed and a stream number through splitmix64, and normals come from Box-Muller written out here,
+// the scenario seed and a stream number through splitmix64, and normals come from Box-Muller written out here,
 // so a seed gives the same numbers whatever the standard library, --jobs or shard.
 #pragma once
 #include <cmath>

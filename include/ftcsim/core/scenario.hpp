@@ -56,10 +56,10 @@ struct FaultSpec {
   // Random draws (docs/fdi.md, "Random streams"): onset or health uniform on [a, b], drawn from the seed.
   std::optional<Vec2> onset_uniform_s{};
   std::optional<Vec2> health_uniform{};
-  std::optional<double> detection_delay_s{};  // health delayed: this event's delay (default controller.detection_delay)
+  std::optional<double> detection_delay_s{};  // health delayed: this event's delay (default: the controller's)
 };
 
-// The health the controller knows (controller.health).
+// The health the controller knows.
 enum class HealthMode { true_health, delayed, estimated };
 inline constexpr const char* to_string(HealthMode m) {
   return m == HealthMode::true_health ? "true" : m == HealthMode::delayed ? "delayed" : "estimated";
@@ -68,20 +68,15 @@ inline constexpr const char* to_string(HealthMode m) {
 struct ControllerSpec {
   Allocation allocation{Allocation::weighted_pinv};
   Desaturation desaturation{Desaturation::none};
-  WlsParams wls;
-  bool wls_given{false};  // the scenario has a wls section (only valid with allocation wls)
+  std::optional<WlsParams> wls;  // absent: the defaults; given only with allocation wls
   Vec3 gain{2, 2, 2};  // diagonal of Kp [1/s]
   bool gain_is_scalar{true};
   Guidance guidance{Guidance::automatic};
-  LosAxis los_axis{LosAxis::body_x};
-  bool los_axis_given{false};
-  UnicycleGains unicycle;
-  bool unicycle_given{false};  // the scenario has a unicycle section (only valid with guidance unicycle)
-  HealthMode health{HealthMode::true_health};
-  bool health_given{false};
+  std::optional<LosAxis> los_axis;  // absent: body_x; given only with guidance auto or line_of_sight
+  std::optional<UnicycleGains> unicycle;  // absent: the defaults; given only with guidance unicycle
+  std::optional<HealthMode> health;  // absent: true, or delayed when detection_delay_s > 0 (the old form)
   double detection_delay_s{0.0};  // health delayed: the default delay of every fault event [s]
-  FdiParams fdi;
-  bool fdi_given{false};  // the scenario has an fdi section (only valid with health estimated)
+  std::optional<FdiParams> fdi;  // absent: the defaults; given only with health estimated
   double lookahead_s{0.0};  // LOS aims at the reference point at t + lookahead
   std::optional<Hold> hold;  // default: continuous where the allocation is a fixed linear map, else zero_order
 };
@@ -90,8 +85,7 @@ struct SimulationSpec {
   double dt_s{0.001};
   double duration_s{0.0};
   Integrator integrator{Integrator::euler};
-  std::uint64_t seed{0};  // every random stream derives from it (docs/fdi.md)
-  bool seed_given{false};
+  std::optional<std::uint64_t> seed;  // every random stream derives from it (docs/fdi.md); absent: 0, warned
   std::optional<double> steady_window_s;  // default: kDefaultSteadyWindowFraction of the duration
   double steady_window_or_default() const {
     return steady_window_s.value_or(limits::kDefaultSteadyWindowFraction * duration_s);

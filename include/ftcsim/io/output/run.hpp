@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/scenario_io.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
 

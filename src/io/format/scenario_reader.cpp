@@ -5,8 +5,9 @@
 
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/scenario_io.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
 
@@ -537,17 +538,17 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       c.desaturation = read_choice<Desaturation>(doc, f.get("desaturation"), f.key("desaturation"),
                                                  {{"none", Desaturation::none}, {"scale", Desaturation::scale}});
     if (f.has("wls")) {
-      c.wls_given = true;
       Fields w(doc, f.get("wls"), f.key("wls"), {"gamma", "twist_weight", "max_iterations"});
-      c.wls.gamma = w.number("gamma", c.wls.gamma);
+      WlsParams& q = c.wls.emplace();
+      q.gamma = w.number("gamma", q.gamma);
       if (w.has("twist_weight"))
-        c.wls.twist_weight = read_vec3(doc, w.get("twist_weight"), w.key("twist_weight"), "[w_u s/m, w_v s/m, w_r s/rad]");
+        q.twist_weight = read_vec3(doc, w.get("twist_weight"), w.key("twist_weight"), "[w_u s/m, w_v s/m, w_r s/rad]");
       if (w.has("max_iterations")) {
         const long long it = read_integer(doc, w.get("max_iterations"), w.key("max_iterations"));
         if (it < 1 || it > limits::kWlsMaxIterationsLimit)
           doc.fail(w.key("max_iterations"), w.get("max_iterations"), "out of range", describe(w.get("max_iterations")),
                    "an integer 1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
-        c.wls.max_iterations = static_cast<int>(it);
+        q.max_iterations = static_cast<int>(it);
       }
     }
     if (f.has("gain")) {
@@ -568,15 +569,13 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
                                           {"line_of_sight", Guidance::line_of_sight},
                                           {"unicycle", Guidance::unicycle}});
     if (f.has("los_axis")) {
-      c.los_axis_given = true;
       c.los_axis = read_choice<LosAxis>(doc, f.get("los_axis"), f.key("los_axis"),
                                         {{"body_x", LosAxis::body_x}, {"forward", LosAxis::forward}});
     }
     if (f.has("unicycle")) {
-      c.unicycle_given = true;
       Fields u(doc, f.get("unicycle"), f.key("unicycle"),
                {"k_x", "k_y", "k_theta", "polar_gamma", "polar_k", "polar_h", "capture_radius"});
-      UnicycleGains& g = c.unicycle;
+      UnicycleGains& g = c.unicycle.emplace();
       g.k_x_1_s = u.number("k_x", g.k_x_1_s);
       g.k_y_1_m2 = u.number("k_y", g.k_y_1_m2);
       g.k_theta_1_m = u.number("k_theta", g.k_theta_1_m);
@@ -586,17 +585,15 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       g.capture_radius_m = u.number("capture_radius", g.capture_radius_m);
     }
     if (f.has("health")) {
-      c.health_given = true;
       c.health = read_choice<HealthMode>(doc, f.get("health"), f.key("health"),
                                          {{"true", HealthMode::true_health},
                                           {"delayed", HealthMode::delayed},
                                           {"estimated", HealthMode::estimated}});
     }
     if (f.has("fdi")) {
-      c.fdi_given = true;
       Fields d(doc, f.get("fdi"), f.key("fdi"),
                {"cusum_drift", "cusum_threshold", "forgetting", "min_excitation", "hysteresis", "hold", "dead_health"});
-      FdiParams& q = c.fdi;
+      FdiParams& q = c.fdi.emplace();
       q.cusum_drift = d.number("cusum_drift", q.cusum_drift);
       q.cusum_threshold = d.number("cusum_threshold", q.cusum_threshold);
       q.forgetting = d.number("forgetting", q.forgetting);
@@ -658,7 +655,6 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
                                                {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
     if (f.has("seed")) {
       sim.seed = read_seed(doc, f.get("seed"), f.key("seed"));
-      sim.seed_given = true;
     }
     if (f.has("steady_window")) sim.steady_window_s = f.number("steady_window", 0.0);
   }
@@ -669,9 +665,9 @@ Model plan_scenario(const Document& doc, const Scenario& s, const std::string& p
   try {
     return make_model(s);
   } catch (const ScenarioError& e) {
-    std::string key = join_key(pre, e.key());
+    const std::string key = join_key(pre, field_key(e.field()));
     // Keys derived from speed/period point at whichever the file gave.
-    throw InputError(doc.where(key) + ": " + join_key(pre, e.message()));
+    throw InputError(doc.where(key) + ": " + join_key(pre, error_message(e)));
   }
 }
 

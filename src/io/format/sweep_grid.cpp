@@ -5,7 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 #include <algorithm>
 #include <filesystem>
 #include <map>
@@ -20,15 +20,14 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
-#include "sweep_internal.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/sweep_file.hpp"
+#include "ftcsim/io/format/text.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
 
 namespace fs = std::filesystem;
-using namespace detail;
 using nlohmann::ordered_json;
 
 namespace {
@@ -284,7 +283,7 @@ SweepCase Sweep::case_at(std::size_t i) const {
   return c;
 }
 
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
+Sweep read_sweep(const std::string& path, const std::vector<std::string>& sets) {
   const Document doc = Document::load_file(path);
   Sweep sw;
   sw.file = path;
@@ -374,7 +373,6 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
     total *= a.size();
   }
   sw.case_count = total;
-  plan_sweep(sw);
   return sw;
 }
 

@@ -19,10 +19,11 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/csv.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io {
@@ -30,70 +31,6 @@ namespace ftcsim::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-// RFC 4180 records read one at a time through a buffer, with the byte offset where each begins, so that a later
-// pass can start at a record (quoted fields may hold commas, quotes and newlines).
-class CsvRecords {
- public:
-  explicit CsvRecords(std::istream& in) : in_(in) {}
-  bool next(std::vector<std::string>& fields) {
-    fields.assign(1, std::string());
-    start_ = offset_;
-    bool quoted = false, any = false;
-    for (int ch; (ch = get()) != EOF;) {
-      const char c = static_cast<char>(ch);
-      if (quoted) {
-        if (c == '"' && peek() == '"') {
-          fields.back() += '"';
-          get();
-        } else if (c == '"') {
-          quoted = false;
-        } else {
-          fields.back() += c;
-        }
-      } else if (c == '"') {
-        quoted = any = true;
-      } else if (c == ',') {
-        fields.emplace_back();
-        any = true;
-      } else if (c == '\n') {
-        return true;
-      } else {
-        fields.back() += c;
-        any = true;
-      }
-    }
-    return any;
-  }
-  std::uint64_t record_offset() const { return start_; }  // of the record last returned
-  void seek(std::uint64_t off) {
-    in_.clear();
-    in_.seekg(static_cast<std::streamoff>(off));
-    offset_ = off;
-    pos_ = len_ = 0;
-  }
-
- private:
-  int get() {
-    if (pos_ == len_ && !fill()) return EOF;
-    ++offset_;
-    return static_cast<unsigned char>(buf_[pos_++]);
-  }
-  int peek() {
-    if (pos_ == len_ && !fill()) return EOF;
-    return static_cast<unsigned char>(buf_[pos_]);
-  }
-  bool fill() {
-    in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-    len_ = static_cast<std::size_t>(in_.gcount());
-    pos_ = 0;
-    return len_ > 0;
-  }
-  std::istream& in_;
-  std::vector<char> buf_ = std::vector<char>(1 << 16);
-  std::size_t pos_{0}, len_{0};
-  std::uint64_t offset_{0}, start_{0};
-};
 
 std::uint64_t fnv1a64(const std::string& s) {
   std::uint64_t h = 14695981039346656037ull;
@@ -123,9 +60,11 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
                       std::size_t budget_bytes) {
   std::ifstream in(runs_csv, std::ios::binary);
   if (!in) throw OutputError("cannot read " + runs_csv + " for groups.csv");
-  CsvRecords rec(in);
-  std::vector<std::string> head, f;
-  if (!rec.next(head)) return false;
+  CsvReader rec(in);
+  CsvRecord head_rec, row;
+  if (!rec.next(head_rec)) return false;
+  const std::vector<std::string>& head = head_rec.value;
+  const std::vector<std::string>& f = row.value;
   const auto col = [&](const std::string& name) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < head.size(); ++i)
       if (head[i] == name) return i;
@@ -145,22 +84,22 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
       key_cols.push_back(i);
     }
   }
-  const auto key_of = [&](const std::vector<std::string>& row) {
+  const auto key_of = [&](const std::vector<std::string>& fields) {
     std::string key;
-    for (std::size_t c : key_cols) key += csv_field(row.at(c)) + ",";
+    for (std::size_t c : key_cols) key += csv_field(fields.at(c)) + ",";
     return key;
   };
   // Pass 1: each row's group, the groups in the order of their first case. Only a hash of each key is kept;
   // the passes below compare the keys themselves, so a collision is an error, never a wrong group.
   struct Group {
-    std::uint64_t first_offset{0}, first_row{0}, last_row{0}, rows{0};
+    std::uint64_t first_offset{0}, first_line{0}, first_row{0}, last_row{0}, rows{0};
   };
   std::vector<Group> groups;
   std::vector<std::uint32_t> row_group;
   std::unordered_map<std::uint64_t, std::uint32_t> by_hash;
-  for (std::uint64_t r = 0; rec.next(f); ++r) {
+  for (std::uint64_t r = 0; rec.next(row); ++r) {
     const auto [it, fresh] = by_hash.try_emplace(fnv1a64(key_of(f)), static_cast<std::uint32_t>(groups.size()));
-    if (fresh) groups.push_back({rec.record_offset(), r, r, 0});
+    if (fresh) groups.push_back({row.offset, row.line, r, r, 0});
     Group& g = groups[it->second];
     g.last_row = r;
     ++g.rows;
@@ -193,9 +132,9 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
       st[g - g0].x.resize(metric_cols.size());
       for (auto& x : st[g - g0].x) x.reserve(groups[g].rows);
     }
-    rec.seek(groups[g0].first_offset);
+    rec.seek(groups[g0].first_offset, groups[g0].first_line);
     for (std::uint64_t r = groups[g0].first_row; r <= last_row; ++r) {
-      if (!rec.next(f)) throw OutputError(runs_csv + ": changed while groups.csv was computed");
+      if (!rec.next(row)) throw OutputError(runs_csv + ": changed while groups.csv was computed");
       const std::uint32_t gid = row_group[r];
       if (gid < g0 || gid >= g1) continue;
       Stats& s = st[gid - g0];

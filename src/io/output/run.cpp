@@ -1,10 +1,11 @@
-#include "ftcsim/io/run.hpp"
+#include "ftcsim/io/output/run.hpp"
 
 #include <filesystem>
 
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 
 namespace ftcsim::io {
 
@@ -20,8 +21,8 @@ PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::stri
   r.resolved_yaml = resolved_yaml(r.scenario, r.model);
   r.sha256 = sha256_hex(r.resolved_yaml);
   for (const auto& w : r.model.warnings) {
-    const std::string key = join_key(pre, w.key);
-    r.warnings.push_back(doc.where(key) + ": " + key + ": " + w.message);
+    const std::string key = join_key(pre, field_key(w.field));
+    r.warnings.push_back(doc.where(key) + ": " + key + ": " + warning_message(w));
   }
   return r;
 }

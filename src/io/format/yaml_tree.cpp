@@ -1,4 +1,4 @@
-#include "ftcsim/io/yaml_tree.hpp"
+#include "ftcsim/io/format/yaml_tree.hpp"
 
 #include <sys/stat.h>
 
@@ -12,7 +12,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include "ftcsim/core/constants.hpp"
-#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/format/error.hpp"
 
 namespace ftcsim::io {
 

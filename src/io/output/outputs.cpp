@@ -1,4 +1,4 @@
-#include "ftcsim/io/outputs.hpp"
+#include "ftcsim/io/output/outputs.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,8 +9,9 @@
 
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
+#include "ftcsim/io/output/version.hpp"
 
 namespace ftcsim::io {
 
@@ -387,7 +388,7 @@ std::string summary_json(const RunReport& r) {
     j["unicycle"] = {{"engagements", r.result.unicycle_engagements},
                      {"forward_axis_reversals", r.result.unicycle_flips}};
   ordered_json warnings = ordered_json::array();
-  for (const auto& w : p.warnings) warnings.push_back(w.key + ": " + w.message);
+  for (const auto& w : p.warnings) warnings.push_back(field_key(w.field) + ": " + warning_message(w));
   j["warnings"] = warnings;
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -15,10 +15,10 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
+#include "ftcsim/io/output/version.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io {
@@ -31,12 +31,6 @@ namespace detail {
 const std::vector<std::string> kDescriptorColumns = {
     "configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health", "onset_s",
     "allocation", "desaturation"};
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 Prepared prepare_case_parsed(const Sweep& sw, const SweepCase& c, bool strict) {
   // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
@@ -110,12 +104,6 @@ std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, c
                                                                       : ordered_json(to_string(s.controller.desaturation)));
   grid_columns();
   return d;
-}
-
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\r', ' ');
-  return s;
 }
 
 CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep) {

@@ -13,7 +13,7 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/core/simulate.hpp"
-#include "ftcsim/io/json_text.hpp"
+#include "ftcsim/io/output/json_text.hpp"
 
 namespace ftcsim::io {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "ftcsim/core/model.hpp"
-#include "ftcsim/io/yaml_tree.hpp"
+#include "ftcsim/io/format/yaml_tree.hpp"
 
 namespace ftcsim::io {
 

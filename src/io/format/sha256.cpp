@@ -1,4 +1,4 @@
-#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 
 #include <openssl/evp.h>
 

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string_view>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/scenario_io.hpp"
+#include "ftcsim/io/format/csv.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
 
@@ -35,18 +37,14 @@ std::string_view trim(std::string_view v) {
   return v;
 }
 
-// Splits at commas; each field with its 0-based byte column.
-std::vector<std::pair<std::string_view, std::size_t>> split(std::string_view line) {
+// Each field of a record, trimmed of blanks, with its 0-based byte column in the record.
+std::vector<std::pair<std::string_view, std::size_t>> fields_of(const CsvRecord& r) {
   std::vector<std::pair<std::string_view, std::size_t>> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    const std::string_view raw = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+  for (std::size_t i = 0; i < r.value.size(); ++i) {
+    const std::string_view raw = r.raw(i);
     std::size_t lead = 0;
     while (lead < raw.size() && (raw[lead] == ' ' || raw[lead] == '\t')) ++lead;
-    out.emplace_back(trim(raw), start + lead);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
+    out.emplace_back(trim(raw), r.begin[i] + lead);
   }
   return out;
 }
@@ -83,17 +81,16 @@ SampleTable read_reference_csv(const std::string& file, const std::string& relat
   tb.source = file;
   std::vector<int> column_of;  // field index -> kColumns index
   int have_velocity = 0;
-  std::size_t line_no = 0, pos = 0;
   double t_prev = 0;
   std::size_t t_prev_line = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const std::string_view line = std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    pos = nl == std::string::npos ? text.size() : nl + 1;
-    ++line_no;
-    const std::string_view body = trim(line);
-    if (body.empty() || body.front() == '#') continue;
-    const auto fields = split(line);
+  std::istringstream stream(text);
+  CsvReader reader(stream, true);
+  CsvRecord rec;
+  while (reader.next(rec)) {
+    const std::size_t line_no = rec.line;
+    const std::string_view body = trim(rec.text);
+    if (body.empty()) continue;
+    const auto fields = fields_of(rec);
 
     if (column_of.empty()) {  // the header
       bool seen[7] = {};

@@ -7,7 +7,7 @@
 
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/scenario_io.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
 
@@ -77,17 +77,17 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   line(std::string("  allocation: ") + to_string(c.allocation));
   if (limit_aware(c.allocation)) {
     if (c.allocation == Allocation::wls)
-      line("  wls: {gamma: " + num(c.wls.gamma) + ", twist_weight: " + vec(c.wls.twist_weight.data(), 3) +
-           ", max_iterations: " + std::to_string(c.wls.max_iterations) + "}");
+      line("  wls: {gamma: " + num(p.allocation.wls.gamma) + ", twist_weight: " + vec(p.allocation.wls.twist_weight.data(), 3) +
+           ", max_iterations: " + std::to_string(p.allocation.wls.max_iterations) + "}");
   } else {
     line(std::string("  desaturation: ") + to_string(c.desaturation));
   }
   line("  gain: " + (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)) + "  # Kp [1/s]");
   line(std::string("  guidance: ") + to_string(c.guidance));
   if (c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight)
-    line(std::string("  los_axis: ") + to_string(c.los_axis));
+    line(std::string("  los_axis: ") + to_string(p.los_axis));
   if (c.guidance == Guidance::unicycle) {
-    const UnicycleGains& g = c.unicycle;
+    const UnicycleGains& g = p.unicycle;
     line("  unicycle:");
     line("    k_x: " + num(g.k_x_1_s) + "  # [1/s]");
     line("    k_y: " + num(g.k_y_1_m2) + "  # [1/m^2]");
@@ -100,7 +100,7 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   line(std::string("  health: ") + to_string(p.health_mode) + "  # the health the controller knows");
   if (p.health_mode == HealthMode::delayed) line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
   if (p.health_mode == HealthMode::estimated) {
-    const FdiParams& d = c.fdi;
+    const FdiParams& d = p.fdi;
     line("  fdi:");
     line("    cusum_drift: " + num(d.cusum_drift) + "  # kappa [residual sigmas]");
     line("    cusum_threshold: " + num(d.cusum_threshold) + "  # h [residual sigmas]");
@@ -185,7 +185,7 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   const bool draws = std::any_of(s.faults.begin(), s.faults.end(),
                                  [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
   if (s.sensors.present || draws)
-    line("  seed: " + std::to_string(s.simulation.seed) + "  # every random stream derives from it");
+    line("  seed: " + std::to_string(p.seed) + "  # every random stream derives from it");
   line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }

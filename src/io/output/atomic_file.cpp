@@ -1,4 +1,4 @@
-#include "ftcsim/io/atomic_file.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
 
 #include <pthread.h>
 #include <signal.h>
@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "ftcsim/io/error.hpp"
+#include "ftcsim/io/format/error.hpp"
 
 namespace ftcsim::io {
 

@@ -21,9 +21,9 @@
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io {

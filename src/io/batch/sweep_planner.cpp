@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "ftcsim/core/error.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/sha256.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io::detail {
@@ -169,7 +170,6 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
   for (std::size_t a = 0; a < sw.axes.size(); ++a)
     if (pl->axes[a].section < 0) {
       s.simulation.seed = seed_value(sw.axes[a], c.value_index[a]);
-      s.simulation.seed_given = true;
     }
   Prepared p;
   p.run.emplace();
@@ -184,7 +184,7 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
   r.resolved_yaml = resolved_yaml(r.scenario, r.model);
   r.sha256 = sha256_hex(r.resolved_yaml);
   for (const auto& w : r.model.warnings) {
-    const std::string key = join_key(sw.base_prefix, w.key);
+    const std::string key = join_key(sw.base_prefix, field_key(w.field));
     std::string where;  // as Document::where: the last value whose key holds this one, else the base file
     for (auto it = c.overrides.rbegin(); it != c.overrides.rend() && where.empty(); ++it)
       if (under(key, join_key(sw.base_prefix, it->key))) where = it->location;
@@ -192,10 +192,20 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
       std::lock_guard<std::mutex> lock(pl->memo_mutex);
       where = pl->base_doc.where(key);
     }
-    r.warnings.push_back(where + ": " + key + ": " + w.message);
+    r.warnings.push_back(where + ": " + key + ": " + warning_message(w));
   }
   p.scenario = std::move(s);
   return p;
 }
 
 }  // namespace ftcsim::io::detail
+
+namespace ftcsim::io {
+
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
+  Sweep sw = read_sweep(path, sets);
+  detail::plan_sweep(sw);
+  return sw;
+}
+
+}  // namespace ftcsim::io

@@ -1,4 +1,4 @@
-#include "ftcsim/io/json_text.hpp"
+#include "ftcsim/io/output/json_text.hpp"
 
 #include <cmath>
 

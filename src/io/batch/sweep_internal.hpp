@@ -9,15 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ftcsim/io/run.hpp"
-#include "ftcsim/io/sweep.hpp"
+#include "ftcsim/io/format/text.hpp"
+#include "ftcsim/io/output/run.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 
 namespace ftcsim::io::detail {
 
 // Columns every sweep has, before the grid's own columns (sweep_case.cpp).
 extern const std::vector<std::string> kDescriptorColumns;
-std::string join(const std::vector<std::string>& v, const char* sep);
-std::string one_line(std::string s);
 
 struct Prepared {
   std::optional<PreparedRun> run;

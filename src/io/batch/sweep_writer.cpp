@@ -16,11 +16,11 @@
 #include <sstream>
 
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
+#include "ftcsim/io/output/version.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io {

@@ -15,11 +15,12 @@
 #include <sstream>
 
 #include "ftcsim/core/number_text.hpp"
-#include "ftcsim/io/atomic_file.hpp"
-#include "ftcsim/io/error.hpp"
-#include "ftcsim/io/outputs.hpp"
-#include "ftcsim/io/sweep.hpp"
-#include "ftcsim/io/version.hpp"
+#include "ftcsim/io/format/csv.hpp"
+#include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/outputs.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
+#include "ftcsim/io/output/version.hpp"
 #include "sweep_internal.hpp"
 
 namespace ftcsim::io {
@@ -30,57 +31,27 @@ using namespace detail;
 
 namespace {
 
-// One RFC 4180 record per call, from a stream: the raw text of each field (quotes kept) and its value.
-class CsvReader {
+// runs.csv of a shard, a record at a time; a record without its final newline is an error (a truncated file).
+class RunsCsv {
  public:
-  explicit CsvReader(const fs::path& p) : path_(p.string()), in_(p, std::ios::binary) {
+  explicit RunsCsv(const fs::path& p) : path_(p.string()), in_(p, std::ios::binary), reader_(in_) {
     if (!in_) throw InputError(path_ + ": cannot read (expected a sweep output's runs.csv)");
   }
-  // False at the end of the file. A record without its final newline is an error (a truncated file).
-  bool next(std::string& line, std::vector<std::string>& raw, std::vector<std::string>& value) {
-    line.clear();
-    raw.assign(1, "");
-    value.assign(1, "");
-    bool quoted = false;
-    int ch;
-    while ((ch = in_.get()) != EOF) {
-      const char c = static_cast<char>(ch);
-      if (!quoted && c == '\n') {
-        ++record_;
-        return true;
-      }
-      line += c;
-      if (quoted) {
-        raw.back() += c;
-        if (c == '"') {
-          if (in_.peek() == '"') {
-            raw.back() += static_cast<char>(in_.get());
-            line += '"';
-            value.back() += '"';
-          } else {
-            quoted = false;
-          }
-        } else {
-          value.back() += c;
-        }
-      } else if (c == ',') {
-        raw.emplace_back();
-        value.emplace_back();
-      } else {
-        raw.back() += c;
-        if (c == '"') quoted = true;
-        else value.back() += c;
-      }
-    }
-    if (line.empty() && !quoted) return false;
-    throw InputError(path_ + ": row " + std::to_string(record_ + 1) + " is cut off (no final newline): a truncated file");
+  // False at the end of the file.
+  bool next(CsvRecord& r) {
+    if (!reader_.next(r)) return false;
+    ++records_;
+    if (!r.terminated)
+      throw InputError(path_ + ": row " + std::to_string(records_) + " is cut off (no final newline): a truncated file");
+    return true;
   }
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::ifstream in_;
-  std::size_t record_{0};
+  CsvReader reader_;
+  std::size_t records_{0};
 };
 
 std::string join_columns(const ordered_json& columns) {
@@ -91,17 +62,17 @@ std::string join_columns(const ordered_json& columns) {
 
 // runs.csv and runs.jsonl say the same of one case: every column that is a plain JSON field, and the
 // tracking-error statistics (metrics.STAT.COMPONENT = column STAT_COMPONENT_UNIT).
-void check_row_agrees(const ordered_json& j, const std::vector<std::string>& raw, const std::vector<std::string>& cols,
+void check_row_agrees(const ordered_json& j, const CsvRecord& row, const std::vector<std::string>& cols,
                       const std::string& where) {
-  auto mismatch = [&](const std::string& col, const std::string& csv, const std::string& json) {
-    throw InputError(where + ": runs.csv and runs.jsonl disagree in column " + col + " (csv '" + csv + "', jsonl '" +
+  auto mismatch = [&](const std::string& col, std::string_view csv, const std::string& json) {
+    throw InputError(where + ": runs.csv and runs.jsonl disagree in column " + col + " (csv '" + std::string(csv) + "', jsonl '" +
                      json + "')");
   };
   for (std::size_t k = 0; k < cols.size(); ++k) {
     const auto it = j.find(cols[k]);
     if (it == j.end() || it->is_object()) continue;
     const std::string v = csv_value(*it);
-    if (v != raw[k]) mismatch(cols[k], raw[k], v);
+    if (v != row.raw(k)) mismatch(cols[k], row.raw(k), v);
   }
   const auto m = j.find("metrics");
   if (m == j.end() || !m->is_object()) return;
@@ -111,7 +82,7 @@ void check_row_agrees(const ordered_json& j, const std::vector<std::string>& raw
       for (std::size_t k = 0; k < cols.size(); ++k)
         if (cols[k].rfind(stat + "_" + comp + "_", 0) == 0 && cols[k].find('_', stat.size() + comp.size() + 2) == std::string::npos) {
           const std::string v = csv_value(val);
-          if (v != raw[k]) mismatch(cols[k], raw[k], v);
+          if (v != row.raw(k)) mismatch(cols[k], row.raw(k), v);
         }
   }
 }
@@ -177,7 +148,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
 
   // Shard s holds cases s-1, s-1+N, ...: the merge reads the shards round-robin, one row of each at a time.
   struct Reader {
-    std::unique_ptr<CsvReader> csv;
+    std::unique_ptr<RunsCsv> csv;
     std::ifstream jsonl;
     std::size_t rows{0}, failed{0};
   };
@@ -185,12 +156,11 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   for (std::size_t s = 0; s < count; ++s) {
     const Part& p = parts[s + 1];
     Reader& r = readers[s];
-    r.csv = std::make_unique<CsvReader>(p.dir / "runs.csv");
+    r.csv = std::make_unique<RunsCsv>(p.dir / "runs.csv");
     r.jsonl.open(p.dir / "runs.jsonl", std::ios::binary);
     if (!r.jsonl) throw InputError((p.dir / "runs.jsonl").string() + ": cannot read (expected a sweep output's runs.jsonl)");
-    std::string line;
-    std::vector<std::string> raw, value;
-    if (!r.csv->next(line, raw, value) || line + "\n" != header)
+    CsvRecord head;
+    if (!r.csv->next(head) || head.text + "\n" != header)
       throw InputError(r.csv->path() + ": its header is not the columns of its sweep.json");
   }
   make_dir(out);
@@ -199,20 +169,20 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   AtomicFile csv_out((out / "runs.csv").string()), jsonl_out((out / "runs.jsonl").string());
   csv_out.write(header);
   std::size_t failed = 0;
-  std::string line, jline;
-  std::vector<std::string> raw, value;
+  std::string jline;
+  CsvRecord row;
   for (std::size_t i = 0; i < total; ++i) {
     const std::size_t s = i % count;
     Reader& r = readers[s];
     const std::string where = parts[s + 1].dir.string() + " (case " + std::to_string(i) + ")";
-    if (!r.csv->next(line, raw, value))
+    if (!r.csv->next(row))
       throw InputError("merge: " + r.csv->path() + " ends after " + std::to_string(r.rows) + " rows; case " +
                        std::to_string(i) + " is missing");
-    if (raw.size() != cols.size())
-      throw InputError("merge: " + r.csv->path() + ": case " + std::to_string(i) + " has " + std::to_string(raw.size()) +
+    if (row.value.size() != cols.size())
+      throw InputError("merge: " + r.csv->path() + ": case " + std::to_string(i) + " has " + std::to_string(row.value.size()) +
                        " fields, expected " + std::to_string(cols.size()));
-    if (value[0] != std::to_string(i))
-      throw InputError("merge: " + r.csv->path() + ": row " + std::to_string(r.rows + 1) + " is case " + value[0] +
+    if (row.value[0] != std::to_string(i))
+      throw InputError("merge: " + r.csv->path() + ": row " + std::to_string(r.rows + 1) + " is case " + row.value[0] +
                        ", expected case " + std::to_string(i) + " (each case once, in order)");
     if (!std::getline(r.jsonl, jline) || r.jsonl.eof())
       throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + " ends before case " + std::to_string(i) +
@@ -221,18 +191,18 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     if (!j.is_object() || !j.contains("case") || j["case"] != i)
       throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
                        " is not case " + std::to_string(i));
-    check_row_agrees(j, raw, cols, where);
+    check_row_agrees(j, row, cols, where);
     const bool bad = j.value("status", "") != to_string(CaseStatus::ok);
     failed += bad;
     r.failed += bad;
     ++r.rows;
-    csv_out.write(line + "\n");
+    csv_out.write(row.text + "\n");
     jsonl_out.write(jline + "\n");
   }
   for (std::size_t s = 0; s < count; ++s) {
     Reader& r = readers[s];
     const Part& p = parts[s + 1];
-    if (r.csv->next(line, raw, value)) throw InputError("merge: " + r.csv->path() + " holds more rows than its shard's cases");
+    if (r.csv->next(row)) throw InputError("merge: " + r.csv->path() + " holds more rows than its shard's cases");
     if (std::getline(r.jsonl, jline)) throw InputError("merge: " + (p.dir / "runs.jsonl").string() + " holds more lines than its shard's cases");
     if (r.rows != p.manifest["shard"]["cases"].get<std::size_t>() || r.failed != p.manifest["failed"].get<std::size_t>())
       throw InputError("merge: " + (p.dir / "sweep.json").string() + " says " + p.manifest["shard"]["cases"].dump() +

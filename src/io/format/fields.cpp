@@ -1,0 +1,160 @@
+#include "ftcsim/io/format/fields.hpp"
+
+#include <array>
+#include <cstddef>
+
+#include "ftcsim/core/number_text.hpp"
+
+namespace ftcsim::io {
+
+namespace {
+
+// Key path templates in FieldId order: each '#' takes the next index; indices left over follow as ".i".
+constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)> kKeys = {
+    "",
+    "robot",
+    "robot.wheel_radius",
+    "robot.half_length",
+    "robot.half_width",
+    "robot.configuration",
+    "robot.roller_angles_deg",
+    "robot.max_wheel_speed",
+    "robot.max_wheel_acceleration",
+    "robot.motor_time_constant",
+    "faults",
+    "faults.#.wheel",
+    "faults.#.health",
+    "faults.#.health.uniform",
+    "faults.#.onset",
+    "faults.#.onset.uniform",
+    "faults.#.duration",
+    "faults.#.period",
+    "faults.#.duty",
+    "faults.#.speed",
+    "faults.#.detection_delay",
+    "controller.allocation",
+    "controller.desaturation",
+    "controller.wls",
+    "controller.wls.gamma",
+    "controller.wls.twist_weight",
+    "controller.wls.max_iterations",
+    "controller.gain",
+    "controller.guidance",
+    "controller.los_axis",
+    "controller.unicycle",
+    "controller.unicycle.k_x",
+    "controller.unicycle.k_y",
+    "controller.unicycle.k_theta",
+    "controller.unicycle.polar_gamma",
+    "controller.unicycle.polar_k",
+    "controller.unicycle.polar_h",
+    "controller.unicycle.capture_radius",
+    "controller.health",
+    "controller.detection_delay",
+    "controller.fdi",
+    "controller.fdi.cusum_drift",
+    "controller.fdi.cusum_threshold",
+    "controller.fdi.forgetting",
+    "controller.fdi.min_excitation",
+    "controller.fdi.hysteresis",
+    "controller.fdi.hold",
+    "controller.fdi.dead_health",
+    "controller.lookahead",
+    "controller.hold",
+    "trajectory",
+    "trajectory.file",
+    "trajectory.samples",
+    "trajectory.target",
+    "trajectory.center",
+    "trajectory.radius",
+    "trajectory.period",
+    "trajectory.speed",
+    "trajectory.phase_rad",
+    "trajectory.heading",
+    "trajectory.heading_rad",
+    "trajectory.start",
+    "trajectory.velocity",
+    "trajectory.points",
+    "trajectory.max_speed",
+    "trajectory.max_acceleration",
+    "trajectory.blend_radius",
+    "trajectory.amplitude",
+    "initial_pose",
+    "sensors",
+    "sensors.encoders",
+    "sensors.encoders.noise",
+    "sensors.encoders.ticks_per_revolution",
+    "sensors.pose.noise_xy",
+    "sensors.pose.noise_psi",
+    "simulation.dt",
+    "simulation.duration",
+    "simulation.seed",
+    "simulation.steady_window",
+};
+static_assert(kKeys.back() == "simulation.steady_window", "kKeys follows FieldId");
+
+}  // namespace
+
+std::string field_key(const Field& f) {
+  const auto id = static_cast<std::size_t>(f.id);
+  const std::string_view tpl = id < kKeys.size() ? kKeys[id] : std::string_view("?");
+  std::string out;
+  std::size_t next = 0;
+  for (const char c : tpl) {
+    if (c != '#') {
+      out += c;
+      continue;
+    }
+    out += next < f.index.size() && f.index[next] >= 0 ? std::to_string(f.index[next]) : "#";
+    ++next;
+  }
+  for (; next < f.index.size() && f.index[next] >= 0; ++next) out += "." + std::to_string(f.index[next]);
+  return out;
+}
+
+std::string with_mentions(std::string_view text, const std::vector<Field>& mentions) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '{' && i + 2 < text.size() && text[i + 2] == '}' && text[i + 1] >= '0' && text[i + 1] <= '9') {
+      const auto m = static_cast<std::size_t>(text[i + 1] - '0');
+      if (m < mentions.size()) {
+        out += field_key(mentions[m]);
+        i += 2;
+        continue;
+      }
+    }
+    out += text[i];
+  }
+  return out;
+}
+
+std::string hint_text(const Hint& h) {
+  switch (h.kind) {
+    case HintKind::none: return {};
+    case HintKind::fraction_not_percent:
+      return "; did you mean " + format_number(h.value / 100) + "? (health is a fraction, not a percentage)";
+    case HintKind::metres_not_millimetres:
+      return "; did you mean " + format_number(h.value / 1000) + " (" + format_number(h.value) + " mm)?";
+  }
+  return {};
+}
+
+std::string error_message(const ScenarioError& e) {
+  const std::string key = field_key(e.field());
+  std::string m = with_mentions(e.problem(), e.mentions()) + hint_text(e.hint());
+  if (!key.empty()) m = key + ": " + m;
+  const std::string got = with_mentions(e.got(), e.mentions());
+  const std::string expected = with_mentions(e.expected(), e.mentions());
+  if (!got.empty() || !expected.empty()) {
+    m += " (";
+    if (!got.empty()) m += "got " + got;
+    if (!got.empty() && !expected.empty()) m += "; ";
+    if (!expected.empty()) m += "expected " + expected;
+    m += ")";
+  }
+  return m;
+}
+
+std::string warning_message(const Warning& w) { return with_mentions(w.message, w.mentions) + hint_text(w.hint); }
+
+}  // namespace ftcsim::io
