@@ -48,6 +48,7 @@ add_library(ftcsim_core
   src/core/metrics.cpp
   src/core/simulate.cpp
   src/core/fdi.cpp
+  src/core/detection.cpp
   src/core/underactuated.cpp
   src/core/allocation/problem.cpp
   src/core/allocation/cgi.cpp

@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2 libssl-dev
   libbenchmark-dev
   parallel
-  python3
+  python3 python3-pytest
   gnuplot-nox
   "${extra[@]}"
 )

@@ -5,4 +5,7 @@
 #     DIR: a finished `ftcsim sweep --out DIR`, or an `ftcsim run --out DIR` (with --timeseries for figures)
 set -euo pipefail
 [[ $# -ge 1 && $1 != -h && $1 != --help ]] || { sed -n '2,5p' "$0" >&2; [[ $# -ge 1 ]] && exit 0; exit 2; }
-exec python3 "$(dirname "$0")/report/report.py" "$@"
+root=$(cd "$(dirname "$0")/.." && pwd)
+# The build tree's binary re-runs the worst and best cases, unless --bin or $FTCSIM names another.
+[[ -n ${FTCSIM:-} || ! -x $root/build/ftcsim ]] || export FTCSIM=$root/build/ftcsim
+exec /usr/bin/python3 "$root/scripts/report/report.py" "$@"

@@ -86,3 +86,8 @@ set_tests_properties(every_example_matches_the_previous_release PROPERTIES TIMEO
 add_test(NAME installed_core_links_from_another_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${FTCSIM_SANITIZE})
 set_tests_properties(installed_core_links_from_another_project PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})
+
+# The output scripts' shared module and paper.py's cell classification (tests/python, Debian python3-pytest).
+add_test(NAME python_scripts_shared_module_and_paper_classification
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_scripts_shared_module_and_paper_classification PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})

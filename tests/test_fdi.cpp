@@ -139,7 +139,11 @@ TEST_CASE("the detector refuses an estimate that would leave fewer than two work
   for (int k = 0; k < 50; ++k) fdi_update(prm, 0.05, 0.001, B, Vec4::Constant(5.0), Vec4(0, 0, 0, 5.0), k + 1, st);
   CHECK(st.wheel[2].alarmed);
   CHECK(st.Hhat(2) == 1.0);
-  CHECK(st.rejected_updates >= 1);
+  // Wheel 2 stops (y = 0 at m = 5 rad/s, sigma 0.05): r = 100 sigmas, so the CUSUM passes h = 7 at every sample;
+  // the least squares since the change point give lambda_hat = 0 with sigma sqrt(P) = 0.05 / 5 = 0.01 < 0.025, so
+  // each alarm is confident at once, and each Hhat = (0, 0, 0, 1) is refused: one alarm and one refusal a sample.
+  CHECK(st.alarm_count == 50);
+  CHECK(st.rejected_updates == 50);
 }
 
 TEST_CASE("a seeded run repeats exactly, and another seed changes only the noise") {

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/simulate.hpp"
 
@@ -141,12 +143,23 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
   s.initial_pose = Vec3(0, 0, 0);
   s.simulation.dt_s = 0.01;
   s.simulation.duration_s = 60.0;
-  constexpr double kReachTol_m = 1e-3;
+  constexpr double kReachTol_m = 1e-3;  // the LOS heading is held within kLosHoldDistance_m (1 mm)
   int reached = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       s.faults = {{i, 0.0, 0.0}, {j, 0.0, 0.0}};
       const Model p = make_model(s);
+      // The two working wheels reach the twists xi with n . xi = 0, n = the cross product of their columns of B.
+      // LOS drives the centre at the goal along body x. It gets there when a pure translation is reachable at some
+      // heading (n_r = 0: the diagonal pairs), or when body x is (n_u = 0) and the point with no lateral velocity,
+      // x = n_r / n_v, lies behind the centre, so that the centre leads it (the front pair); with that point ahead
+      // (the rear pair) or forward motion tied to a turn (the side pairs) it does not.
+      int active[2], a = 0;
+      for (int w = 0; w < 4; ++w)
+        if (w != i && w != j) active[a++] = w;
+      Vec3 n = p.kin.B.col(active[0]).cross(p.kin.B.col(active[1]));
+      n /= n.cwiseAbs().maxCoeff();
+      const bool predicted = std::abs(n(2)) < 1e-12 || (std::abs(n(0)) < 1e-12 && n(2) / n(1) < 0);
       REQUIRE(p.phases.size() == 1);
       CHECK(p.phases[0].allocation_rank == 2);
       CHECK(p.phases[0].line_of_sight);
@@ -158,9 +171,12 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
         const double dx = 2.0 - rec.eta[k](0), dy = 1.0 - rec.eta[k](1);
         if (std::hypot(dx, dy) > limits::kLosHoldDistance_m) CHECK(rec.psi_c[k] == Approx(std::atan2(dy, dx)).margin(1e-12));
       }
-      if (r.status == RunStatus::ok && r.metrics.final(3) < kReachTol_m) ++reached;
+      const bool ok = r.status == RunStatus::ok && r.metrics.final(3) < kReachTol_m;
+      CAPTURE(i, j, n.transpose(), r.metrics.final(3));
+      CHECK(ok == predicted);
+      reached += ok;
     }
-  CHECK(reached >= 1);
+  CHECK(reached == 3);  // both diagonals and the front pair
 }
 
 TEST_CASE("guidance auto uses LOS only when weighted_pinv knows two wheels are dead") {

@@ -5,18 +5,16 @@
   table.py readme OUT_DIR      refresh the generated block of README.md from OUT_DIR/table.md
   table.py check RUNS_DIR      fail unless every case ran and no delivered speed exceeds its limit
 """
-import csv
-import json
 import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from ftcsim_names import WHEELS  # noqa: E402
+from ftcsim_out import WHEELS, begin_marker, read_jsonl, replace_block, write_csv, write_text  # noqa: E402
+
 METHODS = [("pinv", "none"), ("pinv", "scale"), ("weighted_pinv", "none"), ("weighted_pinv", "scale"),
            ("cgi", None), ("wls", None), ("direct", None)]
-BEGIN = "<!-- BEGIN GENERATED: scripts/limits/table.py -->"
-END = "<!-- END GENERATED -->"
+BEGIN = begin_marker("scripts/limits/table.py")
 
 
 def method_label(alloc, desat):
@@ -31,11 +29,6 @@ def fault_label(r):
     return "wheel " + ";".join(str(w) for w in r["failed_wheels"])
 
 
-def load(runs_dir):
-    with open(os.path.join(runs_dir, "runs.jsonl")) as f:
-        return [json.loads(line) for line in f]
-
-
 def limit_of(r):
     v = r["robot.max_wheel_speed"]
     return None if v == "unlimited" else float(v)
@@ -46,7 +39,7 @@ def sat_total(r):
 
 
 def tables(runs_dir, out_dir):
-    runs = load(runs_dir)
+    runs = read_jsonl(os.path.join(runs_dir, "runs.jsonl"))
     bad = [r for r in runs if r["status"] != "ok"]
     if bad:
         sys.exit(f"error: {len(bad)} case(s) did not run; first: case {bad[0]['case']}: {bad[0]['error']}")
@@ -62,20 +55,19 @@ def tables(runs_dir, out_dir):
         cell[(limit_of(r), fault_label(r), method_label(r["allocation"], r["desaturation"]))] = r
     labels = [method_label(a, d) for a, d in METHODS]
     os.makedirs(out_dir, exist_ok=True)
-    with open(os.path.join(out_dir, "table.csv.tmp"), "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(["max_wheel_speed_rad_s", "faults", "method", "rms_pos_m", "steady_state_pos_m",
-                    "saturated_time_total_s", "peak_commanded_rad_s", "twist_shortfall_rms", "wls_mean_iterations",
-                    "allocation_fallbacks"])
-        for lim in limits:
-            for fl in faults:
-                for m in labels:
-                    r = cell[(lim, fl, m)]
-                    w.writerow(["unlimited" if lim is None else repr(lim), fl, m, repr(r["metrics"]["rms"]["pos"]),
-                                repr(r["metrics"]["steady_state"]["pos"]), repr(sat_total(r)),
-                                repr(max(r["peak_wheel_speed_rad_s"].values())), repr(r["twist_shortfall"]["rms"]),
-                                repr(r["allocator"]["wls_mean_iterations"]), r["allocator"]["fallbacks"]])
-    os.replace(os.path.join(out_dir, "table.csv.tmp"), os.path.join(out_dir, "table.csv"))
+    rows = []
+    for lim in limits:
+        for fl in faults:
+            for m in labels:
+                r = cell[(lim, fl, m)]
+                rows.append(["unlimited" if lim is None else repr(lim), fl, m, repr(r["metrics"]["rms"]["pos"]),
+                             repr(r["metrics"]["steady_state"]["pos"]), repr(sat_total(r)),
+                             repr(max(r["peak_wheel_speed_rad_s"].values())), repr(r["twist_shortfall"]["rms"]),
+                             repr(r["allocator"]["wls_mean_iterations"]), r["allocator"]["fallbacks"]])
+    write_csv(os.path.join(out_dir, "table.csv"), rows,
+              header=["max_wheel_speed_rad_s", "faults", "method", "rms_pos_m", "steady_state_pos_m",
+                      "saturated_time_total_s", "peak_commanded_rad_s", "twist_shortfall_rms", "wls_mean_iterations",
+                      "allocation_fallbacks"])
     md = []
     for lim in limits:
         if lim is None:
@@ -94,26 +86,17 @@ def tables(runs_dir, out_dir):
                 row.append(f"{r['metrics']['rms']['pos']:.4g} ({extra:.3g})")
             md.append(f"| {fl} | " + " | ".join(row) + " |")
         md.append("")
-    with open(os.path.join(out_dir, "table.md.tmp"), "w") as f:
-        f.write("\n".join(md))
-    os.replace(os.path.join(out_dir, "table.md.tmp"), os.path.join(out_dir, "table.md"))
+    write_text(os.path.join(out_dir, "table.md"), "\n".join(md))
 
 
 def readme(out_dir):
     with open(os.path.join(out_dir, "table.md")) as f:
         block = f.read()
-    path = os.path.join(ROOT, "README.md")
-    with open(path) as f:
-        text = f.read()
-    a, b = text.index(BEGIN), text.index(END, text.index(BEGIN))
-    text = text[:a] + BEGIN + "\n" + block + text[b:]
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
+    replace_block(os.path.join(ROOT, "README.md"), block, BEGIN)
 
 
 def check(runs_dir):
-    runs = load(runs_dir)
+    runs = read_jsonl(os.path.join(runs_dir, "runs.jsonl"))
     problems = []
     for r in runs:
         if r["status"] != "ok":

@@ -18,7 +18,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from ftcsim_names import case_dir  # noqa: E402
+from ftcsim_out import begin_marker, case_dir, read_jsonl, replace_block, shortest, write_csv, write_text  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PUBLISHED = os.path.join(ROOT, "results", "paper", "published")
@@ -77,11 +77,6 @@ CLAIMS = {
 }
 
 
-def num(x):
-    """Shortest text that reads back as the same float (as ftcsim writes)."""
-    return repr(float(x))
-
-
 # ---------------------------------------------------------------- published values and our cells
 
 def published(table):
@@ -98,12 +93,6 @@ def published(table):
             for col, text in zip(header[2:], r[2:]):
                 cells[(f"{r[0]}|{r[1]}", col)] = (float(text), text)
     return cells
-
-
-def load_runs(path):
-    """The rows of a sweep's runs.jsonl, one JSON object per line."""
-    with open(path) as f:
-        return [json.loads(line) for line in f]
 
 
 def ours_t12(runs, stat):
@@ -156,7 +145,7 @@ def search(table, ftcsim, out_dir=None):
     sweep = os.path.join(ROOT, "scenarios", "paper", "search", f"table{table}.yaml")
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([ftcsim, "sweep", sweep, "-q", "--out", tmp], check=True)
-        runs = load_runs(os.path.join(tmp, "runs.jsonl"))
+        runs = read_jsonl(os.path.join(tmp, "runs.jsonl"))
     params = SEARCH_PARAMS[table]
     number = int(table[0])
     groups = {}
@@ -173,12 +162,8 @@ def search(table, ftcsim, out_dir=None):
     out_dir = out_dir or os.path.join(ROOT, "results", "paper", "search")
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, f"table{table}.csv")
-    with open(path + ".tmp", "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(["rank"] + params + ["mean_log_error_sq", "typical_factor"])
-        for i, (k, s) in enumerate(ranked, 1):
-            w.writerow([i, *k, num(s), num(math.exp(math.sqrt(s)))])
-    os.replace(path + ".tmp", path)
+    write_csv(path, [[i, *k, shortest(s), shortest(math.exp(math.sqrt(s)))] for i, (k, s) in enumerate(ranked, 1)],
+              header=["rank"] + params + ["mean_log_error_sq", "typical_factor"])
     best = ranked[0]
     print(f"table {table}: {len(ranked)} candidates; best {dict(zip(params, best[0]))} "
           f"mean ln^2 {best[1]:.4f} (typical factor {math.exp(math.sqrt(best[1])):.2f}) -> {path}")
@@ -186,30 +171,18 @@ def search(table, ftcsim, out_dir=None):
 
 # ---------------------------------------------------------------- tables, comparison, claims
 
-def write_csv(path, rows):
-    with open(path + ".tmp", "w", newline="") as f:
-        csv.writer(f, lineterminator="\n").writerows(rows)
-    os.replace(path + ".tmp", path)
-
-
-def write_text(path, text):
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
-
-
 def table_rows(table, ours):
     if table in (1, 2):
         rows = [["Parameters"] + T12_COLUMNS]
         for alloc in ("pinv", "weighted_pinv"):
             label = ALLOC_LABEL[alloc]
-            rows.append([label] + [num(ours[(label, c)]) for c in T12_COLUMNS])
+            rows.append([label] + [shortest(ours[(label, c)]) for c in T12_COLUMNS])
         return rows
     rows = [["Wheel-configuration", "Cases", "X_e_RMS", "Y_e_RMS"]]
     for cfg in (1, 2, 3, 4):
         for pair in PAIR_LABEL.values():
             key = f"{cfg}|{pair}"
-            rows.append([str(cfg), pair, num(ours[(key, "X_e_RMS")]), num(ours[(key, "Y_e_RMS")])])
+            rows.append([str(cfg), pair, shortest(ours[(key, "X_e_RMS")]), shortest(ours[(key, "Y_e_RMS")])])
     return rows
 
 
@@ -322,13 +295,13 @@ def inconsistencies(pubs):
 
 def tables(runs_dir, out_dir):
     os.makedirs(out_dir, exist_ok=True)
-    t12 = load_runs(os.path.join(runs_dir, "table12", "runs.jsonl"))
-    t3 = load_runs(os.path.join(runs_dir, "table3", "runs.jsonl"))
-    t4 = load_runs(os.path.join(runs_dir, "table4", "runs.jsonl"))
+    t12 = read_jsonl(os.path.join(runs_dir, "table12", "runs.jsonl"))
+    t3 = read_jsonl(os.path.join(runs_dir, "table3", "runs.jsonl"))
+    t4 = read_jsonl(os.path.join(runs_dir, "table4", "runs.jsonl"))
     ours = {1: ours_t12(t12, "rms"), 2: ours_t12(t12, "mean"), 3: ours_two_fault(t3), 4: ours_two_fault(t4)}
     pubs = {t: published(t) for t in (1, 2, 3, 4)}
     doc = {"tables": {}, "comparison": {}, "claims": [], "inconsistencies": []}
-    opt = lambda v: "" if v is None else num(v)
+    opt = lambda v: "" if v is None else shortest(v)
 
     comp_rows = [["table", "row", "column", "class", "published", "ftcsim", "abs_diff", "half_unit", "match_half_unit",
                   "match_rel_10_percent", "rel_diff", "log_ratio"]]
@@ -345,7 +318,7 @@ def tables(runs_dir, out_dir):
             c = {"row": row, "column": col, "class": cls, "why": why, "published": p, "printed": text, "ftcsim": o,
                  **compare_cell(p, text, o)}
             cells.append(c)
-            comp_rows.append([str(t), row, col, cls, text, num(o), num(c["abs_diff"]), num(c["half_unit"]),
+            comp_rows.append([str(t), row, col, cls, text, shortest(o), shortest(c["abs_diff"]), shortest(c["half_unit"]),
                               "yes" if c["match_print"] else "no", "yes" if c["match_rel"] else "no",
                               opt(c["rel_diff"]), opt(c["log_ratio"])])
         everything += [(t, c) for c in cells]
@@ -369,8 +342,8 @@ def tables(runs_dir, out_dir):
                 for c in ("x", "y")}
         spread = max((max(v) - min(v)) / max(abs(x) for x in v) for v in vals.values())
         claim("weighted_same", spread <= REL_TOL,
-              f"largest relative spread over the 4 actuators: {spread:.3g} (x {num(vals['x'][0])} m, "
-              f"y {num(vals['y'][0])} m)", stat=stat)
+              f"largest relative spread over the 4 actuators: {spread:.3g} (x {shortest(vals['x'][0])} m, "
+              f"y {shortest(vals['y'][0])} m)", stat=stat)
     pub_w2 = [pubs[2][(ALLOC_LABEL['weighted_pinv'], c)][1] for c in T12_COLUMNS]
     claim("published_weighted_same",
           len(set(pub_w2[0::2])) == 1 and len(set(pub_w2[1::2])) == 1,
@@ -493,7 +466,7 @@ def inconsistency_lines(doc):
 
 # ---------------------------------------------------------------- docs blocks
 
-BEGIN, END = "<!-- BEGIN GENERATED: scripts/reproduce-paper.sh -->", "<!-- END GENERATED -->"
+BEGIN = begin_marker("scripts/reproduce-paper.sh")
 
 
 def docs(results_dir):
@@ -514,10 +487,7 @@ def docs(results_dir):
         [""] + claims,
     }
     for path, lines in targets.items():
-        with open(path) as f:
-            text = f.read()
-        a, b = text.index(BEGIN), text.index(END)
-        write_text(path, text[:a + len(BEGIN)] + "\n" + "\n".join(lines) + "\n" + text[b:])
+        replace_block(path, "\n".join(lines) + "\n", BEGIN)
 
 
 # ---------------------------------------------------------------- regression check

@@ -20,7 +20,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from ftcsim_names import PAIRS, WHEELS, case_dir  # noqa: E402
+from ftcsim_out import PAIRS, WHEELS, case_dir  # noqa: E402
 
 PAIR_TITLE = {p: f"both {p.replace('_', ' ')} wheels active" for p in PAIRS}
 PLOT_WIDTH_PX = 1200  # the plot area of a 1400-px figure, the finest it can show

@@ -13,7 +13,6 @@ import csv
 import hashlib
 import html
 import json
-import math
 import os
 import re
 import shutil
@@ -25,7 +24,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import svg  # noqa: E402
-from ftcsim_names import WHEELS, case_dir  # noqa: E402
+from ftcsim_out import WHEELS, case_dir  # noqa: E402
+
 METRIC = "rms_pos_m"  # the figure of merit the report sorts and maps by
 TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
 WORST_BARS = 15
@@ -188,11 +188,8 @@ def read_csv(path, keep=None):
 
 
 def find_ftcsim(given):
-    if given:
-        return given
-    here = os.path.dirname(os.path.abspath(__file__))
-    built = os.path.join(here, "..", "..", "build", "ftcsim")
-    return os.path.normpath(built) if os.path.exists(built) else shutil.which("ftcsim")
+    """--bin, else $FTCSIM (scripts/report.sh sets it to the build tree's binary), else ftcsim on the PATH."""
+    return given or os.environ.get("FTCSIM") or shutil.which("ftcsim")
 
 
 def fault_set(row):
@@ -499,7 +496,7 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     ap.add_argument("dir", help="an ftcsim sweep or run output directory")
     ap.add_argument("--out", help="report directory (default DIR/report)")
-    ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default build/ftcsim)")
+    ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default $FTCSIM, else ftcsim on the PATH)")
     ap.add_argument("--top", type=int, default=200, help="cases in the table (default 200)")
     a = ap.parse_args()
     d = a.dir.rstrip("/") or "/"

@@ -25,14 +25,13 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "paper"))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "plot"))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "common"))
-import blocks  # noqa: E402  (README and docs blocks)
 import paper  # noqa: E402  (published tables, objective)
 import figures  # noqa: E402  (gnuplot helper)
+from ftcsim_out import (PAIRS, begin_marker, case_dir, read_jsonl, read_rows, replace_block, shortest,  # noqa: E402
+                        write_csv)
 
-from ftcsim_names import PAIRS  # noqa: E402
 LAWS = {"auto": "los", "unicycle": "unicycle"}
-BEGIN = "<!-- BEGIN GENERATED: scripts/two_fault/report.py -->"
-END = "<!-- END GENERATED -->"
+BEGIN = begin_marker("scripts/two_fault/report.py")
 
 # The numbers that docs/two-fault-control.md promises (checked by `check`).
 SETPOINT_FINAL_MAX_M = 0.02        # final position error of the centre, every set-point case
@@ -47,19 +46,17 @@ SYMMETRY_REL_MAX = 1e-9            # unicycle RMS spread within a group of ident
 CONVERGED_M = 0.02                 # converged: the error stays below this from then on
 
 
-def num(x):
-    return paper.num(x)
-
-
 def load_runs(sweep_dir):
-    runs = paper.load_runs(os.path.join(sweep_dir, "runs.jsonl"))
+    """The runs of a finished sweep directory; exits when a case did not run."""
+    runs = read_jsonl(os.path.join(sweep_dir, "runs.jsonl"))
     bad = [r for r in runs if r["status"] != "ok"]
     if bad:
         sys.exit(f"error: {sweep_dir}: case {bad[0]['case']} did not run: {bad[0]['error']}")
     return runs
 
 
-from ftcsim_names import case_dir  # noqa: E402,F811
+def shortest_or_empty(v):
+    return "" if v is None else shortest(v)
 
 
 def series(sweep_dir, case):
@@ -118,25 +115,8 @@ def axle_columns(sweep_dir, run):
     ang = math.degrees(math.atan2(fy, fx))
     ang = ang - 180 if ang > 90 else ang + 180 if ang <= -90 else ang  # the sign closest to body +x
     px, py = (0.0 + round(v, 12) for v in ax["axle_point_m"])
-    cond = num(ax["lookahead_condition"]) if ax["mode"] == "centre_lookahead" else ""
-    return [ax["mode"], num(px), num(py), num(round(ang, 9) + 0.0), cond]
-
-
-def fmt(v):
-    return "" if v is None else num(v)
-
-
-def write_csv(path, header, rows):
-    with open(path + ".tmp", "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
-        w.writerows(rows)
-    os.replace(path + ".tmp", path)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    cond = shortest(ax["lookahead_condition"]) if ax["mode"] == "centre_lookahead" else ""
+    return [ax["mode"], shortest(px), shortest(py), shortest(round(ang, 9) + 0.0), cond]
 
 
 AXLE_HEADER = ["axle_mode", "axle_point_x_m", "axle_point_y_m", "forward_axis_deg", "lookahead_condition"]
@@ -164,13 +144,13 @@ def setpoint_table(sweep_dir, out_path, limit=False):
             r = by[law]
             ts = series(sweep_dir, r["case"])
             t_end = ts[-1]["t_s"]
-            row += [num(ts[-1]["e_pos_m"]), num(r["metrics"]["rms"]["pos"]), fmt(converged_at(ts)),
+            row += [shortest(ts[-1]["e_pos_m"]), shortest(r["metrics"]["rms"]["pos"]), shortest_or_empty(converged_at(ts)),
                     sign_changes(ts, t_end - SETPOINT_LAST_S),
-                    num(max(w["peak_commanded_rad_s"] for w in r["wheels"].values()))]
+                    shortest(max(w["peak_commanded_rad_s"] for w in r["wheels"].values()))]
             if limit:
-                row += [num(sum(w["saturated_time_s"] for w in r["wheels"].values()))]
+                row += [shortest(sum(w["saturated_time_s"] for w in r["wheels"].values()))]
         rows.append(row)
-    write_csv(out_path, header, rows)
+    write_csv(out_path, rows, header=header)
 
 
 def circle_table(sweep_dir, out_path):
@@ -186,10 +166,10 @@ def circle_table(sweep_dir, out_path):
             t0 = CIRCLE_ONSET_S + CIRCLE_TRANSIENT_S
             rms[law] = rms_from(ts, CIRCLE_ONSET_S)
             rate[law] = sign_changes(ts, t0) / (ts[-1]["t_s"] - t0)
-        row += [num(rms["los"]), num(rms["unicycle"]), num(rms["unicycle"] / rms["los"]), num(rate["los"]),
-                num(rate["unicycle"])]
+        row += [shortest(rms["los"]), shortest(rms["unicycle"]), shortest(rms["unicycle"] / rms["los"]), shortest(rate["los"]),
+                shortest(rate["unicycle"])]
         rows.append(row)
-    write_csv(out_path, header, rows)
+    write_csv(out_path, rows, header=header)
 
 
 def symmetry_table(runs_dir, out_path):
@@ -209,9 +189,9 @@ def symmetry_table(runs_dir, out_path):
                 v = [m[2][law]["metrics"]["rms"]["pos"] for m in members]
                 spread[law] = (max(v) - min(v)) / max(v)
             rows.append([task, " ".join(f"{m[0]}/{m[1]}" for m in sorted(members, key=lambda m: m[0])),
-                         " ".join(num(x) for x in key), num(spread["los"]), num(spread["unicycle"])])
-    write_csv(out_path, ["task", "cases_configuration_per_active_pair", "constraint_c", "los_rms_rel_spread",
-                         "unicycle_rms_rel_spread"], rows)
+                         " ".join(shortest(x) for x in key), shortest(spread["los"]), shortest(spread["unicycle"])])
+    write_csv(out_path, rows, header=["task", "cases_configuration_per_active_pair", "constraint_c",
+                                      "los_rms_rel_spread", "unicycle_rms_rel_spread"])
 
 
 # ---------------------------------------------------------------- which LOS axis fits the paper
@@ -257,7 +237,7 @@ def best_over_search(search_dir, t, pub):
     """(mean ln^2 at the best point, the point as text, the parameters at the grid's edge) of one search."""
     params = paper.SEARCH_PARAMS[str(t)]
     groups = {}
-    for r in paper.load_runs(os.path.join(search_dir, "runs.jsonl")):
+    for r in read_jsonl(os.path.join(search_dir, "runs.jsonl")):
         groups.setdefault(tuple(json.dumps(r[p]) for p in params), []).append(r)
     best, point = min((paper.log_objective(paper.ours_two_fault(g), pub), k) for k, g in groups.items())
     return (best, " ".join(f"{p}={grid_value(v)}" for p, v in zip(params, point)),
@@ -275,10 +255,10 @@ def los_axis_table(runs_dir, out_path):
     for t in (3, 4):
         pub = paper.published(t)
         for axis in ("body_x", "forward"):
-            ours = paper.ours_two_fault(paper.load_runs(os.path.join(d, f"table{t}_{axis}", "runs.jsonl")))
+            ours = paper.ours_two_fault(read_jsonl(os.path.join(d, f"table{t}_{axis}", "runs.jsonl")))
             obj = paper.log_objective(ours, pub)
             rel = [abs(ours[k] - p) / p for k, (p, _) in pub.items()]
-            row = [t, axis, num(math.exp(math.sqrt(obj))), num(statistics.median(rel)), sum(x <= 0.1 for x in rel),
+            row = [t, axis, shortest(math.exp(math.sqrt(obj))), shortest(statistics.median(rel)), sum(x <= 0.1 for x in rel),
                    sum(x <= 0.5 for x in rel), len(rel)]
             acc = sums.setdefault(axis, {"obj": 0.0, "n": 0, "w10": 0, "w50": 0})
             acc["obj"] += obj * len(pub)
@@ -288,14 +268,14 @@ def los_axis_table(runs_dir, out_path):
             for g, _ in GRIDS:
                 best, point, edge = best_over_search(os.path.join(d, f"search_{g}{t}_{axis}"), t, pub)
                 acc[g] = acc.get(g, 0.0) + best * len(pub)
-                row += [num(math.exp(math.sqrt(best))), point, edge]
+                row += [shortest(math.exp(math.sqrt(best))), point, edge]
             rows.append(row)
     for axis, acc in sums.items():
-        row = ["3+4", axis, num(math.exp(math.sqrt(acc["obj"] / acc["n"]))), "", acc["w10"], acc["w50"], acc["n"]]
+        row = ["3+4", axis, shortest(math.exp(math.sqrt(acc["obj"] / acc["n"]))), "", acc["w10"], acc["w50"], acc["n"]]
         for g, _ in GRIDS:
-            row += [num(math.exp(math.sqrt(acc[g] / acc["n"]))), "each table at its own best", ""]
+            row += [shortest(math.exp(math.sqrt(acc[g] / acc["n"]))), "each table at its own best", ""]
         rows.append(row)
-    write_csv(out_path, header, rows)
+    write_csv(out_path, rows, header=header)
 
 
 # ---------------------------------------------------------------- summary, check, readme
@@ -305,11 +285,11 @@ def f3(x):
 
 
 def summary_md(out_dir):
-    sp = read_csv(os.path.join(out_dir, "setpoint.csv"))
-    ci = read_csv(os.path.join(out_dir, "circle.csv"))
-    sa = read_csv(os.path.join(out_dir, "saturation.csv"))
-    sy = read_csv(os.path.join(out_dir, "symmetry.csv"))
-    la = read_csv(os.path.join(out_dir, "los_axis.csv"))
+    sp = read_rows(os.path.join(out_dir, "setpoint.csv"))
+    ci = read_rows(os.path.join(out_dir, "circle.csv"))
+    sa = read_rows(os.path.join(out_dir, "saturation.csv"))
+    sy = read_rows(os.path.join(out_dir, "symmetry.csv"))
+    la = read_rows(os.path.join(out_dir, "los_axis.csv"))
     L = []
     L.append("Two failed wheels, line of sight (`guidance: auto`) vs `guidance: unicycle`; 4 configurations x 6 "
              "failed pairs per task, generated by scripts/two-fault.sh from scenarios/sweeps/two_fault_*.yaml.")
@@ -375,9 +355,9 @@ def summary_md(out_dir):
 
 def cases_md(out_dir):
     """Every case: the circle and set-point comparisons and the saturated set-point times."""
-    sp = read_csv(os.path.join(out_dir, "setpoint.csv"))
-    ci = read_csv(os.path.join(out_dir, "circle.csv"))
-    sa = read_csv(os.path.join(out_dir, "saturation.csv"))
+    sp = read_rows(os.path.join(out_dir, "setpoint.csv"))
+    ci = read_rows(os.path.join(out_dir, "circle.csv"))
+    sa = read_rows(os.path.join(out_dir, "saturation.csv"))
     last = f"yaw_sign_changes_last_{int(SETPOINT_LAST_S)}s"
     L = ["Every case (results/two_fault/*.csv). Axle point P [m] and forward axis [deg] in the body frame; "
          "cond.: condition number of the centre map (SI units).", ""]
@@ -418,10 +398,10 @@ def tables(runs_dir, out_dir):
 
 def check(out_dir):
     problems = []
-    sp = read_csv(os.path.join(out_dir, "setpoint.csv"))
-    ci = read_csv(os.path.join(out_dir, "circle.csv"))
-    sa = read_csv(os.path.join(out_dir, "saturation.csv"))
-    sy = read_csv(os.path.join(out_dir, "symmetry.csv"))
+    sp = read_rows(os.path.join(out_dir, "setpoint.csv"))
+    ci = read_rows(os.path.join(out_dir, "circle.csv"))
+    sa = read_rows(os.path.join(out_dir, "saturation.csv"))
+    sy = read_rows(os.path.join(out_dir, "symmetry.csv"))
     for name, rows in (("setpoint", sp), ("circle", ci), ("saturation", sa)):
         if len(rows) != 24:
             problems.append(f"{name}: {len(rows)} cases, want 24")
@@ -489,9 +469,9 @@ def draw(runs_dir, out_dir):
 def readme(out_dir):
     with open(os.path.join(out_dir, "summary.md")) as f:
         block = f.read()
-    blocks.replace_block(os.path.join(ROOT, "README.md"), block, BEGIN)
+    replace_block(os.path.join(ROOT, "README.md"), block, BEGIN)
     with open(os.path.join(out_dir, "cases.md")) as f:
-        blocks.replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block + "\n" + f.read(), BEGIN)
+        replace_block(os.path.join(ROOT, "docs", "two-fault-control.md"), block + "\n" + f.read(), BEGIN)
 
 
 if __name__ == "__main__":

@@ -129,7 +129,7 @@ void validate_allocation(const ControllerSpec& c) {
                         "[0, 0, 0]", "at least one weight > 0");
   if (w.max_iterations < 1 || w.max_iterations > limits::kWlsMaxIterationsLimit)
     throw ScenarioError(FieldId::controller_wls_max_iterations, "out of range", std::to_string(w.max_iterations),
-                        "1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
+                        "an integer 1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
 }
 
 void validate_guidance(const ControllerSpec& c) {

@@ -47,8 +47,20 @@ inline constexpr int kMaxYamlDepth = 64;
 inline constexpr std::size_t kMaxYamlNodes = 200'000;
 // Most cases in one sweep.
 inline constexpr std::size_t kMaxSweepCases = 10'000'000;
+// An integer key read as a YAML number must be within this: every integer up to 2^53 is exact in a double.
+inline constexpr double kMaxIntegerMagnitude = 1e15;
+// Cases a sweep runs ahead of the oldest unfinished one (its memory bound): this many per thread, at least the
+// minimum.
+inline constexpr std::size_t kCaseWindowPerThread = 16;
+inline constexpr std::size_t kCaseWindowMin = 64;
+// Buffer of an output file, and the time-series bytes held before they are written [bytes].
+inline constexpr std::size_t kOutputBufferBytes = std::size_t{1} << 20;
 
 // --- defaults written once ---
+// The robot when a scenario gives no size (docs/scenario-format.md): wheel radius a, half length L, half width d [m].
+inline constexpr double kDefaultWheelRadius_m = 0.05;
+inline constexpr double kDefaultHalfLength_m = 0.30;
+inline constexpr double kDefaultHalfWidth_m = 0.20;
 // Steady-state window when the scenario gives none: this fraction of the duration.
 inline constexpr double kDefaultSteadyWindowFraction = 0.1;
 // |gamma| of every configuration preset [deg]; the presets differ only in the signs.
@@ -87,7 +99,7 @@ inline constexpr double kWlsBoundTol = 1e-12;
 // wls: a Lagrange multiplier above -kWlsMultiplierTol * max(1, |h|_inf) counts as non-negative.
 inline constexpr double kWlsMultiplierTol = 1e-12;
 // wls: the largest max_iterations a scenario may set.
-inline constexpr int kWlsMaxIterationsLimit = 10'000;
+inline constexpr std::int64_t kWlsMaxIterationsLimit = 10'000;
 // direct: null-direction components and line determinants below this (relative) count as zero.
 inline constexpr double kDirectNullTol = 1e-12;
 // direct: a vertex is feasible up to this relative overshoot of a bound.

@@ -10,20 +10,14 @@
 namespace ftcsim {
 
 enum class Guidance { automatic, none, line_of_sight, unicycle };
-inline constexpr const char* to_string(Guidance g) {
-  switch (g) {
-    case Guidance::automatic: return "auto";
-    case Guidance::none: return "none";
-    case Guidance::line_of_sight: return "line_of_sight";
-    case Guidance::unicycle: return "unicycle";
-  }
-  return "?";
-}
+inline constexpr EnumName<Guidance> kGuidanceNames[] = {{"auto", Guidance::automatic}, {"none", Guidance::none}, {"line_of_sight", Guidance::line_of_sight}, {"unicycle", Guidance::unicycle}};
+inline constexpr const char* to_string(Guidance v) { return name_of(kGuidanceNames, v); }
 
 // Which body axis LOS turns toward the aim point: body +x (the paper's law), or the achievable forward axis of
 // the under-actuated platform (docs/two-fault-control.md).
 enum class LosAxis { body_x, forward };
-inline constexpr const char* to_string(LosAxis a) { return a == LosAxis::body_x ? "body_x" : "forward"; }
+inline constexpr EnumName<LosAxis> kLosAxisNames[] = {{"body_x", LosAxis::body_x}, {"forward", LosAxis::forward}};
+inline constexpr const char* to_string(LosAxis v) { return name_of(kLosAxisNames, v); }
 
 // Guidance state that persists between samples.
 struct LosState {

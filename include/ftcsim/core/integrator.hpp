@@ -8,14 +8,16 @@
 namespace ftcsim {
 
 enum class Integrator { euler, rk4 };
-inline constexpr const char* to_string(Integrator i) { return i == Integrator::euler ? "euler" : "rk4"; }
+inline constexpr EnumName<Integrator> kIntegratorNames[] = {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}};
+inline constexpr const char* to_string(Integrator v) { return name_of(kIntegratorNames, v); }
 
 // How the command is held between two samples (docs/model.md, "One step").
 enum class Hold {
   continuous,  // the law is evaluated at every integrator stage (a continuous controller; linear map only)
   zero_order,  // the command and the delivered twist are held over the step (a sampled controller)
 };
-inline constexpr const char* to_string(Hold h) { return h == Hold::continuous ? "continuous" : "zero_order"; }
+inline constexpr EnumName<Hold> kHoldNames[] = {{"continuous", Hold::continuous}, {"zero_order", Hold::zero_order}};
+inline constexpr const char* to_string(Hold v) { return name_of(kHoldNames, v); }
 
 // eta after one step of dt_s under the body twist xi held constant; cpsi/spsi are cos/sin of eta(2).
 template <Integrator kIntegrator>

@@ -48,9 +48,9 @@ inline std::array<double, kWheels> preset_roller_angles_deg(int c) {
 }
 
 struct Geometry {
-  double a_m{0.05};                     // wheel radius a [m]
-  double L_m{0.30};                     // half length L: wheel x offset [m]
-  double d_m{0.20};                     // half width d: wheel y offset [m]
+  double a_m{limits::kDefaultWheelRadius_m};  // wheel radius a [m]
+  double L_m{limits::kDefaultHalfLength_m};   // half length L: wheel x offset [m]
+  double d_m{limits::kDefaultHalfWidth_m};    // half width d: wheel y offset [m]
   std::array<double, kWheels> gamma_rad{kPi / 4, -kPi / 4, kPi / 4, -kPi / 4};  // roller angles [rad]
 };
 

@@ -8,7 +8,8 @@
 namespace ftcsim {
 
 enum class RunStatus { ok, diverged };
-inline constexpr const char* to_string(RunStatus s) { return s == RunStatus::ok ? "ok" : "diverged"; }
+inline constexpr EnumName<RunStatus> kRunStatusNames[] = {{"ok", RunStatus::ok}, {"diverged", RunStatus::diverged}};
+inline constexpr const char* to_string(RunStatus v) { return name_of(kRunStatusNames, v); }
 
 // Error statistics; each Vec4 holds the components (x [m], y [m], psi [rad], pos [m]).
 struct ErrorStats {

@@ -63,7 +63,8 @@ struct Waypoints {
 // --- sampled reference (type csv) ---
 
 enum class Interpolation { linear, cubic };
-inline constexpr const char* to_string(Interpolation i) { return i == Interpolation::linear ? "linear" : "cubic"; }
+inline constexpr EnumName<Interpolation> kInterpolationNames[] = {{"linear", Interpolation::linear}, {"cubic", Interpolation::cubic}};
+inline constexpr const char* to_string(Interpolation v) { return name_of(kInterpolationNames, v); }
 
 struct SampleTable {
   std::vector<double> t_s;

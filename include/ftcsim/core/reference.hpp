@@ -2,6 +2,7 @@
 #pragma once
 #include <cmath>
 #include <numbers>
+#include <iterator>
 #include <variant>
 
 #include "ftcsim/core/paths.hpp"
@@ -11,9 +12,8 @@ namespace ftcsim {
 
 // waypoints: given per waypoint and interpolated along the path (type waypoints only).
 enum class HeadingMode { fixed, tangent, waypoints };
-inline constexpr const char* to_string(HeadingMode h) {
-  return h == HeadingMode::fixed ? "fixed" : h == HeadingMode::tangent ? "tangent" : "waypoints";
-}
+inline constexpr EnumName<HeadingMode> kHeadingModeNames[] = {{"fixed", HeadingMode::fixed}, {"tangent", HeadingMode::tangent}, {"waypoints", HeadingMode::waypoints}};
+inline constexpr const char* to_string(HeadingMode v) { return name_of(kHeadingModeNames, v); }
 
 struct Reference {
   Vec3 eta_d;      // desired pose [m, m, rad]
@@ -110,8 +110,11 @@ struct FigureEight {
 using Trajectory = std::variant<Setpoint, Circle, Line, FigureEight, Waypoints, Sampled>;
 
 // The scenario's `type` of each alternative, in variant order.
-inline constexpr const char* kTrajectoryTypes[] = {"setpoint", "circle", "line", "figure_eight", "waypoints", "csv"};
-inline const char* trajectory_type(const Trajectory& t) { return kTrajectoryTypes[t.index()]; }
+enum class TrajectoryType { setpoint, circle, line, figure_eight, waypoints, csv };
+inline constexpr EnumName<TrajectoryType> kTrajectoryTypeNames[] = {{"setpoint", TrajectoryType::setpoint}, {"circle", TrajectoryType::circle}, {"line", TrajectoryType::line}, {"figure_eight", TrajectoryType::figure_eight}, {"waypoints", TrajectoryType::waypoints}, {"csv", TrajectoryType::csv}};
+inline constexpr const char* to_string(TrajectoryType v) { return name_of(kTrajectoryTypeNames, v); }
+static_assert(std::size(kTrajectoryTypeNames) == std::variant_size_v<Trajectory>);
+inline const char* trajectory_type(const Trajectory& t) { return kTrajectoryTypeNames[t.index()].name; }
 
 inline Reference reference_at(const Trajectory& tr, double t) {
   return std::visit([t](const auto& x) { return x.at(t); }, tr);

@@ -26,9 +26,9 @@ struct PerWheel {
 };
 
 struct RobotSpec {
-  double wheel_radius_m{0.05};  // a
-  double half_length_m{0.30};   // L
-  double half_width_m{0.20};    // d
+  double wheel_radius_m{limits::kDefaultWheelRadius_m};  // a [m]
+  double half_length_m{limits::kDefaultHalfLength_m};    // L [m]
+  double half_width_m{limits::kDefaultHalfWidth_m};      // d [m]
   // Either a preset 1..4 or explicit roller angles; configuration == 0 means the angles are used.
   int configuration{1};
   std::array<double, 4> roller_angles_deg{preset_roller_angles_deg(1)};
@@ -39,9 +39,8 @@ struct RobotSpec {
 
 // How a fault event changes its wheel (docs/fdi.md, "Fault profiles").
 enum class FaultKind { step, ramp, intermittent, stuck };
-inline constexpr const char* to_string(FaultKind k) {
-  return k == FaultKind::step ? "step" : k == FaultKind::ramp ? "ramp" : k == FaultKind::intermittent ? "intermittent" : "stuck";
-}
+inline constexpr EnumName<FaultKind> kFaultKindNames[] = {{"step", FaultKind::step}, {"ramp", FaultKind::ramp}, {"intermittent", FaultKind::intermittent}, {"stuck", FaultKind::stuck}};
+inline constexpr const char* to_string(FaultKind v) { return name_of(kFaultKindNames, v); }
 
 // One fault event. A wheel may have several, in time order; each acts until the wheel's next event.
 struct FaultSpec {
@@ -61,9 +60,8 @@ struct FaultSpec {
 
 // The health the controller knows.
 enum class HealthMode { true_health, delayed, estimated };
-inline constexpr const char* to_string(HealthMode m) {
-  return m == HealthMode::true_health ? "true" : m == HealthMode::delayed ? "delayed" : "estimated";
-}
+inline constexpr EnumName<HealthMode> kHealthModeNames[] = {{"true", HealthMode::true_health}, {"delayed", HealthMode::delayed}, {"estimated", HealthMode::estimated}};
+inline constexpr const char* to_string(HealthMode v) { return name_of(kHealthModeNames, v); }
 
 struct ControllerSpec {
   Allocation allocation{Allocation::weighted_pinv};

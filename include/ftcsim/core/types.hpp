@@ -1,11 +1,26 @@
 // Fixed-size Eigen types used throughout the core.
 #pragma once
+#include <cstddef>
 #include <limits>
 #include <numbers>
 
 #include <Eigen/Core>
 
 namespace ftcsim {
+
+// A value's name in the scenario file and the outputs. Each enum has one table of names, in enum order; its
+// to_string and the scenario reader both read it.
+template <class E>
+struct EnumName {
+  const char* name;
+  E value;
+};
+template <class E, std::size_t N>
+constexpr const char* name_of(const EnumName<E> (&names)[N], E v) {
+  for (const auto& n : names)
+    if (n.value == v) return n.name;
+  return "?";
+}
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;    // pose eta = [x y psi] [m, m, rad] or twist xi = [u v r] [m/s, m/s, rad/s]

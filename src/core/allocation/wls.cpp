@@ -28,7 +28,7 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
     }
   }
   ++st.solves;
-  for (int iter = 1; iter <= P.wls_max_iterations; ++iter) {
+  for (std::int64_t iter = 1; iter <= P.wls_max_iterations; ++iter) {
     ++st.iterations;
     int idx[kWheels];
     int nf = 0;

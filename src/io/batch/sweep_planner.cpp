@@ -18,11 +18,7 @@ namespace ftcsim::io::detail {
 
 namespace {
 
-// The top-level scenario keys. read_scenario reads each into its own member of Scenario and looks at no
-// other key for it, so a case's Scenario is the base's with the sections its values change replaced.
-enum Section : int { kName, kRobot, kFaults, kController, kTrajectory, kInitialPose, kSensors, kSimulation, kSections };
-constexpr const char* kSectionKeys[kSections] = {"name",       "robot",        "faults",  "controller",
-                                                 "trajectory", "initial_pose", "sensors", "simulation"};
+// A case's Scenario is the base's with the sections its values change replaced (kScenarioSections).
 // In Section order.
 using SectionValue = std::variant<std::string, RobotSpec, std::vector<FaultSpec>, ControllerSpec, Trajectory,
                                   std::optional<Vec3>, SensorSpec, SimulationSpec>;
@@ -56,7 +52,7 @@ void set_section(Scenario& s, const SectionValue& v) {
 int section_of(const std::string& key) {
   const std::string top = key.substr(0, key.find('.'));
   for (int s = 0; s < kSections; ++s)
-    if (top == kSectionKeys[s]) return s;
+    if (top == kScenarioSections[s]) return s;
   return -1;
 }
 

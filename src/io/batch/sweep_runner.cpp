@@ -38,7 +38,7 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
       std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
   // Outcomes reach the sink in case order through a window of at most `window` cases: a worker does not start
   // a case that far ahead of the oldest unfinished one, so memory does not grow with the sweep.
-  const std::size_t window = std::max<std::size_t>(64, 16 * static_cast<std::size_t>(jobs));
+  const std::size_t window = std::max(limits::kCaseWindowMin, limits::kCaseWindowPerThread * static_cast<std::size_t>(jobs));
   std::mutex m;
   std::condition_variable cv;
   std::map<std::size_t, CaseOutcome> ready;

@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cctype>
 #include <cmath>
+#include <span>
 
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
@@ -25,21 +26,25 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return prev[b.size()];
 }
 
-std::string list_of(std::initializer_list<std::string_view> options) {
+std::string list_of(std::span<const std::string_view> options) {
   std::string s;
   for (auto o : options) s += (s.empty() ? "" : ", ") + std::string(o);
   return s;
 }
 
+// "a | b | c" of a name table.
 template <class Enum>
-Enum read_choice(const Document& doc, const YAML::Node& n, const std::string& key,
-                 std::initializer_list<std::pair<std::string_view, Enum>> options) {
-  const std::string v = read_string(doc, n, key);
+std::string choices(std::span<const EnumName<Enum>> options) {
   std::string names;
-  for (const auto& [name, e] : options) {
+  for (const auto& o : options) names += (names.empty() ? "" : " | ") + std::string(o.name);
+  return names;
+}
+
+template <class Enum>
+Enum read_choice(const Document& doc, const YAML::Node& n, const std::string& key, std::span<const EnumName<Enum>> options) {
+  const std::string v = read_string(doc, n, key);
+  for (const auto& [name, e] : options)
     if (v == name) return e;
-    names += (names.empty() ? "" : " | ") + std::string(name);
-  }
   std::string hint;
   std::size_t best = 3;
   for (const auto& [name, e] : options) {
@@ -49,8 +54,11 @@ Enum read_choice(const Document& doc, const YAML::Node& n, const std::string& ke
       hint = "; did you mean '" + std::string(name) + "'?";
     }
   }
-  doc.fail(key, n, "unknown value" + hint, "'" + v + "'", names);
+  doc.fail(key, n, "unknown value" + hint, "'" + v + "'", choices(options));
 }
+
+// A circle's direction: counter-clockwise (the default) or clockwise (true).
+constexpr EnumName<bool> kDirectionNames[] = {{"ccw", false}, {"cw", true}};
 
 Vec3 read_vec3(const Document& doc, const YAML::Node& n, const std::string& key, const char* what) {
   if (!n.IsSequence() || n.size() != 3) doc.fail(key, n, "wrong type or length", describe(n), what);
@@ -65,6 +73,8 @@ Vec2 read_vec2(const Document& doc, const YAML::Node& n, const std::string& key,
 class Fields {
  public:
   Fields(const Document& doc, const YAML::Node& node, std::string key, std::initializer_list<std::string_view> allowed)
+      : Fields(doc, node, std::move(key), std::span(allowed.begin(), allowed.size())) {}
+  Fields(const Document& doc, const YAML::Node& node, std::string key, std::span<const std::string_view> allowed)
       : doc_(doc), node_(node), key_(std::move(key)) {
     check_keys(doc, node, key_, allowed);
     // The scalar keys once, in order: YAML::Node::operator[] converts every key of the map on each lookup.
@@ -152,13 +162,10 @@ HeadingMode read_heading(const Document& doc, const Fields& f, double* heading_r
   HeadingMode h = HeadingMode::fixed;
   if (f.has("heading")) {
     if (per_waypoint)
-      h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
-                                   {{"fixed", HeadingMode::fixed},
-                                    {"tangent", HeadingMode::tangent},
-                                    {"waypoints", HeadingMode::waypoints}});
+      h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"), kHeadingModeNames);
     else
       h = read_choice<HeadingMode>(doc, f.get("heading"), f.key("heading"),
-                                   {{"fixed", HeadingMode::fixed}, {"tangent", HeadingMode::tangent}});
+                                   std::span(kHeadingModeNames).first(2));  // fixed, tangent
   }
   if (h != HeadingMode::fixed && f.has("heading_rad"))
     doc.fail(f.key("heading_rad"), f.get("heading_rad"), "heading_rad is only used with heading: fixed",
@@ -201,8 +208,7 @@ Sampled read_sampled(const Document& doc, const YAML::Node& node, const std::str
   Fields f(doc, node, key, {"type", "file", "samples", "interpolation"});
   Sampled sm;
   if (f.has("interpolation"))
-    sm.interpolation = read_choice<Interpolation>(doc, f.get("interpolation"), f.key("interpolation"),
-                                                  {{"linear", Interpolation::linear}, {"cubic", Interpolation::cubic}});
+    sm.interpolation = read_choice<Interpolation>(doc, f.get("interpolation"), f.key("interpolation"), kInterpolationNames);
   if (f.has("file") == f.has("samples"))
     doc.fail(f.key("file"), node, f.has("file") ? "give file or samples, not both" : "missing file or samples", "",
              "file: a CSV with columns t, x, y, psi (relative to this file), or samples: [[t, x, y, psi], ...]");
@@ -245,11 +251,9 @@ Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const st
   const YAML::Node type_node = node["type"];
   if (!type_node.IsDefined())
     doc.fail(join_key(key, "type"), node, "missing required key 'type'", "",
-             "setpoint | circle | line | figure_eight | waypoints | csv");
-  enum class T { setpoint, circle, line, figure_eight, waypoints, csv };
-  const T type = read_choice<T>(doc, type_node, join_key(key, "type"),
-                                {{"setpoint", T::setpoint}, {"circle", T::circle}, {"line", T::line},
-                                 {"figure_eight", T::figure_eight}, {"waypoints", T::waypoints}, {"csv", T::csv}});
+             choices<TrajectoryType>(kTrajectoryTypeNames));
+  using T = TrajectoryType;
+  const T type = read_choice<T>(doc, type_node, join_key(key, "type"), kTrajectoryTypeNames);
   switch (type) {
     case T::setpoint: {
       Fields f(doc, node, key, {"type", "target"});
@@ -276,7 +280,7 @@ Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const st
       }
       c.phase_rad = f.number("phase_rad", 0.0);
       if (f.has("direction"))
-        c.clockwise = read_choice<bool>(doc, f.get("direction"), f.key("direction"), {{"ccw", false}, {"cw", true}});
+        c.clockwise = read_choice<bool>(doc, f.get("direction"), f.key("direction"), kDirectionNames);
       c.heading = read_heading(doc, f, &c.heading_rad);
       return c;
     }
@@ -312,6 +316,9 @@ std::string join_key(const std::string& prefix, const std::string& key) {
 }
 
 std::string closest(std::string_view word, std::initializer_list<std::string_view> options) {
+  return closest(word, std::span(options.begin(), options.size()));
+}
+std::string closest(std::string_view word, std::span<const std::string_view> options) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(3, word.size() / 3 + 1);
   for (auto o : options) {
@@ -326,6 +333,10 @@ std::string closest(std::string_view word, std::initializer_list<std::string_vie
 
 void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
                 std::initializer_list<std::string_view> allowed) {
+  check_keys(doc, node, key, std::span(allowed.begin(), allowed.size()));
+}
+void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
+                std::span<const std::string_view> allowed) {
   if (!node.IsMap()) doc.fail(key, node, "wrong type", describe(node), "a mapping");
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string k = it->first.Scalar();
@@ -359,7 +370,7 @@ double read_number(const Document& doc, const YAML::Node& n, const std::string& 
 
 long long read_integer(const Document& doc, const YAML::Node& n, const std::string& key) {
   const double v = read_number(doc, n, key);
-  if (v != std::floor(v) || std::abs(v) > 1e15) doc.fail(key, n, "not an integer", describe(n), "an integer");
+  if (v != std::floor(v) || std::abs(v) > limits::kMaxIntegerMagnitude) doc.fail(key, n, "not an integer", describe(n), "an integer");
   return static_cast<long long>(v);
 }
 
@@ -403,8 +414,7 @@ std::string read_string(const Document& doc, const YAML::Node& n, const std::str
 
 Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::string& pre) {
   Scenario s;
-  Fields top(doc, root, pre,
-             {"name", "robot", "faults", "controller", "trajectory", "initial_pose", "sensors", "simulation"});
+  Fields top(doc, root, pre, kScenarioSections);
   if (top.has("name")) s.name = read_string(doc, top.get("name"), top.key("name"));
 
   if (top.has("robot")) {
@@ -476,11 +486,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       FaultSpec fs;
       fs.wheel = *idx;
       if (f.has("type"))
-        fs.kind = read_choice<FaultKind>(doc, f.get("type"), f.key("type"),
-                                         {{"step", FaultKind::step},
-                                          {"ramp", FaultKind::ramp},
-                                          {"intermittent", FaultKind::intermittent},
-                                          {"stuck", FaultKind::stuck}});
+        fs.kind = read_choice<FaultKind>(doc, f.get("type"), f.key("type"), kFaultKindNames);
       // Each key belongs to some types only; a key another type needs is a mistake, not a no-op.
       auto only_with = [&](const char* key, std::initializer_list<FaultKind> kinds, const char* expected) {
         if (!f.has(key)) return;
@@ -528,15 +534,9 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
               "detection_delay", "fdi", "lookahead", "hold"});
     ControllerSpec& c = s.controller;
     if (f.has("allocation"))
-      c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"),
-                                             {{"pinv", Allocation::pinv},
-                                              {"weighted_pinv", Allocation::weighted_pinv},
-                                              {"cgi", Allocation::cgi},
-                                              {"wls", Allocation::wls},
-                                              {"direct", Allocation::direct}});
+      c.allocation = read_choice<Allocation>(doc, f.get("allocation"), f.key("allocation"), kAllocationNames);
     if (f.has("desaturation"))
-      c.desaturation = read_choice<Desaturation>(doc, f.get("desaturation"), f.key("desaturation"),
-                                                 {{"none", Desaturation::none}, {"scale", Desaturation::scale}});
+      c.desaturation = read_choice<Desaturation>(doc, f.get("desaturation"), f.key("desaturation"), kDesaturationNames);
     if (f.has("wls")) {
       Fields w(doc, f.get("wls"), f.key("wls"), {"gamma", "twist_weight", "max_iterations"});
       WlsParams& q = c.wls.emplace();
@@ -544,11 +544,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       if (w.has("twist_weight"))
         q.twist_weight = read_vec3(doc, w.get("twist_weight"), w.key("twist_weight"), "[w_u s/m, w_v s/m, w_r s/rad]");
       if (w.has("max_iterations")) {
-        const long long it = read_integer(doc, w.get("max_iterations"), w.key("max_iterations"));
-        if (it < 1 || it > limits::kWlsMaxIterationsLimit)
-          doc.fail(w.key("max_iterations"), w.get("max_iterations"), "out of range", describe(w.get("max_iterations")),
-                   "an integer 1 .. " + std::to_string(limits::kWlsMaxIterationsLimit));
-        q.max_iterations = static_cast<int>(it);
+        q.max_iterations = read_integer(doc, w.get("max_iterations"), w.key("max_iterations"));  // range: make_model
       }
     }
     if (f.has("gain")) {
@@ -563,14 +559,9 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       }
     }
     if (f.has("guidance"))
-      c.guidance = read_choice<Guidance>(doc, f.get("guidance"), f.key("guidance"),
-                                         {{"auto", Guidance::automatic},
-                                          {"none", Guidance::none},
-                                          {"line_of_sight", Guidance::line_of_sight},
-                                          {"unicycle", Guidance::unicycle}});
+      c.guidance = read_choice<Guidance>(doc, f.get("guidance"), f.key("guidance"), kGuidanceNames);
     if (f.has("los_axis")) {
-      c.los_axis = read_choice<LosAxis>(doc, f.get("los_axis"), f.key("los_axis"),
-                                        {{"body_x", LosAxis::body_x}, {"forward", LosAxis::forward}});
+      c.los_axis = read_choice<LosAxis>(doc, f.get("los_axis"), f.key("los_axis"), kLosAxisNames);
     }
     if (f.has("unicycle")) {
       Fields u(doc, f.get("unicycle"), f.key("unicycle"),
@@ -585,10 +576,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       g.capture_radius_m = u.number("capture_radius", g.capture_radius_m);
     }
     if (f.has("health")) {
-      c.health = read_choice<HealthMode>(doc, f.get("health"), f.key("health"),
-                                         {{"true", HealthMode::true_health},
-                                          {"delayed", HealthMode::delayed},
-                                          {"estimated", HealthMode::estimated}});
+      c.health = read_choice<HealthMode>(doc, f.get("health"), f.key("health"), kHealthModeNames);
     }
     if (f.has("fdi")) {
       Fields d(doc, f.get("fdi"), f.key("fdi"),
@@ -605,8 +593,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     c.detection_delay_s = f.number("detection_delay", 0.0);
     c.lookahead_s = f.number("lookahead", 0.0);
     if (f.has("hold"))
-      c.hold = read_choice<Hold>(doc, f.get("hold"), f.key("hold"),
-                                 {{"continuous", Hold::continuous}, {"zero_order", Hold::zero_order}});
+      c.hold = read_choice<Hold>(doc, f.get("hold"), f.key("hold"), kHoldNames);
   }
 
   s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));
@@ -651,8 +638,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     sim.dt_s = f.number("dt", sim.dt_s);
     sim.duration_s = f.required_number("duration", "duration [s] > 0");
     if (f.has("integrator"))
-      sim.integrator = read_choice<Integrator>(doc, f.get("integrator"), f.key("integrator"),
-                                               {{"euler", Integrator::euler}, {"rk4", Integrator::rk4}});
+      sim.integrator = read_choice<Integrator>(doc, f.get("integrator"), f.key("integrator"), kIntegratorNames);
     if (f.has("seed")) {
       sim.seed = read_seed(doc, f.get("seed"), f.key("seed"));
     }

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/io/format/error.hpp"
 
 namespace ftcsim::io {
@@ -124,7 +125,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
     unregister_tmp(slot_);
     throw OutputError("cannot open " + tmp_ + ": " + errno_text());
   }
-  std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
+  std::setvbuf(f_, nullptr, _IOFBF, limits::kOutputBufferBytes);
 }
 
 AtomicFile::~AtomicFile() {

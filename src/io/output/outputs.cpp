@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/core/detection.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/error.hpp"
@@ -47,75 +48,11 @@ int min_rank(const Model& p) {
 
 }  // namespace
 
-FdiFigures fdi_figures(const RunReport& r) {
-  FdiFigures f;
-  const Model& p = *r.model;
-  const FdiLog& log = r.result.fdi;
-  if (!r.result.dynamic_health) return f;
-  double sum = 0;
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultEvent& e = p.events[i];
-    if (e.k_on >= p.steps) continue;  // never acted over a step
-    if (!std::isnan(log.onset_speed_rad_s[i]))
-      f.onset_speed_min_rad_s = std::isnan(f.onset_speed_min_rad_s) ? log.onset_speed_rad_s[i]
-                                                                    : std::min(f.onset_speed_min_rad_s, log.onset_speed_rad_s[i]);
-    if (!log.active) continue;
-    if (log.detected[i] < 0) {
-      ++f.missed;
-      continue;
-    }
-    ++f.detections;
-    const double delay = static_cast<double>(log.detected[i] - e.k_on) * p.dt_s;  // from the first faulty sample
-    sum += delay;
-    f.delay_max_s = std::isnan(f.delay_max_s) ? delay : std::max(f.delay_max_s, delay);
-    if (e.spec.kind != FaultKind::stuck && e.spec.kind != FaultKind::intermittent && !std::isnan(log.estimate_at_check[i])) {
-      const double err = std::abs(log.estimate_at_check[i] - log.lambda_at_check[i]);
-      f.estimate_error_check_max = std::isnan(f.estimate_error_check_max) ? err : std::max(f.estimate_error_check_max, err);
-    }
-  }
-  if (f.detections > 0) f.delay_mean_s = sum / static_cast<double>(f.detections);
-  if (log.active) {
-    f.estimate_error_final_max = 0.0;
-    for (int w = 0; w < kWheels; ++w) {
-      const WheelHealth h = wheel_health(p, w, p.steps, false);
-      if (h.stuck) continue;  // a stuck wheel has no lambda to estimate
-      f.estimate_error_final_max = std::max(f.estimate_error_final_max, std::abs(r.result.lambda_hat(w) - h.lambda));
-    }
-  }
-  return f;
-}
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string o = "\"";
   for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
   return o + "\"";
-}
-
-namespace {
-std::vector<std::string> make_metric_column_names() {
-  std::vector<std::string> names;
-  for (int s = 0; s < 5; ++s)
-    for (int c = 0; c < 4; ++c) names.push_back(fmt::format("{}_{}_{}", kStatNames[s], kComponents[c], kUnits[c]));
-  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("peak_qdot_{}_rad_s", kWheelNames[w]));
-  names.push_back("min_allocation_rank");
-  names.push_back("line_of_sight_used");
-  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("peak_delivered_{}_rad_s", kWheelNames[w]));
-  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("saturated_time_{}_s", kWheelNames[w]));
-  for (int w = 0; w < 4; ++w) names.push_back(fmt::format("rate_limited_time_{}_s", kWheelNames[w]));
-  for (const char* n : {"twist_shortfall_rms", "twist_shortfall_max", "twist_shortfall_rms_u_m_s",
-                        "twist_shortfall_rms_v_m_s", "twist_shortfall_rms_r_rad_s", "allocation_fallbacks",
-                        "wls_mean_iterations", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
-                        "detection_delay_max_s", "detection_delay_mean_s", "estimate_error_1s_max",
-                        "estimate_error_final_max", "onset_speed_min_rad_s", "fault_onsets_s", "fault_healths"})
-    names.push_back(n);
-  return names;
-}
-}  // namespace
-
-const std::vector<std::string>& metric_column_names() {
-  static const std::vector<std::string> names = make_metric_column_names();
-  return names;
 }
 
 namespace {
@@ -127,7 +64,99 @@ bool line_of_sight_used(const Model& p) {
 double wls_mean_iterations(const RunResult& r) {
   return r.wls_solves > 0 ? static_cast<double>(r.wls_iterations) / static_cast<double>(r.wls_solves) : 0.0;
 }
+
+// What the metric columns are computed from, once per run.
+struct MetricInputs {
+  const RunReport& r;
+  DetectionScore det;
+  bool dyn;  // the health ran per sample: the ranks and LOS come from what the run did
+  bool est;  // health estimated: the detection columns have values
+};
+using MetricValue = std::string (*)(const MetricInputs&, int arg);
+struct MetricColumn {
+  std::string name;
+  MetricValue value;
+  int arg;  // the statistic, component or wheel the column is of
+};
+
+std::string opt_number(double v) { return std::isnan(v) ? std::string() : format_number(v); }
+
+// The metric columns of runs.csv and summary.csv: each name beside its value, in column order.
+std::vector<MetricColumn> make_metric_columns() {
+  std::vector<MetricColumn> cols;
+  auto add = [&](std::string name, MetricValue v, int arg = 0) { cols.push_back({std::move(name), v, arg}); };
+  for (int s = 0; s < 5; ++s)
+    for (int c = 0; c < 4; ++c)
+      add(fmt::format("{}_{}_{}", kStatNames[s], kComponents[c], kUnits[c]),
+          [](const MetricInputs& in, int sc) { return format_number(stat(in.r.result.metrics, sc / 4)(sc % 4)); }, s * 4 + c);
+  for (int w = 0; w < 4; ++w)
+    add(fmt::format("peak_qdot_{}_rad_s", kWheelNames[w]),
+        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.peak_commanded_rad_s(i)); }, w);
+  add("min_allocation_rank", [](const MetricInputs& in, int) {
+    return std::to_string(in.dyn ? in.r.result.fdi.min_allocation_rank : min_rank(*in.r.model));
+  });
+  add("line_of_sight_used", [](const MetricInputs& in, int) {
+    return std::string((in.dyn ? in.r.result.fdi.line_of_sight_used : line_of_sight_used(*in.r.model)) ? "true" : "false");
+  });
+  for (int w = 0; w < 4; ++w)
+    add(fmt::format("peak_delivered_{}_rad_s", kWheelNames[w]),
+        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.peak_delivered_rad_s(i)); }, w);
+  for (int w = 0; w < 4; ++w)
+    add(fmt::format("saturated_time_{}_s", kWheelNames[w]),
+        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.saturated_time_s(i)); }, w);
+  for (int w = 0; w < 4; ++w)
+    add(fmt::format("rate_limited_time_{}_s", kWheelNames[w]),
+        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.rate_limited_time_s(i)); }, w);
+  add("twist_shortfall_rms", [](const MetricInputs& in, int) { return format_number(in.r.result.actuation.shortfall_rms); });
+  add("twist_shortfall_max", [](const MetricInputs& in, int) { return format_number(in.r.result.actuation.shortfall_max); });
+  for (const auto& [name, c] : {std::pair{"twist_shortfall_rms_u_m_s", 0}, std::pair{"twist_shortfall_rms_v_m_s", 1},
+                                std::pair{"twist_shortfall_rms_r_rad_s", 2}})
+    add(name, [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.shortfall_rms_components(i)); }, c);
+  add("allocation_fallbacks", [](const MetricInputs& in, int) { return std::to_string(in.r.result.allocation_fallbacks); });
+  add("wls_mean_iterations", [](const MetricInputs& in, int) { return format_number(wls_mean_iterations(in.r.result)); });
+  // Fault detection: empty unless the health is estimated (or, for the onset speed, the health stage ran).
+  add("fdi_alarms", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.r.result.alarm_count) : ""; });
+  add("fdi_detections", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.det.detections) : ""; });
+  add("fdi_missed", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.det.missed) : ""; });
+  add("fdi_false_alarms",
+      [](const MetricInputs& in, int) { return in.est ? std::to_string(in.r.result.fdi.false_alarm_count) : ""; });
+  add("detection_delay_max_s", [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.delay_max_s) : ""; });
+  add("detection_delay_mean_s", [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.delay_mean_s) : ""; });
+  add("estimate_error_1s_max",
+      [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.estimate_error_check_max) : ""; });
+  add("estimate_error_final_max",
+      [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.estimate_error_final_max) : ""; });
+  add("onset_speed_min_rad_s", [](const MetricInputs& in, int) { return opt_number(in.det.onset_speed_min_rad_s); });
+  // The fault values in effect (drawn from the seed where the scenario asks), ;-joined per event.
+  add("fault_onsets_s", [](const MetricInputs& in, int) {
+    std::string onsets;
+    for (const FaultEvent& e : in.r.model->events) onsets += (onsets.empty() ? "" : ";") + format_number(e.spec.onset_s);
+    return onsets;
+  });
+  add("fault_healths", [](const MetricInputs& in, int) {
+    std::string healths;
+    for (const FaultEvent& e : in.r.model->events)
+      healths += (healths.empty() ? "" : ";") +
+                 (e.spec.kind == FaultKind::stuck ? std::string("stuck") : format_number(e.spec.health));
+    return healths;
+  });
+  return cols;
+}
+
+const std::vector<MetricColumn>& metric_table() {
+  static const std::vector<MetricColumn> cols = make_metric_columns();
+  return cols;
+}
 }  // namespace
+
+const std::vector<std::string>& metric_column_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& c : metric_table()) n.push_back(c.name);
+    return n;
+  }();
+  return names;
+}
 
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r) {
   const auto& names = metric_column_names();
@@ -138,45 +167,10 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
 }
 
 std::vector<std::string> metric_values(const RunReport& r) {
-  const ActuationStats& a = r.result.actuation;
+  const MetricInputs in{r, score_detection(*r.model, r.result), r.result.dynamic_health, r.result.fdi.active};
   std::vector<std::string> out;
-  out.reserve(metric_column_names().size());
-  auto add = [&](std::string v) { out.push_back(std::move(v)); };
-  for (int s = 0; s < 5; ++s)
-    for (int c = 0; c < 4; ++c) add(format_number(stat(r.result.metrics, s)(c)));
-  for (int w = 0; w < 4; ++w) add(format_number(a.peak_commanded_rad_s(w)));
-  const bool dyn = r.result.dynamic_health;  // then the ranks and LOS come from what the run did
-  add(std::to_string(dyn ? r.result.fdi.min_allocation_rank : min_rank(*r.model)));
-  add((dyn ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model)) ? "true" : "false");
-  for (int w = 0; w < 4; ++w) add(format_number(a.peak_delivered_rad_s(w)));
-  for (int w = 0; w < 4; ++w) add(format_number(a.saturated_time_s(w)));
-  for (int w = 0; w < 4; ++w) add(format_number(a.rate_limited_time_s(w)));
-  add(format_number(a.shortfall_rms));
-  add(format_number(a.shortfall_max));
-  for (int c = 0; c < 3; ++c) add(format_number(a.shortfall_rms_components(c)));
-  add(std::to_string(r.result.allocation_fallbacks));
-  add(format_number(wls_mean_iterations(r.result)));
-  // Fault detection: empty unless the health is estimated (or, for the onset speed, the health stage ran).
-  const FdiFigures f = fdi_figures(r);
-  const bool est = r.result.fdi.active;
-  auto opt = [&](double v) { return std::isnan(v) ? std::string() : format_number(v); };
-  add(est ? std::to_string(r.result.alarm_count) : "");
-  add(est ? std::to_string(f.detections) : "");
-  add(est ? std::to_string(f.missed) : "");
-  add(est ? std::to_string(r.result.fdi.false_alarm_count) : "");
-  add(est ? opt(f.delay_max_s) : "");
-  add(est ? opt(f.delay_mean_s) : "");
-  add(est ? opt(f.estimate_error_check_max) : "");
-  add(est ? opt(f.estimate_error_final_max) : "");
-  add(opt(f.onset_speed_min_rad_s));
-  // The fault values in effect (drawn from the seed where the scenario asks), ;-joined per event.
-  std::string onsets, healths;
-  for (const FaultEvent& e : r.model->events) {
-    onsets += (onsets.empty() ? "" : ";") + format_number(e.spec.onset_s);
-    healths += (healths.empty() ? "" : ";") + (e.spec.kind == FaultKind::stuck ? std::string("stuck") : format_number(e.spec.health));
-  }
-  add(onsets);
-  add(healths);
+  out.reserve(metric_table().size());
+  for (const auto& c : metric_table()) out.push_back(c.value(in, c.arg));
   return out;
 }
 
@@ -189,6 +183,7 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
   using nlohmann::ordered_json;
   const Model& p = *r.model;
   const FdiLog& log = r.result.fdi;
+  const DetectionScore score = score_detection(p, r.result);
   ordered_json j;
   j["health"] = to_string(p.health_mode);
   j["seed"] = p.seed;
@@ -211,12 +206,11 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
                        {"onset_s", e.spec.onset_s},
                        {"speed_at_onset_rad_s", opt_json(log.onset_speed_rad_s[i])}};
     if (log.active) {
-      const bool acted = e.k_on < p.steps;
-      ev["detected"] = log.detected[i] >= 0;
-      ev["detected_at_s"] = log.detected[i] >= 0 ? ordered_json(static_cast<double>(log.detected[i]) * p.dt_s) : ordered_json(nullptr);
-      ev["delay_s"] = log.detected[i] >= 0 ? ordered_json(static_cast<double>(log.detected[i] - e.k_on) * p.dt_s)
-                                           : ordered_json(nullptr);
-      ev["missed"] = acted && log.detected[i] < 0;
+      const EventScore& es = score.events[i];
+      ev["detected"] = es.detected;
+      ev["detected_at_s"] = opt_json(es.detected_at_s);
+      ev["delay_s"] = opt_json(es.delay_s);
+      ev["missed"] = es.missed;
       ev["lambda_hat_at_1s"] = opt_json(log.estimate_at_check[i]);
       ev["lambda_at_1s"] = opt_json(log.lambda_at_check[i]);
     }
@@ -224,7 +218,7 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
   }
   j["events"] = events;
   if (log.active) {
-    const FdiFigures f = fdi_figures(r);
+    const DetectionScore& f = score;
     ordered_json times = ordered_json::array(), wheels = ordered_json::array();
     for (const auto& a : log.false_alarms) {
       times.push_back(static_cast<double>(a.k) * p.dt_s);
@@ -520,15 +514,7 @@ TimeseriesWriter::~TimeseriesWriter() = default;
 
 void TimeseriesWriter::sample(const Sample& s) {
   if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
-  constexpr int kValues = 37;
-  constexpr int kExtraMax = 7 + 8;                           // sensors, then fdi
-  constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
-  const std::size_t used = buf_.size();
-  buf_.resize(used + kRowMax);
-  char* const begin = buf_.data() + used;
-  char* const end = begin + kRowMax;
-  char* p = begin;
-  const double v[kValues] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
+  const double v[] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
                              s.eta_d(1),      s.eta_d(2),      s.e(0),          s.e(1),          s.e(2),
                              s.e_pos_m,       s.psi_c_rad,     s.qdot_cmd(0),   s.qdot_cmd(1),   s.qdot_cmd(2),
                              s.qdot_cmd(3),   s.lambda(0),     s.lambda(1),     s.lambda(2),     s.lambda(3),
@@ -538,7 +524,15 @@ void TimeseriesWriter::sample(const Sample& s) {
                              static_cast<double>((s.saturated >> 2) & 1u), static_cast<double>((s.saturated >> 3) & 1u),
                              s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,
                              s.unicycle ? 1.0 : 0.0};
-  for (int i = 0; i < kValues; ++i) {
+  constexpr std::size_t kValues = sizeof(v) / sizeof(v[0]);
+  constexpr std::size_t kExtraMax = 7 + 8;                      // sensors, then fdi
+  constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
+  const std::size_t used = buf_.size();
+  buf_.resize(used + kRowMax);
+  char* const begin = buf_.data() + used;
+  char* const end = begin + kRowMax;
+  char* p = begin;
+  for (std::size_t i = 0; i < kValues; ++i) {
     p = put(p, end, v[i]);
     *p++ = ',';
   }
@@ -564,7 +558,7 @@ void TimeseriesWriter::sample(const Sample& s) {
   }
   p[-1] = '\n';
   buf_.resize(used + static_cast<std::size_t>(p - begin));
-  if (buf_.size() > (1u << 20)) flush();
+  if (buf_.size() > limits::kOutputBufferBytes) flush();
 }
 
 void TimeseriesWriter::flush() {

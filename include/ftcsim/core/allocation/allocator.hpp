@@ -11,16 +11,8 @@
 namespace ftcsim {
 
 enum class Allocation { pinv, weighted_pinv, cgi, wls, direct };
-inline constexpr const char* to_string(Allocation a) {
-  switch (a) {
-    case Allocation::pinv: return "pinv";
-    case Allocation::weighted_pinv: return "weighted_pinv";
-    case Allocation::cgi: return "cgi";
-    case Allocation::wls: return "wls";
-    case Allocation::direct: return "direct";
-  }
-  return "?";
-}
+inline constexpr EnumName<Allocation> kAllocationNames[] = {{"pinv", Allocation::pinv}, {"weighted_pinv", Allocation::weighted_pinv}, {"cgi", Allocation::cgi}, {"wls", Allocation::wls}, {"direct", Allocation::direct}};
+inline constexpr const char* to_string(Allocation v) { return name_of(kAllocationNames, v); }
 // True for the methods that allocate with the known health Hhat (all but the fault-unaware pinv).
 inline constexpr bool knows_health(Allocation a) { return a != Allocation::pinv; }
 // True for the methods that enforce the speed limits themselves.
@@ -30,13 +22,14 @@ inline constexpr bool limit_aware(Allocation a) {
 
 // Post-processing of the linear methods (pinv, weighted_pinv).
 enum class Desaturation { none, scale };
-inline constexpr const char* to_string(Desaturation d) { return d == Desaturation::none ? "none" : "scale"; }
+inline constexpr EnumName<Desaturation> kDesaturationNames[] = {{"none", Desaturation::none}, {"scale", Desaturation::scale}};
+inline constexpr const char* to_string(Desaturation v) { return name_of(kDesaturationNames, v); }
 
 // Härkegård's weighted least squares: min |Wu (u - ud)|^2 + gamma |Wv (B Hhat u - xi_c)|^2 with Wu = I, ud = 0.
 struct WlsParams {
   double gamma{1e6};                 // weight of the twist error [-]
   Vec3 twist_weight{1.0, 1.0, 1.0};  // diag of Wv: u [s/m], v [s/m], r [s/rad]
-  int max_iterations{100};           // active-set iterations per step before the fallback
+  std::int64_t max_iterations{100};  // active-set iterations per step before the fallback
 };
 
 struct AllocationSpec {
@@ -58,7 +51,7 @@ struct AllocationProblem {
   Mat4 G{Mat4::Identity()};     // wls: gamma BH^T Wv^2 BH + I (the Hessian)
   Mat43 G_xi{Mat43::Zero()};    // wls: gamma BH^T Wv^2, so that the linear term is G_xi xi_c
   std::vector<Mat4> G_free_inv;  // wls, 16: (G restricted to the free wheels of the index bits)^-1, zero elsewhere
-  int wls_max_iterations{100};
+  std::int64_t wls_max_iterations{100};
   Vec4 null_dir{Vec4::Zero()};  // direct: unit vector spanning {u : B Hhat u = 0, u_locked = 0}, if any
   bool has_null{false};
 };

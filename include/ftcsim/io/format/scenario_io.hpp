@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,12 @@
 #include "ftcsim/io/format/yaml_tree.hpp"
 
 namespace ftcsim::io {
+
+// The top-level sections of a scenario, in the order of Section. read_scenario reads each into its own member of
+// Scenario and looks at no other key for it (the sweep planner relies on that).
+enum Section : int { kName, kRobot, kFaults, kController, kTrajectory, kInitialPose, kSensors, kSimulation, kSections };
+inline constexpr std::string_view kScenarioSections[kSections] = {"name",       "robot",        "faults",  "controller",
+                                                                  "trajectory", "initial_pose", "sensors", "simulation"};
 
 // Reads the scenario keys of `node` (the document root, or an inline sweep base). Throws InputError.
 Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
@@ -33,7 +40,10 @@ std::string read_string(const Document& doc, const YAML::Node& n, const std::str
 // Checks that `node` is a mapping whose keys are all in `allowed`; suggests the closest one.
 void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
                 std::initializer_list<std::string_view> allowed);
+void check_keys(const Document& doc, const YAML::Node& node, const std::string& key,
+                std::span<const std::string_view> allowed);
 std::string closest(std::string_view word, std::initializer_list<std::string_view> options);
+std::string closest(std::string_view word, std::span<const std::string_view> options);
 std::string join_key(const std::string& prefix, const std::string& key);
 
 }  // namespace ftcsim::io

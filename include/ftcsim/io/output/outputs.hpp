@@ -53,17 +53,6 @@ nlohmann::ordered_json run_figures_json(const RunReport& r);
 template <class W>
 void write_run_figures(W& w, const RunReport& r);
 
-// A run's fault-detection figures over the events that acted (NaN: none).
-struct FdiFigures {
-  int detections{0}, missed{0};
-  double delay_max_s{std::numeric_limits<double>::quiet_NaN()};
-  double delay_mean_s{std::numeric_limits<double>::quiet_NaN()};
-  double estimate_error_check_max{std::numeric_limits<double>::quiet_NaN()};  // |lambda_hat - lambda| 1 s after onset
-  double estimate_error_final_max{std::numeric_limits<double>::quiet_NaN()};  // at the end, over the wheels
-  double onset_speed_min_rad_s{std::numeric_limits<double>::quiet_NaN()};     // min |m| of a faulted wheel at onset
-};
-FdiFigures fdi_figures(const RunReport& r);
-
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
 std::string summary_csv(const RunReport& r);   // header + one row
 std::string summary_table(const RunReport& r);  // aligned text for a terminal
