@@ -50,7 +50,8 @@ add_library(ftcsim_core
   src/core/fdi.cpp
   src/core/detection.cpp
   src/core/underactuated.cpp
-  src/core/allocation/problem.cpp
+  src/core/allocation/effectiveness.cpp
+  src/core/allocation/linear.cpp
   src/core/allocation/cgi.cpp
   src/core/allocation/wls.cpp
   src/core/allocation/direct.cpp

@@ -1,4 +1,4 @@
-// The detector scored against the truth (docs/fdi.md, "What the outputs report"): which fault events it found,
+// The detector scored against the truth (docs/fdi.md, "What a run reports"): which fault events it found,
 // how late, and how close its estimate came, over the events that acted within the run.
 #pragma once
 #include <limits>

@@ -5,8 +5,18 @@
 
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/kinematics.hpp"
 
 namespace ftcsim {
+
+void prepare_cgi(const Mat34& B, const Vec4& lambda_known, AllocationProblem& P) {
+  P.A_subset.resize(16);
+  for (unsigned s = 0; s < 16; ++s) {
+    Vec4 mask;
+    for (int w = 0; w < kWheels; ++w) mask(w) = (s >> w) & 1u ? lambda_known(w) : 0.0;
+    P.A_subset[s] = weighted_pinv(B, mask);
+  }
+}
 
 Vec4 allocate_cgi(const AllocationProblem& P, const Vec3& xi_c) {
   unsigned fixed = P.locked;

@@ -2,10 +2,30 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/SVD>
+
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
 
 namespace ftcsim {
+
+void prepare_direct(AllocationProblem& P) {
+  // Null space of [B Hhat; rows e_w^T of the locked wheels]: the allocations that move nothing.
+  Eigen::Matrix<double, 7, 4> S = Eigen::Matrix<double, 7, 4>::Zero();
+  S.topRows<3>() = P.BH;
+  for (int w = 0; w < kWheels; ++w)
+    if (P.locked & (1u << w)) S(3 + w, w) = 1.0;
+  Eigen::JacobiSVD<Eigen::Matrix<double, 7, 4>> svd(S, Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < 4; ++i) rank += sv(i) > limits::kRankRelTol * sv(0);
+  // A one-dimensional null space is the generic case with no wheel known dead; a larger one needs a
+  // degenerate custom layout and is left unused (then direct allocation scales along (B Hhat)^+ xi_c).
+  if (rank == 3) {
+    P.null_dir = svd.matrixV().col(3);
+    P.has_null = true;
+  }
+}
 
 namespace {
 

@@ -5,10 +5,32 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
 
 namespace ftcsim {
+
+void prepare_wls(const WlsParams& wls, AllocationProblem& P) {
+  const Vec3 wv2 = wls.twist_weight.cwiseAbs2();
+  P.G_xi = wls.gamma * P.BH.transpose() * wv2.asDiagonal();
+  P.G = P.G_xi * P.BH + Mat4::Identity();
+  P.wls_max_iterations = wls.max_iterations;
+  // The step of every working set, once per phase: G_FF p_F = g_F becomes p = G_free_inv[F] g.
+  P.G_free_inv.assign(16, Mat4::Zero());
+  for (unsigned f = 0; f < 16; ++f) {
+    int idx[kWheels], n = 0;
+    for (int w = 0; w < kWheels; ++w)
+      if ((f >> w) & 1u) idx[n++] = w;
+    Eigen::MatrixXd Gf(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) Gf(i, j) = P.G(idx[i], idx[j]);
+    const Eigen::MatrixXd inv = n > 0 ? Eigen::MatrixXd(Gf.llt().solve(Eigen::MatrixXd::Identity(n, n))) : Gf;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) P.G_free_inv[f](idx[i], idx[j]) = inv(i, j);
+  }
+}
 
 bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& u) {
   const Vec4 h = P.G_xi * xi_c;

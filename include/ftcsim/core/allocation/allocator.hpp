@@ -38,14 +38,24 @@ struct AllocationSpec {
   WlsParams wls;
 };
 
-// One health phase's allocation problem, fixed for the phase.
-struct AllocationProblem {
-  Allocation method{Allocation::weighted_pinv};  // the method in effect (a limit-aware one without limits: weighted_pinv)
-  Desaturation desaturation{Desaturation::none};
+// What the wheels can do for one known health, whatever the method (PX4's ActuatorEffectiveness): the twist each
+// wheel speed makes, the bounds, the locked wheels, and the linear map every method starts from or falls back to.
+struct Effectiveness {
   Mat34 BH{Mat34::Zero()};      // B Hhat: the twist the controller believes each wheel speed makes
   Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv) or (B Hhat)^+ (eq. 11)
   Vec4 u_max{Vec4::Zero()};     // |k_i| <= u_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
   unsigned locked{0};           // bit w: wheel w known dead (bounds 0/0, column zero)
+};
+// B: forward kinematics; lambda_known: diag of Hhat; omega_max: speed limits [rad/s] (inf: none); method: the one
+// in effect (pinv knows no health: its map is B^+ and no wheel is locked).
+Effectiveness make_effectiveness(Allocation method, const Mat34& B, const Vec4& lambda_known, const Vec4& omega_max);
+
+// One health phase's allocation problem, fixed for the phase: the effectiveness, and the tables of the method
+// (PX4's ControlAllocation). Adding a method: an enum value, its file in src/core/allocation/ with prepare_X and
+// allocate_X, and its line in make_allocation_problem and allocate() (docs/model.md, "Adding an allocator").
+struct AllocationProblem : Effectiveness {
+  Allocation method{Allocation::weighted_pinv};  // the method in effect (a limit-aware one without limits: weighted_pinv)
+  Desaturation desaturation{Desaturation::none};
   // Tables of one method, filled only for that method (a sweep holds many models: no dead weight).
   std::vector<Mat43> A_subset;  // cgi, 16: (B Hhat restricted to the wheel subset of the index bits)^+
   Mat4 G{Mat4::Identity()};     // wls: gamma BH^T Wv^2 BH + I (the Hessian)
@@ -72,6 +82,11 @@ AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat3
 
 // u <- u / max_i(|u_i| / u_max_i) when that ratio exceeds 1 (WPILib's desaturate): the direction is kept.
 Vec4 scale_to_limits(const Vec4& u, const Vec4& u_max);
+// The plan-time tables of each method (the method's own file).
+void prepare_cgi(const Mat34& B, const Vec4& lambda_known, AllocationProblem& P);
+void prepare_wls(const WlsParams& wls, AllocationProblem& P);
+void prepare_direct(AllocationProblem& P);
+
 // Cascaded generalized inverse (QCAT cgi_alloc): solve, clip and fix the saturated wheels, re-solve the rest.
 Vec4 allocate_cgi(const AllocationProblem& P, const Vec3& xi_c);
 // Active-set WLS (QCAT wls_alloc); warm-started from st; returns false when max_iterations was reached.

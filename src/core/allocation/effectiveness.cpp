@@ -1,0 +1,37 @@
+// Plan-time part of allocation: the effectiveness of the wheels for a known health, then the method's tables.
+#include "ftcsim/core/allocation/allocator.hpp"
+#include "ftcsim/core/kinematics.hpp"
+
+namespace ftcsim {
+
+Effectiveness make_effectiveness(Allocation method, const Mat34& B, const Vec4& lambda_known, const Vec4& omega_max) {
+  Effectiveness e;
+  e.BH = B * lambda_known.asDiagonal();
+  e.A = method == Allocation::pinv ? pinv(B) : weighted_pinv(B, lambda_known);
+  for (int w = 0; w < kWheels; ++w) {
+    const bool dead = knows_health(method) && lambda_known(w) == 0.0;
+    if (dead) e.locked |= 1u << w;
+    e.u_max(w) = dead ? 0.0 : omega_max(w);
+  }
+  return e;
+}
+
+AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat34& B, const Vec4& lambda_known,
+                                          const Vec4& omega_max) {
+  AllocationProblem P;
+  const bool any_limit = (omega_max.array() < kUnlimited).any();
+  // Without a speed limit every limit-aware method is the weighted pseudo-inverse (docs/allocation.md).
+  P.method = limit_aware(spec.method) && !any_limit ? Allocation::weighted_pinv : spec.method;
+  P.desaturation = spec.desaturation;
+  static_cast<Effectiveness&>(P) = make_effectiveness(P.method, B, lambda_known, omega_max);
+  switch (P.method) {
+    case Allocation::pinv:
+    case Allocation::weighted_pinv: break;  // the linear map alone (linear.cpp)
+    case Allocation::cgi: prepare_cgi(B, lambda_known, P); break;
+    case Allocation::wls: prepare_wls(spec.wls, P); break;
+    case Allocation::direct: prepare_direct(P); break;
+  }
+  return P;
+}
+
+}  // namespace ftcsim
