@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include "ftcsim/core/number_text.hpp"
+#include "ftcsim/io/format/error.hpp"
 
 namespace ftcsim::io {
 
@@ -140,19 +141,8 @@ std::string hint_text(const Hint& h) {
 }
 
 std::string error_message(const ScenarioError& e) {
-  const std::string key = field_key(e.field());
-  std::string m = with_mentions(e.problem(), e.mentions()) + hint_text(e.hint());
-  if (!key.empty()) m = key + ": " + m;
-  const std::string got = with_mentions(e.got(), e.mentions());
-  const std::string expected = with_mentions(e.expected(), e.mentions());
-  if (!got.empty() || !expected.empty()) {
-    m += " (";
-    if (!got.empty()) m += "got " + got;
-    if (!got.empty() && !expected.empty()) m += "; ";
-    if (!expected.empty()) m += "expected " + expected;
-    m += ")";
-  }
-  return m;
+  return problem_message(field_key(e.field()), with_mentions(e.problem(), e.mentions()) + hint_text(e.hint()),
+                         with_mentions(e.got(), e.mentions()), with_mentions(e.expected(), e.mentions()));
 }
 
 std::string warning_message(const Warning& w) { return with_mentions(w.message, w.mentions) + hint_text(w.hint); }

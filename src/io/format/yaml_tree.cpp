@@ -16,11 +16,9 @@
 
 namespace ftcsim::io {
 
-std::string input_message(const std::string& loc, const std::string& key, const std::string& problem,
-                          const std::string& got, const std::string& expected) {
-  std::string m = loc + ": ";
-  if (!key.empty()) m += key + ": ";
-  m += problem;
+std::string problem_message(const std::string& key, const std::string& problem, const std::string& got,
+                            const std::string& expected) {
+  std::string m = key.empty() ? problem : key + ": " + problem;
   if (!got.empty() || !expected.empty()) {
     m += " (";
     if (!got.empty()) m += "got " + got;
@@ -29,6 +27,11 @@ std::string input_message(const std::string& loc, const std::string& key, const 
     m += ")";
   }
   return m;
+}
+
+std::string input_message(const std::string& loc, const std::string& key, const std::string& problem,
+                          const std::string& got, const std::string& expected) {
+  return loc + ": " + problem_message(key, problem, got, expected);
 }
 
 namespace {

@@ -10,7 +10,10 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// "LOC: KEY: problem (got GOT; expected EXPECTED)", leaving out what is empty.
+// "KEY: problem (got GOT; expected EXPECTED)", leaving out what is empty.
+std::string problem_message(const std::string& key, const std::string& problem, const std::string& got = {},
+                            const std::string& expected = {});
+// "LOC: " and the problem_message.
 std::string input_message(const std::string& loc, const std::string& key, const std::string& problem,
                           const std::string& got = {}, const std::string& expected = {});
 
