@@ -11,7 +11,7 @@
 namespace ftcsim::io {
 
 namespace detail {
-struct CasePlanner;  // the base and axis values, read once (src/io/sweep_planner.cpp)
+struct CasePlanner;  // the base and axis values, read once (src/io/batch/sweep_planner.cpp)
 }
 
 // The named double-fault sets, in the order of the paper's Tables 3-4. Names are the paper's row labels,
