@@ -33,7 +33,8 @@ void require_finite(Field key, const Vec2& v) {
 // First sample k with k*dt >= t (within a tiny slack so that 20.0 / 0.001 lands on k = 20000).
 std::int64_t first_sample_at_or_after(double t_s, double dt_s) {
   if (t_s <= 0) return 0;
-  return static_cast<std::int64_t>(std::ceil(t_s / dt_s - limits::kOnsetSlack_steps));
+  const double k = std::ceil(t_s / dt_s - limits::kOnsetSlack_steps);
+  return k < static_cast<double>(limits::kNeverSample) ? static_cast<std::int64_t>(k) : limits::kNeverSample;
 }
 
 void validate_trajectory(const Trajectory& tr) {

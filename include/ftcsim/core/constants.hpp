@@ -33,6 +33,8 @@ inline constexpr double kPlausibleHalfSizeMin_m = 0.01;
 inline constexpr double kPlausibleHalfSizeMax_m = 10.0;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
+// A time that far beyond any run (kMaxSteps) maps to this sample: "never", with no overflow of the index.
+inline constexpr std::int64_t kNeverSample = std::int64_t{1} << 62;
 // Inside this distance of the LOS point the last LOS heading is kept [m].
 inline constexpr double kLosHoldDistance_m = 1e-3;
 // Refuse runs longer than this, before anything is allocated.
