@@ -51,14 +51,14 @@ struct Baseline {
 };
 
 // The same model written out by hand: per-phase matrices precomputed, fixed-size Eigen, no branches on modes.
-Baseline handwritten(const Model& p) {
-  const Circle& c = std::get<Circle>(p.trajectory);
-  const Mat43 A0 = p.phases[0].alloc.A, A1 = p.phases[1].alloc.A;
-  const Mat3 M0 = p.phases[0].M, M1 = p.phases[1].M;
-  const std::int64_t k_fault = p.phases[1].k_begin;
+Baseline handwritten(const Model& model) {
+  const Circle& c = std::get<Circle>(model.trajectory);
+  const Mat43 A0 = model.phases[0].alloc.A, A1 = model.phases[1].alloc.A;
+  const Mat3 M0 = model.phases[0].M, M1 = model.phases[1].M;
+  const std::int64_t k_fault = model.phases[1].k_begin;
   Baseline b;
-  Vec3 eta = p.eta0;
-  const double dt = p.dt_s, w = c.omega_rad_s, R = c.radius_m;
+  Vec3 eta = model.eta0;
+  const double dt = model.dt_s, w = c.omega_rad_s, R = c.radius_m;
   for (std::int64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     const bool faulted = k >= k_fault;
@@ -67,7 +67,7 @@ Baseline handwritten(const Model& p) {
     const double ex = c.center_m.x() + R * cth - eta(0), ey = c.center_m.y() + R * sth - eta(1);
     const double epsi = wrap_angle(c.heading_rad - eta(2));
     const double e[4] = {ex, ey, epsi, std::sqrt(ex * ex + ey * ey)};
-    const bool steady = k >= p.k_steady_begin;
+    const bool steady = k >= model.k_steady_begin;
     for (int i = 0; i < 4; ++i) {
       const double a = std::abs(e[i]);
       b.sum[i] += e[i];
@@ -79,11 +79,11 @@ Baseline handwritten(const Model& p) {
     b.ss_n += steady;
     ++b.n;
     const double cp = std::cos(eta(2)), sp = std::sin(eta(2));
-    const double v0 = -R * w * sth + p.Kp(0) * ex, v1 = R * w * cth + p.Kp(1) * ey, v2 = p.Kp(2) * epsi;
+    const double v0 = -R * w * sth + model.Kp(0) * ex, v1 = R * w * cth + model.Kp(1) * ey, v2 = model.Kp(2) * epsi;
     const Vec3 xi_c(cp * v0 + sp * v1, -sp * v0 + cp * v1, v2);
-    const Vec4 q = (faulted ? A1 : A0) * xi_c;
-    for (int i = 0; i < 4; ++i) b.peak[i] = std::max(b.peak[i], std::abs(q(i)));
-    if (k == p.steps) break;
+    const Vec4 qdot = (faulted ? A1 : A0) * xi_c;
+    for (int i = 0; i < 4; ++i) b.peak[i] = std::max(b.peak[i], std::abs(qdot(i)));
+    if (k == model.steps) break;
     const Vec3 xi = (faulted ? M1 : M0) * xi_c;
     eta += dt * Vec3(cp * xi(0) - sp * xi(1), sp * xi(0) + cp * xi(1), xi(2));
   }
@@ -91,62 +91,62 @@ Baseline handwritten(const Model& p) {
 }
 
 // A direct port of a MATLAB loop: the pseudo-inverse of B H recomputed at every step.
-double naive(const Model& p) {
-  const Circle& c = std::get<Circle>(p.trajectory);
-  const std::int64_t k_fault = p.phases[1].k_begin;
-  Vec3 eta = p.eta0;
+double naive(const Model& model) {
+  const Circle& c = std::get<Circle>(model.trajectory);
+  const std::int64_t k_fault = model.phases[1].k_begin;
+  Vec3 eta = model.eta0;
   double sumsq = 0;
-  for (std::int64_t k = 0; k <= p.steps; ++k) {
-    const double t = static_cast<double>(k) * p.dt_s;
+  for (std::int64_t k = 0; k <= model.steps; ++k) {
+    const double t = static_cast<double>(k) * model.dt_s;
     Vec4 lambda = Vec4::Ones();
     if (k >= k_fault) lambda(0) = 0.0;
-    const Mat34 BH = p.kin.B * lambda.asDiagonal();
+    const Mat34 BH = model.kin.B * lambda.asDiagonal();
     const Mat43 A = pinv(BH);
     const Reference r = c.at(t);
     Vec3 e = r.eta_d - eta;
     e(2) = wrap_angle(e(2));
     sumsq += e(0) * e(0);
-    const Vec3 xi_c = J(eta(2)).transpose() * (r.eta_d_dot + p.Kp.cwiseProduct(e));
+    const Vec3 xi_c = J(eta(2)).transpose() * (r.eta_d_dot + model.Kp.cwiseProduct(e));
     const Vec3 xi = BH * (A * xi_c);
-    if (k < p.steps) eta += p.dt_s * J(eta(2)) * xi;
+    if (k < model.steps) eta += model.dt_s * J(eta(2)) * xi;
   }
-  return std::sqrt(sumsq / static_cast<double>(p.steps + 1));
+  return std::sqrt(sumsq / static_cast<double>(model.steps + 1));
 }
 
 void BM_ftcsim_euler(benchmark::State& st) {
-  const Model p = make_model(table1());
-  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  const Model model = make_model(table1());
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_handwritten_euler(benchmark::State& st) {
-  const Model p = make_model(table1());
-  for (auto _ : st) benchmark::DoNotOptimize(handwritten(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  const Model model = make_model(table1());
+  for (auto _ : st) benchmark::DoNotOptimize(handwritten(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_ftcsim_rk4(benchmark::State& st) {
-  const Model p = make_model(table1(Integrator::rk4));
-  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  const Model model = make_model(table1(Integrator::rk4));
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_naive_pinv_every_step(benchmark::State& st) {
   Scenario s = table1();
   s.simulation.dt_s = kDuration_s / 100'000.0;  // 1e5 steps: the naive loop is slow
-  const Model p = make_model(s);
-  for (auto _ : st) benchmark::DoNotOptimize(naive(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  const Model model = make_model(s);
+  for (auto _ : st) benchmark::DoNotOptimize(naive(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 
 // The sampled loop with wheel-speed limits of 10 rad/s (about 20 % of the run at a limit), per method.
 constexpr double kLimit_rad_s = 10.0;
 void run_limited(benchmark::State& st, Allocation a, Desaturation d) {
-  const Model p = make_model(table1(Integrator::euler, a, d, kLimit_rad_s));
+  const Model model = make_model(table1(Integrator::euler, a, d, kLimit_rad_s));
   RunResult r;
-  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
   st.counters["saturated_s"] = r.actuation.saturated_time_s.sum();
   if (r.wls_solves > 0)
@@ -166,9 +166,9 @@ void run_two_fault(benchmark::State& st, int configuration, int w1, int w2, Guid
   s.robot.configuration = configuration;
   s.faults = {step_fault(w1 - 1, 0.0, 20.0), step_fault(w2 - 1, 0.0, 20.0)};
   s.controller.guidance = g;
-  const Model p = make_model(s);
-  for (auto _ : st) benchmark::DoNotOptimize(simulate(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  const Model model = make_model(s);
+  for (auto _ : st) benchmark::DoNotOptimize(simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
 }
 void BM_two_fault_los(benchmark::State& st) { run_two_fault(st, 4, 1, 4, Guidance::automatic); }
@@ -183,10 +183,10 @@ void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
   s.controller.health = mode;
   s.sensors.present = sensors;
   s.simulation.seed = 1;
-  const Model p = make_model(s);
+  const Model model = make_model(s);
   RunResult r;
-  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(p));
-  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(p.steps) * static_cast<double>(st.iterations()),
+  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
                                                   benchmark::Counter::kIsRate);
   st.counters["alarms"] = static_cast<double>(r.alarm_count);
 }
@@ -210,9 +210,9 @@ BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {
-  const Model p = make_model(table1());
-  const RunResult r = simulate(p);
-  const Baseline b = handwritten(p);
+  const Model model = make_model(table1());
+  const RunResult r = simulate(model);
+  const Baseline b = handwritten(model);
   const double n = static_cast<double>(b.n);
   bool ok = b.n == r.samples;
   for (int i = 0; i < 4; ++i) {

@@ -56,7 +56,7 @@ AllocationSpec spec(Allocation m, Desaturation d = Desaturation::none) {
   return s;
 }
 
-// min |u|^2 + gamma |Wv (BH u - xi)|^2 over the box, by enumerating all 3^4 assignments (lower, upper, free)
+// min |qdot|^2 + gamma |Wv (BH qdot - xi)|^2 over the box, by enumerating all 3^4 assignments (lower, upper, free)
 // of the wheels and solving each equality-constrained least-squares problem with a QR factorisation.
 Vec4 wls_brute_force(const Sample& s, const WlsParams& p) {
   const Mat34 BH = s.B * s.lambda.asDiagonal();
@@ -77,33 +77,33 @@ Vec4 wls_brute_force(const Sample& s, const WlsParams& p) {
   for (int code = 0; code < 81; ++code) {
     int c = code, kind[4];
     for (int w = 0; w < 4; ++w, c /= 3) kind[w] = c % 3;  // 0 lower, 1 upper, 2 free
-    Vec4 u = Vec4::Zero();
+    Vec4 qdot = Vec4::Zero();
     std::vector<int> free;
     for (int w = 0; w < 4; ++w) {
       if (kind[w] == 2 && hi(w) > 0) free.push_back(w);
-      else u(w) = kind[w] == 1 ? hi(w) : lo(w);
+      else qdot(w) = kind[w] == 1 ? hi(w) : lo(w);
     }
     if (!free.empty()) {
       Eigen::MatrixXd Af(7, free.size());
       for (std::size_t i = 0; i < free.size(); ++i) Af.col(static_cast<Eigen::Index>(i)) = A.col(free[i]);
-      const Eigen::VectorXd x = Af.colPivHouseholderQr().solve(Eigen::VectorXd(b - A * u));
-      for (std::size_t i = 0; i < free.size(); ++i) u(free[i]) = x(static_cast<Eigen::Index>(i));
+      const Eigen::VectorXd x = Af.colPivHouseholderQr().solve(Eigen::VectorXd(b - A * qdot));
+      for (std::size_t i = 0; i < free.size(); ++i) qdot(free[i]) = x(static_cast<Eigen::Index>(i));
     }
     bool feasible = true;
-    for (int w = 0; w < 4; ++w) feasible = feasible && u(w) >= lo(w) - 1e-12 * (1 + hi(w)) && u(w) <= hi(w) + 1e-12 * (1 + hi(w));
+    for (int w = 0; w < 4; ++w) feasible = feasible && qdot(w) >= lo(w) - 1e-12 * (1 + hi(w)) && qdot(w) <= hi(w) + 1e-12 * (1 + hi(w));
     if (!feasible) continue;
-    const double J = (A * u - b).squaredNorm();
+    const double J = (A * qdot - b).squaredNorm();
     if (J < best) {
       best = J;
-      best_u = u;
+      best_u = qdot;
     }
   }
   return best_u;
 }
 
-bool within(const Vec4& u, const Vec4& u_max, double rel = 1e-12) {
+bool within(const Vec4& qdot, const Vec4& qdot_max, double rel = 1e-12) {
   for (int w = 0; w < 4; ++w)
-    if (std::abs(u(w)) > u_max(w) * (1 + rel)) return false;
+    if (std::abs(qdot(w)) > qdot_max(w) * (1 + rel)) return false;
   return true;
 }
 
@@ -118,26 +118,26 @@ TEST_CASE("scale keeps the direction of motion exactly and stays within the limi
       const AllocationProblem P =
           make_allocation_problem(spec(m, Desaturation::scale), s.B, m == Allocation::pinv ? Vec4::Ones() : s.lambda, s.omega_max);
       AllocatorState st;
-      const Vec4 u0 = P.A * s.xi_c;
-      const Vec4 u = allocate(P, s.xi_c, st);
-      REQUIRE(within(u, P.u_max));
-      // u = c u0 with one scalar 0 < c <= 1, so xi = B Hhat u = c B Hhat u0: the same direction.
-      const double c = u.norm() / u0.norm();
-      CHECK((u - c * u0).norm() <= 1e-12 * u0.norm());
+      const Vec4 qdot0 = P.A * s.xi_c;
+      const Vec4 qdot = allocate(P, s.xi_c, st);
+      REQUIRE(within(qdot, P.qdot_max));
+      // qdot = c qdot0 with one scalar 0 < c <= 1, so xi = B Hhat qdot = c B Hhat qdot0: the same direction.
+      const double c = qdot.norm() / qdot0.norm();
+      CHECK((qdot - c * qdot0).norm() <= 1e-12 * qdot0.norm());
       CHECK(c <= 1.0 + 1e-15);
-      const Vec3 xi0 = P.BH * u0, xi = P.BH * u;
+      const Vec3 xi0 = P.BH * qdot0, xi = P.BH * qdot;
       CHECK((xi - c * xi0).norm() <= 1e-12 * xi0.norm() + 1e-300);
-      double ratio0 = 0, ratio = 0;  // max |u_i| / u_max_i over the wheels that may turn
+      double ratio0 = 0, ratio = 0;  // max |qdot_i| / u_max_i over the wheels that may turn
       for (int w = 0; w < 4; ++w)
-        if (P.u_max(w) > 0) {
-          ratio0 = std::max(ratio0, std::abs(u0(w)) / P.u_max(w));
-          ratio = std::max(ratio, std::abs(u(w)) / P.u_max(w));
+        if (P.qdot_max(w) > 0) {
+          ratio0 = std::max(ratio0, std::abs(qdot0(w)) / P.qdot_max(w));
+          ratio = std::max(ratio, std::abs(qdot(w)) / P.qdot_max(w));
         }
       if (ratio0 > 1) {
         ++scaled;
         CHECK(ratio == Approx(1.0).epsilon(1e-12));  // the most loaded wheel ends exactly at its limit
       } else {
-        CHECK(u == u0);  // within the limits: untouched
+        CHECK(qdot == qdot0);  // within the limits: untouched
       }
     }
   }
@@ -156,16 +156,16 @@ TEST_CASE("wls equals the brute-force optimum over all 3^4 active sets on 10,000
     sp.wls = p;
     const AllocationProblem P = make_allocation_problem(sp, s.B, s.lambda, s.omega_max);
     REQUIRE(P.method == Allocation::wls);
-    Vec4 u;
-    const bool ok = allocate_wls(P, s.xi_c, st, u);
+    Vec4 qdot;
+    const bool ok = allocate_wls(P, s.xi_c, st, qdot);
     fallbacks += !ok;
     const Vec4 ref = wls_brute_force(s, p);
-    worst = std::max(worst, (u - ref).cwiseAbs().maxCoeff());
-    CHECK((u - ref).cwiseAbs().maxCoeff() <= kAgreeTol);
-    CHECK(within(u, P.u_max));
+    worst = std::max(worst, (qdot - ref).cwiseAbs().maxCoeff());
+    CHECK((qdot - ref).cwiseAbs().maxCoeff() <= kAgreeTol);
+    CHECK(within(qdot, P.qdot_max));
     for (int w = 0; w < 4; ++w)
-      if (s.lambda(w) == 0.0) CHECK(u(w) == 0.0);  // a wheel known dead stays locked at 0
-    saturated += (u.cwiseAbs().array() >= P.u_max.array() * (1 - 1e-9) && P.u_max.array() > 0).any();
+      if (s.lambda(w) == 0.0) CHECK(qdot(w) == 0.0);  // a wheel known dead stays locked at 0
+    saturated += (qdot.cwiseAbs().array() >= P.qdot_max.array() * (1 - 1e-9) && P.qdot_max.array() > 0).any();
   }
   INFO("wls vs brute force: largest difference " << worst << " rad/s, " << saturated << " of 10000 samples with an active bound");
   CHECK(fallbacks == 0);
@@ -178,9 +178,9 @@ TEST_CASE("wls counts a fallback to weighted_pinv + scale when it runs out of it
   sp.wls.max_iterations = 1;
   const AllocationProblem P = make_allocation_problem(sp, s.B, s.lambda, s.omega_max);
   AllocatorState st;
-  const Vec4 u = allocate(P, s.xi_c, st);
+  const Vec4 qdot = allocate(P, s.xi_c, st);
   CHECK(st.fallbacks == 1);
-  CHECK((u - scale_to_limits(P.A * s.xi_c, P.u_max)).norm() <= 1e-15);
+  CHECK((qdot - scale_to_limits(P.A * s.xi_c, P.qdot_max)).norm() <= 1e-15);
   sp.wls.max_iterations = 100;
   AllocatorState st2;
   allocate(make_allocation_problem(sp, s.B, s.lambda, s.omega_max), s.xi_c, st2);
@@ -197,23 +197,23 @@ TEST_CASE("direct reaches at least as far along xi_c as scale, and no further a 
     const AllocationProblem S =
         make_allocation_problem(spec(Allocation::weighted_pinv, Desaturation::scale), s.B, s.lambda, s.omega_max);
     AllocatorState st;
-    const Vec4 u = allocate(P, s.xi_c, st), us = allocate(S, s.xi_c, st);
-    REQUIRE(within(u, P.u_max, 1e-12));
+    const Vec4 qdot = allocate(P, s.xi_c, st), us = allocate(S, s.xi_c, st);
+    REQUIRE(within(qdot, P.qdot_max, 1e-12));
     // Reach along the (projected) demand: xi = a xi_p, a in [0, 1].
     const Vec3 xi_p = P.BH * (P.A * s.xi_c);
-    const Vec3 xi = P.BH * u, xis = P.BH * us;
+    const Vec3 xi = P.BH * qdot, xis = P.BH * us;
     const double a = xi.dot(xi_p) / xi_p.squaredNorm(), as = xis.dot(xi_p) / xi_p.squaredNorm();
     CHECK((xi - a * xi_p).norm() <= 1e-9 * xi_p.norm());  // the direction is kept
     CHECK(a <= 1.0 + 1e-12);
     CHECK(a >= as - 1e-12);
     better += a > as * (1 + 1e-6);
     if (a < 1.0 - 1e-9 && P.has_null) {
-      // Independent check of the optimum: at a slightly larger a, the z interval of u = a p + z n is empty.
+      // Independent check of the optimum: at a slightly larger a, the z interval of qdot = a p + z n is empty.
       const Vec4 p = P.A * s.xi_c;
       const double a2 = a * (1 + 1e-7);
       double lo = -1e300, hi = 1e300;
       for (int w = 0; w < 4; ++w) {
-        const double nw = P.null_dir(w), U = P.u_max(w);
+        const double nw = P.null_dir(w), U = P.qdot_max(w);
         if (std::abs(nw) < 1e-14) {
           if (std::abs(a2 * p(w)) > U) lo = 1, hi = 0;
           continue;
@@ -233,14 +233,14 @@ TEST_CASE("with two dead wheels direct allocation works on the least-squares pro
   const Vec3 xi_c(0.3, 0.2, 0.5);
   const AllocationProblem P = make_allocation_problem(spec(Allocation::direct), B, lambda, Vec4::Constant(100.0));
   AllocatorState st;
-  const Vec4 u = allocate(P, xi_c, st);
+  const Vec4 qdot = allocate(P, xi_c, st);
   const Mat34 BH = B * lambda.asDiagonal();
   // Unlimited in effect: the projection BH (BH)^+ xi_c itself, which differs from xi_c (not achievable).
   const Vec3 proj = BH * pinv(BH) * xi_c;
-  CHECK((BH * u - proj).norm() <= 1e-12);
+  CHECK((BH * qdot - proj).norm() <= 1e-12);
   CHECK((proj - xi_c).norm() > 0.01);
-  CHECK(u(1) == 0.0);
-  CHECK(u(2) == 0.0);
+  CHECK(qdot(1) == 0.0);
+  CHECK(qdot(2) == 0.0);
   // Tight limits: the same direction, shortened.
   const AllocationProblem T = make_allocation_problem(spec(Allocation::direct), B, lambda, Vec4::Constant(2.0));
   const Vec4 ut = allocate(T, xi_c, st);
@@ -255,27 +255,27 @@ TEST_CASE("cgi redistributes the demand of a saturated wheel to the free ones, a
   const Mat34 B = B_of(2);
   const Vec4 lambda = Vec4::Ones();
   const Vec3 xi_c(0.5, 0.1, 0.4);
-  const Vec4 u0 = pinv(B) * xi_c;
+  const Vec4 qdot0 = pinv(B) * xi_c;
   int j = 0;
-  u0.cwiseAbs().maxCoeff(&j);
-  const double lim = 0.9 * std::abs(u0(j));  // only wheel j exceeds its limit at first
+  qdot0.cwiseAbs().maxCoeff(&j);
+  const double lim = 0.9 * std::abs(qdot0(j));  // only wheel j exceeds its limit at first
   Vec4 omega_max = Vec4::Constant(1e3);
   omega_max(j) = lim;
   const AllocationProblem P = make_allocation_problem(spec(Allocation::cgi), B, lambda, omega_max);
   AllocatorState st;
-  const Vec4 u = allocate(P, xi_c, st);
+  const Vec4 qdot = allocate(P, xi_c, st);
   // By hand: wheel j fixed at its limit, the other three solve B_rest u_rest = xi_c - B_j u_j exactly.
   Eigen::Matrix3d Br;
   int c = 0;
   for (int w = 0; w < 4; ++w)
     if (w != j) Br.col(c++) = B.col(w);
-  const double uj = std::copysign(lim, u0(j));
+  const double uj = std::copysign(lim, qdot0(j));
   const Vec3 rest = Br.inverse() * (xi_c - B.col(j) * uj);
-  CHECK(u(j) == Approx(uj).epsilon(1e-15));
+  CHECK(qdot(j) == Approx(uj).epsilon(1e-15));
   c = 0;
   for (int w = 0; w < 4; ++w)
-    if (w != j) CHECK(u(w) == Approx(rest(c++)).margin(1e-12));
-  CHECK((B * u - xi_c).norm() <= 1e-12);  // the full demand is still met
+    if (w != j) CHECK(qdot(w) == Approx(rest(c++)).margin(1e-12));
+  CHECK((B * qdot - xi_c).norm() <= 1e-12);  // the full demand is still met
 }
 
 TEST_CASE("cgi stays within the limits and equals weighted_pinv when nothing saturates") {
@@ -284,10 +284,10 @@ TEST_CASE("cgi stays within the limits and equals weighted_pinv when nothing sat
     const Sample s = random_sample(rng);
     const AllocationProblem P = make_allocation_problem(spec(Allocation::cgi), s.B, s.lambda, s.omega_max);
     AllocatorState st;
-    const Vec4 u = allocate(P, s.xi_c, st);
-    CHECK(within(u, P.u_max));
-    const Vec4 u_lin = P.A * s.xi_c;
-    if (within(u_lin, P.u_max, 0)) CHECK((u - u_lin).norm() <= 1e-12 * (1 + u_lin.norm()));
+    const Vec4 qdot = allocate(P, s.xi_c, st);
+    CHECK(within(qdot, P.qdot_max));
+    const Vec4 qdot_lin = P.A * s.xi_c;
+    if (within(qdot_lin, P.qdot_max, 0)) CHECK((qdot - qdot_lin).norm() <= 1e-12 * (1 + qdot_lin.norm()));
   }
 }
 

@@ -46,7 +46,7 @@ struct Trace {
   static constexpr bool kWantsSamples = true;
   std::vector<Vec4> lambda_hat, known, omega_meas, omega;
   void sample(const Sample& s) {
-    known.push_back(s.lambda_known);
+    known.push_back(s.Hhat);
     omega.push_back(s.omega);
     if (s.omega_meas) omega_meas.push_back(*s.omega_meas);
     if (s.fdi) {
@@ -150,11 +150,11 @@ TEST_CASE("a seeded run repeats exactly, and another seed changes only the noise
   Scenario s = circle(22.0);
   s.faults = {fault(1, 0.3, 20.0)};
   s.simulation.seed = 11;
-  const Model p = make_model(s);
-  REQUIRE(p.stages.health_per_sample);
-  REQUIRE_FALSE(p.stages.linear_map);
+  const Model model = make_model(s);
+  REQUIRE(model.stages.health_per_sample);
+  REQUIRE_FALSE(model.stages.linear_map);
   Trace a, b, c;
-  const RunResult ra = simulate(p, a), rb = simulate(p, b);
+  const RunResult ra = simulate(model, a), rb = simulate(model, b);
   CHECK(ra.metrics.rms == rb.metrics.rms);
   CHECK(a.omega_meas == b.omega_meas);
   s.simulation.seed = 12;
@@ -176,11 +176,11 @@ TEST_CASE("estimated health detects and isolates step faults on every wheel, wit
         Scenario s = circle(21.5);
         s.faults = {fault(w, lam, 20.0)};
         s.simulation.seed = seed;
-        const Model p = make_model(s);
-        const RunResult r = simulate(p);
+        const Model model = make_model(s);
+        const RunResult r = simulate(model);
         ++total;
         false_alarms += static_cast<int>(r.fdi.false_alarm_count);
-        const double delay = static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s;
+        const double delay = static_cast<double>(r.fdi.detected[0] - model.events[0].k_on) * model.dt_s;
         within_fast += r.fdi.detected[0] > 0 && delay <= 0.1;
         estimate_ok += std::abs(r.fdi.estimate_at_check[0] - r.fdi.lambda_at_check[0]) <= 0.02;
         CHECK(r.fdi.onset_speed_rad_s[0] >= 1.0);  // the promise is for a turning wheel
@@ -211,20 +211,20 @@ TEST_CASE("fault profiles: several events per wheel, ramp, intermittent and stuc
   FaultSpec stuck = fault(3, 0.0, 5.0, FaultKind::stuck);
   stuck.stuck_speed_rad_s = 2.0;
   s.faults = {ramp, fault(1, 0.0, 6.0), inter, stuck};
-  const Model p = make_model(s);
-  CHECK(wheel_health(p, 1, 1999, false).lambda == 1.0);
-  CHECK(wheel_health(p, 1, 3000, false).lambda == Approx(0.75));  // halfway along 1 -> 0.5
-  CHECK(wheel_health(p, 1, 4500, false).lambda == 0.5);
-  CHECK(wheel_health(p, 1, 6000, false).lambda == 0.0);             // the second event
-  CHECK(wheel_health(p, 2, 1000, false).lambda == 0.2);             // on for the first quarter of each second
-  CHECK(wheel_health(p, 2, 1249, false).lambda == 0.2);
-  CHECK(wheel_health(p, 2, 1250, false).lambda == 1.0);
-  CHECK(wheel_health(p, 2, 3100, false).lambda == 0.2);
-  const WheelHealth h = wheel_health(p, 3, 5000, false);
+  const Model model = make_model(s);
+  CHECK(wheel_health(model, 1, 1999, false).lambda == 1.0);
+  CHECK(wheel_health(model, 1, 3000, false).lambda == Approx(0.75));  // halfway along 1 -> 0.5
+  CHECK(wheel_health(model, 1, 4500, false).lambda == 0.5);
+  CHECK(wheel_health(model, 1, 6000, false).lambda == 0.0);             // the second event
+  CHECK(wheel_health(model, 2, 1000, false).lambda == 0.2);             // on for the first quarter of each second
+  CHECK(wheel_health(model, 2, 1249, false).lambda == 0.2);
+  CHECK(wheel_health(model, 2, 1250, false).lambda == 1.0);
+  CHECK(wheel_health(model, 2, 3100, false).lambda == 0.2);
+  const WheelHealth h = wheel_health(model, 3, 5000, false);
   CHECK(h.stuck);
   CHECK(h.stuck_speed_rad_s == 2.0);
   Trace t;
-  simulate(p, t);
+  simulate(model, t);
   CHECK(t.omega[5500](3) == 2.0);     // delivers its stuck speed
   CHECK(t.known[5500](3) == 0.0);     // and health true knows it as failed
   CHECK(t.known[3000](1) == Approx(0.75));
@@ -243,10 +243,10 @@ TEST_CASE("health delayed takes each event's own delay, and the old detection_de
   CHECK(old.health_mode == HealthMode::delayed);
   s.controller.health = HealthMode::delayed;
   s.faults = {f, g};
-  const Model p = make_model(s);
-  REQUIRE(p.stages.linear_map);  // steps only: the precomputed phases, no health stage
+  const Model model = make_model(s);
+  REQUIRE(model.stages.linear_map);  // steps only: the precomputed phases, no health stage
   std::vector<std::pair<double, Vec4>> known;
-  for (const auto& ph : p.phases) known.emplace_back(ph.t_begin_s, ph.lambda_known);
+  for (const auto& ph : model.phases) known.emplace_back(ph.t_begin_s, ph.Hhat);
   REQUIRE(known.size() == 5);  // 0, 2 (true), 2.5 (known), 3 (true), 4 (known)
   CHECK(known[2].first == Approx(2.5));
   CHECK(known[2].second(0) == 0.0);
@@ -265,8 +265,8 @@ TEST_CASE("onset and health drawn from the seed: in range, the same for a seed, 
   std::vector<double> onsets;
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     s.simulation.seed = seed;
-    const Model p = make_model(s);
-    const FaultSpec& e = p.events[0].spec;
+    const Model model = make_model(s);
+    const FaultSpec& e = model.events[0].spec;
     CHECK(e.onset_s >= 15.0);
     CHECK(e.onset_s <= 25.0);
     CHECK(e.health >= 0.2);
@@ -295,11 +295,11 @@ TEST_CASE("the residual goes through the motor model: a lagged, rate-limited rob
     s.faults = {};
     CHECK(simulate(make_model(s)).alarm_count == 0);
     s.faults = {fault(0, 0.3, 20.0)};
-    const Model p = make_model(s);
-    const RunResult r = simulate(p);
+    const Model model = make_model(s);
+    const RunResult r = simulate(model);
     CHECK(r.fdi.false_alarm_count == 0);
     REQUIRE(r.fdi.detected[0] > 0);
-    CHECK(static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s <= 0.1);
+    CHECK(static_cast<double>(r.fdi.detected[0] - model.events[0].k_on) * model.dt_s <= 0.1);
     CHECK(std::abs(r.fdi.estimate_at_check[0] - 0.3) <= 0.02);
   }
 }
@@ -311,10 +311,10 @@ TEST_CASE("a stuck wheel is detected and isolated like any other fault") {
   s.faults = {f};
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     s.simulation.seed = seed;
-    const Model p = make_model(s);
-    const RunResult r = simulate(p);
+    const Model model = make_model(s);
+    const RunResult r = simulate(model);
     CHECK(r.fdi.false_alarm_count == 0);
     REQUIRE(r.fdi.detected[0] > 0);
-    CHECK(static_cast<double>(r.fdi.detected[0] - p.events[0].k_on) * p.dt_s <= 0.1);
+    CHECK(static_cast<double>(r.fdi.detected[0] - model.events[0].k_on) * model.dt_s <= 0.1);
   }
 }

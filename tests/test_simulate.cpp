@@ -53,9 +53,9 @@ TEST_CASE("no fault with a set-point and Euler gives e_k = e0 (1 - kp dt)^k per 
       s.controller.gain_is_scalar = false;
       s.simulation.duration_s = 2.5;
     }
-    const Model p = make_model(s);
+    const Model model = make_model(s);
     Recorder rec;
-    REQUIRE(simulate(p, rec).status == RunStatus::ok);
+    REQUIRE(simulate(model, rec).status == RunStatus::ok);
     REQUIRE(rec.e.size() == static_cast<std::size_t>(std::lround(s.simulation.duration_s / s.simulation.dt_s)) + 1);
     const Vec3 e0 = s.trajectory.index() == 0 ? Vec3(std::get<Setpoint>(s.trajectory).target - *s.initial_pose) : Vec3();
     for (std::size_t k = 0; k < rec.e.size(); ++k)
@@ -126,14 +126,14 @@ TEST_CASE("weighted_pinv before detection behaves like pinv and recovers after i
   Scenario s = circle_base();
   s.faults = {{1, 0.0, 20.0}};
   s.controller.detection_delay_s = 5.0;
-  const Model p = make_model(s);
-  REQUIRE(p.phases.size() == 3);
-  CHECK(p.phases[1].k_begin == 20000);
-  CHECK(p.phases[2].k_begin == 25000);
-  CHECK(p.phases[1].lambda_known == Vec4::Ones());
-  CHECK(p.phases[2].lambda_known(1) == 0.0);
-  CHECK((p.phases[2].M - Mat3::Identity()).norm() < 1e-10);
-  CHECK((p.phases[1].M - Mat3::Identity()).norm() > 0.1);
+  const Model model = make_model(s);
+  REQUIRE(model.phases.size() == 3);
+  CHECK(model.phases[1].k_begin == 20000);
+  CHECK(model.phases[2].k_begin == 25000);
+  CHECK(model.phases[1].Hhat == Vec4::Ones());
+  CHECK(model.phases[2].Hhat(1) == 0.0);
+  CHECK((model.phases[2].M - Mat3::Identity()).norm() < 1e-10);
+  CHECK((model.phases[1].M - Mat3::Identity()).norm() > 0.1);
 }
 
 TEST_CASE("with two faults the LOS heading points at the set-point and a pair reaches it") {
@@ -148,7 +148,7 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       s.faults = {{i, 0.0, 0.0}, {j, 0.0, 0.0}};
-      const Model p = make_model(s);
+      const Model model = make_model(s);
       // The two working wheels reach the twists xi with n . xi = 0, n = the cross product of their columns of B.
       // LOS drives the centre at the goal along body x. It gets there when a pure translation is reachable at some
       // heading (n_r = 0: the diagonal pairs), or when body x is (n_u = 0) and the point with no lateral velocity,
@@ -157,14 +157,14 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
       int active[2], a = 0;
       for (int w = 0; w < 4; ++w)
         if (w != i && w != j) active[a++] = w;
-      Vec3 n = p.kin.B.col(active[0]).cross(p.kin.B.col(active[1]));
+      Vec3 n = model.kin.B.col(active[0]).cross(model.kin.B.col(active[1]));
       n /= n.cwiseAbs().maxCoeff();
       const bool predicted = std::abs(n(2)) < 1e-12 || (std::abs(n(0)) < 1e-12 && n(2) / n(1) < 0);
-      REQUIRE(p.phases.size() == 1);
-      CHECK(p.phases[0].allocation_rank == 2);
-      CHECK(p.phases[0].line_of_sight);
+      REQUIRE(model.phases.size() == 1);
+      CHECK(model.phases[0].allocation_rank == 2);
+      CHECK(model.phases[0].line_of_sight);
       Recorder rec;
-      const RunResult r = simulate(p, rec);
+      const RunResult r = simulate(model, rec);
       CHECK(rec.psi_c[0] == Approx(std::atan2(1.0, 2.0)).margin(1e-15));
       // At every sample outside the hold distance, psi_c = atan2(y_d - y, x_d - x).
       for (std::size_t k = 0; k < rec.eta.size(); k += 97) {
@@ -182,16 +182,16 @@ TEST_CASE("with two faults the LOS heading points at the set-point and a pair re
 TEST_CASE("guidance auto uses LOS only when weighted_pinv knows two wheels are dead") {
   Scenario s = circle_base();
   s.faults = {{0, 0.0, 10.0}, {2, 0.0, 10.0}};
-  Model p = make_model(s);
-  REQUIRE(p.phases.size() == 2);
-  CHECK_FALSE(p.phases[0].line_of_sight);
-  CHECK(p.phases[1].line_of_sight);
+  Model model = make_model(s);
+  REQUIRE(model.phases.size() == 2);
+  CHECK_FALSE(model.phases[0].line_of_sight);
+  CHECK(model.phases[1].line_of_sight);
   s.controller.allocation = Allocation::pinv;
-  p = make_model(s);
-  CHECK_FALSE(p.phases[1].line_of_sight);
+  model = make_model(s);
+  CHECK_FALSE(model.phases[1].line_of_sight);
   s.controller.guidance = Guidance::line_of_sight;
-  p = make_model(s);
-  CHECK(p.phases[0].line_of_sight);
+  model = make_model(s);
+  CHECK(model.phases[0].line_of_sight);
 }
 
 TEST_CASE("more than two dead wheels is refused") {
@@ -383,9 +383,9 @@ TEST_CASE("the error factor per step is 1 - Kp dt under Euler and R(-Kp dt) unde
     s.simulation.dt_s = 0.01;
     s.simulation.duration_s = 0.3;  // 30 steps
     s.controller.gain = Vec3::Constant(c.x / s.simulation.dt_s);
-    const Model p = make_model(s);
+    const Model model = make_model(s);
     Recorder rec;
-    REQUIRE(simulate(p, rec).status == RunStatus::ok);
+    REQUIRE(simulate(model, rec).status == RunStatus::ok);
     const double f = c.in == Integrator::euler ? 1 - c.x : rk4_factor(c.x);
     CHECK((std::abs(f) < 1) == c.stable);
     const double expected = 0.2 * std::pow(std::abs(f), 30.0);  // |e_y| after 30 steps
@@ -400,9 +400,9 @@ TEST_CASE("a run whose position error passes 1e6 m stops as diverged at that sam
   s.simulation.dt_s = 0.01;
   s.simulation.duration_s = 10.0;
   s.controller.gain = Vec3::Constant(1000.0);  // Kp dt = 10: |e| grows 9x per step under Euler
-  const Model p = make_model(s);
+  const Model model = make_model(s);
   Recorder rec;
-  const RunResult r = simulate(p, rec);
+  const RunResult r = simulate(model, rec);
   CHECK(r.status == RunStatus::diverged);
   // 0.1 * 9^k passes 1e6 first at k = 8 (0.1 * 9^7 = 4.8e5, 0.1 * 9^8 = 4.3e6).
   CHECK(r.fail_step == 8);

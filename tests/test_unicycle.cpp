@@ -22,7 +22,7 @@ struct Recorder {
     r_c.push_back(s.xi_c(2));
     e_pos.push_back(s.e_pos_m);
     xi_c.push_back(s.xi_c);
-    qdot.push_back(s.qdot_cmd);
+    qdot.push_back(s.qdot);
     uni.push_back(s.unicycle);
   }
   // Sign changes of the commanded yaw rate over t >= t0 (exact zeros carry no sign).
@@ -89,24 +89,24 @@ TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
     for (auto pair : kPairs)
       for (int task = 0; task < 2; ++task) {
         const Scenario s = task == 0 ? setpoint_case(cfg, pair, Guidance::unicycle) : circle_case(cfg, pair, Guidance::unicycle);
-        const Model p = make_model(s);
-        const Phase& ph = p.phases.back();
+        const Model model = make_model(s);
+        const Phase& ph = model.phases.back();
         REQUIRE(ph.unicycle);
         UnicycleState st;
         for (int trial = 0; trial < 200; ++trial) {
           const Vec3 eta(u(rng), u(rng), u(rng));
           const double t = 20 + std::abs(u(rng));
-          const Reference r = reference_at(p.trajectory, t);
+          const Reference r = reference_at(model.trajectory, t);
           const UnicycleCommand cmd = std::visit(
               [&](const auto& tr) {
-                return unicycle_command(UnicyclePlatform{p.unicycle, p.Kp, ph.axle, ph.alloc.A,
-                                                         p.actuators.max_speed_rad_s, false, p.reference_stands_still},
+                return unicycle_command(UnicyclePlatform{model.unicycle, model.Kp, ph.axle, ph.alloc.A,
+                                                         model.actuators.max_speed_rad_s, false, model.reference_stands_still},
                                         tr, UnicycleSample{r, t, eta, std::cos(eta(2)), std::sin(eta(2))}, st);
               },
-              p.trajectory);
+              model.trajectory);
           CHECK(std::abs(ph.axle.c.dot(cmd.xi_c)) <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
           // Achievable: B Hhat (B Hhat)^+ xi = xi.
-          const Mat34 BH = p.kin.B * ph.lambda_known.asDiagonal();
+          const Mat34 BH = model.kin.B * ph.Hhat.asDiagonal();
           CHECK((BH * ph.alloc.A * cmd.xi_c - cmd.xi_c).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, cmd.xi_c.norm()));
         }
       }
@@ -137,10 +137,10 @@ TEST_CASE("set-points: all 24 cases end within 0.02 m, with at most two yaw-rate
   for (int cfg = 1; cfg <= 4; ++cfg)
     for (auto pair : kPairs) {
       INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
-      const Model p = make_model(setpoint_case(cfg, pair, Guidance::unicycle));
-      REQUIRE_FALSE(p.stages.linear_map);
+      const Model model = make_model(setpoint_case(cfg, pair, Guidance::unicycle));
+      REQUIRE_FALSE(model.stages.linear_map);
       Recorder rec;
-      REQUIRE(simulate(p, rec).status == RunStatus::ok);
+      REQUIRE(simulate(model, rec).status == RunStatus::ok);
       CHECK(rec.e_pos.back() < 0.02);
       CHECK(rec.sign_changes(20.0) <= 2);
       CHECK(rec.uni.front());
@@ -153,9 +153,9 @@ TEST_CASE("set-points at 10 rad/s wheel limits: commands within the limits, and 
       INFO("configuration " << cfg << ", failed wheels " << pair.first << " and " << pair.second);
       Scenario s = setpoint_case(cfg, pair, Guidance::unicycle);
       s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(10.0);
-      const Model p = make_model(s);
+      const Model model = make_model(s);
       Recorder rec;
-      const RunResult res = simulate(p, rec);
+      const RunResult res = simulate(model, rec);
       REQUIRE(res.status == RunStatus::ok);
       CHECK(rec.e_pos.back() < 0.02);
       for (const Vec4& q : rec.qdot) CHECK(q.cwiseAbs().maxCoeff() <= 10.0 * (1 + 1e-12));
@@ -205,8 +205,8 @@ TEST_CASE("with rank 3 the unicycle guidance is eq. (12), bit for bit, on the fa
 
 TEST_CASE("the unicycle law engages at the onset and runs eq. (12) before it") {
   Recorder rec;
-  const Model p = make_model(circle_case(2, {1, 3}, Guidance::unicycle));
-  const RunResult res = simulate(p, rec);
+  const Model model = make_model(circle_case(2, {1, 3}, Guidance::unicycle));
+  const RunResult res = simulate(model, rec);
   CHECK(res.unicycle_engagements == 1);
   for (std::size_t k = 0; k < rec.t.size(); ++k) CHECK(rec.uni[k] == (rec.t[k] >= 20.0 - 1e-9));
 }
@@ -214,11 +214,11 @@ TEST_CASE("the unicycle law engages at the onset and runs eq. (12) before it") {
 TEST_CASE("a later partial fault of a working wheel keeps the law engaged, with its axis sign") {
   Scenario s = circle_case(2, {1, 3}, Guidance::unicycle);
   s.faults.push_back({1, 0.5, 40.0});  // rear_left at half health: same dead pair, same constraint
-  const Model p = make_model(s);
-  REQUIRE(p.phases.size() == 3);
-  REQUIRE(p.phases[2].unicycle);
+  const Model model = make_model(s);
+  REQUIRE(model.phases.size() == 3);
+  REQUIRE(model.phases[2].unicycle);
   Recorder rec;
-  const RunResult res = simulate(p, rec);
+  const RunResult res = simulate(model, rec);
   CHECK(res.unicycle_engagements == 1);
   // The yaw-rate command stays continuous across t = 40 s (no re-engagement, no turn-around).
   const std::size_t k40 = 400;
@@ -229,39 +229,39 @@ namespace {
 
 // The sampled Euler loop with ideal wheels, but the law sees the pose through Gaussian noise (sigma_xy [m],
 // sigma_psi [rad]); the errors are measured on the true pose. Returns the time series of the true run.
-Recorder run_with_pose_noise(const Model& p, double sigma_xy, double sigma_psi, std::uint64_t seed) {
+Recorder run_with_pose_noise(const Model& model, double sigma_xy, double sigma_psi, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> nxy(0.0, sigma_xy), npsi(0.0, sigma_psi);
   Recorder rec;
-  Vec3 eta = p.eta0;
+  Vec3 eta = model.eta0;
   UnicycleState ust;
   LosState los{eta(2)};
   std::size_t iph = 0;
-  for (std::int64_t k = 0; k <= p.steps; ++k) {
-    const double t = static_cast<double>(k) * p.dt_s;
-    while (iph + 1 < p.phases.size() && p.phases[iph + 1].k_begin <= k) ++iph;
-    const Phase& ph = p.phases[iph];
+  for (std::int64_t k = 0; k <= model.steps; ++k) {
+    const double t = static_cast<double>(k) * model.dt_s;
+    while (iph + 1 < model.phases.size() && model.phases[iph + 1].k_begin <= k) ++iph;
+    const Phase& ph = model.phases[iph];
     const Vec3 meas = eta + Vec3(nxy(rng), nxy(rng), npsi(rng));
     const double c = std::cos(meas(2)), s = std::sin(meas(2));
-    const Reference r = reference_at(p.trajectory, t);
+    const Reference r = reference_at(model.trajectory, t);
     Vec3 xi_c;
     if (ph.unicycle) {
       xi_c = std::visit(
           [&](const auto& tr) {
-            return unicycle_command(UnicyclePlatform{p.unicycle, p.Kp, ph.axle, ph.alloc.A,
-                                                     p.actuators.max_speed_rad_s, false, p.reference_stands_still},
+            return unicycle_command(UnicyclePlatform{model.unicycle, model.Kp, ph.axle, ph.alloc.A,
+                                                     model.actuators.max_speed_rad_s, false, model.reference_stands_still},
                                     tr, UnicycleSample{r, t, meas, c, s}, ust)
                 .xi_c;
           },
-          p.trajectory);
+          model.trajectory);
     } else {
       ust.engaged = false;
       const HeadingReference h = std::visit(
           [&](const auto& tr) {
-            return heading_reference(ph.line_of_sight, tr, r, t, p.lookahead_s, ph.los_axis_rad, meas, los, true);
+            return heading_reference(ph.line_of_sight, tr, r, t, model.lookahead_s, ph.los_axis_rad, meas, los, true);
           },
-          p.trajectory);
-      xi_c = control_law(p.Kp, r, h, meas, c, s);
+          model.trajectory);
+      xi_c = control_law(model.Kp, r, h, meas, c, s);
     }
     Vec3 e = r.eta_d - eta;
     rec.t.push_back(t);
@@ -269,7 +269,7 @@ Recorder run_with_pose_noise(const Model& p, double sigma_xy, double sigma_psi, 
     rec.e_pos.push_back(std::hypot(e(0), e(1)));
     const Vec3 xi = ph.M * xi_c;
     const double ct = std::cos(eta(2)), st = std::sin(eta(2));
-    eta += p.dt_s * Vec3(ct * xi(0) - st * xi(1), st * xi(0) + ct * xi(1), xi(2));
+    eta += model.dt_s * Vec3(ct * xi(0) - st * xi(1), st * xi(0) + ct * xi(1), xi(2));
   }
   return rec;
 }

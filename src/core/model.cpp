@@ -183,14 +183,14 @@ void validate_fdi(const FdiParams& f) {
 
 // The hold: as asked, or by default continuous where the allocation is a fixed linear map per phase (the paper's
 // continuous law) and zero-order elsewhere. Continuous is refused where a stage has state between samples.
-Hold hold_stage(const ControllerSpec& c, const Model& p, bool linear_map) {
+Hold hold_stage(const ControllerSpec& c, const Model& model, bool linear_map) {
   if (!c.hold) return linear_map ? Hold::continuous : Hold::zero_order;
   if (*c.hold == Hold::continuous && !linear_map) {
     std::string why;
-    if (!p.actuators.ideal())
+    if (!model.actuators.ideal())
       why = "the motors have state (a wheel-speed or acceleration limit, or a motor time constant)";
-    else if (p.stages.health_per_sample)
-      why = p.stages.sensors ? "the sensors sample the wheels at every step"
+    else if (model.stages.health_per_sample)
+      why = model.stages.sensors ? "the sensors sample the wheels at every step"
                              : "the health changes within a phase (a ramp, intermittent or stuck fault)";
     else
       why = "the unicycle law has state (its engagement and capture)";
@@ -201,7 +201,7 @@ Hold hold_stage(const ControllerSpec& c, const Model& p, bool linear_map) {
 }
 
 // The robot: wheel sizes (with the plausibility warnings) and the roller layout: B and W.
-void build_geometry(const Scenario& s, Model& p) {
+void build_geometry(const Scenario& s, Model& model) {
   const RobotSpec& rb = s.robot;
   require_positive(FieldId::robot_wheel_radius, rb.wheel_radius_m);
   require_positive(FieldId::robot_half_length, rb.half_length_m);
@@ -210,7 +210,7 @@ void build_geometry(const Scenario& s, Model& p) {
   auto plausible = [&](FieldId key, double v_m, double lo_m, double hi_m) {
     if (v_m >= lo_m && v_m <= hi_m) return;
     // Too big is most likely millimetres; too small has no one likely slip, so no guess.
-    p.warnings.push_back({key,
+    model.warnings.push_back({key,
                           format_number(v_m) + " m is implausible for a mecanum robot (expected " + format_number(lo_m) +
                               " .. " + format_number(hi_m) + " m)",
                           v_m > hi_m ? Hint{HintKind::metres_not_millimetres, v_m} : Hint{}});
@@ -236,11 +236,11 @@ void build_geometry(const Scenario& s, Model& p) {
       g.gamma_rad[i] = deg * kPi / 180.0;
     }
   }
-  p.kin = make_kinematics(g, layout_key);
+  model.kin = make_kinematics(g, layout_key);
 }
 
 // The simulation clock: dt, the number of steps and the steady-state window.
-void build_clock(const Scenario& s, Model& p) {
+void build_clock(const Scenario& s, Model& model) {
   const SimulationSpec& sim = s.simulation;
   require_positive(FieldId::simulation_dt, sim.dt_s);
   require_positive(FieldId::simulation_duration, sim.duration_s);
@@ -255,86 +255,86 @@ void build_clock(const Scenario& s, Model& p) {
     throw ScenarioError(FieldId::simulation_dt, "duration / dt must be a whole number of steps",
                         format_number(sim.duration_s) + " / " + format_number(sim.dt_s) + " = " + format_number(ratio),
                         "an integer, up to the rounding of the division");
-  p.dt_s = sim.dt_s;
-  p.steps = static_cast<std::int64_t>(n_round);
-  p.integrator = sim.integrator;
+  model.dt_s = sim.dt_s;
+  model.steps = static_cast<std::int64_t>(n_round);
+  model.integrator = sim.integrator;
   const double window = sim.steady_window_or_default();
   require_positive(FieldId::simulation_steady_window, window);
   if (window > sim.duration_s * (1 + limits::kStepRatioAbsTol))
     throw ScenarioError(FieldId::simulation_steady_window, "longer than the run", format_number(window),
                         "at most duration = " + format_number(sim.duration_s));
-  p.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, p.steps);
+  model.k_steady_begin = std::clamp<std::int64_t>(first_sample_at_or_after(sim.duration_s - window, sim.dt_s), 0, model.steps);
 }
 
 // The control law: Kp (with the stability warnings), lookahead, allocation and guidance settings.
-void build_controller(const Scenario& s, Model& p) {
+void build_controller(const Scenario& s, Model& model) {
   const ControllerSpec& c = s.controller;
   for (int i = 0; i < 3; ++i)
     require_positive(c.gain_is_scalar ? Field(FieldId::controller_gain) : Field(FieldId::controller_gain, i),
                      c.gain(i));
-  p.Kp = c.gain;
+  model.Kp = c.gain;
   {
-    const double x = c.gain.maxCoeff() * p.dt_s;  // Kp dt of the fastest axis
-    const bool euler = p.integrator == Integrator::euler;
+    const double x = c.gain.maxCoeff() * model.dt_s;  // Kp dt of the fastest axis
+    const bool euler = model.integrator == Integrator::euler;
     const double unstable = euler ? limits::kEulerUnstableKpDt : limits::kRk4UnstableKpDt;
     auto g4 = [](double v) { return format_significant(v, 4); };
-    const std::string what = "Kp dt = " + g4(x) + " with " + to_string(p.integrator) + ": ";
+    const std::string what = "Kp dt = " + g4(x) + " with " + to_string(model.integrator) + ": ";
     if (x >= unstable)
-      p.warnings.push_back({FieldId::controller_gain, what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
+      model.warnings.push_back({FieldId::controller_gain, what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
                                                    format_number(unstable) + "); use dt < " +
                                                    g4(unstable / c.gain.maxCoeff()) + " s" +
                                                    (euler ? " or integrator rk4" : "")});
     else if (euler && x >= limits::kEulerOscillatesKpDt)
-      p.warnings.push_back({FieldId::controller_gain, what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
+      model.warnings.push_back({FieldId::controller_gain, what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
                                                    "every step (at Kp dt >= 1); use dt < " +
                                                    g4(limits::kEulerOscillatesKpDt / c.gain.maxCoeff()) + " s"});
   }
   require_nonnegative(FieldId::controller_detection_delay, c.detection_delay_s);
   require_nonnegative(FieldId::controller_lookahead, c.lookahead_s);
-  p.lookahead_s = c.lookahead_s;
+  model.lookahead_s = c.lookahead_s;
   if (c.lookahead_s > 0 && (c.guidance == Guidance::none || c.guidance == Guidance::unicycle))
-    p.warnings.push_back({FieldId::controller_lookahead, std::string("applies to line-of-sight guidance only; unused with guidance ") +
+    model.warnings.push_back({FieldId::controller_lookahead, std::string("applies to line-of-sight guidance only; unused with guidance ") +
                                                       to_string(c.guidance)});
   validate_allocation(c);
   validate_guidance(c);
-  p.allocation = {c.allocation, c.desaturation, c.wls.value_or(WlsParams{})};
-  p.unicycle = c.unicycle.value_or(UnicycleGains{});
+  model.allocation = {c.allocation, c.desaturation, c.wls.value_or(WlsParams{})};
+  model.unicycle = c.unicycle.value_or(UnicycleGains{});
 }
 
 // The motors in front of the wheels, and the warnings for options that need a limit.
-void build_actuators(const Scenario& s, Model& p) {
+void build_actuators(const Scenario& s, Model& model) {
   const RobotSpec& rb = s.robot;
   const ControllerSpec& c = s.controller;
-  p.actuators = make_actuators(rb, p.dt_s);
-  p.stages.linear_map = p.actuators.ideal();  // the phases may still rule it out
-  if (!p.actuators.speed_limited && c.desaturation != Desaturation::none)
-    p.warnings.push_back({FieldId::controller_desaturation, "has no effect without {0} (the wheels are unlimited)", Hint{},
+  model.actuators = make_actuators(rb, model.dt_s);
+  model.stages.linear_map = model.actuators.ideal();  // the phases may still rule it out
+  if (!model.actuators.speed_limited && c.desaturation != Desaturation::none)
+    model.warnings.push_back({FieldId::controller_desaturation, "has no effect without {0} (the wheels are unlimited)", Hint{},
                           {FieldId::robot_max_wheel_speed}});
-  if (!p.actuators.speed_limited && limit_aware(c.allocation))
-    p.warnings.push_back({FieldId::controller_allocation, std::string(to_string(c.allocation)) +
+  if (!model.actuators.speed_limited && limit_aware(c.allocation))
+    model.warnings.push_back({FieldId::controller_allocation, std::string(to_string(c.allocation)) +
                                                        " without {0} is the weighted pseudo-inverse (no limit to respect)",
                           Hint{}, {FieldId::robot_max_wheel_speed}});
 }
 
 // The trajectory (derived, with its warnings) and the initial pose.
-void build_reference(const Scenario& s, Model& p) {
+void build_reference(const Scenario& s, Model& model) {
   validate_trajectory(s.trajectory);
-  p.trajectory = s.trajectory;
+  model.trajectory = s.trajectory;
   std::visit(
       [](auto& x) {
         if constexpr (requires { x.derive(); }) x.derive();
       },
-      p.trajectory);
+      model.trajectory);
   const double duration_s = s.simulation.duration_s;
-  if (const auto* w = std::get_if<Waypoints>(&p.trajectory); w && duration_s < w->plan->end_time_s)
-    p.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
+  if (const auto* w = std::get_if<Waypoints>(&model.trajectory); w && duration_s < w->plan->end_time_s)
+    model.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
                                                      " s, before the path does (at " +
                                                      format_significant(w->plan->end_time_s, 6) + " s)"});
-  if (const auto* sm = std::get_if<Sampled>(&p.trajectory); sm && duration_s < sm->table->t_s.back())
-    p.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
+  if (const auto* sm = std::get_if<Sampled>(&model.trajectory); sm && duration_s < sm->table->t_s.back())
+    model.warnings.push_back({FieldId::simulation_duration, "the run ends at " + format_number(duration_s) +
                                                      " s, before the reference's last sample (t = " +
                                                      format_number(sm->table->t_s.back()) + " s)"});
-  if (const auto* sm = std::get_if<Sampled>(&p.trajectory)) {
+  if (const auto* sm = std::get_if<Sampled>(&model.trajectory)) {
     // A wrapped heading column (3.1, then -3.1) is interpolated as written: almost a full turn.
     const SampleTable& tb = *sm->table;
     std::size_t jumps = 0, first = 0;
@@ -344,7 +344,7 @@ void build_reference(const Scenario& s, Model& p) {
       const bool from_file = !tb.source.empty();
       const std::string where = from_file ? " (" + tb.source + " line " + std::to_string(tb.source_line[first + 1]) + ")"
                                           : std::string();
-      p.warnings.push_back(
+      model.warnings.push_back(
           {from_file ? Field(FieldId::trajectory_file) : Field(FieldId::trajectory_samples, static_cast<std::int64_t>(first + 1)),
            "psi changes by " + format_significant(tb.eta[first + 1](2) - tb.eta[first](2), 4) + " rad from t = " +
                format_number(tb.t_s[first]) + " s to t = " + format_number(tb.t_s[first + 1]) + " s" + where +
@@ -353,54 +353,54 @@ void build_reference(const Scenario& s, Model& p) {
                "(numpy.unwrap) if this is a wrap at +-pi"});
     }
   }
-  p.reference_stands_still =
-      std::holds_alternative<Setpoint>(p.trajectory) ||
-      (std::holds_alternative<Line>(p.trajectory) && std::get<Line>(p.trajectory).velocity_m_s.norm() == 0);
+  model.reference_stands_still =
+      std::holds_alternative<Setpoint>(model.trajectory) ||
+      (std::holds_alternative<Line>(model.trajectory) && std::get<Line>(model.trajectory).velocity_m_s.norm() == 0);
   if (s.initial_pose) {
     for (int i = 0; i < 3; ++i) require_finite(Field(FieldId::initial_pose, i), (*s.initial_pose)(i));
-    p.eta0 = *s.initial_pose;
+    model.eta0 = *s.initial_pose;
   } else {
-    p.eta0 = reference_at(p.trajectory, 0.0).eta_d;
+    model.eta0 = reference_at(model.trajectory, 0.0).eta_d;
   }
 }
 
 // The known-health mode, the sensors and the FDI.
-void build_health(const Scenario& s, Model& p) {
+void build_health(const Scenario& s, Model& model) {
   const ControllerSpec& c = s.controller;
   const SimulationSpec& sim = s.simulation;
-  p.guidance = c.guidance;
-  p.los_axis = c.los_axis.value_or(LosAxis::body_x);
-  p.half_diagonal_m = std::hypot(s.robot.half_length_m, s.robot.half_width_m);
-  p.health_mode = c.health.value_or(c.detection_delay_s > 0 ? HealthMode::delayed : HealthMode::true_health);
-  if (p.health_mode != HealthMode::delayed && c.detection_delay_s > 0)
-    p.warnings.push_back({FieldId::controller_detection_delay, std::string("applies to health delayed only; unused with health ") +
-                                                            to_string(p.health_mode)});
-  if (c.fdi && p.health_mode != HealthMode::estimated)
+  model.guidance = c.guidance;
+  model.los_axis = c.los_axis.value_or(LosAxis::body_x);
+  model.half_diagonal_m = std::hypot(s.robot.half_length_m, s.robot.half_width_m);
+  model.health_mode = c.health.value_or(c.detection_delay_s > 0 ? HealthMode::delayed : HealthMode::true_health);
+  if (model.health_mode != HealthMode::delayed && c.detection_delay_s > 0)
+    model.warnings.push_back({FieldId::controller_detection_delay, std::string("applies to health delayed only; unused with health ") +
+                                                            to_string(model.health_mode)});
+  if (c.fdi && model.health_mode != HealthMode::estimated)
     throw ScenarioError(FieldId::controller_fdi, "fdi settings given, but the health is not estimated",
-                        std::string("health ") + to_string(p.health_mode), "health: estimated, or no fdi key");
+                        std::string("health ") + to_string(model.health_mode), "health: estimated, or no fdi key");
   validate_sensors(s.sensors);
-  p.fdi = c.fdi.value_or(FdiParams{});
-  validate_fdi(p.fdi);
-  p.sensors = s.sensors;
-  p.seed = sim.seed.value_or(0);
-  p.encoder_sigma_rad_s = s.sensors.present ? encoder_sigma(s.sensors, p.dt_s) : 0.0;
-  if (p.health_mode == HealthMode::estimated && !(p.encoder_sigma_rad_s > 0))
+  model.fdi = c.fdi.value_or(FdiParams{});
+  validate_fdi(model.fdi);
+  model.sensors = s.sensors;
+  model.seed = sim.seed.value_or(0);
+  model.encoder_sigma_rad_s = s.sensors.present ? encoder_sigma(s.sensors, model.dt_s) : 0.0;
+  if (model.health_mode == HealthMode::estimated && !(model.encoder_sigma_rad_s > 0))
     throw ScenarioError(FieldId::controller_health, "estimated health needs wheel encoders with noise or ticks",
                         s.sensors.present ? "{0} with noise 0 and no ticks" : "no {1} section",
                         "a {1} section (encoder noise defaults to " +
                             format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)",
                         Hint{}, {FieldId::sensors_encoders, FieldId::sensors});
-  if (p.health_mode != HealthMode::true_health && !knows_health(c.allocation))
-    p.warnings.push_back({FieldId::controller_health, std::string("allocation pinv does not use the known health; health ") +
-                                                   to_string(p.health_mode) + " changes nothing but the outputs"});
+  if (model.health_mode != HealthMode::true_health && !knows_health(c.allocation))
+    model.warnings.push_back({FieldId::controller_health, std::string("allocation pinv does not use the known health; health ") +
+                                                   to_string(model.health_mode) + " changes nothing but the outputs"});
   if (s.sensors.present && !sim.seed && (s.sensors.encoder_noise_rad_s > 0 || s.sensors.pose_noise_m > 0 ||
                                                s.sensors.pose_noise_rad > 0))
-    p.warnings.push_back({FieldId::simulation_seed, "noisy sensors without a seed: seed 0 is used"});
+    model.warnings.push_back({FieldId::simulation_seed, "noisy sensors without a seed: seed 0 is used"});
 
   if (!sim.seed && std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) {
         return f.onset_uniform_s || f.health_uniform;
       }))
-    p.warnings.push_back({FieldId::simulation_seed, "random fault draws without a seed: seed 0 is used"});
+    model.warnings.push_back({FieldId::simulation_seed, "random fault draws without a seed: seed 0 is used"});
 }
 
 // Event f's draws (onset or health uniform on [a, b]): two uniforms from the event's own stream, always in this
@@ -451,17 +451,17 @@ void validate_fault_profile(std::int64_t f, const FaultSpec& fs) {
 }
 
 // The fault events with their sample indices, drawn from the seed where asked; the per-sample health stage.
-void build_fault_events(const Scenario& s, Model& p) {
+void build_fault_events(const Scenario& s, Model& model) {
   const ControllerSpec& c = s.controller;
   const SimulationSpec& sim = s.simulation;
   int last_of[kWheels] = {-1, -1, -1, -1};
-  bool dynamic = p.health_mode == HealthMode::estimated || s.sensors.present;
+  bool dynamic = model.health_mode == HealthMode::estimated || s.sensors.present;
   std::vector<double> onset_max;  // per event: the latest its onset can be drawn [s]
   for (std::size_t f = 0; f < s.faults.size(); ++f) {
     FaultSpec fs = s.faults[f];
     const auto fi = static_cast<std::int64_t>(f);
     onset_max.push_back(fs.onset_uniform_s ? fs.onset_uniform_s->y() : fs.onset_s);
-    draw_fault(p.seed, f, fs);
+    draw_fault(model.seed, f, fs);
     if (fs.wheel < 0 || fs.wheel >= kWheels)
       throw ScenarioError(Field(FieldId::fault_wheel, fi), "no such wheel", std::to_string(fs.wheel + 1),
                           "1..4 or front_left, rear_left, rear_right, front_right (or FL, RL, RR, FR)");
@@ -471,23 +471,23 @@ void build_fault_events(const Scenario& s, Model& p) {
     dynamic = dynamic || fs.kind != FaultKind::step;
     require_nonnegative(Field(FieldId::fault_onset, fi), fs.onset_s);
     if (fs.onset_s > sim.duration_s)
-      p.warnings.push_back({Field(FieldId::fault_onset, fi), "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
+      model.warnings.push_back({Field(FieldId::fault_onset, fi), "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
                                                 format_number(sim.duration_s) + " s); this fault never acts"});
     if (fs.detection_delay_s) {
-      if (p.health_mode != HealthMode::delayed)
+      if (model.health_mode != HealthMode::delayed)
         throw ScenarioError(Field(FieldId::fault_detection_delay, fi), "a detection delay applies to health delayed only",
-                            std::string("health ") + to_string(p.health_mode), "{0}: delayed, or no detection_delay key",
+                            std::string("health ") + to_string(model.health_mode), "{0}: delayed, or no detection_delay key",
                             Hint{}, {FieldId::controller_health});
       require_nonnegative(Field(FieldId::fault_detection_delay, fi), *fs.detection_delay_s);
     }
     const double delay =
-        p.health_mode == HealthMode::delayed ? fs.detection_delay_s.value_or(c.detection_delay_s) : 0.0;
-    e.k_on = first_sample_at_or_after(fs.onset_s, p.dt_s);
+        model.health_mode == HealthMode::delayed ? fs.detection_delay_s.value_or(c.detection_delay_s) : 0.0;
+    e.k_on = first_sample_at_or_after(fs.onset_s, model.dt_s);
     e.known_onset_s = fs.onset_s + delay;
-    e.k_known = first_sample_at_or_after(e.known_onset_s, p.dt_s);
-    e.k_check = first_sample_at_or_after(fs.onset_s + limits::kFdiEstimateCheck_s, p.dt_s);
+    e.k_known = first_sample_at_or_after(e.known_onset_s, model.dt_s);
+    e.k_check = first_sample_at_or_after(fs.onset_s + limits::kFdiEstimateCheck_s, model.dt_s);
     if (const int prev = last_of[fs.wheel]; prev >= 0) {
-      const FaultEvent& q = p.events[static_cast<std::size_t>(prev)];
+      const FaultEvent& q = model.events[static_cast<std::size_t>(prev)];
       // With drawn onsets the ranges must not overlap, so that no seed reorders the events.
       const double busy_until =
           onset_max[static_cast<std::size_t>(prev)] + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
@@ -505,47 +505,47 @@ void build_fault_events(const Scenario& s, Model& p) {
                             "each event known after the previous one");
       e.prev_level = q.level();
     }
-    last_of[fs.wheel] = static_cast<int>(p.events.size());
-    p.events.push_back(e);
+    last_of[fs.wheel] = static_cast<int>(model.events.size());
+    model.events.push_back(e);
   }
-  p.stages.health_per_sample = dynamic;
-  p.stages.sensors = s.sensors.present;
-  p.stages.pose_noise = s.sensors.present && (s.sensors.pose_noise_m > 0 || s.sensors.pose_noise_rad > 0);
-  p.stages.estimator = p.health_mode == HealthMode::estimated;
+  model.stages.health_per_sample = dynamic;
+  model.stages.sensors = s.sensors.present;
+  model.stages.pose_noise = s.sensors.present && (s.sensors.pose_noise_m > 0 || s.sensors.pose_noise_rad > 0);
+  model.stages.estimator = model.health_mode == HealthMode::estimated;
 }
 
 // The health phases: a precomputed phase at every sample where H or Hhat changes, checked for at most two dead
 // wheels and rank(B H) >= 2; the linear-map stage and the hold.
-void build_phases(const Scenario& s, Model& p) {
+void build_phases(const Scenario& s, Model& model) {
   const ControllerSpec& c = s.controller;
   std::vector<std::int64_t> bounds{0};
-  for (const FaultEvent& e : p.events) {
+  for (const FaultEvent& e : model.events) {
     bounds.push_back(e.k_on);
     bounds.push_back(e.k_known);
-    if (e.spec.kind == FaultKind::ramp) bounds.push_back(first_sample_at_or_after(e.spec.onset_s + e.spec.duration_s, p.dt_s));
+    if (e.spec.kind == FaultKind::ramp) bounds.push_back(first_sample_at_or_after(e.spec.onset_s + e.spec.duration_s, model.dt_s));
   }
   std::sort(bounds.begin(), bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
 
-  const Mat34& B = p.kin.B;
+  const Mat34& B = model.kin.B;
   for (std::int64_t k : bounds) {
-    if (k > p.steps) break;
+    if (k > model.steps) break;
     // The worst the wheels can be from k on: an intermittent fault at the lower of its two levels, a stuck wheel
     // as a dead one.
-    Vec4 lambda, known = Vec4::Ones();
+    Vec4 lambda, Hhat = Vec4::Ones();
     Vec4 worst;
     for (int w = 0; w < kWheels; ++w) {
-      const WheelHealth h = wheel_health(p, w, k, false);
+      const WheelHealth h = wheel_health(model, w, k, false);
       lambda(w) = h.lambda;
       worst(w) = h.lambda;
-      if (h.event >= 0 && p.events[static_cast<std::size_t>(h.event)].spec.kind == FaultKind::intermittent) {
-        const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
+      if (h.event >= 0 && model.events[static_cast<std::size_t>(h.event)].spec.kind == FaultKind::intermittent) {
+        const FaultEvent& e = model.events[static_cast<std::size_t>(h.event)];
         worst(w) = std::min(e.spec.health, e.prev_level);
       }
-      if (knows_health(c.allocation) && p.health_mode != HealthMode::estimated)
-        known(w) = wheel_health(p, w, k, true).lambda;
+      if (knows_health(c.allocation) && model.health_mode != HealthMode::estimated)
+        Hhat(w) = wheel_health(model, w, k, true).lambda;
     }
-    const double t_k = static_cast<double>(k) * p.dt_s;
+    const double t_k = static_cast<double>(k) * model.dt_s;
     const HealthScope scope = health_scope(B, worst);
     if (scope == HealthScope::too_many_dead) {
       const int dead = static_cast<int>((worst.array() == 0.0).count());
@@ -556,15 +556,15 @@ void build_phases(const Scenario& s, Model& p) {
     if (scope == HealthScope::cannot_steer)
       throw ScenarioError(FieldId::faults, "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
                           "rank(B H) < 2", "rank(B H) >= 2");
-    Phase ph = make_phase(p, lambda, known);
+    Phase ph = make_phase(model, lambda, Hhat);
     ph.k_begin = k;
     ph.t_begin_s = t_k;
-    p.stages.linear_map = p.stages.linear_map && !ph.unicycle && !p.stages.health_per_sample;
-    p.phases.push_back(ph);
+    model.stages.linear_map = model.stages.linear_map && !ph.unicycle && !model.stages.health_per_sample;
+    model.phases.push_back(ph);
   }
-  p.stages.hold = hold_stage(c, p, p.stages.linear_map);
-  if (c.guidance == Guidance::unicycle && p.health_mode != HealthMode::estimated && std::none_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
-    p.warnings.push_back({FieldId::controller_guidance, !knows_health(c.allocation)
+  model.stages.hold = hold_stage(c, model, model.stages.linear_map);
+  if (c.guidance == Guidance::unicycle && model.health_mode != HealthMode::estimated && std::none_of(model.phases.begin(), model.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
+    model.warnings.push_back({FieldId::controller_guidance, !knows_health(c.allocation)
                                                      ? "unicycle never engages with allocation pinv (it does not know "
                                                        "the health); eq. (12) runs throughout"
                                                      : "unicycle never engages: the known health never leaves two "
@@ -573,15 +573,15 @@ void build_phases(const Scenario& s, Model& p) {
 
 }  // namespace
 
-WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known) {
+WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known) {
   WheelHealth h;
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultEvent& e = p.events[i];
+  for (std::size_t i = 0; i < model.events.size(); ++i) {
+    const FaultEvent& e = model.events[i];
     if (e.spec.wheel == w && k >= (known ? e.k_known : e.k_on)) h.event = static_cast<int>(i);
   }
   if (h.event < 0) return h;
-  const FaultEvent& e = p.events[static_cast<std::size_t>(h.event)];
-  const double t = static_cast<double>(k) * p.dt_s;
+  const FaultEvent& e = model.events[static_cast<std::size_t>(h.event)];
+  const double t = static_cast<double>(k) * model.dt_s;
   const double t0 = known ? e.known_onset_s : e.spec.onset_s;
   switch (e.spec.kind) {
     case FaultKind::step: h.lambda = e.spec.health; break;
@@ -605,49 +605,49 @@ WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known) {
   return h;
 }
 
-Vec4 reconfiguration_key(const Model& p, const Vec4& lambda_known) {
-  return knows_health(p.allocation.method) ? lambda_known : Vec4::Ones();
+Vec4 reconfiguration_key(const Model& model, const Vec4& Hhat) {
+  return knows_health(model.allocation.method) ? Hhat : Vec4::Ones();
 }
 
-Reconfiguration make_reconfiguration(const Model& p, const Vec4& lambda_known) {
-  const Mat34& B = p.kin.B;
-  const bool knows = knows_health(p.allocation.method);
+Reconfiguration make_reconfiguration(const Model& model, const Vec4& Hhat) {
+  const Mat34& B = model.kin.B;
+  const bool knows = knows_health(model.allocation.method);
   Reconfiguration rc;
-  rc.lambda_known = reconfiguration_key(p, lambda_known);
-  rc.alloc = make_allocation_problem(p.allocation, B, rc.lambda_known, p.actuators.max_speed_rad_s);
-  rc.allocation_rank = knows ? matrix_rank(Mat34(B * rc.lambda_known.asDiagonal())) : 3;
-  if (knows && rc.allocation_rank == 2) rc.axle = virtual_axle(Mat34(B * rc.lambda_known.asDiagonal()), p.half_diagonal_m);
-  switch (p.guidance) {
+  rc.Hhat = reconfiguration_key(model, Hhat);
+  rc.alloc = make_allocation_problem(model.allocation, B, rc.Hhat, model.actuators.max_speed_rad_s);
+  rc.allocation_rank = knows ? matrix_rank(Mat34(B * rc.Hhat.asDiagonal())) : 3;
+  if (knows && rc.allocation_rank == 2) rc.axle = virtual_axle(Mat34(B * rc.Hhat.asDiagonal()), model.half_diagonal_m);
+  switch (model.guidance) {
     case Guidance::none: rc.line_of_sight = false; break;
     case Guidance::line_of_sight: rc.line_of_sight = true; break;
     case Guidance::automatic: rc.line_of_sight = knows && rc.allocation_rank < 3; break;
     case Guidance::unicycle: rc.unicycle = rc.axle.mode != AxleMode::full; break;
   }
-  if (rc.line_of_sight && p.los_axis == LosAxis::forward) rc.los_axis_rad = forward_axis_angle(rc.axle);
+  if (rc.line_of_sight && model.los_axis == LosAxis::forward) rc.los_axis_rad = forward_axis_angle(rc.axle);
   return rc;
 }
 
-Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known) {
+Phase make_phase(const Model& model, const Vec4& lambda, const Vec4& Hhat) {
   Phase ph;
-  static_cast<Reconfiguration&>(ph) = make_reconfiguration(p, lambda_known);
+  static_cast<Reconfiguration&>(ph) = make_reconfiguration(model, Hhat);
   ph.lambda = lambda;
-  ph.M = Mat34(p.kin.B * lambda.asDiagonal()) * ph.alloc.A;
+  ph.M = Mat34(model.kin.B * lambda.asDiagonal()) * ph.alloc.A;
   ph.delivers_exactly = (ph.M - Mat3::Identity()).cwiseAbs().maxCoeff() <= limits::kExactTwistTol;
   ph.effective_rank = matrix_rank(ph.M);
   return ph;
 }
 
 Model make_model(const Scenario& s) {
-  Model p;
-  build_geometry(s, p);
-  build_clock(s, p);
-  build_controller(s, p);
-  build_actuators(s, p);
-  build_reference(s, p);
-  build_health(s, p);
-  build_fault_events(s, p);
-  build_phases(s, p);
-  return p;
+  Model model;
+  build_geometry(s, model);
+  build_clock(s, model);
+  build_controller(s, model);
+  build_actuators(s, model);
+  build_reference(s, model);
+  build_health(s, model);
+  build_fault_events(s, model);
+  build_phases(s, model);
+  return model;
 }
 
 }  // namespace ftcsim

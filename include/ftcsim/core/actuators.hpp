@@ -1,4 +1,4 @@
-// The actuators: per wheel, the command k goes through a first-order motor lag, an acceleration
+// The actuators: per wheel, the command qdot goes through a first-order motor lag, an acceleration
 // limit and a speed clip; the wheel then delivers omega = lambda m (docs/model.md, "Actuators").
 #pragma once
 #include <algorithm>
@@ -27,14 +27,14 @@ struct ActuatorFlags {
   unsigned rate_limited{0};  // the acceleration limit acted
 };
 
-// Advances the motor speeds m [rad/s] over one step of dt_s under the command k [rad/s] held over the step,
+// Advances the motor speeds m [rad/s] over one step of dt_s under the command qdot [rad/s] held over the step,
 // and returns the delivered wheel speeds omega = lambda m [rad/s].
-inline Vec4 actuate(const ActuatorModel& a, double dt_s, const Vec4& k, const Vec4& lambda, Vec4& m,
+inline Vec4 actuate(const ActuatorModel& a, double dt_s, const Vec4& qdot, const Vec4& lambda, Vec4& m,
                     ActuatorFlags& flags) {
   flags = {};
   Vec4 omega;
   for (int w = 0; w < kWheels; ++w) {
-    double target = a.lagged ? m(w) + a.lag_gain(w) * (k(w) - m(w)) : k(w);  // m += (1 - e^(-dt/tau)) (k - m)
+    double target = a.lagged ? m(w) + a.lag_gain(w) * (qdot(w) - m(w)) : qdot(w);  // m += (1 - e^(-dt/tau)) (qdot - m)
     if (a.accel_limited) {
       const double dm_max = a.max_accel_rad_s2(w) * dt_s;
       const double dm = target - m(w);

@@ -44,7 +44,7 @@ struct ErrorAccumulator {
 // What the wheels were asked for and what they did. Twist shortfall = xi_c - xi in the body frame
 // ([m/s, m/s, rad/s]); its norm mixes those units, with weight 1 on each.
 struct ActuationStats {
-  Vec4 peak_commanded_rad_s{Vec4::Zero()};  // max |k_i| over the samples
+  Vec4 peak_commanded_rad_s{Vec4::Zero()};  // max |qdot_i| over the samples
   Vec4 peak_delivered_rad_s{Vec4::Zero()};  // max |omega_i| = max |lambda_i m_i|
   Vec4 saturated_time_s{Vec4::Zero()};      // time with |m_i| at omega_max (over the N steps)
   Vec4 rate_limited_time_s{Vec4::Zero()};   // time in which the acceleration limit acted
@@ -60,9 +60,9 @@ struct ActuationAccumulator {
   std::array<std::int64_t, kWheels> sat_steps{}, rate_steps{};
   std::int64_t n{0};
 
-  // One sample: commands k, delivered speeds omega, shortfall xi_c - xi.
-  void add(const Vec4& k, const Vec4& omega, const Vec3& shortfall) {
-    peak_cmd = peak_cmd.max(k.array().abs());
+  // One sample: commands qdot, delivered speeds omega, shortfall xi_c - xi.
+  void add(const Vec4& qdot, const Vec4& omega, const Vec3& shortfall) {
+    peak_cmd = peak_cmd.max(qdot.array().abs());
     peak_del = peak_del.max(omega.array().abs());
     add_shortfall(shortfall);
     ++n;
@@ -72,7 +72,7 @@ struct ActuationAccumulator {
     sf_sumsq += sq;
     sf_max_sq = std::max(sf_max_sq, sq.sum());
   }
-  // The fast path keeps the peak |k| per phase; omega = lambda k with lambda fixed over the phase.
+  // The fast path keeps the peak |qdot| per phase; omega = lambda qdot with lambda fixed over the phase.
   void fold_phase(const Eigen::Array4d& phase_peak_cmd, const Vec4& lambda) {
     peak_cmd = peak_cmd.max(phase_peak_cmd);
     peak_del = peak_del.max(phase_peak_cmd * lambda.array().abs());

@@ -18,7 +18,7 @@ namespace ftcsim {
 // What the controller does for one known health Hhat: the allocation, the guidance and the virtual axle. A pure
 // function of Hhat (make_reconfiguration), so it is built once per distinct Hhat and reused.
 struct Reconfiguration {
-  Vec4 lambda_known{Vec4::Ones()};  // health the controller knows, diag of Hhat [-], 4 x 1 (ones for pinv)
+  Vec4 Hhat{Vec4::Ones()};  // the known health: diag of Hhat [-], 4 x 1 (ones for pinv)
   AllocationProblem alloc;          // allocation for Hhat and the speed limits; alloc.A is the linear map
   int allocation_rank{3};           // rank of B (pinv) or of B Hhat (the other methods)
   bool line_of_sight{false};        // LOS heading guidance active
@@ -105,14 +105,14 @@ struct Model {
 };
 
 // Wheel w at sample k: the true state, or (known) the state the controller knows with health true or delayed.
-WheelHealth wheel_health(const Model& p, int w, std::int64_t k, bool known);
+WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known);
 
-// The allocation, guidance and axle for the known health lambda_known (ones for the fault-unaware pinv).
-Reconfiguration make_reconfiguration(const Model& p, const Vec4& lambda_known);
-// The health the reconfiguration is keyed by: lambda_known, or ones for a method that does not use it.
-Vec4 reconfiguration_key(const Model& p, const Vec4& lambda_known);
-// A phase: the reconfiguration for lambda_known under the true health lambda.
-Phase make_phase(const Model& p, const Vec4& lambda, const Vec4& lambda_known);
+// The allocation, guidance and axle for the known health Hhat (ones for the fault-unaware pinv).
+Reconfiguration make_reconfiguration(const Model& model, const Vec4& Hhat);
+// The health the reconfiguration is keyed by: Hhat, or ones for a method that does not use it.
+Vec4 reconfiguration_key(const Model& model, const Vec4& Hhat);
+// A phase: the reconfiguration for Hhat under the true health lambda.
+Phase make_phase(const Model& model, const Vec4& lambda, const Vec4& Hhat);
 
 // Validates the scenario (throws ScenarioError naming the key) and builds the model.
 Model make_model(const Scenario& s);

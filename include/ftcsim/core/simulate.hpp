@@ -62,10 +62,10 @@ struct Sample {
   double e_pos_m;            // sqrt(e_x^2 + e_y^2)
   double psi_c_rad;          // heading reference the controller used (LOS or the trajectory's)
   const Vec3& xi_c;          // twist command of eq. (12) [m/s, m/s, rad/s]
-  const Vec4& qdot_cmd;      // commanded wheel speeds k [rad/s]
+  const Vec4& qdot;          // commanded wheel speeds, the paper's k (eq. 3) [rad/s]
   const Vec4& omega;         // delivered wheel speeds lambda m [rad/s]
   const Vec4& lambda;        // true health
-  const Vec4& lambda_known;  // health the controller knows
+  const Vec4& Hhat;  // health the controller knows
   unsigned saturated;        // bit w: wheel w at its speed limit
   bool line_of_sight;        // LOS heading guidance active
   bool unicycle;             // the unicycle law produced xi_c
@@ -94,64 +94,64 @@ inline Eigen::Array4d tracking_error(const Reference& r, const Vec3& eta, Vec3& 
 
 // Closed-loop pose rate of a continuous law at (t, eta) on the linear map, for the inner RK4 stages.
 template <class Traj>
-inline Vec3 closed_loop_rate(const Model& p, const Traj& traj, const Phase& ph, double t, const Vec3& eta,
+inline Vec3 closed_loop_rate(const Model& model, const Traj& traj, const Phase& ph, double t, const Vec3& eta,
                              LosState& los) {
   const double c = std::cos(eta(2)), s = std::sin(eta(2));
   const Reference r = traj.at(t);
-  const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, p.lookahead_s, ph.los_axis_rad, eta, los, false);
-  return pose_rate(Vec3(ph.M * control_law(p.Kp, r, h, eta, c, s)), c, s);
+  const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, model.lookahead_s, ph.los_axis_rad, eta, los, false);
+  return pose_rate(Vec3(ph.M * control_law(model.Kp, r, h, eta, c, s)), c, s);
 }
 
 // The reconfiguration for the known health: a precomputed phase's, one built earlier in the run, or a new one.
-inline const Reconfiguration& reconfiguration_for(const Model& p, const Vec4& known, ReconfigurationCache& cache) {
-  const Vec4 key = reconfiguration_key(p, known);
-  for (const Phase& ph : p.phases)
-    if (ph.lambda_known == key) return ph;
+inline const Reconfiguration& reconfiguration_for(const Model& model, const Vec4& Hhat, ReconfigurationCache& cache) {
+  const Vec4 key = reconfiguration_key(model, Hhat);
+  for (const Phase& ph : model.phases)
+    if (ph.Hhat == key) return ph;
   for (const Reconfiguration& rc : cache.built)
-    if (rc.lambda_known == key) return rc;
+    if (rc.Hhat == key) return rc;
   ++cache.builds;
   if (cache.built.size() < limits::kReconfigurationCacheSize) {
-    cache.built.push_back(make_reconfiguration(p, key));
+    cache.built.push_back(make_reconfiguration(model, key));
     return cache.built.back();
   }
   Reconfiguration& slot = cache.built[cache.next_evict];
   cache.next_evict = (cache.next_evict + 1) % cache.built.size();
-  slot = make_reconfiguration(p, key);
+  slot = make_reconfiguration(model, key);
   return slot;
 }
 
 // The health stage per sample: the true lambda at sample k (stuck wheels in `stuck`, with their speeds), and the
 // reconfiguration for the known health, looked up again only when that changes.
-inline const Reconfiguration& health_per_sample(const Model& p, std::int64_t k, State& st, Vec4& lambda,
+inline const Reconfiguration& health_per_sample(const Model& model, std::int64_t k, State& st, Vec4& lambda,
                                                 unsigned& stuck, Vec4& stuck_speed) {
-  Vec4 known;
+  Vec4 Hhat;
   for (int w = 0; w < kWheels; ++w) {
-    const WheelHealth h = wheel_health(p, w, k, false);
+    const WheelHealth h = wheel_health(model, w, k, false);
     lambda(w) = h.lambda;
     if (h.stuck) {
       stuck |= 1u << w;
       stuck_speed(w) = h.stuck_speed_rad_s;
     }
-    known(w) = p.stages.estimator ? st.fdi.Hhat(w) : wheel_health(p, w, k, true).lambda;
+    Hhat(w) = model.stages.estimator ? st.fdi.Hhat(w) : wheel_health(model, w, k, true).lambda;
   }
-  if (known != st.known) {
-    if (st.known(0) >= 0) ++st.log.reconfigurations;
-    st.known_rc = &reconfiguration_for(p, known, st.cache);
-    st.known = known;
-    st.log.min_allocation_rank = std::min(st.log.min_allocation_rank, st.known_rc->allocation_rank);
-    st.log.line_of_sight_used = st.log.line_of_sight_used || st.known_rc->line_of_sight;
+  if (Hhat != st.Hhat) {
+    if (st.Hhat(0) >= 0) ++st.log.reconfigurations;
+    st.Hhat_rc = &reconfiguration_for(model, Hhat, st.cache);
+    st.Hhat = Hhat;
+    st.log.min_allocation_rank = std::min(st.log.min_allocation_rank, st.Hhat_rc->allocation_rank);
+    st.log.line_of_sight_used = st.log.line_of_sight_used || st.Hhat_rc->line_of_sight;
   }
-  return *st.known_rc;
+  return *st.Hhat_rc;
 }
 
 // The encoders, the detector, and the per-event records (all after the step's actuation).
-inline void sense_and_detect(const Model& p, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st) {
-  if (p.stages.sensors) st.omega_meas = measure_wheels(p.sensors, p.dt_s, omega, st.enc);
+inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st) {
+  if (model.stages.sensors) st.omega_meas = measure_wheels(model.sensors, model.dt_s, omega, st.enc);
   unsigned raised = 0;
-  if (p.stages.estimator && k < p.steps)
-    raised = fdi_update(p.fdi, p.encoder_sigma_rad_s, p.dt_s, p.kin.B, st.m, st.omega_meas, k + 1, st.fdi);
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultEvent& e = p.events[i];
+  if (model.stages.estimator && k < model.steps)
+    raised = fdi_update(model.fdi, model.encoder_sigma_rad_s, model.dt_s, model.kin.B, st.m, st.omega_meas, k + 1, st.fdi);
+  for (std::size_t i = 0; i < model.events.size(); ++i) {
+    const FaultEvent& e = model.events[i];
     const int w = e.spec.wheel;
     if (k == e.k_on) st.log.onset_speed_rad_s[i] = std::abs(st.m(w));
     if (k == e.k_check) {
@@ -163,8 +163,8 @@ inline void sense_and_detect(const Model& p, std::int64_t k, const Vec4& omega, 
     if (!((raised >> w) & 1u)) continue;
     // The alarm (known at k + 1) belongs to the wheel's latest event that had acted by sample k.
     int ev = -1;
-    for (std::size_t i = 0; i < p.events.size(); ++i)
-      if (p.events[i].spec.wheel == w && p.events[i].k_on <= k) ev = static_cast<int>(i);
+    for (std::size_t i = 0; i < model.events.size(); ++i)
+      if (model.events[i].spec.wheel == w && model.events[i].k_on <= k) ev = static_cast<int>(i);
     if (ev < 0) {
       ++st.log.false_alarm_count;
       if (st.log.false_alarms.size() < limits::kFdiMaxStoredAlarms) st.log.false_alarms.push_back({w, k + 1});
@@ -197,9 +197,9 @@ struct Variant {
 // wheels, the sensors and the estimator, and, unless k is the last sample, the integration to t_{k+1}. Returns
 // false when the run is over: the last sample, or a diverged state (then st.status says so).
 template <class Traj, Integrator kIntegrator, class V, class Observer>
-[[gnu::always_inline]] inline bool step(const Model& p, const Traj& traj, State& st, Observer& obs) {
+[[gnu::always_inline]] inline bool step(const Model& model, const Traj& traj, State& st, Observer& obs) {
   const std::int64_t k = st.k;
-  const double dt = p.dt_s;
+  const double dt = model.dt_s;
   const double t = static_cast<double>(k) * dt;
 
   // Health: the precomputed phase, or H and Hhat evaluated now.
@@ -208,19 +208,19 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   Vec4 stuck_speed = Vec4::Zero();
   const Reconfiguration* rcp;
   const Phase* php = nullptr;
-  if (!V::linear_map && p.stages.health_per_sample) [[unlikely]] {
-    rcp = &detail::health_per_sample(p, k, st, lambda, stuck, stuck_speed);
+  if (!V::linear_map && model.stages.health_per_sample) [[unlikely]] {
+    rcp = &detail::health_per_sample(model, k, st, lambda, stuck, stuck_speed);
   } else {
     if (k == st.next_phase_k) [[unlikely]] {
       if constexpr (V::linear_map) {
-        st.actuation.fold_phase(st.phase_peak_cmd, p.phases[st.phase].lambda);
+        st.actuation.fold_phase(st.phase_peak_cmd, model.phases[st.phase].lambda);
         st.phase_peak_cmd.setZero();
       }
       ++st.phase;
       st.next_phase_k =
-          st.phase + 1 < p.phases.size() ? p.phases[st.phase + 1].k_begin : std::numeric_limits<std::int64_t>::max();
+          st.phase + 1 < model.phases.size() ? model.phases[st.phase + 1].k_begin : std::numeric_limits<std::int64_t>::max();
     }
-    php = &p.phases[st.phase];
+    php = &model.phases[st.phase];
     rcp = php;
     lambda = php->lambda;
   }
@@ -230,7 +230,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   const Reference r = traj.at(t);
   Vec3 e;
   const Eigen::Array4d e4 = detail::tracking_error(r, st.eta, e);
-  st.errors.add(e4, k >= p.k_steady_begin);
+  st.errors.add(e4, k >= model.k_steady_begin);
   if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]]
     return detail::fail(st, k);
 
@@ -238,8 +238,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
   Vec3 eta_c = st.eta;
   double cc = c, sc = s;
-  if (!V::linear_map && p.stages.pose_noise) [[unlikely]] {
-    eta_c = measure_pose(p.sensors, st.eta, st.pose_rng);
+  if (!V::linear_map && model.stages.pose_noise) [[unlikely]] {
+    eta_c = measure_pose(model.sensors, st.eta, st.pose_rng);
     cc = std::cos(eta_c(2));
     sc = std::sin(eta_c(2));
   }
@@ -249,57 +249,57 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   double psi_c;
   if (!V::linear_map && rc.unicycle) {
     const UnicycleCommand u = unicycle_command(
-        UnicyclePlatform{p.unicycle, p.Kp, rc.axle, rc.alloc.A, p.actuators.max_speed_rad_s, p.actuators.speed_limited,
-                         p.reference_stands_still},
+        UnicyclePlatform{model.unicycle, model.Kp, rc.axle, rc.alloc.A, model.actuators.max_speed_rad_s, model.actuators.speed_limited,
+                         model.reference_stands_still},
         traj, UnicycleSample{r, t, eta_c, cc, sc}, st.uni);
     xi_c = u.xi_c;
     psi_c = u.psi_c_rad;
   } else {
     if constexpr (!V::linear_map) st.uni.engaged = false;
     const HeadingReference h =
-        heading_reference(rc.line_of_sight, traj, r, t, p.lookahead_s, rc.los_axis_rad, eta_c, st.los, true);
-    xi_c = control_law(p.Kp, r, h, eta_c, cc, sc);
+        heading_reference(rc.line_of_sight, traj, r, t, model.lookahead_s, rc.los_axis_rad, eta_c, st.los, true);
+    xi_c = control_law(model.Kp, r, h, eta_c, cc, sc);
     psi_c = h.psi_c_rad;
   }
 
   // Allocator, actuators and plant.
-  Vec4 q, omega;
+  Vec4 qdot, omega;
   Vec3 xi;
   ActuatorFlags flags;
   if constexpr (V::linear_map) {
-    q = rc.alloc.A * xi_c;
+    qdot = rc.alloc.A * xi_c;
     xi = php->M * xi_c;
-    st.phase_peak_cmd = st.phase_peak_cmd.max(q.array().abs());  // omega = lambda k: folded per phase
+    st.phase_peak_cmd = st.phase_peak_cmd.max(qdot.array().abs());  // omega = lambda qdot: folded per phase
     if (!php->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
       st.actuation.add_shortfall(xi_c - xi);
-    if constexpr (Observer::kWantsSamples) omega = lambda.cwiseProduct(q);
+    if constexpr (Observer::kWantsSamples) omega = lambda.cwiseProduct(qdot);
   } else {
-    q = allocate(rc.alloc, xi_c, st.alloc);
-    omega = actuate(p.actuators, dt, q, lambda, st.m, flags);
+    qdot = allocate(rc.alloc, xi_c, st.alloc);
+    omega = actuate(model.actuators, dt, qdot, lambda, st.m, flags);
     if (stuck != 0) [[unlikely]]
       for (int w = 0; w < kWheels; ++w)
         if ((stuck >> w) & 1u) omega(w) = stuck_speed(w);  // a stuck wheel ignores its motor
-    xi = body_twist(p.kin.B, omega);
-    st.actuation.add(q, omega, xi_c - xi);
+    xi = body_twist(model.kin.B, omega);
+    st.actuation.add(qdot, omega, xi_c - xi);
     // Encoders and estimator.
-    if (p.stages.health_per_sample) [[unlikely]]
-      detail::sense_and_detect(p, k, omega, lambda, st);
+    if (model.stages.health_per_sample) [[unlikely]]
+      detail::sense_and_detect(model, k, omega, lambda, st);
   }
 
   if constexpr (Observer::kWantsSamples)
-    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, q, omega, lambda, rc.lambda_known,
+    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, qdot, omega, lambda, rc.Hhat,
                       flags.saturated, rc.line_of_sight, !V::linear_map && rc.unicycle,
-                      p.stages.sensors ? &eta_c : nullptr, p.stages.sensors ? &st.omega_meas : nullptr,
-                      p.stages.estimator ? &st.fdi : nullptr});
-  if (k == p.steps) return false;
+                      model.stages.sensors ? &eta_c : nullptr, model.stages.sensors ? &st.omega_meas : nullptr,
+                      model.stages.estimator ? &st.fdi : nullptr});
+  if (k == model.steps) return false;
   if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited);
 
   // Integrator.
   if constexpr (V::hold == Hold::continuous && kIntegrator == Integrator::rk4) {
     const Vec3 k1 = pose_rate(xi, c, s);
-    const Vec3 k2 = detail::closed_loop_rate(p, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k1, st.los);
-    const Vec3 k3 = detail::closed_loop_rate(p, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k2, st.los);
-    const Vec3 k4 = detail::closed_loop_rate(p, traj, *php, t + dt, st.eta + dt * k3, st.los);
+    const Vec3 k2 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k1, st.los);
+    const Vec3 k3 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k2, st.los);
+    const Vec3 k4 = detail::closed_loop_rate(model, traj, *php, t + dt, st.eta + dt * k3, st.los);
     st.eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   } else {
     st.eta = step_held_twist<kIntegrator>(st.eta, xi, dt, c, s);  // Euler: the same for both holds
@@ -310,7 +310,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
 }
 
 // What the run did, from its final state.
-RunResult run_result(const Model& p, const State& st);
+RunResult run_result(const Model& model, const State& st);
 
 namespace detail {
 
@@ -318,37 +318,37 @@ namespace detail {
 // otherwise leaves Eigen's small products as calls once the step has grown: 22 instructions a step). Not under
 // the sanitizers, where a flattened loop takes minutes per file to compile and speed does not matter.
 template <class Traj, Integrator kIntegrator, class V, class Observer>
-FTCSIM_FLATTEN RunResult run(const Model& p, const Traj& traj, Observer& obs) {
-  State st = initial_state(p);
-  while (step<Traj, kIntegrator, V>(p, traj, st, obs)) {
+FTCSIM_FLATTEN RunResult run(const Model& model, const Traj& traj, Observer& obs) {
+  State st = initial_state(model);
+  while (step<Traj, kIntegrator, V>(model, traj, st, obs)) {
   }
-  return run_result(p, st);
+  return run_result(model, st);
 }
 
 template <class Traj, class V, class Observer>
-RunResult run(const Model& p, const Traj& traj, Observer& obs) {
-  return p.integrator == Integrator::euler ? run<Traj, Integrator::euler, V>(p, traj, obs)
-                                           : run<Traj, Integrator::rk4, V>(p, traj, obs);
+RunResult run(const Model& model, const Traj& traj, Observer& obs) {
+  return model.integrator == Integrator::euler ? run<Traj, Integrator::euler, V>(model, traj, obs)
+                                           : run<Traj, Integrator::rk4, V>(model, traj, obs);
 }
 
 }  // namespace detail
 
 // Runs the model; the observer sees every sample when Observer::kWantsSamples.
 template <class Observer>
-RunResult simulate(const Model& p, Observer& obs) {
+RunResult simulate(const Model& model, Observer& obs) {
   return std::visit(
       [&](const auto& traj) {
         using T = std::decay_t<decltype(traj)>;
-        if (!p.stages.linear_map) return detail::run<T, Variant<false, Hold::zero_order>>(p, traj, obs);
+        if (!model.stages.linear_map) return detail::run<T, Variant<false, Hold::zero_order>>(model, traj, obs);
         // Euler integrates the same under both holds: one instantiation serves both.
-        if (p.stages.hold == Hold::continuous || p.integrator == Integrator::euler)
-          return detail::run<T, Variant<true, Hold::continuous>>(p, traj, obs);
-        return detail::run<T, Variant<true, Hold::zero_order>>(p, traj, obs);
+        if (model.stages.hold == Hold::continuous || model.integrator == Integrator::euler)
+          return detail::run<T, Variant<true, Hold::continuous>>(model, traj, obs);
+        return detail::run<T, Variant<true, Hold::zero_order>>(model, traj, obs);
       },
-      p.trajectory);
+      model.trajectory);
 }
 
 // Summary only.
-RunResult simulate(const Model& p);
+RunResult simulate(const Model& model);
 
 }  // namespace ftcsim

@@ -57,8 +57,8 @@ struct State {
   // Health per sample (Model::stages.health_per_sample only).
   // The reconfiguration for the current Hhat: into Model::phases or into `cache` below, so a copy of a State
   // mid-run would still point into the original's cache (start copies from initial_state).
-  const Reconfiguration* known_rc{nullptr};
-  Vec4 known{Vec4::Constant(-1.0)};  // the Hhat known_rc was chosen for [-], 4 x 1; -1: none yet
+  const Reconfiguration* Hhat_rc{nullptr};
+  Vec4 Hhat{Vec4::Constant(-1.0)};   // the known health Hhat_rc was chosen for [-], 4 x 1; -1: none yet
   ReconfigurationCache cache;        // reconfigurations beyond Model::phases
   // Sensors and estimator.
   EncoderState enc;                  // wheel angles [rad], tick counts, one RNG stream per encoder

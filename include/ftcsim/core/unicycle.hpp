@@ -159,10 +159,10 @@ inline UnicycleCommand unicycle_command(const UnicyclePlatform& pf, const Traj& 
     out.xi_c << v * fv.x() + omega * ax.P_m.y(), v * fv.y() - omega * ax.P_m.x(), omega;
   }
   if (speed_limited) {
-    const Vec4 q = A * out.xi_c;
+    const Vec4 qdot = A * out.xi_c;
     double scale = 1.0;
     for (int w = 0; w < kWheels; ++w)
-      if (std::abs(q(w)) > max_speed_rad_s(w)) scale = std::min(scale, max_speed_rad_s(w) / std::abs(q(w)));
+      if (std::abs(qdot(w)) > max_speed_rad_s(w)) scale = std::min(scale, max_speed_rad_s(w) / std::abs(qdot(w)));
     out.xi_c *= scale;
     out.speed_scale = scale;
   }

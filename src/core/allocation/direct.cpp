@@ -1,4 +1,4 @@
-// Durham's direct allocation (Durham 1993): the largest a such that B Hhat u = a xi_c with -u_max <= u <= u_max.
+// Durham's direct allocation (Durham 1993): the largest a such that B Hhat qdot = a xi_c with -qdot_max <= qdot <= qdot_max.
 #include <algorithm>
 #include <cmath>
 
@@ -29,12 +29,12 @@ void prepare_direct(AllocationProblem& P) {
 
 namespace {
 
-// Feasible z interval of u = a p + z n at a given a; lo > hi when empty.
+// Feasible z interval of qdot = a p + z n at a given a; lo > hi when empty.
 void z_interval(const AllocationProblem& P, const Vec4& p, double a, double& lo, double& hi) {
   lo = -kUnlimited;
   hi = kUnlimited;
   for (int w = 0; w < kWheels; ++w) {
-    const double n = P.null_dir(w), U = P.u_max(w);
+    const double n = P.null_dir(w), U = P.qdot_max(w);
     if (!std::isfinite(U) || std::abs(n) <= limits::kDirectNullTol) continue;
     const double z1 = (-U - a * p(w)) / n, z2 = (U - a * p(w)) / n;
     lo = std::max(lo, std::min(z1, z2));
@@ -46,15 +46,15 @@ void z_interval(const AllocationProblem& P, const Vec4& p, double a, double& lo,
 
 Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c) {
   // p = (B Hhat)^+ xi_c meets B Hhat p = xi_c, or its least-squares projection onto the achievable twists
-  // when rank(B Hhat) = 2; rows of wheels known dead are zero. Every allocation with B Hhat u = a B Hhat p is
-  // u = a p + z n, with n spanning the free null space (at most one-dimensional for four wheels and three
+  // when rank(B Hhat) = 2; rows of wheels known dead are zero. Every allocation with B Hhat qdot = a B Hhat p is
+  // qdot = a p + z n, with n spanning the free null space (at most one-dimensional for four wheels and three
   // degrees of freedom, and empty once a wheel is locked at 0).
   const Vec4 p = P.A * xi_c;
   if (p.cwiseAbs().maxCoeff() == 0.0) return Vec4::Zero();
   double a_best = kUnlimited, z_best = 0.0;
   if (!P.has_null) {
     for (int w = 0; w < kWheels; ++w)
-      if (p(w) != 0.0) a_best = std::min(a_best, P.u_max(w) / std::abs(p(w)));
+      if (p(w) != 0.0) a_best = std::min(a_best, P.qdot_max(w) / std::abs(p(w)));
   } else {
     // The LP max a over the polygon { (a, z) : -U_i <= a p_i + z n_i <= U_i } has two variables, so its optimum
     // is a vertex: the intersection of two of the 8 constraint lines a p_i + z n_i = +-U_i. Enumerating the
@@ -66,9 +66,9 @@ Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c) {
     Line lines[2 * kWheels];
     int nl = 0;
     for (int w = 0; w < kWheels; ++w) {
-      if (!std::isfinite(P.u_max(w))) continue;
-      lines[nl++] = {p(w), P.null_dir(w), P.u_max(w)};
-      lines[nl++] = {p(w), P.null_dir(w), -P.u_max(w)};
+      if (!std::isfinite(P.qdot_max(w))) continue;
+      lines[nl++] = {p(w), P.null_dir(w), P.qdot_max(w)};
+      lines[nl++] = {p(w), P.null_dir(w), -P.qdot_max(w)};
     }
     if (nl == 0) return p;  // unlimited: nothing to scale
     double scale = 0.0;
@@ -84,7 +84,7 @@ Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c) {
         if (a <= a_best) continue;
         bool ok = true;
         for (int w = 0; w < kWheels && ok; ++w)
-          ok = std::abs(a * p(w) + z * P.null_dir(w)) <= P.u_max(w) * (1.0 + limits::kDirectFeasibilityTol);
+          ok = std::abs(a * p(w) + z * P.null_dir(w)) <= P.qdot_max(w) * (1.0 + limits::kDirectFeasibilityTol);
         if (ok) {
           a_best = a;
           z_best = z;
@@ -101,9 +101,9 @@ Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c) {
     z_interval(P, p, a, lo, hi);
     z = lo <= hi ? std::clamp(0.0, lo, hi) : z_best;
   }
-  Vec4 u = a * p + z * P.null_dir;
-  for (int w = 0; w < kWheels; ++w) u(w) = std::clamp(u(w), -P.u_max(w), P.u_max(w));  // rounding only
-  return u;
+  Vec4 qdot = a * p + z * P.null_dir;
+  for (int w = 0; w < kWheels; ++w) qdot(w) = std::clamp(qdot(w), -P.qdot_max(w), P.qdot_max(w));  // rounding only
+  return qdot;
 }
 
 }  // namespace ftcsim

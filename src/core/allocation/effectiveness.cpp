@@ -4,30 +4,30 @@
 
 namespace ftcsim {
 
-Effectiveness make_effectiveness(Allocation method, const Mat34& B, const Vec4& lambda_known, const Vec4& omega_max) {
+Effectiveness make_effectiveness(Allocation method, const Mat34& B, const Vec4& Hhat, const Vec4& omega_max) {
   Effectiveness e;
-  e.BH = B * lambda_known.asDiagonal();
-  e.A = method == Allocation::pinv ? pinv(B) : weighted_pinv(B, lambda_known);
+  e.BH = B * Hhat.asDiagonal();
+  e.A = method == Allocation::pinv ? pinv(B) : weighted_pinv(B, Hhat);
   for (int w = 0; w < kWheels; ++w) {
-    const bool dead = knows_health(method) && lambda_known(w) == 0.0;
+    const bool dead = knows_health(method) && Hhat(w) == 0.0;
     if (dead) e.locked |= 1u << w;
-    e.u_max(w) = dead ? 0.0 : omega_max(w);
+    e.qdot_max(w) = dead ? 0.0 : omega_max(w);
   }
   return e;
 }
 
-AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat34& B, const Vec4& lambda_known,
+AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat34& B, const Vec4& Hhat,
                                           const Vec4& omega_max) {
   AllocationProblem P;
   const bool any_limit = (omega_max.array() < kUnlimited).any();
   // Without a speed limit every limit-aware method is the weighted pseudo-inverse (docs/allocation.md).
   P.method = limit_aware(spec.method) && !any_limit ? Allocation::weighted_pinv : spec.method;
   P.desaturation = spec.desaturation;
-  static_cast<Effectiveness&>(P) = make_effectiveness(P.method, B, lambda_known, omega_max);
+  static_cast<Effectiveness&>(P) = make_effectiveness(P.method, B, Hhat, omega_max);
   switch (P.method) {
     case Allocation::pinv:
     case Allocation::weighted_pinv: break;  // the linear map alone (linear.cpp)
-    case Allocation::cgi: prepare_cgi(B, lambda_known, P); break;
+    case Allocation::cgi: prepare_cgi(B, Hhat, P); break;
     case Allocation::wls: prepare_wls(spec.wls, P); break;
     case Allocation::direct: prepare_direct(P); break;
   }

@@ -1,4 +1,4 @@
-// The linear methods, pinv and weighted_pinv (eq. 11): u = A xi_c with the effectiveness's map, then optionally
+// The linear methods, pinv and weighted_pinv (eq. 11): qdot = A xi_c with the effectiveness's map, then optionally
 // scaled into the limits (WPILib's desaturate), which wls also falls back to.
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,11 @@
 
 namespace ftcsim {
 
-Vec4 scale_to_limits(const Vec4& u, const Vec4& u_max) {
+Vec4 scale_to_limits(const Vec4& qdot, const Vec4& qdot_max) {
   double ratio = 0.0;
   for (int w = 0; w < kWheels; ++w)
-    if (u(w) != 0.0) ratio = std::max(ratio, std::abs(u(w)) / u_max(w));  // u_max 0 with u != 0: inf, u -> 0
-  return ratio > 1.0 ? Vec4(u / ratio) : u;
+    if (qdot(w) != 0.0) ratio = std::max(ratio, std::abs(qdot(w)) / qdot_max(w));  // qdot_max 0 with qdot != 0: inf, qdot -> 0
+  return ratio > 1.0 ? Vec4(qdot / ratio) : qdot;
 }
 
 }  // namespace ftcsim

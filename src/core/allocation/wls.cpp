@@ -1,6 +1,6 @@
 // Härkegård's active-set weighted least squares (QCAT wls_alloc; Härkegård 2002), on the normal equations:
-//   min_u  u^T G u / 2 - u^T h,   G = gamma BH^T Wv^2 BH + I,  h = gamma BH^T Wv^2 xi_c,  -u_max <= u <= u_max,
-// which is |u|^2 + gamma |Wv (BH u - xi_c)|^2 up to a constant and a factor 2. G is positive definite (the
+//   min_qdot  qdot^T G qdot / 2 - qdot^T h,   G = gamma BH^T Wv^2 BH + I,  h = gamma BH^T Wv^2 xi_c,  -qdot_max <= qdot <= qdot_max,
+// which is |qdot|^2 + gamma |Wv (BH qdot - xi_c)|^2 up to a constant and a factor 2. G is positive definite (the
 // identity term), so the minimiser is unique. Wheels known to be dead are locked at 0 and never freed.
 #include <algorithm>
 #include <cmath>
@@ -32,21 +32,21 @@ void prepare_wls(const WlsParams& wls, AllocationProblem& P) {
   }
 }
 
-bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& u) {
+bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st, Vec4& qdot) {
   const Vec4 h = P.G_xi * xi_c;
-  const double tol_u = limits::kWlsBoundTol;
+  const double tol_qdot = limits::kWlsBoundTol;
   const double tol_lambda = limits::kWlsMultiplierTol * std::max(1.0, h.cwiseAbs().maxCoeff());
   // Warm start: the previous solution and working set, made feasible for this phase's bounds.
   std::array<std::int8_t, kWheels> W = st.active;
-  u = st.u;
+  qdot = st.qdot;
   for (int w = 0; w < kWheels; ++w) {
     if ((P.locked >> w) & 1u) {
-      u(w) = 0.0;
+      qdot(w) = 0.0;
       W[w] = 0;
     } else if (W[w] != 0) {
-      u(w) = W[w] * P.u_max(w);
+      qdot(w) = W[w] * P.qdot_max(w);
     } else {
-      u(w) = std::clamp(u(w), -P.u_max(w), P.u_max(w));
+      qdot(w) = std::clamp(qdot(w), -P.qdot_max(w), P.qdot_max(w));
     }
   }
   ++st.solves;
@@ -60,17 +60,17 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
         idx[nf++] = w;
         free |= 1u << w;
       }
-    // Optimal step p over the free wheels, the others held: G_ff p_f = (h - G u)_f, factorised per phase.
-    const Vec4 p = P.G_free_inv[free] * (h - P.G * u);
+    // Optimal step p over the free wheels, the others held: G_ff p_f = (h - G qdot)_f, factorised per phase.
+    const Vec4 p = P.G_free_inv[free] * (h - P.G * qdot);
     bool feasible = true;
     for (int i = 0; i < nf; ++i) {
       const int w = idx[i];
-      if (std::abs(u(w) + p(w)) > P.u_max(w) * (1.0 + tol_u)) feasible = false;
+      if (std::abs(qdot(w) + p(w)) > P.qdot_max(w) * (1.0 + tol_qdot)) feasible = false;
     }
     if (feasible) {
-      for (int i = 0; i < nf; ++i) u(idx[i]) = std::clamp(u(idx[i]) + p(idx[i]), -P.u_max(idx[i]), P.u_max(idx[i]));
-      // Lagrange multipliers of the active bounds: W_i (h - G u)_i >= 0 at the optimum.
-      const Vec4 g_opt = h - P.G * u;
+      for (int i = 0; i < nf; ++i) qdot(idx[i]) = std::clamp(qdot(idx[i]) + p(idx[i]), -P.qdot_max(idx[i]), P.qdot_max(idx[i]));
+      // Lagrange multipliers of the active bounds: W_i (h - G qdot)_i >= 0 at the optimum.
+      const Vec4 g_opt = h - P.G * qdot;
       int worst = -1;
       double worst_lambda = -tol_lambda;
       for (int w = 0; w < kWheels; ++w) {
@@ -82,7 +82,7 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
         }
       }
       if (worst < 0) {
-        st.u = u;
+        st.qdot = qdot;
         st.active = W;
         return true;
       }
@@ -94,20 +94,20 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
       for (int i = 0; i < nf; ++i) {
         const int w = idx[i];
         if (p(w) == 0.0) continue;
-        const double bound = p(w) > 0 ? P.u_max(w) : -P.u_max(w);
-        const double a = (bound - u(w)) / p(w);
+        const double bound = p(w) > 0 ? P.qdot_max(w) : -P.qdot_max(w);
+        const double a = (bound - qdot(w)) / p(w);
         if (a < alpha) {
           alpha = a;
           blocking = w;
         }
       }
       alpha = std::max(alpha, 0.0);
-      for (int i = 0; i < nf; ++i) u(idx[i]) += alpha * p(idx[i]);
+      for (int i = 0; i < nf; ++i) qdot(idx[i]) += alpha * p(idx[i]);
       if (blocking >= 0) {
         W[blocking] = p(blocking) > 0 ? 1 : -1;
-        u(blocking) = W[blocking] * P.u_max(blocking);
+        qdot(blocking) = W[blocking] * P.qdot_max(blocking);
       }
-      for (int i = 0; i < nf; ++i) u(idx[i]) = std::clamp(u(idx[i]), -P.u_max(idx[i]), P.u_max(idx[i]));
+      for (int i = 0; i < nf; ++i) qdot(idx[i]) = std::clamp(qdot(idx[i]), -P.qdot_max(idx[i]), P.qdot_max(idx[i]));
     }
   }
   return false;

@@ -27,7 +27,7 @@ std::string per_wheel(const PerWheel& p) {
 }
 }  // namespace
 
-std::string resolved_yaml(const Scenario& s, const Model& p) {
+std::string resolved_yaml(const Scenario& s, const Model& model) {
   std::string o;
   auto line = [&o](const std::string& l) { o += l + "\n"; };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
@@ -63,9 +63,9 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
       std::string drawn;
       if (f.onset_uniform_s || f.health_uniform)
         drawn = "; drawn from the seed: " +
-                 (f.onset_uniform_s ? "onset " + num(p.events[ev].spec.onset_s) + " s" : std::string()) +
+                 (f.onset_uniform_s ? "onset " + num(model.events[ev].spec.onset_s) + " s" : std::string()) +
                  (f.onset_uniform_s && f.health_uniform ? ", " : "") +
-                 (f.health_uniform ? "health " + num(p.events[ev].spec.health) : std::string());
+                 (f.health_uniform ? "health " + num(model.events[ev].spec.health) : std::string());
       if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) units += ", duration/period [s]";
       if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
       if (f.detection_delay_s) units += ", detection_delay [s]";
@@ -77,17 +77,17 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   line(std::string("  allocation: ") + to_string(c.allocation));
   if (limit_aware(c.allocation)) {
     if (c.allocation == Allocation::wls)
-      line("  wls: {gamma: " + num(p.allocation.wls.gamma) + ", twist_weight: " + vec(p.allocation.wls.twist_weight.data(), 3) +
-           ", max_iterations: " + std::to_string(p.allocation.wls.max_iterations) + "}");
+      line("  wls: {gamma: " + num(model.allocation.wls.gamma) + ", twist_weight: " + vec(model.allocation.wls.twist_weight.data(), 3) +
+           ", max_iterations: " + std::to_string(model.allocation.wls.max_iterations) + "}");
   } else {
     line(std::string("  desaturation: ") + to_string(c.desaturation));
   }
   line("  gain: " + (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)) + "  # Kp [1/s]");
   line(std::string("  guidance: ") + to_string(c.guidance));
   if (c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight)
-    line(std::string("  los_axis: ") + to_string(p.los_axis));
+    line(std::string("  los_axis: ") + to_string(model.los_axis));
   if (c.guidance == Guidance::unicycle) {
-    const UnicycleGains& g = p.unicycle;
+    const UnicycleGains& g = model.unicycle;
     line("  unicycle:");
     line("    k_x: " + num(g.k_x_1_s) + "  # [1/s]");
     line("    k_y: " + num(g.k_y_1_m2) + "  # [1/m^2]");
@@ -97,10 +97,10 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
     line("    polar_h: " + num(g.polar_h) + "  # [-]");
     line("    capture_radius: " + num(g.capture_radius_m) + "  # [m]");
   }
-  line(std::string("  health: ") + to_string(p.health_mode) + "  # the health the controller knows");
-  if (p.health_mode == HealthMode::delayed) line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
-  if (p.health_mode == HealthMode::estimated) {
-    const FdiParams& d = p.fdi;
+  line(std::string("  health: ") + to_string(model.health_mode) + "  # the health the controller knows");
+  if (model.health_mode == HealthMode::delayed) line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
+  if (model.health_mode == HealthMode::estimated) {
+    const FdiParams& d = model.fdi;
     line("  fdi:");
     line("    cusum_drift: " + num(d.cusum_drift) + "  # kappa [residual sigmas]");
     line("    cusum_threshold: " + num(d.cusum_threshold) + "  # h [residual sigmas]");
@@ -168,8 +168,8 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
           heading(t.heading, t.heading_rad);
         }
       },
-      p.trajectory);  // derived: a waypoint path carries its plan
-  line("initial_pose: " + vec(p.eta0.data(), 3) + "  # [x m, y m, psi rad]");
+      model.trajectory);  // derived: a waypoint path carries its plan
+  line("initial_pose: " + vec(model.eta0.data(), 3) + "  # [x m, y m, psi rad]");
   if (s.sensors.present) {
     const SensorSpec& d = s.sensors;
     line("sensors:");
@@ -180,12 +180,12 @@ std::string resolved_yaml(const Scenario& s, const Model& p) {
   }
   line("simulation:");
   line("  dt: " + num(s.simulation.dt_s) + "  # [s]");
-  line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(p.steps) + " steps");
+  line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(model.steps) + " steps");
   line(std::string("  integrator: ") + to_string(s.simulation.integrator));
   const bool draws = std::any_of(s.faults.begin(), s.faults.end(),
                                  [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
   if (s.sensors.present || draws)
-    line("  seed: " + std::to_string(p.seed) + "  # every random stream derives from it");
+    line("  seed: " + std::to_string(model.seed) + "  # every random stream derives from it");
   line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }

@@ -40,9 +40,9 @@ std::string health_text(const Vec4& l) {
   return s.empty() ? "healthy" : s;
 }
 
-int min_rank(const Model& p) {
+int min_rank(const Model& model) {
   int r = 3;
-  for (const auto& ph : p.phases) r = std::min(r, ph.allocation_rank);
+  for (const auto& ph : model.phases) r = std::min(r, ph.allocation_rank);
   return r;
 }
 
@@ -56,8 +56,8 @@ std::string csv_field(const std::string& s) {
 }
 
 namespace {
-bool line_of_sight_used(const Model& p) {
-  for (const auto& ph : p.phases)
+bool line_of_sight_used(const Model& model) {
+  for (const auto& ph : model.phases)
     if (ph.line_of_sight) return true;
   return false;
 }
@@ -181,24 +181,24 @@ nlohmann::ordered_json opt_json(double v) { return std::isnan(v) ? nlohmann::ord
 // The health stage: mode, sensors, and what the detector did, classified against the true events.
 nlohmann::ordered_json health_stage_json(const RunReport& r) {
   using nlohmann::ordered_json;
-  const Model& p = *r.model;
+  const Model& model = *r.model;
   const FdiLog& log = r.result.fdi;
-  const DetectionScore score = score_detection(p, r.result);
+  const DetectionScore score = score_detection(model, r.result);
   ordered_json j;
-  j["health"] = to_string(p.health_mode);
-  j["seed"] = p.seed;
-  j["sensors"] = p.sensors.present ? ordered_json{{"encoder_noise_rad_s", p.sensors.encoder_noise_rad_s},
-                                                  {"encoder_ticks_per_revolution", p.sensors.encoder_ticks_per_rev > 0
-                                                                                       ? ordered_json(p.sensors.encoder_ticks_per_rev)
+  j["health"] = to_string(model.health_mode);
+  j["seed"] = model.seed;
+  j["sensors"] = model.sensors.present ? ordered_json{{"encoder_noise_rad_s", model.sensors.encoder_noise_rad_s},
+                                                  {"encoder_ticks_per_revolution", model.sensors.encoder_ticks_per_rev > 0
+                                                                                       ? ordered_json(model.sensors.encoder_ticks_per_rev)
                                                                                        : ordered_json(nullptr)},
-                                                  {"encoder_sigma_rad_s", p.encoder_sigma_rad_s},
-                                                  {"pose_noise_m", p.sensors.pose_noise_m},
-                                                  {"pose_noise_rad", p.sensors.pose_noise_rad}}
+                                                  {"encoder_sigma_rad_s", model.encoder_sigma_rad_s},
+                                                  {"pose_noise_m", model.sensors.pose_noise_m},
+                                                  {"pose_noise_rad", model.sensors.pose_noise_rad}}
                                      : ordered_json(nullptr);
   j["reconfigurations"] = log.reconfigurations;
   ordered_json events = ordered_json::array();
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultEvent& e = p.events[i];
+  for (std::size_t i = 0; i < model.events.size(); ++i) {
+    const FaultEvent& e = model.events[i];
     ordered_json ev = {{"event", i},
                        {"wheel", e.spec.wheel + 1},
                        {"wheel_name", kWheelNames[e.spec.wheel]},
@@ -221,7 +221,7 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
     const DetectionScore& f = score;
     ordered_json times = ordered_json::array(), wheels = ordered_json::array();
     for (const auto& a : log.false_alarms) {
-      times.push_back(static_cast<double>(a.k) * p.dt_s);
+      times.push_back(static_cast<double>(a.k) * model.dt_s);
       wheels.push_back(a.wheel + 1);
     }
     j["alarms"] = r.result.alarm_count;
@@ -314,7 +314,7 @@ nlohmann::ordered_json axle_json(const VirtualAxle& a) {
 
 std::string summary_json(const RunReport& r) {
   using nlohmann::ordered_json;
-  const Model& p = *r.model;
+  const Model& model = *r.model;
   ordered_json j;
   j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
   j["scenario"] = {{"name", r.scenario_name}, {"file", r.scenario_file}, {"sha256", r.scenario_sha256}};
@@ -322,18 +322,18 @@ std::string summary_json(const RunReport& r) {
   if (r.result.status != RunStatus::ok) {
     j["failure"] = {{"step", r.result.fail_step}, {"t_s", r.result.fail_time_s}};
   }
-  j["steps"] = p.steps;
+  j["steps"] = model.steps;
   j["samples"] = r.result.samples;
-  j["dt_s"] = p.dt_s;
-  j["duration_s"] = static_cast<double>(p.steps) * p.dt_s;
-  j["steady_window_begin_s"] = static_cast<double>(p.k_steady_begin) * p.dt_s;
+  j["dt_s"] = model.dt_s;
+  j["duration_s"] = static_cast<double>(model.steps) * model.dt_s;
+  j["steady_window_begin_s"] = static_cast<double>(model.k_steady_begin) * model.dt_s;
   j["units"] = {{"x", "m"},
                 {"y", "m"},
                 {"psi", "rad"},
                 {"pos", "m"},
                 {"peak_wheel_speed", "rad/s"},
                 {"twist_shortfall", "norm of [m/s, m/s, rad/s], body frame"}};
-  const ActuatorModel& act = p.actuators;
+  const ActuatorModel& act = model.actuators;
   auto limits_json = [](const Vec4& v, bool finite_means_set) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (int w = 0; w < 4; ++w) a.push_back(std::isinf(v(w)) || !finite_means_set ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v(w)));
@@ -346,11 +346,11 @@ std::string summary_json(const RunReport& r) {
   const ordered_json figures = run_figures_json(r);
   for (const auto& [k, v] : figures.items()) j[k] = v;
   ordered_json phases = ordered_json::array();
-  for (const auto& ph : p.phases) {
+  for (const auto& ph : model.phases) {
     phases.push_back({{"t_begin_s", ph.t_begin_s},
                       {"step_begin", ph.k_begin},
                       {"health", {ph.lambda(0), ph.lambda(1), ph.lambda(2), ph.lambda(3)}},
-                      {"health_known", {ph.lambda_known(0), ph.lambda_known(1), ph.lambda_known(2), ph.lambda_known(3)}},
+                      {"health_known", {ph.Hhat(0), ph.Hhat(1), ph.Hhat(2), ph.Hhat(3)}},
                       {"allocation_rank", ph.allocation_rank},
                       {"effective_rank", ph.effective_rank},
                       {"guidance", ph.unicycle ? "unicycle" : ph.line_of_sight ? "line_of_sight" : "none"},
@@ -359,8 +359,8 @@ std::string summary_json(const RunReport& r) {
   }
   j["phases"] = phases;
   ordered_json events = ordered_json::array();
-  for (std::size_t i = 0; i < p.events.size(); ++i) {
-    const FaultSpec& f = p.events[i].spec;
+  for (std::size_t i = 0; i < model.events.size(); ++i) {
+    const FaultSpec& f = model.events[i].spec;
     ordered_json ev = {{"wheel", f.wheel + 1}, {"wheel_name", kWheelNames[f.wheel]}, {"type", to_string(f.kind)},
                        {"onset_s", f.onset_s}, {"onset_drawn", f.onset_uniform_s.has_value()}};
     if (f.kind == FaultKind::stuck) {
@@ -374,15 +374,15 @@ std::string summary_json(const RunReport& r) {
       ev["period_s"] = f.period_s;
       ev["duty"] = f.duty;
     }
-    if (p.health_mode == HealthMode::delayed) ev["known_at_s"] = p.events[i].known_onset_s;
+    if (model.health_mode == HealthMode::delayed) ev["known_at_s"] = model.events[i].known_onset_s;
     events.push_back(ev);
   }
   j["fault_events"] = events;
-  if (std::any_of(p.phases.begin(), p.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
+  if (std::any_of(model.phases.begin(), model.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
     j["unicycle"] = {{"engagements", r.result.unicycle_engagements},
                      {"forward_axis_reversals", r.result.unicycle_flips}};
   ordered_json warnings = ordered_json::array();
-  for (const auto& w : p.warnings) warnings.push_back(field_key(w.field) + ": " + warning_message(w));
+  for (const auto& w : model.warnings) warnings.push_back(field_key(w.field) + ": " + warning_message(w));
   j["warnings"] = warnings;
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
@@ -407,12 +407,12 @@ std::string summary_csv(const RunReport& r) {
 }
 
 std::string summary_table(const RunReport& r) {
-  const Model& p = *r.model;
+  const Model& model = *r.model;
   const Scenario& s = *r.scenario;
   std::string o;
   o += fmt::format("{} | {} | {} | {} | {} steps of {} s\n", r.scenario_name.empty() ? r.scenario_file : r.scenario_name,
                    trajectory_type(s.trajectory), to_string(s.controller.allocation), to_string(s.simulation.integrator),
-                   p.steps, format_number(p.dt_s));
+                   model.steps, format_number(model.dt_s));
   o += fmt::format("{:<14}{:>13}{:>13}{:>13}{:>13}\n", "error", "x [m]", "y [m]", "psi [rad]", "pos [m]");
   const char* labels[5] = {"rms", "mean", "max |e|", "final", "steady |e|"};
   for (int st = 0; st < 5; ++st) {
@@ -420,24 +420,24 @@ std::string summary_table(const RunReport& r) {
     o += fmt::format("{:<14}{:>13.6g}{:>13.6g}{:>13.6g}{:>13.6g}\n", labels[st], v(0), v(1), v(2), v(3));
   }
   o += fmt::format("steady window: last {} s (from t = {} s)\n",
-                   format_number(static_cast<double>(p.steps - p.k_steady_begin) * p.dt_s),
-                   format_number(static_cast<double>(p.k_steady_begin) * p.dt_s));
+                   format_number(static_cast<double>(model.steps - model.k_steady_begin) * model.dt_s),
+                   format_number(static_cast<double>(model.k_steady_begin) * model.dt_s));
   const ActuationStats& a = r.result.actuation;
   o += "peak |qdot| [rad/s]:";
   for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_commanded_rad_s(w));
   o += "\n";
-  if (!p.actuators.ideal()) {
+  if (!model.actuators.ideal()) {
     o += "peak delivered [rad/s]:";
     for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_delivered_rad_s(w));
     o += "\n";
   }
-  if (p.actuators.speed_limited) {
+  if (model.actuators.speed_limited) {
     o += "saturated [s]:";
     for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.saturated_time_s(w));
     o += fmt::format("; twist shortfall rms {:.4g}, max {:.4g} (norm of [m/s, m/s, rad/s])\n", a.shortfall_rms,
                      a.shortfall_max);
   }
-  if (p.actuators.accel_limited) {
+  if (model.actuators.accel_limited) {
     o += "acceleration-limited [s]:";
     for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.rate_limited_time_s(w));
     o += "\n";
@@ -446,7 +446,7 @@ std::string summary_table(const RunReport& r) {
     o += fmt::format("wls: {:.3f} iterations per step on average, {} fallback(s) to weighted_pinv + scale\n",
                      static_cast<double>(r.result.wls_iterations) / static_cast<double>(r.result.wls_solves),
                      r.result.allocation_fallbacks);
-  for (const auto& ph : p.phases)
+  for (const auto& ph : model.phases)
     o += fmt::format("phase from t = {} s: health {}; allocation rank {}{}\n", format_number(ph.t_begin_s),
                      health_text(ph.lambda), ph.allocation_rank,
                      ph.unicycle ? fmt::format("; unicycle law ({}, axle point [{:.4g}, {:.4g}] m)", to_string(ph.axle.mode),
@@ -456,13 +456,13 @@ std::string summary_table(const RunReport& r) {
     const FdiLog& log = r.result.fdi;
     o += fmt::format("fault detection (health estimated, seed {}): {} alarm(s), {} of them repeats while a detected "
                      "fault was in effect",
-                     p.seed, r.result.alarm_count, log.repeat_alarms);
-    for (std::size_t i = 0; i < p.events.size(); ++i) {
-      const FaultEvent& e = p.events[i];
+                     model.seed, r.result.alarm_count, log.repeat_alarms);
+    for (std::size_t i = 0; i < model.events.size(); ++i) {
+      const FaultEvent& e = model.events[i];
       if (log.detected[i] >= 0)
         o += fmt::format("; {} {} at {} s detected after {:.4g} s", kWheelNames[e.spec.wheel], to_string(e.spec.kind),
-                         format_number(e.spec.onset_s), static_cast<double>(log.detected[i] - e.k_on) * p.dt_s);
-      else if (e.k_on < p.steps)
+                         format_number(e.spec.onset_s), static_cast<double>(log.detected[i] - e.k_on) * model.dt_s);
+      else if (e.k_on < model.steps)
         o += fmt::format("; {} {} at {} s MISSED", kWheelNames[e.spec.wheel], to_string(e.spec.kind), format_number(e.spec.onset_s));
     }
     o += fmt::format("; {} false alarm(s)\n", log.false_alarm_count);
@@ -489,8 +489,8 @@ inline char* put(char* p, char* end, double v) {
 }
 }  // namespace
 
-TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& p, std::int64_t every)
-    : f_(f), sensors_(p.sensors.present), fdi_(p.health_mode == HealthMode::estimated), every_(every), last_k_(p.steps) {
+TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every)
+    : f_(f), sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated), every_(every), last_k_(model.steps) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -516,10 +516,10 @@ void TimeseriesWriter::sample(const Sample& s) {
   if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
   const double v[] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
                              s.eta_d(1),      s.eta_d(2),      s.e(0),          s.e(1),          s.e(2),
-                             s.e_pos_m,       s.psi_c_rad,     s.qdot_cmd(0),   s.qdot_cmd(1),   s.qdot_cmd(2),
-                             s.qdot_cmd(3),   s.lambda(0),     s.lambda(1),     s.lambda(2),     s.lambda(3),
-                             s.omega(0),      s.omega(1),      s.omega(2),      s.omega(3),      s.lambda_known(0),
-                             s.lambda_known(1), s.lambda_known(2), s.lambda_known(3),
+                             s.e_pos_m,       s.psi_c_rad,     s.qdot(0),   s.qdot(1),   s.qdot(2),
+                             s.qdot(3),   s.lambda(0),     s.lambda(1),     s.lambda(2),     s.lambda(3),
+                             s.omega(0),      s.omega(1),      s.omega(2),      s.omega(3),      s.Hhat(0),
+                             s.Hhat(1), s.Hhat(2), s.Hhat(3),
                              static_cast<double>(s.saturated & 1u), static_cast<double>((s.saturated >> 1) & 1u),
                              static_cast<double>((s.saturated >> 2) & 1u), static_cast<double>((s.saturated >> 3) & 1u),
                              s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,

@@ -29,7 +29,7 @@ Model plan_scenario(const Document& doc, const Scenario& s, const std::string& k
 SampleTable read_reference_csv(const std::string& file, const std::string& relative_to);
 
 // The scenario with every default explicit, as canonical YAML: running it gives the same result.
-std::string resolved_yaml(const Scenario& s, const Model& p);
+std::string resolved_yaml(const Scenario& s, const Model& model);
 
 // --- typed accessors shared with the sweep reader ---
 double read_number(const Document& doc, const YAML::Node& n, const std::string& key);

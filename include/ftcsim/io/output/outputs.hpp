@@ -67,7 +67,7 @@ class TimeseriesWriter {
   // The columns depend on the model: sensors add the measured pose and wheel speeds, health estimated adds
   // lambda_hat and the CUSUM statistics.
   // every: write samples k = 0, every, 2 every, ... and always the last one (k = N).
-  TimeseriesWriter(std::FILE* f, const Model& p, std::int64_t every = 1);
+  TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every = 1);
   ~TimeseriesWriter();
   void sample(const Sample& s);
   void flush();  // throws OutputError on a write error
