@@ -38,7 +38,7 @@ Scenario table1(Integrator in = Integrator::euler, Allocation alloc = Allocation
   c.radius_m = 13.0 / (2 * kPi);
   c.speed_m_s = 0.2;
   s.trajectory = c;
-  s.initial_pose = Vec3(c.radius_m + 0.09, -0.12, 0.1);
+  s.initial_pose = Pose(c.radius_m + 0.09, -0.12, 0.1);
   s.simulation.dt_s = kDuration_s / static_cast<double>(kSteps);
   s.simulation.duration_s = kDuration_s;
   s.simulation.integrator = in;

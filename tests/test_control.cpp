@@ -12,8 +12,8 @@ TEST_CASE("xi_c = J(psi)^T (eta_d_dot + Kp (eta_d - eta)) with the heading error
   std::uniform_real_distribution<double> U(-3, 3);
   for (int n = 0; n < 200; ++n) {
     const Vec3 Kp(0.5 + std::abs(U(rng)), 0.5 + std::abs(U(rng)), 0.5 + std::abs(U(rng)));
-    const Reference r{Vec3(U(rng), U(rng), U(rng)), Vec3(U(rng), U(rng), U(rng))};
-    const Vec3 eta(U(rng), U(rng), U(rng) * 3);
+    const Reference r{Pose(U(rng), U(rng), U(rng)), Vec3(U(rng), U(rng), U(rng))};
+    const Pose eta(U(rng), U(rng), U(rng) * 3);
     Vec3 e = r.eta_d - eta;
     e(2) = std::remainder(e(2), 2 * kPi);
     const Vec3 expected = J(eta(2)).transpose() * (r.eta_d_dot + Kp.cwiseProduct(e));

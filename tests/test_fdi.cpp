@@ -35,7 +35,7 @@ Scenario circle(double duration) {
   c.radius_m = 2.0;
   c.speed_m_s = 0.2;
   s.trajectory = c;
-  s.initial_pose = Vec3(2.1, -0.1, 0.1);
+  s.initial_pose = Pose(2.1, -0.1, 0.1);
   s.simulation.dt_s = 0.001;
   s.simulation.duration_s = duration;
   s.simulation.seed = 0;

@@ -158,7 +158,7 @@ TEST_CASE("A partly healthy wheel: its command is 4 lambda / (1 + 3 lambda^2) of
   for (int c = 1; c <= 4; ++c)
     for (int trial = 0; trial < 5; ++trial) {
       const Kinematics k = make_kinematics(preset(c, 0.05, size(rng), size(rng)));
-      const Vec3 xi(twist(rng), twist(rng), twist(rng));
+      const Twist xi(twist(rng), twist(rng), twist(rng));
       const Vec4 q0 = k.B.completeOrthogonalDecomposition().pseudoInverse() * xi;
       for (int i = 0; i < 4; ++i)
         for (double lambda : {0.1, 0.3, 1.0 / std::sqrt(3.0), 0.9}) {

@@ -26,7 +26,7 @@ void check_derivative(const Trajectory& tr, const char* what) {
 }  // namespace
 
 TEST_CASE("eta_d_dot and the acceleration equal central finite differences for every trajectory") {
-  check_derivative(Setpoint{Vec3(1, 2, 0.3)}, "setpoint");
+  check_derivative(Setpoint{Pose(1, 2, 0.3)}, "setpoint");
   for (bool cw : {false, true})
     for (HeadingMode h : {HeadingMode::fixed, HeadingMode::tangent})
       for (double period : {0.0, 9.0}) {

@@ -66,7 +66,7 @@ TEST_CASE("encoder noise has the given standard deviation and zero mean, and is 
 TEST_CASE("the pose sensor adds its noise per component, and nothing when the noise is zero") {
   SensorSpec s;
   Rng rng(3, kStreamPose);
-  const Vec3 eta(1.0, 2.0, 0.5);
+  const Pose eta(1.0, 2.0, 0.5);
   CHECK(measure_pose(s, eta, rng) == eta);
   s.pose_noise_m = 0.01;
   s.pose_noise_rad = 0.0;

@@ -29,7 +29,7 @@ Scenario circle_base() {
   c.radius_m = 2.0;
   c.speed_m_s = 0.2;
   s.trajectory = c;
-  s.initial_pose = Vec3(2.1, -0.1, 0.1);
+  s.initial_pose = Pose(2.1, -0.1, 0.1);
   s.simulation.dt_s = 0.001;
   s.simulation.duration_s = 65.0;
   return s;
@@ -40,8 +40,8 @@ Scenario circle_base() {
 TEST_CASE("no fault with a set-point and Euler gives e_k = e0 (1 - kp dt)^k per component") {
   Scenario s;
   // Target at the origin, so the pose itself decays and rounding stays relative to e (not to |eta| ~ 1).
-  s.trajectory = Setpoint{Vec3(0.0, 0.0, 0.0)};
-  s.initial_pose = Vec3(-0.8, 0.8, -1.2);
+  s.trajectory = Setpoint{Pose(0.0, 0.0, 0.0)};
+  s.initial_pose = Pose(-0.8, 0.8, -1.2);
   s.simulation.dt_s = 0.01;
   s.simulation.duration_s = 5.0;
   for (int c = 1; c <= 5; ++c) {
@@ -78,7 +78,7 @@ TEST_CASE("RK4 converges with dt^4 and Euler with dt against a fine-step solutio
     c.heading = HeadingMode::tangent;
     return c;
   }();
-  s.initial_pose = Vec3(1.2, -0.1, 1.2);
+  s.initial_pose = Pose(1.2, -0.1, 1.2);
   auto final_pose = [&](Integrator in, double dt) {
     Scenario x = s;
     x.simulation.integrator = in;
@@ -139,8 +139,8 @@ TEST_CASE("weighted_pinv before detection behaves like pinv and recovers after i
 TEST_CASE("with two faults the LOS heading points at the set-point and a pair reaches it") {
   Scenario s;
   s.robot.configuration = 1;
-  s.trajectory = Setpoint{Vec3(2.0, 1.0, 0.0)};
-  s.initial_pose = Vec3(0, 0, 0);
+  s.trajectory = Setpoint{Pose(2.0, 1.0, 0.0)};
+  s.initial_pose = Pose(0, 0, 0);
   s.simulation.dt_s = 0.01;
   s.simulation.duration_s = 60.0;
   constexpr double kReachTol_m = 1e-3;  // the LOS heading is held within kLosHoldDistance_m (1 mm)
@@ -211,8 +211,8 @@ TEST_CASE("the heading error is wrapped to the half-open interval from -pi to pi
 
 TEST_CASE("a diverging run stops with diverged at the failing step") {
   Scenario s;
-  s.trajectory = Setpoint{Vec3(1, 0, 0)};
-  s.initial_pose = Vec3(0, 0, 0);
+  s.trajectory = Setpoint{Pose(1, 0, 0)};
+  s.initial_pose = Pose(0, 0, 0);
   s.controller.gain = Vec3::Constant(1e6);  // kp dt = 1000: Euler blows up
   s.simulation.dt_s = 0.001;
   s.simulation.duration_s = 10.0;
@@ -232,7 +232,7 @@ TEST_CASE("a run whose error grows past 1e6 m stops as diverged instead of repor
   c.radius_m = 2.0;
   c.speed_m_s = 0.2;
   s.trajectory = c;
-  s.initial_pose = Vec3(2.1, 0, 0);
+  s.initial_pose = Pose(2.1, 0, 0);
   s.simulation.dt_s = 1.01;
   s.simulation.duration_s = 20200;
   const RunResult r = simulate(make_model(s));
@@ -243,7 +243,7 @@ TEST_CASE("a run whose error grows past 1e6 m stops as diverged instead of repor
 
 TEST_CASE("duration over dt may differ from an integer only by the rounding of the division") {
   Scenario s;
-  s.trajectory = Setpoint{Vec3(1, 0, 0)};
+  s.trajectory = Setpoint{Pose(1, 0, 0)};
   s.simulation.duration_s = 65.0;
   s.simulation.dt_s = 6.5e-6;  // 1e7 steps; the quotient is 1e7 + 2e-9 in floating point
   CHECK(make_model(s).steps == 10'000'000);
@@ -377,8 +377,8 @@ TEST_CASE("the error factor per step is 1 - Kp dt under Euler and R(-Kp dt) unde
   for (const Case c : {Case{Integrator::euler, 1.9, true}, Case{Integrator::euler, 2.1, false},
                        Case{Integrator::rk4, 2.7, true}, Case{Integrator::rk4, 2.9, false}}) {
     Scenario s;
-    s.trajectory = Setpoint{Vec3(0.0, 0.0, 0.0)};
-    s.initial_pose = Vec3(-0.3, 0.2, 0.1);
+    s.trajectory = Setpoint{Pose(0.0, 0.0, 0.0)};
+    s.initial_pose = Pose(-0.3, 0.2, 0.1);
     s.simulation.integrator = c.in;
     s.simulation.dt_s = 0.01;
     s.simulation.duration_s = 0.3;  // 30 steps
@@ -395,8 +395,8 @@ TEST_CASE("the error factor per step is 1 - Kp dt under Euler and R(-Kp dt) unde
 
 TEST_CASE("a run whose position error passes 1e6 m stops as diverged at that sample") {
   Scenario s;
-  s.trajectory = Setpoint{Vec3(0.0, 0.0, 0.0)};
-  s.initial_pose = Vec3(0.0, 0.1, 0.0);
+  s.trajectory = Setpoint{Pose(0.0, 0.0, 0.0)};
+  s.initial_pose = Pose(0.0, 0.1, 0.0);
   s.simulation.dt_s = 0.01;
   s.simulation.duration_s = 10.0;
   s.controller.gain = Vec3::Constant(1000.0);  // Kp dt = 10: |e| grows 9x per step under Euler

@@ -60,8 +60,8 @@ Scenario setpoint_case(int configuration, std::pair<int, int> pair, Guidance g) 
   s.robot.configuration = configuration;
   s.faults = {{pair.first - 1, 0.0, 0.0}, {pair.second - 1, 0.0, 0.0}};
   s.controller.guidance = g;
-  s.trajectory = Setpoint{Vec3(2.4, 1.8, 0.0)};
-  s.initial_pose = Vec3::Zero();
+  s.trajectory = Setpoint{Pose(2.4, 1.8, 0.0)};
+  s.initial_pose = Pose();
   s.simulation.dt_s = 0.1;
   s.simulation.duration_s = 30.0;
   return s;
@@ -75,7 +75,7 @@ Scenario circle_case(int configuration, std::pair<int, int> pair, Guidance g) {
   c.radius_m = 13.0 / (2 * kPi);
   c.speed_m_s = 0.2;
   s.trajectory = c;
-  s.initial_pose = Vec3(c.radius_m + 0.09, -0.12, 0.1);
+  s.initial_pose = Pose(c.radius_m + 0.09, -0.12, 0.1);
   s.simulation.duration_s = 65.0;
   return s;
 }
@@ -94,7 +94,7 @@ TEST_CASE("the unicycle command satisfies c . xi = 0 to 1e-12 in every mode") {
         REQUIRE(ph.unicycle);
         UnicycleState st;
         for (int trial = 0; trial < 200; ++trial) {
-          const Vec3 eta(u(rng), u(rng), u(rng));
+          const Pose eta(u(rng), u(rng), u(rng));
           const double t = 20 + std::abs(u(rng));
           const Reference r = reference_at(model.trajectory, t);
           const UnicycleCommand cmd = std::visit(
@@ -117,8 +117,8 @@ TEST_CASE("translation_only (constraint r = 0): eq. (12)'s translation with no y
   ax.mode = AxleMode::translation_only;
   ax.c = Vec3(0, 0, 1);
   const Vec3 Kp(2, 3, 2);
-  const Reference r{Vec3(1.0, -2.0, 0.5), Vec3(0.1, 0.2, 0.0)};
-  const Vec3 eta(0.5, -1.0, 0.3);
+  const Reference r{Pose(1.0, -2.0, 0.5), Vec3(0.1, 0.2, 0.0)};
+  const Pose eta(0.5, -1.0, 0.3);
   UnicycleState st;
   const UnicycleGains gains;
   const Mat43 A = Mat43::Zero();
@@ -233,7 +233,7 @@ Recorder run_with_pose_noise(const Model& model, double sigma_xy, double sigma_p
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> nxy(0.0, sigma_xy), npsi(0.0, sigma_psi);
   Recorder rec;
-  Vec3 eta = model.eta0;
+  Pose eta = model.eta0;
   UnicycleState ust;
   LosState los{eta(2)};
   std::size_t iph = 0;
@@ -241,10 +241,10 @@ Recorder run_with_pose_noise(const Model& model, double sigma_xy, double sigma_p
     const double t = static_cast<double>(k) * model.dt_s;
     while (iph + 1 < model.phases.size() && model.phases[iph + 1].k_begin <= k) ++iph;
     const Phase& ph = model.phases[iph];
-    const Vec3 meas = eta + Vec3(nxy(rng), nxy(rng), npsi(rng));
+    const Pose meas(eta + Vec3(nxy(rng), nxy(rng), npsi(rng)));
     const double c = std::cos(meas(2)), s = std::sin(meas(2));
     const Reference r = reference_at(model.trajectory, t);
-    Vec3 xi_c;
+    Twist xi_c;
     if (ph.unicycle) {
       xi_c = std::visit(
           [&](const auto& tr) {

@@ -325,7 +325,7 @@ SampledPoint evaluate(const Sampled& sm, double t) {
 
 Reference Sampled::at(double t) const {
   const SampledPoint q = evaluate(*this, t);
-  return {q.eta, q.eta_dot};
+  return {Pose(q.eta), q.eta_dot};
 }
 
 Vec2 Sampled::accel_m_s2(double t) const { return evaluate(*this, t).eta_ddot.head<2>(); }

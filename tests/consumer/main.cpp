@@ -10,7 +10,7 @@ int main() {
   ftcsim::Circle c;
   c.radius_m = 2.0;
   s.trajectory = c;
-  s.initial_pose = ftcsim::Vec3(2.1, -0.1, 0.1);
+  s.initial_pose = ftcsim::Pose(2.1, -0.1, 0.1);
   s.simulation.duration_s = 30.0;
   const ftcsim::RunResult healthy = ftcsim::simulate(ftcsim::make_model(s));
   s.faults = {{0, 0.0, 20.0}};

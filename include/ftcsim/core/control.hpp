@@ -7,7 +7,7 @@ namespace ftcsim {
 
 // Body-frame twist command xi_c [m/s, m/s, rad/s]. cpsi/spsi are cos/sin of eta(2). Forced inline: it is in
 // every loop's hot path, and GCC's heuristics stop inlining it once the sampled loop grows.
-[[gnu::always_inline]] inline Vec3 control_law(const Vec3& Kp, const Reference& r, const HeadingReference& h, const Vec3& eta, double cpsi,
+[[gnu::always_inline]] inline Twist control_law(const Vec3& Kp, const Reference& r, const HeadingReference& h, const Pose& eta, double cpsi,
                         double spsi) {
   Vec3 v;
   if (h.feed_forward) {

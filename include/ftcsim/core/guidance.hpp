@@ -34,7 +34,7 @@ struct HeadingReference {
 // RK4 stages.
 template <class Traj>
 inline HeadingReference heading_reference(bool line_of_sight, const Traj& traj, const Reference& r, double t,
-                                          double lookahead_s, double axis_rad, const Vec3& eta, LosState& los,
+                                          double lookahead_s, double axis_rad, const Pose& eta, LosState& los,
                                           bool update_hold) {
   if (!line_of_sight) return {r.eta_d(2), true};
   Vec2 aim = r.eta_d.template head<2>();

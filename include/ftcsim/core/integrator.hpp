@@ -21,22 +21,22 @@ inline constexpr const char* to_string(Hold v) { return name_of(kHoldNames, v); 
 
 // eta after one step of dt_s under the body twist xi held constant; cpsi/spsi are cos/sin of eta(2).
 template <Integrator kIntegrator>
-inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s, double cpsi, double spsi) {
+inline Pose step_held_twist(const Pose& eta, const Twist& xi, double dt_s, double cpsi, double spsi) {
   const Vec3 k1 = pose_rate(xi, cpsi, spsi);
   if constexpr (kIntegrator == Integrator::euler) {
-    return eta + dt_s * k1;
+    return Pose(eta + dt_s * k1);
   } else {
     // Only the heading changes the rate: psi(t) = psi + r t. Classical RK4 on that ODE.
     const double r = xi(2);
     const double p2 = eta(2) + 0.5 * dt_s * r, p4 = eta(2) + dt_s * r;
     const Vec3 k2 = pose_rate(xi, std::cos(p2), std::sin(p2));
     const Vec3 k4 = pose_rate(xi, std::cos(p4), std::sin(p4));
-    return eta + (dt_s / 6.0) * (k1 + 4.0 * k2 + k4);  // k3 == k2: the rate does not depend on x, y
+    return Pose(eta + (dt_s / 6.0) * (k1 + 4.0 * k2 + k4));  // k3 == k2: the rate does not depend on x, y
   }
 }
 
 template <Integrator kIntegrator>
-inline Vec3 step_held_twist(const Vec3& eta, const Vec3& xi, double dt_s) {
+inline Pose step_held_twist(const Pose& eta, const Twist& xi, double dt_s) {
   return step_held_twist<kIntegrator>(eta, xi, dt_s, std::cos(eta(2)), std::sin(eta(2)));
 }
 

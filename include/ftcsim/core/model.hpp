@@ -83,7 +83,7 @@ struct Model {
   std::int64_t steps{0};           // N; samples are k = 0..N
   std::int64_t k_steady_begin{0};  // first sample of the steady-state window
   double lookahead_s{0.0};
-  Vec3 eta0{Vec3::Zero()};
+  Pose eta0;  // initial pose [m, m, rad]
   UnicycleGains unicycle;     // gains of guidance unicycle
   bool reference_stands_still{false};  // a set-point (or a line at zero velocity): the polar law and the capture
   ActuatorModel actuators;    // ideal unless a limit or a lag is set

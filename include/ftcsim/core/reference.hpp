@@ -16,12 +16,12 @@ inline constexpr EnumName<HeadingMode> kHeadingModeNames[] = {{"fixed", HeadingM
 inline constexpr const char* to_string(HeadingMode v) { return name_of(kHeadingModeNames, v); }
 
 struct Reference {
-  Vec3 eta_d;      // desired pose [m, m, rad]
+  Pose eta_d;      // desired pose [m, m, rad]
   Vec3 eta_d_dot;  // desired velocity [m/s, m/s, rad/s]
 };
 
 struct Setpoint {
-  Vec3 target{0, 0, 0};  // [x m, y m, psi rad]
+  Pose target;  // [x m, y m, psi rad]
   Reference at(double) const { return {target, Vec3::Zero()}; }
   Vec2 accel_m_s2(double) const { return Vec2::Zero(); }
 };

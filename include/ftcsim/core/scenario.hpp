@@ -96,7 +96,7 @@ struct Scenario {
   std::vector<FaultSpec> faults;
   ControllerSpec controller;
   Trajectory trajectory{Setpoint{}};
-  std::optional<Vec3> initial_pose;  // default: reference pose at t = 0
+  std::optional<Pose> initial_pose;  // default: reference pose at t = 0
   SensorSpec sensors;                // absent: ideal, noiseless
   SimulationSpec simulation;
 };

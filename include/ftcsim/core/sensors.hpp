@@ -55,7 +55,7 @@ inline Vec4 measure_wheels(const SensorSpec& s, double dt_s, const Vec4& omega, 
 }
 
 // The pose the controller sees: eta plus noise (x, y, psi drawn in that order).
-inline Vec3 measure_pose(const SensorSpec& s, const Vec3& eta, Rng& rng) {
+inline Pose measure_pose(const SensorSpec& s, const Pose& eta, Rng& rng) {
   const double nx = rng.normal(), ny = rng.normal(), npsi = rng.normal();
   return {eta(0) + s.pose_noise_m * nx, eta(1) + s.pose_noise_m * ny, eta(2) + s.pose_noise_rad * npsi};
 }

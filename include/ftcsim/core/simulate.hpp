@@ -56,12 +56,12 @@ struct RunResult {
 struct Sample {
   std::int64_t k;
   double t_s;
-  const Vec3& eta;           // pose
-  const Vec3& eta_d;         // reference pose
+  const Pose& eta;           // pose
+  const Pose& eta_d;         // reference pose
   const Vec3& e;             // eta_d - eta, heading wrapped to (-pi, pi]
   double e_pos_m;            // sqrt(e_x^2 + e_y^2)
   double psi_c_rad;          // heading reference the controller used (LOS or the trajectory's)
-  const Vec3& xi_c;          // twist command of eq. (12) [m/s, m/s, rad/s]
+  const Twist& xi_c;         // twist command of eq. (12) [m/s, m/s, rad/s]
   const Vec4& qdot;          // commanded wheel speeds, the paper's k (eq. 3) [rad/s]
   const Vec4& omega;         // delivered wheel speeds lambda m [rad/s]
   const Vec4& lambda;        // true health
@@ -69,7 +69,7 @@ struct Sample {
   unsigned saturated;        // bit w: wheel w at its speed limit
   bool line_of_sight;        // LOS heading guidance active
   bool unicycle;             // the unicycle law produced xi_c
-  const Vec3* eta_meas{nullptr};     // pose the controller saw (sensors only)
+  const Pose* eta_meas{nullptr};     // pose the controller saw (sensors only)
   const Vec4* omega_meas{nullptr};   // encoder speeds over the step from t_k (sensors only)
   const FdiState* fdi{nullptr};      // detector after that measurement (health estimated only)
 };
@@ -81,12 +81,12 @@ struct NullObserver {
 
 namespace detail {
 
-inline bool diverged(const Vec3& eta) {
+inline bool diverged(const Pose& eta) {
   // Also catches NaN; beyond kDivergedState the squared errors would overflow the statistics.
   return !(std::abs(eta(0)) + std::abs(eta(1)) + std::abs(eta(2)) <= limits::kDivergedState);
 }
 
-inline Eigen::Array4d tracking_error(const Reference& r, const Vec3& eta, Vec3& e) {
+inline Eigen::Array4d tracking_error(const Reference& r, const Pose& eta, Vec3& e) {
   e = r.eta_d - eta;
   e(2) = wrap_angle(e(2));
   return {e(0), e(1), e(2), std::sqrt(e(0) * e(0) + e(1) * e(1))};
@@ -94,12 +94,12 @@ inline Eigen::Array4d tracking_error(const Reference& r, const Vec3& eta, Vec3& 
 
 // Closed-loop pose rate of a continuous law at (t, eta) on the linear map, for the inner RK4 stages.
 template <class Traj>
-inline Vec3 closed_loop_rate(const Model& model, const Traj& traj, const Phase& ph, double t, const Vec3& eta,
+inline Vec3 closed_loop_rate(const Model& model, const Traj& traj, const Phase& ph, double t, const Pose& eta,
                              LosState& los) {
   const double c = std::cos(eta(2)), s = std::sin(eta(2));
   const Reference r = traj.at(t);
   const HeadingReference h = heading_reference(ph.line_of_sight, traj, r, t, model.lookahead_s, ph.los_axis_rad, eta, los, false);
-  return pose_rate(Vec3(ph.M * control_law(model.Kp, r, h, eta, c, s)), c, s);
+  return pose_rate(Twist(ph.M * control_law(model.Kp, r, h, eta, c, s)), c, s);
 }
 
 // The reconfiguration for the known health: a precomputed phase's, one built earlier in the run, or a new one.
@@ -236,7 +236,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
 
   // Pose sensor: the controller sees the measured pose; the plant moves with the true one.
   const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
-  Vec3 eta_c = st.eta;
+  Pose eta_c = st.eta;
   double cc = c, sc = s;
   if (!V::linear_map && model.stages.pose_noise) [[unlikely]] {
     eta_c = measure_pose(model.sensors, st.eta, st.pose_rng);
@@ -245,7 +245,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   }
 
   // Guidance and control law.
-  Vec3 xi_c;
+  Twist xi_c;
   double psi_c;
   if (!V::linear_map && rc.unicycle) {
     const UnicycleCommand u = unicycle_command(
@@ -264,11 +264,11 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
 
   // Allocator, actuators and plant.
   Vec4 qdot, omega;
-  Vec3 xi;
+  Twist xi;
   ActuatorFlags flags;
   if constexpr (V::linear_map) {
     qdot = rc.alloc.A * xi_c;
-    xi = php->M * xi_c;
+    xi = Twist(php->M * xi_c);
     st.phase_peak_cmd = st.phase_peak_cmd.max(qdot.array().abs());  // omega = lambda qdot: folded per phase
     if (!php->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
       st.actuation.add_shortfall(xi_c - xi);
@@ -297,9 +297,9 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   // Integrator.
   if constexpr (V::hold == Hold::continuous && kIntegrator == Integrator::rk4) {
     const Vec3 k1 = pose_rate(xi, c, s);
-    const Vec3 k2 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k1, st.los);
-    const Vec3 k3 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, st.eta + 0.5 * dt * k2, st.los);
-    const Vec3 k4 = detail::closed_loop_rate(model, traj, *php, t + dt, st.eta + dt * k3, st.los);
+    const Vec3 k2 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, Pose(st.eta + 0.5 * dt * k1), st.los);
+    const Vec3 k3 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, Pose(st.eta + 0.5 * dt * k2), st.los);
+    const Vec3 k4 = detail::closed_loop_rate(model, traj, *php, t + dt, Pose(st.eta + dt * k3), st.los);
     st.eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   } else {
     st.eta = step_held_twist<kIntegrator>(st.eta, xi, dt, c, s);  // Euler: the same for both holds

@@ -47,7 +47,7 @@ struct State {
   std::size_t phase{0};              // index into Model::phases of the phase at sample k (precomputed health)
   std::int64_t next_phase_k{0};      // first sample of the next phase (INT64_MAX: none)
   // Plant.
-  Vec3 eta{Vec3::Zero()};            // pose [m, m, rad], 3 x 1
+  Pose eta;                          // pose [m, m, rad], 3 x 1
   Vec4 m{Vec4::Zero()};              // motor speeds before the wheel health [rad/s], 4 x 1
   // Guidance and control law.
   LosState los;                      // held LOS heading [rad]

@@ -40,7 +40,7 @@ struct UnicycleState {
 };
 
 struct UnicycleCommand {
-  Vec3 xi_c;         // body twist, c . xi_c = 0 up to rounding [m/s, m/s, rad/s]
+  Twist xi_c;        // body twist, c . xi_c = 0 up to rounding [m/s, m/s, rad/s]
   double psi_c_rad;  // body heading the law steers toward (the current heading under centre_lookahead)
   double speed_scale;  // <= 1: factor applied to respect the wheel-speed limits
 };
@@ -75,7 +75,7 @@ struct UnicyclePlatform {
 struct UnicycleSample {
   const Reference& r;  // reference at t
   double t_s;          // sample time [s]
-  const Vec3& eta;     // the pose the controller sees [m, m, rad]
+  const Pose& eta;     // the pose the controller sees [m, m, rad]
   double cpsi, spsi;   // cos and sin of eta(2)
 };
 
@@ -91,8 +91,8 @@ inline UnicycleCommand unicycle_command(const UnicyclePlatform& pf, const Traj& 
   const bool speed_limited = pf.speed_limited, stands_still = pf.stands_still;
   const Reference& r = in.r;
   const double t = in.t_s, c = in.cpsi, s = in.spsi;
-  const Vec3& eta = in.eta;
-  UnicycleCommand out{Vec3::Zero(), eta(2), 1.0};
+  const Pose& eta = in.eta;
+  UnicycleCommand out{Twist(), eta(2), 1.0};
   const Vec2 p = eta.head<2>();
   // Engage on the first sample of an under-actuated stretch, or when the constraint changes (a new pair of dead
   // wheels); a new phase with the same constraint (e.g. a partial fault of a working wheel) keeps the axis sign.

@@ -21,7 +21,7 @@ namespace {
 // A case's Scenario is the base's with the sections its values change replaced (kScenarioSections).
 // In Section order.
 using SectionValue = std::variant<std::string, RobotSpec, std::vector<FaultSpec>, ControllerSpec, Trajectory,
-                                  std::optional<Vec3>, SensorSpec, SimulationSpec>;
+                                  std::optional<Pose>, SensorSpec, SimulationSpec>;
 
 SectionValue get_section(const Scenario& s, int sec) {
   switch (sec) {

@@ -258,7 +258,7 @@ Trajectory read_trajectory(const Document& doc, const YAML::Node& node, const st
     case T::setpoint: {
       Fields f(doc, node, key, {"type", "target"});
       f.require("target", "target: [x m, y m, psi rad]");
-      return Setpoint{read_vec3(doc, f.get("target"), f.key("target"), "[x m, y m, psi rad]")};
+      return Setpoint{Pose(read_vec3(doc, f.get("target"), f.key("target"), "[x m, y m, psi rad]"))};
     }
     case T::circle: {
       Fields f(doc, node, key,
@@ -599,7 +599,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
   s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));
 
   if (top.has("initial_pose"))
-    s.initial_pose = read_vec3(doc, top.get("initial_pose"), top.key("initial_pose"), "[x m, y m, psi rad]");
+    s.initial_pose = Pose(read_vec3(doc, top.get("initial_pose"), top.key("initial_pose"), "[x m, y m, psi rad]"));
 
   if (top.node().IsMap() && top.get("sensors").IsDefined()) {
     const YAML::Node sn = top.get("sensors");
