@@ -27,19 +27,3 @@ TEST_CASE("xi_c = J(psi)^T (eta_d_dot + Kp (eta_d - eta)) with the heading error
     CHECK((los - J(eta(2)).transpose() * v).norm() <= 1e-12 * (1 + v.norm()));
   }
 }
-
-TEST_CASE("the linear map's law from the tracking error gives control_law's numbers bit for bit") {
-  std::mt19937_64 rng(6);
-  std::uniform_real_distribution<double> U(-3, 3);
-  for (int n = 0; n < 1000; ++n) {
-    const Vec3 Kp(0.5 + std::abs(U(rng)), 0.5 + std::abs(U(rng)), 0.5 + std::abs(U(rng)));
-    const Reference r{Pose(U(rng), U(rng), U(rng) * 4), Vec3(U(rng), U(rng), U(rng))};
-    const Pose eta(U(rng), U(rng), U(rng) * 4);  // headings beyond pi: the wrap acts
-    Vec3 e = r.eta_d - eta;
-    e(2) = wrap_angle(e(2));
-    const double c = std::cos(eta(2)), s = std::sin(eta(2));
-    const Twist full = control_law(Kp, r, {r.eta_d(2), true}, eta, c, s);
-    const Twist from_error = control_law_from_error(Kp, r.eta_d_dot, e, c, s);
-    CHECK(full == from_error);  // the same operations in the same order: equal, not merely close
-  }
-}

@@ -21,13 +21,4 @@ namespace ftcsim {
   return {cpsi * v(0) + spsi * v(1), -spsi * v(0) + cpsi * v(1), v(2)};  // J(psi)^T v
 }
 
-// Eq. (12) from the tracking error e = eta_d - eta (heading wrapped) when the law tracks the trajectory's own
-// heading with feed-forward and sees the true pose: the same operations as control_law with
-// h = {eta_d(2), true}, so the same numbers, without forming the error a second time.
-[[gnu::always_inline]] inline Twist control_law_from_error(const Vec3& Kp, const Vec3& eta_d_dot, const Vec3& e,
-                                                           double cpsi, double spsi) {
-  const double v0 = eta_d_dot(0) + Kp(0) * e(0), v1 = eta_d_dot(1) + Kp(1) * e(1), v2 = eta_d_dot(2) + Kp(2) * e(2);
-  return {cpsi * v0 + spsi * v1, -spsi * v0 + cpsi * v1, v2};  // J(psi)^T v
-}
-
 }  // namespace ftcsim

@@ -254,9 +254,6 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
         traj, UnicycleSample{r, t, eta_c, cc, sc}, st.uni);
     xi_c = u.xi_c;
     psi_c = u.psi_c_rad;
-  } else if (V::linear_map && !rc.line_of_sight) {
-    xi_c = control_law_from_error(model.Kp, r.eta_d_dot, e, c, s);  // the linear map sees the true pose
-    psi_c = r.eta_d(2);
   } else {
     if constexpr (!V::linear_map) st.uni.engaged = false;
     const HeadingReference h =
