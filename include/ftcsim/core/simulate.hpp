@@ -65,7 +65,7 @@ struct Sample {
   const Vec4& qdot;          // commanded wheel speeds, the paper's k (eq. 3) [rad/s]
   const Vec4& omega;         // delivered wheel speeds lambda m [rad/s]
   const Vec4& lambda;        // true health
-  const Vec4& Hhat;  // health the controller knows
+  const Vec4& Hhat;          // known health (diag of Hhat)
   unsigned saturated;        // bit w: wheel w at its speed limit
   bool line_of_sight;        // LOS heading guidance active
   bool unicycle;             // the unicycle law produced xi_c

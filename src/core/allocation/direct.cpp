@@ -1,4 +1,5 @@
-// Durham's direct allocation (Durham 1993): the largest a such that B Hhat qdot = a xi_c with -qdot_max <= qdot <= qdot_max.
+// Durham's direct allocation (Durham 1993): the largest a such that B Hhat qdot = a xi_c with
+// -qdot_max <= qdot <= qdot_max.
 #include <algorithm>
 #include <cmath>
 

@@ -8,9 +8,9 @@
 namespace ftcsim {
 
 Vec4 scale_to_limits(const Vec4& qdot, const Vec4& qdot_max) {
-  double ratio = 0.0;
+  double ratio = 0.0;  // a wheel with qdot_max 0 and qdot != 0 makes it infinite: qdot -> 0
   for (int w = 0; w < kWheels; ++w)
-    if (qdot(w) != 0.0) ratio = std::max(ratio, std::abs(qdot(w)) / qdot_max(w));  // qdot_max 0 with qdot != 0: inf, qdot -> 0
+    if (qdot(w) != 0.0) ratio = std::max(ratio, std::abs(qdot(w)) / qdot_max(w));
   return ratio > 1.0 ? Vec4(qdot / ratio) : qdot;
 }
 

@@ -1,5 +1,6 @@
 // Härkegård's active-set weighted least squares (QCAT wls_alloc; Härkegård 2002), on the normal equations:
-//   min_qdot  qdot^T G qdot / 2 - qdot^T h,   G = gamma BH^T Wv^2 BH + I,  h = gamma BH^T Wv^2 xi_c,  -qdot_max <= qdot <= qdot_max,
+//   min_qdot  qdot^T G qdot / 2 - qdot^T h,   G = gamma BH^T Wv^2 BH + I,  h = gamma BH^T Wv^2 xi_c,
+//   -qdot_max <= qdot <= qdot_max,
 // which is |qdot|^2 + gamma |Wv (BH qdot - xi_c)|^2 up to a constant and a factor 2. G is positive definite (the
 // identity term), so the minimiser is unique. Wheels known to be dead are locked at 0 and never freed.
 #include <algorithm>
@@ -68,7 +69,8 @@ bool allocate_wls(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& 
       if (std::abs(qdot(w) + p(w)) > P.qdot_max(w) * (1.0 + tol_qdot)) feasible = false;
     }
     if (feasible) {
-      for (int i = 0; i < nf; ++i) qdot(idx[i]) = std::clamp(qdot(idx[i]) + p(idx[i]), -P.qdot_max(idx[i]), P.qdot_max(idx[i]));
+      for (int i = 0; i < nf; ++i)
+        qdot(idx[i]) = std::clamp(qdot(idx[i]) + p(idx[i]), -P.qdot_max(idx[i]), P.qdot_max(idx[i]));
       // Lagrange multipliers of the active bounds: W_i (h - G qdot)_i >= 0 at the optimum.
       const Vec4 g_opt = h - P.G * qdot;
       int worst = -1;

@@ -43,7 +43,7 @@ struct AllocationSpec {
 struct Effectiveness {
   Mat34 BH{Mat34::Zero()};      // B Hhat: the twist the controller believes each wheel speed makes
   Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv) or (B Hhat)^+ (eq. 11)
-  Vec4 qdot_max{Vec4::Zero()};     // |qdot_i| <= qdot_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
+  Vec4 qdot_max{Vec4::Zero()};  // |qdot_i| <= qdot_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
   unsigned locked{0};           // bit w: wheel w known dead (bounds 0/0, column zero)
 };
 // B: forward kinematics; Hhat: the known health (diag of Hhat); omega_max: speed limits [rad/s] (inf: none); method: the one
@@ -68,14 +68,14 @@ struct AllocationProblem : Effectiveness {
 
 // Per-run allocator state and counters.
 struct AllocatorState {
-  Vec4 qdot{Vec4::Zero()};                      // wls warm start: the previous solution [rad/s]
+  Vec4 qdot{Vec4::Zero()};                   // wls warm start: the previous solution [rad/s]
   std::array<std::int8_t, kWheels> active{};  // wls working set: -1 at -qdot_max, +1 at +qdot_max, 0 free
   std::int64_t solves{0};                    // wls solves
   std::int64_t iterations{0};                // wls active-set iterations, summed
   std::int64_t fallbacks{0};                 // wls solves that hit max_iterations (then weighted_pinv + scale)
 };
 
-// Builds the phase's problem. B: forward kinematics; Hhat: the known health (diag of Hhat) (ones for pinv);
+// Builds the phase's problem. B: forward kinematics; Hhat: the known health (diag of Hhat; ones for pinv);
 // omega_max: speed limits [rad/s] (inf: none).
 AllocationProblem make_allocation_problem(const AllocationSpec& spec, const Mat34& B, const Vec4& Hhat,
                                           const Vec4& omega_max);
