@@ -326,6 +326,25 @@ TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one li
   rows.replace(0, rows.find('\n'), std::string(5000, '[') + std::string(5000, ']'));
   write(deep_row / "runs.jsonl", rows);
   refused(s1 + " " + deep_row.string(), "JSON nested deeper than 32 levels");
+  // Counts that are not non-negative integers: a float beyond any integer (the cast was undefined; found by
+  // fuzzing), a fraction, a negative index, a string.
+  auto with_count = [&](const std::string& name, const std::string& from, const std::string& to) {
+    const fs::path c = copy_of(name);
+    std::string m = slurp(c / "sweep.json");
+    const auto at = m.find(from);
+    REQUIRE(at != std::string::npos);
+    m.replace(at, from.size(), to);
+    write(c / "sweep.json", m);
+    return c.string();
+  };
+  refused(s1 + " " + with_count("huge_total", "\"cases_total\": 6", "\"cases_total\": 6.1e111"),
+          "sweep.cases_total is 6.1e+111, expected a non-negative integer");
+  refused(s1 + " " + with_count("fraction", "\"cases_total\": 6", "\"cases_total\": 6.5"),
+          "sweep.cases_total is 6.5, expected a non-negative integer");
+  refused(s1 + " " + with_count("negative", "\"index\": 2", "\"index\": -2"),
+          "shard.index is -2, expected a non-negative integer");
+  refused(s1 + " " + with_count("text", "\"count\": 2", "\"count\": \"2\""),
+          "shard.count is \"2\", expected a non-negative integer");
   // An incomplete directory (no manifest), a shard given twice, a shard missing.
   const fs::path incomplete = copy_of("incomplete");
   fs::remove(incomplete / "sweep.json");

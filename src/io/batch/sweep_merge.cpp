@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -30,6 +31,15 @@ using nlohmann::ordered_json;
 using namespace detail;
 
 namespace {
+
+// A count in a manifest: a non-negative integer, as ftcsim writes it. nlohmann's get<std::size_t> converts a
+// float or a negative value by a cast, undefined beyond the range (6.1e111 was found by fuzzing merge).
+std::size_t manifest_count(const ordered_json& v, const std::string& file, const char* key) {
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > std::numeric_limits<std::size_t>::max())
+    throw InputError(file + ": not a ftcsim sweep manifest: " + key + " is " + v.dump() +
+                     ", expected a non-negative integer");
+  return v.get<std::size_t>();
+}
 
 // runs.csv of a shard, a record at a time; a record without its final newline is an error (a truncated file).
 class RunsCsv {
@@ -112,12 +122,13 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     ordered_json m = parse_json(read_all(dir / "sweep.json", "a sweep output's manifest"), (dir / "sweep.json").string());
     std::size_t idx = 0, cnt = 0;
     try {
-      idx = m.at("shard").at("index").get<std::size_t>();
-      cnt = m.at("shard").at("count").get<std::size_t>();
-      m.at("failed").get<std::size_t>();
+      const std::string file = (dir / "sweep.json").string();
+      idx = manifest_count(m.at("shard").at("index"), file, "shard.index");
+      cnt = manifest_count(m.at("shard").at("count"), file, "shard.count");
+      manifest_count(m.at("failed"), file, "failed");
       m.at("columns").get<std::vector<std::string>>();
-      m.at("sweep").at("cases_total").get<std::size_t>();
-      m.at("shard").at("cases").get<std::size_t>();
+      manifest_count(m.at("sweep").at("cases_total"), file, "sweep.cases_total");
+      manifest_count(m.at("shard").at("cases"), file, "shard.cases");
     } catch (const nlohmann::json::exception& e) {
       throw InputError((dir / "sweep.json").string() + ": not a ftcsim sweep manifest: " + e.what());
     }
