@@ -201,6 +201,9 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   const std::int64_t k = st.k;
   const double dt = model.dt_s;
   const double t = static_cast<double>(k) * dt;
+  // The heading's cos and sin first: the pose is the loop's critical path (step k + 1 needs step k's pose), the
+  // reference and the metrics are not, and the earlier the call the more of them the CPU overlaps with it.
+  const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
 
   // Health: the precomputed phase, or H and Hhat evaluated now.
   Vec4 lambda;
@@ -235,7 +238,6 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     return detail::fail(st, k);
 
   // Pose sensor: the controller sees the measured pose; the plant moves with the true one.
-  const double c = std::cos(st.eta(2)), s = std::sin(st.eta(2));
   Pose eta_c = st.eta;
   double cc = c, sc = s;
   if (!V::linear_map && model.stages.pose_noise) [[unlikely]] {
