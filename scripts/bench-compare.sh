@@ -15,7 +15,7 @@ trap 'git worktree remove --force "$tmp/src" >/dev/null 2>&1 || true; rm -rf "$t
 git worktree add -q --detach "$tmp/src" "$rev"
 cmake -S "$tmp/src" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release -DFTCSIM_BUILD_TESTS=OFF >/dev/null
 cmake --build "$tmp/build" -j"$(nproc)" --target ftcsim ftcsim_bench >/dev/null
-# The sampled loop (limits, wls, estimated health) and RK4, 3 repetitions a round.
+# RK4 and the sampled loop (limits with weighted_pinv and wls, estimated health, the unicycle law), 3 repetitions a round.
 sampled='BM_(ftcsim_rk4|limited_weighted_pinv|limited_wls|health_estimated|two_fault_unicycle_kanayama)(/|$)'
 for ((i = 1; i <= rounds; ++i)); do
   for side in old new; do
