@@ -79,6 +79,7 @@ add_library(ftcsim_io
   # output: summaries, time series, tables, manifests
   src/io/output/outputs.cpp
   src/io/output/atomic_file.cpp
+  src/io/output/output_dir.cpp
   src/io/output/json_text.cpp
   src/io/output/run.cpp
   # batch: sweep planning, running, writing, groups, merging, locking

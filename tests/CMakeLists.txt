@@ -17,6 +17,7 @@ add_executable(ftcsim_tests
   test_io.cpp
   test_cli.cpp
   test_sweep.cpp
+  test_output_dir.cpp
   test_underactuated.cpp
   test_unicycle.cpp
   test_fdi.cpp

@@ -144,7 +144,7 @@ TEST_CASE("cli: a non-finite run exits 3 and leaves no file and earlier results 
   CHECK_THAT(r.err, Catch::Contains(": the run diverged (position error beyond 1e6 m, or a non-finite state) at step "));
   CHECK(slurp(out / "summary.csv") == before);
   CHECK_FALSE(fs::exists(out / "timeseries.csv"));
-  for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string()[0] != '.');
+  for (const auto& e : fs::directory_iterator(out)) CHECK((e.path().filename() == ".ftcsim" || e.path().filename().string()[0] != '.'));
 }
 
 TEST_CASE("cli: --version and --help") {

@@ -369,7 +369,7 @@ TEST_CASE("a sweep directory has one writer, --resume checks its inputs, and sta
   for (int i = 0; i < 200 && !fs::exists(d / "o/.sweep-partial/inputs.json"); ++i) sh("sleep 0.02");
   REQUIRE(fs::exists(d / "o/.sweep-partial/inputs.json"));
   CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " 2>" + (d / "err").string()) == 2);
-  CHECK_THAT(slurp(d / "err"), Catch::Contains("another ftcsim sweep or merge is writing into this directory"));
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("another ftcsim run, sweep or merge is writing into this directory"));
   sh("kill -KILL $(cat " + (d / "pid").string() + ") 2>/dev/null; sleep 0.2");
   CHECK_FALSE(fs::exists(d / "o/sweep.json"));  // killed: the directory says it is incomplete
   // --resume with other inputs than the interrupted run's.
@@ -516,21 +516,3 @@ TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whate
   CHECK_FALSE(lines >> id);
 }
 
-TEST_CASE("a move that fails while publishing leaves the directory marked incomplete, and a rerun repairs it") {
-  const fs::path d = dir_for("publish");
-  const std::string sw = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml", out = (d / "o").string();
-  REQUIRE(sh(kBin + " sweep " + sw + " -q --out " + (d / "ref").string()) == 0);
-  // A directory in the place of runs.jsonl makes its rename fail after runs.csv has moved (root included).
-  fs::create_directories(d / "o/runs.jsonl/blocker");
-  CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " 2>" + (d / "err").string()) == 1);
-  CHECK_THAT(slurp(d / "err"), Catch::Contains("cannot move") && Catch::Contains("runs.jsonl"));
-  CHECK(fs::exists(d / "o/runs.csv"));
-  CHECK_FALSE(fs::exists(d / "o/sweep.json"));  // the new runs.csv beside no runs.jsonl is never complete
-  CHECK(sh(kBin + " merge " + out + " --out " + (d / "m").string() + " 2>/dev/null") == 2);
-  fs::remove_all(d / "o/runs.jsonl");
-  CHECK(sh(kBin + " sweep " + sw + " -q --out " + out + " --resume 2>" + (d / "err2").string()) == 2);
-  CHECK_THAT(slurp(d / "err2"), Catch::Contains("had begun moving its files into place"));
-  REQUIRE(sh(kBin + " sweep " + sw + " -q --out " + out) == 0);
-  for (const char* f : {"runs.csv", "runs.jsonl", "sweep.json"}) CHECK(slurp(d / "o" / f) == slurp(d / "ref" / f));
-  CHECK_FALSE(fs::exists(d / "o/.sweep-partial"));
-}

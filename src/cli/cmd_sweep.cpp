@@ -38,7 +38,11 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
           },
           ""));
   auto* dry = app.add_flag("--dry-run", o.dry_run, "List the cases (CSV on stdout) without running them");
-  auto* out = app.add_option("--out", o.out_dir, "Directory for runs.csv, runs.jsonl and sweep.json")->type_name("DIR");
+  auto* out = app.add_option("--out", o.out_dir,
+                              "Directory for runs.csv, runs.jsonl and sweep.json: a new or empty directory, or one "
+                              "an earlier sweep or merge wrote (its set is replaced all or nothing; docs/robustness.md)")
+                  ->type_name("DIR");
+  app.add_flag("--force", o.force, kForceHelp)->needs(out);
   auto* per_run = app.add_flag("--per-run", o.per_run, "Also write each case's summary.json/.csv and scenario into DIR/cases/NNNNNN/");
   app.add_flag("--timeseries", o.timeseries, "With --per-run: also each case's timeseries.csv")->needs(per_run);
   app.add_flag("--resume", o.resume,
@@ -66,7 +70,8 @@ Exit run_sweep(const SweepArgs& o) {
     std::fwrite(r.resolved_yaml.data(), 1, r.resolved_yaml.size(), stdout);
     return Exit::ok;
   }
-  if (!o.dry_run && o.out_dir.empty()) throw io::InputError("sweep: --out DIR is required (or use --dry-run)");
+  if (!o.dry_run && o.out_dir.empty())
+    throw io::InputError("sweep: --out DIR is required (a non-empty name; or use --dry-run)");
   const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
   if (o.dry_run) {
     const std::string s = io::dry_run_listing(sw, shard);
@@ -93,7 +98,8 @@ Exit run_sweep(const SweepArgs& o) {
       const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
       std::fprintf(stderr, "\r%zu/%zu cases  %.0f cases/s  ETA %.1f s   ", done, total, rate, eta);
     };
-  const io::SweepTotals t = io::run_sweep_to_dir(sw, opt, o.out_dir, o.resume);
+  const io::SweepTotals t = io::run_sweep_to_dir(sw, opt, o.out_dir, o.resume, o.force);
+  print_adopted(o.out_dir, t.adopted);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string csv = (std::filesystem::path(o.out_dir) / "runs.csv").string();
   if (tty) {

@@ -25,6 +25,17 @@ inline constexpr const char* kSetHelp =
     "Override a scenario key with a YAML value, e.g. --set controller.gain=3 or "
     "--set 'faults=[{wheel: 2, health: 0, onset: 20}]'. Lists are indexed by number (faults.0.health). Repeatable.";
 
+// The --force help of run, sweep and merge.
+inline constexpr const char* kForceHelp =
+    "Also write into a --out DIR that is not empty and that ftcsim did not mark as its own (DIR/.ftcsim): "
+    "replaces only the names ftcsim writes there (listed on stderr) and keeps everything else";
+
+// What --force adopted in an unmarked directory, on stderr.
+inline void print_adopted(const std::string& dir, const std::vector<std::string>& adopted) {
+  for (const auto& n : adopted)
+    std::fprintf(stderr, "warning: --force: replaced %s/%s, which ftcsim had not written\n", dir.c_str(), n.c_str());
+}
+
 // The scenario's warnings on stderr, one line each.
 inline void print_warnings(const io::PreparedRun& r) {
   for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -34,6 +45,8 @@ struct RunArgs {
   std::string scenario;
   std::vector<std::string> sets;
   std::string out_dir;
+  bool out_given{false};  // --out '' is an error, not the absence of --out
+  bool force{false};
   bool timeseries{false};
   std::int64_t every{1};
   bool json{false};
@@ -61,6 +74,7 @@ struct SweepArgs {
   bool timeseries{false};
   bool quiet{false};
   bool resume{false};
+  bool force{false};
   std::optional<std::size_t> print_case;  // print this case's resolved scenario and stop
 };
 void setup_sweep(CLI::App& app, SweepArgs& o);
@@ -69,6 +83,7 @@ Exit run_sweep(const SweepArgs& o);
 struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out_dir;
+  bool force{false};
 };
 void setup_merge(CLI::App& app, MergeArgs& o);
 Exit run_merge(const MergeArgs& o);

@@ -57,6 +57,12 @@ inline constexpr std::size_t kCaseWindowPerThread = 16;
 inline constexpr std::size_t kCaseWindowMin = 64;
 // Buffer of an output file, and the time-series bytes held before they are written [bytes].
 inline constexpr std::size_t kOutputBufferBytes = std::size_t{1} << 20;
+// Output directories (docs/robustness.md): the longest --out accepted, so that every file ftcsim writes below it
+// (at most 40 more characters) stays within Linux's PATH_MAX of 4096, and NAME_MAX for one part of it.
+inline constexpr std::size_t kMaxOutputPathChars = 4000;
+inline constexpr std::size_t kMaxPathComponentChars = 255;
+// Largest marker (DIR/.ftcsim) read [bytes]; ftcsim writes under 300.
+inline constexpr std::size_t kMaxMarkerBytes = 65536;
 
 // --- defaults written once ---
 // The robot when a scenario gives no size (docs/scenario-format.md): wheel radius a, half length L, half width d [m].

@@ -1,4 +1,4 @@
-// A sweep's output directory: its lock, stale temporaries, the manifest and JSON read with a depth limit.
+// A sweep's output directory: stale temporaries in its staging, the manifest and JSON read with a depth limit.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -29,26 +29,8 @@ using nlohmann::ordered_json;
 
 std::string errno_text() { return std::strerror(errno); }
 
-DirLock::DirLock(const fs::path& dir) {
-  fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd_ < 0) throw OutputError("--out " + dir.string() + ": cannot open the directory: " + errno_text());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    throw InputError("--out " + dir.string() +
-                     ": another ftcsim sweep or merge is writing into this directory (its lock is held); wait for it "
-                     "or choose another --out");
-  }
-}
-DirLock::~DirLock() { ::close(fd_); }
-
-void make_dir(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw OutputError("--out " + dir.string() + ": cannot create the directory");
-}
-
-// Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX); the lock says no
-// ftcsim sweep is writing here now.
+// Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX) in a sweep's staging
+// directory, which only ftcsim writes; the lock says no ftcsim process is writing there now.
 namespace {
 bool is_temporary(const fs::directory_entry& e) {
   const std::string n = e.path().filename().string();
@@ -56,11 +38,6 @@ bool is_temporary(const fs::directory_entry& e) {
 }
 }  // namespace
 
-void remove_stale_temporaries(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (is_temporary(e)) fs::remove(e.path(), ec);
-}
 void remove_stale_temporaries_below(const fs::path& dir) {
   std::error_code ec;
   std::vector<fs::path> stale;

@@ -41,25 +41,15 @@ std::vector<std::pair<std::string, nlohmann::ordered_json>> descriptors(const Sw
 // The case's runs.csv row and runs.jsonl line.
 CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep);
 
-// The output directory (sweep_dir.cpp).
+// The output directory (sweep_dir.cpp; its ownership: output_dir.hpp).
 inline constexpr const char* kPartialDir = ".sweep-partial";
 // Deepest nesting accepted in sweep.json and runs.jsonl: ftcsim writes 4 levels.
 inline constexpr int kMaxJsonDepth = 32;
 std::string errno_text();
-// An exclusive flock on the directory itself, held for the run: a second writer gets a clear error.
-class DirLock {
- public:
-  explicit DirLock(const std::filesystem::path& dir);  // throws InputError when another process holds it
-  ~DirLock();
-  DirLock(const DirLock&) = delete;
-  DirLock& operator=(const DirLock&) = delete;
-
- private:
-  int fd_{-1};
-};
-void make_dir(const std::filesystem::path& dir);
-// Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX): in `dir`, or below it.
-void remove_stale_temporaries(const std::filesystem::path& dir);
+// The entries of a sweep directory in the order a publish moves them in: sweep.json, which marks the directory
+// complete, last.
+inline const std::vector<std::string> kSweepPublished{"runs.csv", "runs.jsonl", "groups.csv", "cases", "sweep.json"};
+// Temporaries of an atomic write that a killed process left below `dir` (.NAME.tmp.XXXXXX).
 void remove_stale_temporaries_below(const std::filesystem::path& dir);
 std::string read_all(const std::filesystem::path& p, const char* what);
 // Parses JSON after checking its nesting depth (kMaxJsonDepth); InputError naming `where` otherwise.

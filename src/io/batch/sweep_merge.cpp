@@ -18,6 +18,7 @@
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/output/output_dir.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
@@ -99,9 +100,15 @@ void check_row_agrees(const ordered_json& j, const CsvRecord& row, const std::ve
 
 }  // namespace
 
-SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir) {
+SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir, bool force) {
   if (dirs.empty()) throw InputError("merge: expected at least one shard directory");
-  const fs::path out = fs::weakly_canonical(fs::absolute(out_dir));
+  if (out_dir.empty()) throw InputError("merge: --out: the directory name is empty; expected a directory to write into");
+  // Canonical, and without a trailing separator ("out/" is "out").
+  const auto canonical = [](const fs::path& p) {
+    const fs::path c = fs::weakly_canonical(fs::absolute(p));
+    return c.filename().empty() ? c.parent_path() : c;
+  };
+  const fs::path out = canonical(out_dir);
   struct Part {
     fs::path dir;
     ordered_json manifest;
@@ -109,9 +116,11 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   std::map<std::size_t, Part> parts;  // by shard index
   ordered_json first;
   std::size_t count = 0;
+  std::vector<std::string> inputs_in_out;  // shards that are entries of --out (scripts/sweep-parallel.sh's layout)
   for (const auto& d : dirs) {
     const fs::path dir(d);
-    const fs::path canon = fs::weakly_canonical(fs::absolute(dir));
+    const fs::path canon = canonical(dir);
+    if (canon.parent_path() == out) inputs_in_out.push_back(canon.filename().string());
     const auto [a, b] = std::mismatch(canon.begin(), canon.end(), out.begin(), out.end());
     if (a == canon.end())
       throw InputError("merge: --out " + out_dir + " is " + (b == out.end() ? "the input " : "inside the input ") + d +
@@ -174,10 +183,9 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     if (!r.csv->next(head) || head.text + "\n" != header)
       throw InputError(r.csv->path() + ": its header is not the columns of its sweep.json");
   }
-  make_dir(out);
-  const DirLock lock(out);
-  remove_stale_temporaries(out);
-  AtomicFile csv_out((out / "runs.csv").string()), jsonl_out((out / "runs.jsonl").string());
+  OutputDir od("--out", out_dir, OutputKind::sweep, force, inputs_in_out);
+  const fs::path part = od.staging(true);
+  AtomicFile csv_out((part / "runs.csv").string()), jsonl_out((part / "runs.jsonl").string());
   csv_out.write(header);
   std::size_t failed = 0;
   std::string jline;
@@ -224,16 +232,15 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   manifest["shard"] = {{"index", 1}, {"count", 1}, {"cases", total}};
   ordered_json ordered;  // the key order of an unsharded run's sweep.json
   for (const char* k : {"ftcsim", "sweep", "shard", "columns"}) ordered[k] = manifest[k];
-  std::error_code ec;
-  fs::remove(out / "sweep.json", ec);
   csv_out.commit();
   jsonl_out.commit();
-  if (!seeded || !write_groups_file(out / "runs.csv", out / "groups.csv")) fs::remove(out / "groups.csv", ec);
-  fs::remove(out / "runs.json", ec);
-  AtomicFile m((out / "sweep.json").string());
+  if (seeded) write_groups_file(part / "runs.csv", part / "groups.csv");
+  AtomicFile m((part / "sweep.json").string());
   m.write(manifest_text(ordered, failed));
   m.commit();
-  return {total, failed, 0};
+  SweepTotals t{total, failed, 0, od.adopted()};
+  od.publish(kSweepPublished);
+  return t;
 }
 
 }  // namespace ftcsim::io

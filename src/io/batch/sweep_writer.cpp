@@ -1,5 +1,5 @@
-// Running a sweep into its output directory: rows streamed into .sweep-partial/, --resume, the files moved
-// into place and sweep.json written last. Format: docs/sweep-format.md.
+// Running a sweep into its output directory: rows streamed into .sweep-partial/, --resume, and the new set
+// published with sweep.json last. Format: docs/sweep-format.md.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -18,6 +18,7 @@
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/output/atomic_file.hpp"
 #include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/output/output_dir.hpp"
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
 #include "ftcsim/io/output/version.hpp"
@@ -30,27 +31,6 @@ using nlohmann::ordered_json;
 using namespace detail;
 
 namespace {
-
-// Moves the finished files into place; sweep.json goes last and marks the directory complete.
-// `seeded`: the grid varies the seed, so groups.csv is computed from the new runs.csv.
-void publish(const fs::path& dir, const fs::path& part, const std::string& manifest, bool seeded, bool per_run) {
-  std::error_code ec;
-  fs::remove(dir / "sweep.json", ec);  // from here until the end the directory is incomplete
-  if (!seeded || !write_groups_file(part / "runs.csv", dir / "groups.csv"))
-    fs::remove(dir / "groups.csv", ec);  // never a stale one beside new runs
-  fs::remove(dir / "runs.json", ec);                // the format before runs.jsonl
-  for (const char* f : {"runs.csv", "runs.jsonl"})
-    if (std::rename((part / f).c_str(), (dir / f).c_str()) != 0)
-      throw OutputError("cannot move " + (part / f).string() + " onto " + (dir / f).string() + ": " + errno_text());
-  // Case directories of an earlier sweep never stay beside new results.
-  fs::remove_all(dir / "cases", ec);
-  if (per_run && fs::exists(part / "cases") && std::rename((part / "cases").c_str(), (dir / "cases").c_str()) != 0)
-    throw OutputError("cannot move " + (part / "cases").string() + " onto " + (dir / "cases").string() + ": " + errno_text());
-  AtomicFile m((dir / "sweep.json").string());
-  m.write(manifest);
-  m.commit();
-  fs::remove_all(part, ec);
-}
 
 struct Appender {
   std::FILE* f{nullptr};
@@ -142,11 +122,10 @@ std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& s
 
 }  // namespace
 
-SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const std::string& out_dir, bool resume) {
+SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const std::string& out_dir, bool resume,
+                             bool force) {
+  OutputDir od("--out", out_dir, OutputKind::sweep, force);
   const fs::path dir(out_dir), part = dir / kPartialDir;
-  make_dir(dir);
-  const DirLock lock(dir);
-  remove_stale_temporaries(dir);
   const ordered_json inputs = sweep_inputs(sw, opt_in.shard);
   const std::string inputs_text = inputs.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const std::string header = runs_csv_header(sw);
@@ -165,9 +144,7 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     std::tie(t.resumed, t.failed) = recover(part, sw, opt_in.shard, header);
     remove_stale_temporaries_below(part);  // per-run files a killed process was writing
   } else {
-    std::error_code ec;
-    fs::remove_all(part, ec);  // a dead run's partial files
-    make_dir(part);
+    od.staging(true);  // a dead run's partial files go
     Appender in(part / "inputs.json", "wb");
     in.write(inputs_text);
     in.close();
@@ -177,6 +154,8 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     Appender j(part / "runs.jsonl", "wb");
     j.close();
   }
+  od.keep_staging();  // from here an interrupted run can be resumed
+  t.adopted = od.adopted();
   SweepOptions opt = opt_in;
   if (opt.per_run_dir) opt.per_run_dir = part.string();
   Appender csv(part / "runs.csv", "ab"), jsonl(part / "runs.jsonl", "ab");
@@ -190,7 +169,11 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
   // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
   const auto& extra = sw.extra_columns;
   const bool seeded = opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end();
-  publish(dir, part, manifest_text(inputs, t.failed), seeded, opt.per_run_dir.has_value());
+  if (seeded) write_groups_file(part / "runs.csv", part / "groups.csv");
+  AtomicFile m((part / "sweep.json").string());
+  m.write(manifest_text(inputs, t.failed));
+  m.commit();
+  od.publish(kSweepPublished);
   return t;
 }
 

@@ -79,6 +79,16 @@ void unregister_tmp(TmpNode* n) {
   n->owned.store(false);
 }
 
+// Paths the handler removes after the temporaries, in slot order: what a claim of an output directory made
+// and a failed run would remove again (output_dir.cpp). rmdir and unlink only succeed on what is empty or ours.
+struct CleanupSlot {
+  std::atomic<int> state{0};  // 0 free, 1 being written, 2 live
+  bool is_dir{false};
+  char path[4096];
+};
+constexpr std::size_t kCleanupSlots = 16;
+CleanupSlot g_cleanup[kCleanupSlots];
+
 extern "C" void on_signal(int sig) {
   g_stopping.store(true);
   // Threads already creating a temporary register it first (at most 10 s): then every file is in the list.
@@ -88,6 +98,8 @@ extern "C" void on_signal(int sig) {
   }
   for (TmpNode* it = g_head.load(); it; it = it->next)
     if (it->live.load()) ::unlink(it->path);
+  for (auto& c : g_cleanup)
+    if (c.state.load() == 2) c.is_dir ? ::rmdir(c.path) : ::unlink(c.path);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -168,6 +180,28 @@ void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& 
     pending.back()->write(content);
   }
   for (auto& f : pending) f->commit();
+}
+
+SignalCleanup::SignalCleanup(const std::vector<std::pair<std::string, bool>>& paths) {
+  std::size_t next = 0;
+  for (const auto& [path, is_dir] : paths) {
+    if (path.size() >= sizeof(CleanupSlot::path)) continue;
+    for (; next < kCleanupSlots; ++next) {
+      int expected = 0;
+      if (g_cleanup[next].state.compare_exchange_strong(expected, 1)) break;
+    }
+    if (next == kCleanupSlots) return;  // best effort: the claim's own destructor still cleans up
+    CleanupSlot& c = g_cleanup[next];
+    c.is_dir = is_dir;
+    std::memcpy(c.path, path.c_str(), path.size() + 1);
+    c.state.store(2);
+    slots_.push_back(next++);
+  }
+}
+
+void SignalCleanup::release() {
+  for (const std::size_t i : slots_) g_cleanup[i].state.store(0);
+  slots_.clear();
 }
 
 void install_signal_cleanup() {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "ftcsim/io/output/atomic_file.hpp"
+#include "ftcsim/io/output/output_dir.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/format/fields.hpp"
 #include "ftcsim/io/format/sha256.hpp"
@@ -42,34 +43,54 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
   rep.scenario = &run.scenario;
   rep.model = &run.model;
   if (out.timeseries && !out.out_dir) throw InputError("--timeseries: needs --out DIR to write timeseries.csv into");
+  bool created = false;
   if (out.out_dir) {
     std::error_code ec;
-    fs::create_directories(*out.out_dir, ec);
+    created = fs::create_directories(*out.out_dir, ec);
     if (!fs::is_directory(*out.out_dir))
-      throw OutputError("--out " + *out.out_dir + ": cannot create the directory" +
+      throw OutputError("cannot create the directory " + *out.out_dir +
                         (ec ? ": " + ec.message() : std::string(": a file of that name exists")));
   }
-  std::optional<AtomicFile> ts;
-  if (out.timeseries) {
-    ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
-    TimeseriesWriter w(ts->file(), *rep.model, out.timeseries_every);
-    rep.result = simulate(run.model, w);
-    w.flush();
-  } else {
-    rep.result = simulate(run.model);
+  {
+    std::optional<AtomicFile> ts;
+    if (out.timeseries) {
+      ts.emplace((fs::path(*out.out_dir) / "timeseries.csv").string());
+      TimeseriesWriter w(ts->file(), *rep.model, out.timeseries_every);
+      rep.result = simulate(run.model, w);
+      w.flush();
+    } else {
+      rep.result = simulate(run.model);
+    }
+    if (rep.result.status == RunStatus::ok && out.out_dir) {
+      const fs::path dir(*out.out_dir);
+      // Everything is written to temporaries before the first rename.
+      AtomicFile json((dir / "summary.json").string()), csv((dir / "summary.csv").string()),
+          yaml((dir / "scenario.resolved.yaml").string());
+      json.write(summary_json(rep));
+      csv.write(summary_csv(rep));
+      yaml.write(run.resolved_yaml);
+      if (ts) ts->commit();
+      json.commit();
+      csv.commit();
+      yaml.commit();
+      return rep;
+    }
+  }  // a failed run's temporary time series is gone here
+  if (created) {
+    std::error_code ec;
+    std::filesystem::remove(*out.out_dir, ec);  // only when empty
   }
-  if (rep.result.status != RunStatus::ok || !out.out_dir) return rep;  // ts (if any) is discarded
-  const fs::path dir(*out.out_dir);
-  // Everything is written to temporaries before the first rename.
-  AtomicFile json((dir / "summary.json").string()), csv((dir / "summary.csv").string()),
-      yaml((dir / "scenario.resolved.yaml").string());
-  json.write(summary_json(rep));
-  csv.write(summary_csv(rep));
-  yaml.write(run.resolved_yaml);
-  if (ts) ts->commit();
-  json.commit();
-  csv.commit();
-  yaml.commit();
+  return rep;
+}
+
+RunReport execute_to_dir(const PreparedRun& run, const std::string& dir, RunOutputs out, bool force,
+                         std::vector<std::string>* adopted) {
+  OutputDir od("--out", dir, OutputKind::run, force);
+  if (adopted) *adopted = od.adopted();
+  out.out_dir = od.staging(true).string();
+  RunReport rep = execute(run, out);
+  // summary.json last: it is what a reader of the directory looks for first.
+  if (rep.result.status == RunStatus::ok) od.publish({"scenario.resolved.yaml", "timeseries.csv", "summary.csv", "summary.json"});
   return rep;
 }
 

@@ -73,15 +73,19 @@ std::string dry_run_listing(const Sweep& sweep, Shard shard);
 
 struct SweepTotals {
   std::size_t cases{0}, failed{0}, resumed{0};  // resumed: cases kept from an interrupted run
+  std::vector<std::string> adopted;             // names --force adopted in an unmarked directory
 };
-// Runs the shard into out_dir: claims the directory (flock), streams runs.csv and runs.jsonl into
-// out_dir/.sweep-partial/, then moves them (and groups.csv, cases/) into place and writes sweep.json last,
-// which marks the directory complete. `resume` continues an interrupted run of the same inputs.
-// Throws InputError (exit 2) for a held lock or a resume that does not match, OutputError for I/O.
-SweepTotals run_sweep_to_dir(const Sweep& sweep, const SweepOptions& opt, const std::string& out_dir, bool resume);
+// Runs the shard into out_dir, claimed as an OutputDir (output_dir.hpp: its marker and lock): streams
+// runs.csv and runs.jsonl into out_dir/.sweep-partial/, then switches the new set (runs.csv, runs.jsonl,
+// groups.csv, cases/, sweep.json last) for the previous one, all or nothing. `resume` continues an interrupted
+// run of the same inputs. Throws InputError (exit 2) for a directory ftcsim does not own, a held lock or a
+// resume that does not match, OutputError for I/O.
+SweepTotals run_sweep_to_dir(const Sweep& sweep, const SweepOptions& opt, const std::string& out_dir, bool resume,
+                             bool force = false);
 
 // Joins shard directories into exactly the files an unsharded run writes, after checking every input
-// (docs/sweep-format.md). Throws InputError with a one-line reason for any doubt.
-SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir);
+// (docs/sweep-format.md), and publishes them into out_dir as run_sweep_to_dir does. Throws InputError with a
+// one-line reason for any doubt.
+SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir, bool force = false);
 
 }  // namespace ftcsim::io

@@ -32,7 +32,22 @@ class AtomicFile {
 // Writes every (path, content) pair to temporaries first, then renames them all.
 void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files);
 
-// SIGINT/SIGTERM remove every live temporary, then end the process as the signal would.
+// Paths that SIGINT/SIGTERM remove after the temporaries, in this order, until release() or destruction:
+// (path, is_dir) pairs, a directory removed only when empty. At most 16 at a time (best effort beyond).
+class SignalCleanup {
+ public:
+  SignalCleanup() = default;
+  explicit SignalCleanup(const std::vector<std::pair<std::string, bool>>& paths);
+  ~SignalCleanup() { release(); }
+  SignalCleanup(const SignalCleanup&) = delete;
+  SignalCleanup& operator=(const SignalCleanup&) = delete;
+  void release();
+
+ private:
+  std::vector<std::size_t> slots_;
+};
+
+// SIGINT/SIGTERM remove every live temporary and SignalCleanup path, then end the process as the signal would.
 void install_signal_cleanup();
 
 }  // namespace ftcsim::io

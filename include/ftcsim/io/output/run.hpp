@@ -25,12 +25,21 @@ PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::stri
 PreparedRun prepare_file(const std::string& path, const std::vector<std::string>& sets);
 
 struct RunOutputs {
-  std::optional<std::string> out_dir;  // write summary.json/.csv and scenario.resolved.yaml here
+  // Write summary.json/.csv and scenario.resolved.yaml here: a directory inside one ftcsim owns (a sweep's case
+  // directory), created when absent. A user's --out goes through execute_to_dir.
+  std::optional<std::string> out_dir;
   bool timeseries{false};              // also timeseries.csv (needs out_dir)
   std::int64_t timeseries_every{1};    // every Nth sample, and the last
 };
 
-// Runs and writes the outputs atomically; nothing is written when the run fails numerically.
+// Runs and writes the outputs atomically; nothing is written (and no directory is left) when the run fails
+// numerically.
 RunReport execute(const PreparedRun& run, const RunOutputs& out);
+
+// execute() into a user's output directory, claimed as an OutputDir (output_dir.hpp): the files appear
+// together or not at all, and none of an earlier run's stays beside them. `adopted` receives the names that
+// --force adopted in an unmarked directory.
+RunReport execute_to_dir(const PreparedRun& run, const std::string& dir, RunOutputs out, bool force,
+                         std::vector<std::string>* adopted = nullptr);
 
 }  // namespace ftcsim::io
