@@ -51,6 +51,9 @@ add_test(NAME every_example_runs
 add_test(NAME bad_and_good_input_files
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bad_inputs.sh $<TARGET_FILE:ftcsim> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+add_test(NAME report_output_directory_and_labels
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_output.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME interrupt_leaves_no_partial_file
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/interrupt.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(interrupt_leaves_no_partial_file PROPERTIES RUN_SERIAL TRUE)

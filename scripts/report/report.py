@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """One self-contained HTML page and its Markdown twin from an ftcsim output directory (docs/report.md).
 
-  report.py DIR [--out REPORT_DIR] [--bin FTCSIM] [--top N]
+  report.py DIR [--out REPORT_DIR] [--force] [--bin FTCSIM] [--top N]
 
 DIR is a finished `ftcsim sweep --out DIR` (sweep.json, runs.csv[, groups.csv][, cases/]) or an
 `ftcsim run --out DIR` (summary.json[, timeseries.csv]). REPORT_DIR (default DIR/report) gets report.html, with
 every figure inline and no network access, and report.md with the same content, its figures in figures/*.svg.
-Stdlib only; the same inputs give the same bytes.
+REPORT_DIR must be new, empty, or an earlier report's (its marker REPORT_DIR/.ftcsim); --force also writes beside
+other files and replaces only report.html, report.md and figures/. Stdlib only; the same inputs give the same bytes.
 """
 import argparse
 import csv
@@ -24,7 +25,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import svg  # noqa: E402
-from ftcsim_out import WHEELS, case_dir  # noqa: E402
+from ftcsim_out import WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
 
 METRIC = "rms_pos_m"  # the figure of merit the report sorts and maps by
 TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
@@ -52,11 +53,11 @@ class Page:
 
     def heading(self, text, anchor):
         self.html.append(f"<h2 id='{anchor}'>{html.escape(text)}</h2>")
-        self.md.append(f"\n## {text}\n")
+        self.md.append(f"\n## {md_text(text)}\n")
 
     def para(self, text):
         self.html.append(f"<p>{html.escape(text)}</p>")
-        self.md.append(f"\n{text}\n")
+        self.md.append(f"\n{md_text(text)}\n")
 
     def table(self, header, rows, sortable=False, numeric=()):
         cls = " class='sortable'" if sortable else ""
@@ -69,29 +70,44 @@ class Page:
             h.append("<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in r) + "</tr>")
         h.append("</tbody></table></div>")
         self.html.append("".join(h))
-        md_cell = lambda v: str(v).replace("|", "\\|").replace("\n", " ")
+        md_cell = lambda v: md_text(str(v)).replace("|", "\\|").replace("\n", " ")
         self.md.append("\n| " + " | ".join(md_cell(c) for c in header) + " |\n|" + "---|" * len(header) + "\n" +
                        "".join("| " + " | ".join(md_cell(v) for v in r) + " |\n" for r in rows))
 
     def figure(self, name, svg_text, caption):
         self.figures.append((name, svg_text))
         self.html.append(f"<figure>{svg_text}<figcaption>{html.escape(caption)}</figcaption></figure>")
-        self.md.append(f"\n![{caption}](figures/{name}.svg)\n\n{caption}\n")
+        alt = md_text(caption).replace("[", "\\[").replace("]", "\\]")
+        self.md.append(f"\n![{alt}](figures/{name}.svg)\n\n{md_text(caption)}\n")
 
     def write(self, out_dir):
         os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
         for name, text in self.figures:
-            atomic_write(os.path.join(out_dir, "figures", name + ".svg"), text)
-        atomic_write(os.path.join(out_dir, "report.md"), "".join(self.md))
-        atomic_write(os.path.join(out_dir, "report.html"), HTML_HEAD.replace("@TITLE@", html.escape(self.title)) +
-                     f"<h1>{html.escape(self.title)}</h1>\n" + "\n".join(self.html) + HTML_TAIL)
+            write_text(os.path.join(out_dir, "figures", name + ".svg"), text)
+        write_text(os.path.join(out_dir, "report.md"), "".join(self.md))
+        write_text(os.path.join(out_dir, "report.html"), HTML_HEAD.replace("@TITLE@", html.escape(self.title)) +
+                   f"<h1>{html.escape(self.title)}</h1>\n" + "\n".join(self.html) + HTML_TAIL)
 
 
-def atomic_write(path, text):
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-        f.write(text)
-    os.replace(tmp, path)
+def md_text(text):
+    """Text for Markdown: HTML in labels (<script>, <img onerror>) is shown, never run, as in report.html."""
+    return html.escape(text, quote=False)
+
+
+REPORT_FILES = ["figures", "report.md", "report.html"]  # publish order: report.html, what users open, last
+
+
+def foreign_in_report(path, name):
+    """The first entry at `path` (one of REPORT_FILES) that the report would not have written, or None."""
+    if name != "figures":
+        return None if os.path.isfile(path) and not os.path.islink(path) else path
+    if os.path.islink(path) or not os.path.isdir(path):
+        return path
+    for e in sorted(os.listdir(path)):
+        p = os.path.join(path, e)
+        if os.path.islink(p) or not os.path.isfile(p) or not (e.endswith(".svg") or ".svg.tmp." in e):
+            return p
+    return None
 
 
 HTML_HEAD = """<!DOCTYPE html>
@@ -343,7 +359,7 @@ def sweep_report(d, out, ftcsim, top):
         allocs = sorted({(r.get("allocation", ""),) + tuple(r.get(c, "") for c in split) for r in rows})
         alloc_of = lambda r: (r.get("allocation", ""),) + tuple(r.get(c, "") for c in split)
         title_of = lambda a: f"allocation {a[0]}" + "".join(f", {c}={v}" for c, v in zip(split, a[1:]))
-        name_of = lambda a: "_".join(["heatmap"] + [str(v).replace("/", "-").replace(" ", "") for v in a])
+        name_of = lambda a: f"heatmap_{allocs.index(a) + 1:02d}"  # by index: labels can be anything
         configs = sorted({r.get("configuration", "") for r in rows}, key=lambda v: (number(v) is None, number(v) or 0, v))
         order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
         sets = sorted({fault_set(r) for r in rows}, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
@@ -495,7 +511,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     ap.add_argument("dir", help="an ftcsim sweep or run output directory")
-    ap.add_argument("--out", help="report directory (default DIR/report)")
+    ap.add_argument("--out", help="report directory (default DIR/report): new, empty, or an earlier report's")
+    ap.add_argument("--force", action="store_true",
+                    help="also write into a non-empty REPORT_DIR without ftcsim's marker; replaces only "
+                         "report.html, report.md and figures/")
     ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default $FTCSIM, else ftcsim on the PATH)")
     ap.add_argument("--top", type=int, default=200, help="cases in the table (default 200)")
     a = ap.parse_args()
@@ -503,15 +522,20 @@ def main():
     out = a.out or os.path.join(d, "report")
     try:
         if os.path.exists(os.path.join(d, "sweep.json")):
-            page = sweep_report(d, out, find_ftcsim(a.bin), a.top)
+            make = lambda: sweep_report(d, out, find_ftcsim(a.bin), a.top)
         elif os.path.exists(os.path.join(d, ".sweep-partial")) or os.path.exists(os.path.join(d, "runs.csv")):
             raise ReportError(f"{d}: the sweep has not finished (no sweep.json); finish it with ftcsim sweep --resume")
         elif os.path.exists(os.path.join(d, "summary.json")):
-            page = run_report(d, out)
+            make = lambda: run_report(d, out)
         else:
             raise ReportError(f"{d}: not an ftcsim output directory (expected sweep.json or summary.json)")
-        page.write(out)
-    except ReportError as e:
+        with OutputDir(out, "report", REPORT_FILES, foreign_in_report, force=a.force) as od:
+            page = make()
+            for n in od.adopted:
+                print(f"warning: --force: replaced {os.path.join(out, n)}, which ftcsim had not written", file=sys.stderr)
+            page.write(od.fresh_staging())
+            od.publish(REPORT_FILES)
+    except (ReportError, OutputDirError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     print(f"wrote {os.path.join(out, 'report.html')} and report.md")

@@ -1,5 +1,8 @@
 """The shared module of the output scripts: readers, number formats, atomic writes and generated blocks."""
+import json
 import math
+import os
+import pathlib
 
 import pytest
 
@@ -57,3 +60,84 @@ def test_replace_block_changes_only_its_block(tmp_path):
     assert p.read_text() == f"head\n{a}\nold a\n{fo.END}\nmiddle\n{b}\nnew b\n{fo.END}\ntail\n"
     with pytest.raises(SystemExit):
         fo.replace_block(str(p), "x\n", fo.begin_marker("scripts/missing.py"))
+
+
+def test_a_temporary_is_never_an_existing_file_or_link(tmp_path):
+    # A link planted where the old fixed name (report.html.tmp) was: the write never follows it.
+    target = tmp_path / "precious.txt"
+    target.write_text("mine\n")
+    (tmp_path / "report.html.tmp").symlink_to(target)
+    fo.write_text(str(tmp_path / "report.html"), "<html></html>\n")
+    assert target.read_text() == "mine\n"
+    assert (tmp_path / "report.html").read_text() == "<html></html>\n"
+    assert not [p for p in tmp_path.iterdir() if ".report.html.tmp." in p.name]
+
+
+NAMES = ["figures", "report.md", "report.html"]
+
+
+def no_foreign(path, name):
+    return None
+
+
+def test_an_unmarked_directory_is_refused_and_a_marked_one_replaces_its_set(tmp_path):
+    d = tmp_path / "out"
+    d.mkdir()
+    (d / "notes.txt").write_text("mine\n")
+    with pytest.raises(fo.OutputDirError, match="is not empty \\(it holds notes.txt\\) and has no ftcsim marker"):
+        fo.OutputDir(str(d), "report", NAMES, no_foreign)
+    assert sorted(p.name for p in d.iterdir()) == ["notes.txt"]
+    with fo.OutputDir(str(d), "report", NAMES, no_foreign, force=True) as od:
+        s = od.fresh_staging()
+        (tmp_path / "out" / ".report-partial" / "report.md").write_text("one\n")
+        os.makedirs(os.path.join(s, "figures"))
+        od.publish(NAMES)
+    assert (d / "notes.txt").read_text() == "mine\n"
+    assert json.loads((d / ".ftcsim").read_text()) == {"ftcsim_output": "report", "files": ["figures", "report.md"]}
+    # The next report has no figures: the old figures/ goes, notes.txt stays.
+    with fo.OutputDir(str(d), "report", NAMES, no_foreign) as od:
+        (pathlib.Path(od.fresh_staging()) / "report.md").write_text("two\n")
+        od.publish(NAMES)
+    assert sorted(p.name for p in d.iterdir()) == [".ftcsim", "notes.txt", "report.md"]
+    # Another kind's marker, and a marker listing a name outside the kind's, are refused.
+    with pytest.raises(fo.OutputDirError, match="holds ftcsim's report output"):
+        fo.OutputDir(str(d), "run", ["summary.json"], no_foreign)
+    (d / ".ftcsim").write_text('{"ftcsim_output": "report", "files": ["../notes.txt"]}')
+    with pytest.raises(fo.OutputDirError, match='files lists "../notes.txt"'):
+        fo.OutputDir(str(d), "report", NAMES, no_foreign)
+    assert (d / "notes.txt").read_text() == "mine\n"
+
+
+def test_a_publish_that_fails_at_any_rename_keeps_the_previous_set(tmp_path, monkeypatch):
+    d = tmp_path / "out"
+    with fo.OutputDir(str(d), "report", NAMES, no_foreign) as od:
+        s = pathlib.Path(od.fresh_staging())
+        (s / "figures").mkdir()
+        (s / "figures" / "a.svg").write_text("<svg/>")
+        (s / "report.md").write_text("old\n")
+        (s / "report.html").write_text("old\n")
+        od.publish(NAMES)
+
+    def tree():
+        return sorted((str(p.relative_to(d)), p.read_text() if p.is_file() else "/") for p in d.rglob("*")
+                      if ".report-partial" not in str(p))
+    before = tree()
+    real_rename = os.rename
+    for fail_at in range(6):  # 3 entries out, 3 in
+        calls = []
+
+        def rename(a, b, fail_at=fail_at, calls=calls):
+            calls.append(a)
+            if len(calls) == fail_at + 1:
+                raise OSError("injected")
+            return real_rename(a, b)
+        with fo.OutputDir(str(d), "report", NAMES, no_foreign) as od:
+            s = pathlib.Path(od.fresh_staging())
+            (s / "report.md").write_text("new\n")
+            (s / "report.html").write_text("new\n")
+            (s / "figures").mkdir()
+            monkeypatch.setattr(os, "rename", rename)
+            with pytest.raises(OSError, match="the previous result is unchanged"):
+                od.publish(NAMES)
+            monkeypatch.setattr(os, "rename", real_rename)
+        assert tree() == before, fail_at
