@@ -376,6 +376,7 @@ TEST_CASE("a sweep directory has one writer, --resume checks its inputs, and sta
   CHECK(sh(kBin + " sweep " + sw + " -q --set simulation.dt=0.0002 --out " + out + " --resume 2>" + (d / "err2").string()) == 2);
   CHECK_THAT(slurp(d / "err2"), Catch::Contains("was started with other inputs (they differ in sweep.sets)"));
   CHECK(sh(kBin + " sweep " + sw + " -q --out " + (d / "fresh").string() + " --resume 2>/dev/null") == 2);
+  CHECK_FALSE(fs::exists(d / "fresh"));  // a refused --resume creates nothing
   // Case directories of an earlier --per-run sweep do not stay beside the results of a later one.
   const std::string small = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml";
   REQUIRE(sh(kBin + " sweep " + small + " -q --per-run --out " + (d / "p").string()) == 0);
@@ -516,3 +517,54 @@ TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whate
   CHECK_FALSE(lines >> id);
 }
 
+
+// Provenance (docs/sweep-format.md): every file a case reads is hashed into the inputs that --resume and merge
+// compare, so are the outputs asked for; the spelling of a path is not.
+TEST_CASE("--resume and merge refuse an edited CSV reference or other outputs, and accept ./s.yaml for s.yaml") {
+  const fs::path d = dir_for("provenance");
+  write(d / "ref.csv", "t,x,y,psi\n0,0,0,0\n1,0.1,0,0\n2,0.2,0,0\n");
+  write(d / "s.yaml",
+        "base:\n  trajectory: {type: csv, file: ref.csv}\n  simulation: {dt: 0.0002, duration: 2}\n"
+        "grid:\n  controller.gain: [1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6, 6.5]\n");
+  // The interrupted runs take about 0.1 s a case.
+  const std::string slow = " --set simulation.dt=0.000002";
+  const auto manifest = [&](const std::string& dir) { return nlohmann::json::parse(slurp(d / dir / "sweep.json")); };
+  REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --out a") == 0);
+  const auto files = manifest("a")["sweep"]["files_read"];
+  REQUIRE(files.size() == 1);
+  CHECK(files[0]["file"] == "ref.csv");
+  // The SHA-256 of the bytes, computed apart: sha256sum.
+  REQUIRE(sh("cd " + d.string() + " && sha256sum ref.csv | cut -c1-64 > ref.sha") == 0);
+  CHECK(files[0]["sha256"].get<std::string>() + "\n" == slurp(d / "ref.sha"));
+  CHECK(manifest("a")["outputs"] == nlohmann::json{{"per_run", false}, {"timeseries", false}});
+  // An interrupted sweep (killed once a few rows are in), resumed after the CSV changed: refused.
+  const auto interrupted = [&](const std::string& out, const std::string& flags) {
+    REQUIRE(sh("cd " + d.string() + " && (" + kBin + " sweep s.yaml -q --jobs 1" + slow + flags + " --out " + out +
+               " & echo $! > pid)") == 0);
+    for (int i = 0; i < 300 && !fs::exists(d / out / ".sweep-partial/inputs.json"); ++i) sh("sleep 0.02");
+    sh("sleep 0.3; kill -KILL $(cat " + (d / "pid").string() + "); sleep 0.2");
+    REQUIRE_FALSE(fs::exists(d / out / "sweep.json"));
+  };
+  interrupted("b", "");
+  write(d / "ref.csv", "t,x,y,psi\n0,0,0,0\n1,0.1,0,0\n2,0.3,0,0\n");
+  CHECK(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --jobs 1" + slow + " --out b --resume 2>err") == 2);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("was started with other inputs (they differ in sweep.files_read"));
+  // Shards run before and after the edit do not merge.
+  REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --shard 1/2 --out s1") == 0);
+  write(d / "ref.csv", "t,x,y,psi\n0,0,0,0\n1,0.1,0,0\n2,0.2,0,0\n");
+  REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --shard 2/2 --out s2") == 0);
+  CHECK(sh("cd " + d.string() + " && " + kBin + " merge s1 s2 --out m 2>err") == 2);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("their sweep.json differ in sweep.files_read"));
+  // --per-run asked for on resume but not at the start: refused.
+  interrupted("c", "");
+  CHECK(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --jobs 1" + slow + " --per-run --out c --resume 2>err") == 2);
+  CHECK_THAT(slurp(d / "err"), Catch::Contains("(they differ in outputs.per_run)"));
+  // ./s.yaml is s.yaml: the resume finishes, byte-identical to an uninterrupted run.
+  CHECK(sh("cd " + d.string() + " && " + kBin + " sweep ./s.yaml -q --jobs 1" + slow + " --out c --resume") == 0);
+  REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q" + slow + " --out whole") == 0);
+  for (const char* f : {"runs.csv", "runs.jsonl"}) CHECK(slurp(d / "c" / f) == slurp(d / "whole" / f));
+  // And shards of ./s.yaml and s.yaml merge.
+  REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep ./s.yaml -q --shard 1/2 --out t1") == 0);
+  CHECK(sh("cd " + d.string() + " && " + kBin + " merge t1 s2 --out m2") == 0);
+  CHECK(slurp(d / "m2/runs.csv") == slurp(d / "a/runs.csv"));
+}

@@ -71,6 +71,7 @@ struct SampleTable {
   std::vector<Vec3> eta;      // [x m, y m, psi rad]
   std::vector<Vec3> eta_dot;  // [m/s, m/s, rad/s]; empty when the velocity is not given
   std::string source;         // the file it was read from, as written (for the resolved scenario), or empty
+  std::string source_sha256;  // SHA-256 of that file's bytes (the io layer reads it): a sweep's provenance
   std::vector<std::uint32_t> source_line;  // each row's line in that file (1-based), for messages
 };
 

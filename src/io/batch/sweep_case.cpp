@@ -176,7 +176,9 @@ std::vector<std::string> runs_columns(const Sweep& sw) {
   return cols;
 }
 
-nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard) {
+nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard, bool per_run, bool timeseries) {
+  ordered_json files = ordered_json::array();
+  for (const auto& [file, sha] : sw.files_read) files.push_back({{"file", file}, {"sha256", sha}});
   ordered_json j;
   j["ftcsim"] = {{"version", version()}, {"commit", git_commit()}};
   j["sweep"] = {{"name", sw.name},
@@ -185,10 +187,31 @@ nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard) {
                 {"base_file", sw.base_file},
                 {"base_sha256", sw.base_sha256},
                 {"sets", sw.sets},
+                {"files_read", files},
                 {"cases_total", sw.case_count}};
   j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", shard_size(sw.case_count, shard)}};
+  j["outputs"] = {{"per_run", per_run}, {"timeseries", timeseries}};
   j["columns"] = runs_columns(sw);
   return j;
+}
+
+nlohmann::ordered_json sweep_identity(nlohmann::ordered_json m, bool for_merge) {
+  if (m.contains("sweep") && m["sweep"].is_object()) {
+    m["sweep"].erase("file");
+    m["sweep"].erase("base_file");
+    if (m["sweep"].contains("files_read") && m["sweep"]["files_read"].is_array())
+      for (auto& f : m["sweep"]["files_read"])
+        if (f.is_object()) f.erase("file");
+  }
+  if (for_merge) {
+    m.erase("failed");
+    m.erase("outputs");
+    if (m.contains("shard") && m["shard"].is_object()) {
+      m["shard"].erase("index");
+      m["shard"].erase("cases");
+    }
+  }
+  return m;
 }
 
 std::string runs_csv_header(const Sweep& sw) {

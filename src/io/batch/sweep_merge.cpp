@@ -114,7 +114,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     ordered_json manifest;
   };
   std::map<std::size_t, Part> parts;  // by shard index
-  ordered_json first;
+  ordered_json first, first_manifest;  // the first shard's identity, and its whole manifest
   std::size_t count = 0;
   std::vector<std::string> inputs_in_out;  // shards that are entries of --out (scripts/sweep-parallel.sh's layout)
   for (const auto& d : dirs) {
@@ -141,12 +141,10 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     } catch (const nlohmann::json::exception& e) {
       throw InputError((dir / "sweep.json").string() + ": not a ftcsim sweep manifest: " + e.what());
     }
-    ordered_json identity = m;
-    identity.erase("failed");
-    identity["shard"].erase("index");
-    identity["shard"].erase("cases");
+    ordered_json identity = sweep_identity(m, true);
     if (first.is_null()) {
       first = identity;
+      first_manifest = m;
       count = cnt;
     } else if (const std::string diff = first_difference(first, identity); !diff.empty()) {
       throw InputError("merge: " + d + " does not belong with " + dirs[0] + ": their sweep.json differ in " + diff);
@@ -228,10 +226,11 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
                        " cases, " + p.manifest["failed"].dump() + " failed; its files hold " + std::to_string(r.rows) +
                        ", " + std::to_string(r.failed));
   }
-  ordered_json manifest = first;
+  ordered_json manifest = first_manifest;
+  manifest["outputs"] = {{"per_run", false}, {"timeseries", false}};  // a merge writes no case directories
   manifest["shard"] = {{"index", 1}, {"count", 1}, {"cases", total}};
   ordered_json ordered;  // the key order of an unsharded run's sweep.json
-  for (const char* k : {"ftcsim", "sweep", "shard", "columns"}) ordered[k] = manifest[k];
+  for (const char* k : {"ftcsim", "sweep", "shard", "outputs", "columns"}) ordered[k] = manifest[k];
   csv_out.commit();
   jsonl_out.commit();
   if (seeded) write_groups_file(part / "runs.csv", part / "groups.csv");

@@ -146,6 +146,15 @@ void plan_sweep(Sweep& sw) {
     if (ax.section >= 0) pl->section_axes[ax.section].push_back(ai);
     pl->axes.push_back(std::move(ax));
   }
+  // The files the cases read: the base's and every axis value's (each was read above).
+  const auto note = [&sw](const Trajectory& t) {
+    if (const auto* s = std::get_if<Sampled>(&t); s && s->table && !s->table->source.empty())
+      sw.files_read[s->table->source] = s->table->source_sha256;
+  };
+  note(pl->base.trajectory);
+  for (const auto& ax : pl->axes)
+    for (const auto& v : ax.values)
+      if (v.index() == kTrajectory) note(std::get<kTrajectory>(v));
   sw.planner = std::move(pl);
 }
 

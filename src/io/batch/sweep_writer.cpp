@@ -126,18 +126,19 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
                              bool force) {
   OutputDir od("--out", out_dir, OutputKind::sweep, force);
   const fs::path dir(out_dir), part = dir / kPartialDir;
-  const ordered_json inputs = sweep_inputs(sw, opt_in.shard);
+  const ordered_json inputs = sweep_inputs(sw, opt_in.shard, opt_in.per_run_dir.has_value(), opt_in.timeseries);
   const std::string inputs_text = inputs.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const std::string header = runs_csv_header(sw);
   SweepTotals t;
   t.cases = shard_size(sw.case_count, opt_in.shard);
   if (resume) {
+    if (fs::exists(part)) od.keep_staging();  // a --resume that is refused leaves the interrupted run as it was
     if (!fs::exists(part / "inputs.json"))
       throw InputError("--resume: " + dir.string() + " holds no interrupted sweep (no " + kPartialDir +
                        "/inputs.json); run without --resume");
     const ordered_json before = parse_json(read_all(part / "inputs.json", "an interrupted sweep's inputs"),
                                            (part / "inputs.json").string());
-    const std::string d = first_difference(before, inputs);
+    const std::string d = first_difference(sweep_identity(before, false), sweep_identity(inputs, false));
     if (!d.empty())
       throw InputError("--resume: " + dir.string() + " was started with other inputs (they differ in " + d +
                        "); run without --resume to start again");

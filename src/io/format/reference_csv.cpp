@@ -14,6 +14,7 @@
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/sha256.hpp"
 #include "ftcsim/io/format/scenario_io.hpp"
 
 namespace ftcsim::io {
@@ -79,6 +80,7 @@ SampleTable read_reference_csv(const std::string& file, const std::string& relat
 
   SampleTable tb;
   tb.source = file;
+  tb.source_sha256 = sha256_hex(text);
   std::vector<int> column_of;  // field index -> kColumns index
   int have_velocity = 0;
   double t_prev = 0;

@@ -50,9 +50,14 @@ std::vector<CaseOutcome> run_sweep(const Sweep& sweep, const SweepOptions& opt);
 std::vector<std::string> runs_columns(const Sweep& sweep);
 std::string runs_csv_header(const Sweep& sweep);
 std::string runs_csv(const Sweep& sweep, const std::vector<CaseOutcome>& outcomes);
-// What makes a shard's output what it is: ftcsim build, sweep and base files and hashes, --set, shard, columns.
-// sweep.json is this plus `failed`; --resume and merge compare it.
-nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard);
+// What makes a shard's output what it is: ftcsim build, sweep and base files and hashes, the files the cases
+// read and their hashes, --set, shard, columns, and the outputs asked for (--per-run, --timeseries). sweep.json
+// is this plus `failed`; --resume and merge compare it (sweep_identity).
+nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard, bool per_run = false, bool timeseries = false);
+// What two manifests must share to be one sweep: sweep_inputs without the spellings of the file names (their
+// hashes cover the contents: ./s.yaml and s.yaml are one sweep); `for_merge` also drops what differs between
+// the shards of one sweep (the shard's index and cases, the outputs, `failed`).
+nlohmann::ordered_json sweep_identity(nlohmann::ordered_json manifest, bool for_merge);
 // A JSON value as its runs.csv field (arrays joined by ';', null empty, strings quoted as needed).
 std::string csv_value(const nlohmann::ordered_json& v);
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,6 +64,9 @@ struct Sweep {
   std::vector<GridAxis> axes;           // in file order, the first outermost
   std::size_t case_count{1};
   std::shared_ptr<const detail::CasePlanner> planner;  // set by load_sweep
+  // Every file the cases read besides the sweep and base (CSV references), as named, with the SHA-256 of its
+  // bytes: set by load_sweep, part of the provenance that --resume and merge check.
+  std::map<std::string, std::string> files_read;
   // Case i of the grid, computed from its index (mixed radix over the axes, the last fastest).
   SweepCase case_at(std::size_t i) const;
 };
