@@ -468,6 +468,18 @@ void build_fault_events(const Scenario& s, Model& model) {
     FaultEvent e;
     e.spec = fs;
     validate_fault_profile(fi, fs);
+    if (fs.kind == FaultKind::intermittent) {
+      // Sampled at dt, an on or off time below one step vanishes: a period at dt would be a permanent fault.
+      const double on_s = fs.duty * fs.period_s, off_s = (1 - fs.duty) * fs.period_s;
+      if (std::min(on_s, off_s) < model.dt_s * (1 - limits::kOnsetSlack_steps))
+        throw ScenarioError(Field(FieldId::fault_period, fi),
+                            "the fault's on or off time is shorter than one step, so the sampling cannot show it",
+                            "period " + format_number(fs.period_s) + " s with duty " + format_number(fs.duty) + ": on " +
+                                format_number(on_s) + " s, off " + format_number(off_s) + " s, dt " +
+                                format_number(model.dt_s) + " s",
+                            "on and off times of at least dt: period >= " +
+                                format_number(model.dt_s / std::min(fs.duty, 1 - fs.duty)) + " s");
+    }
     dynamic = dynamic || fs.kind != FaultKind::step;
     require_nonnegative(Field(FieldId::fault_onset, fi), fs.onset_s);
     if (fs.onset_s > sim.duration_s)
@@ -492,6 +504,13 @@ void build_fault_events(const Scenario& s, Model& model) {
       const double busy_until =
           onset_max[static_cast<std::size_t>(prev)] + (q.spec.kind == FaultKind::ramp ? q.spec.duration_s : 0.0);
       const double earliest = fs.onset_uniform_s ? fs.onset_uniform_s->x() : fs.onset_s;
+      if (earliest > busy_until && !(e.k_on > q.k_on))  // in time order, but sampled at one step
+        throw ScenarioError(Field(FieldId::fault_onset, fi),
+                            "two events of one wheel take effect at the same step, so the earlier would never act",
+                            "onset " + format_number(fs.onset_s) + " s and the previous event's " +
+                                format_number(q.spec.onset_s) + " s, with dt " + format_number(model.dt_s) + " s",
+                            "onset after the step at which the previous event acts: > " +
+                                format_number(static_cast<double>(q.k_on) * model.dt_s) + " s");
       if (!(e.k_on > q.k_on) || earliest < busy_until)
         throw ScenarioError(Field(FieldId::fault_onset, fi), "events of one wheel must not overlap",
                             "onset " + format_number(earliest) + " s after " + to_string(q.spec.kind) +

@@ -105,6 +105,11 @@ void Waypoints::derive() {
   // Segments, and the turn at each interior waypoint (+ counter-clockwise).
   std::vector<Vec2> u(n - 1);
   std::vector<double> len(n - 1), turn(n, 0.0), cut(n, 0.0);  // cut: tangent length a blend takes from each side
+  for (std::size_t j = 0; j < n; ++j)
+    if (!(points[j].head<2>().cwiseAbs().maxCoeff() <= limits::kMaxPathCoordinate_m))
+      throw ScenarioError(point_key(j), "is too far from the origin: every length and time of the path must be finite",
+                          point_text(points[j]),
+                          "|x|, |y| <= " + format_number(limits::kMaxPathCoordinate_m) + " m");
   for (std::size_t j = 0; j + 1 < n; ++j) {
     const Vec2 d = points[j + 1].head<2>() - points[j].head<2>();
     len[j] = d.norm();
@@ -207,6 +212,9 @@ void Waypoints::derive() {
     vb[k] = std::min(vb[k], std::sqrt(vb[k + 1] * vb[k + 1] + 2 * amax * pp->pieces[k].length_m));
   double t = 0;
   for (std::size_t k = 0; k < P; ++k) profile_piece(*pp, static_cast<int>(k), vb[k], vb[k + 1], amax, t);
+  if (!std::isfinite(t))  // a max_speed or max_acceleration so small that the path never ends
+    throw ScenarioError(FieldId::trajectory_max_speed, "makes the path's duration infinite", format_number(vmax) + " m/s",
+                        "a max_speed and max_acceleration that take the path in finite time");
   pp->end_time_s = t;
   plan = std::move(pp);
 }

@@ -48,6 +48,21 @@ done
 expect_bad "$work/missing.yaml" "missing.yaml: cannot open file (got no such file"
 mkdir -p "$work/a_directory.yaml"
 expect_bad "$work/a_directory.yaml" "a_directory.yaml: is a directory"
+# A device or FIFO as the CSV reference or the sweep base: refused, not read forever (/dev/zero grew to 3.9 GB)
+# or waited on (a FIFO without a writer blocks).
+printf 'trajectory: {type: csv, file: /dev/zero}\nsimulation: {duration: 1, dt: 0.01}\n' >"$work/csv_device.yaml"
+expect_bad "$work/csv_device.yaml" "/dev/zero: is not a regular file (got a FIFO, socket or device; expected a CSV file)"
+mkfifo "$work/ref.fifo"
+printf 'trajectory: {type: csv, file: ref.fifo}\nsimulation: {duration: 1, dt: 0.01}\n' >"$work/csv_fifo.yaml"
+expect_bad "$work/csv_fifo.yaml" "ref.fifo: is not a regular file"
+printf 'base: ref.fifo\ngrid:\n  controller.gain: [1, 2]\n' >"$work/fifo_base.yaml"
+timeout 20 "$bin" sweep "$work/fifo_base.yaml" -q --out "$work/fifo_sweep" 2>"$work/stderr"
+rc=$?
+if [[ $rc -ne 2 || -e $work/fifo_sweep ]] || ! grep -qF "base: cannot use the base scenario (got ref.fifo; expected a readable scenario: $work/ref.fifo: is not a regular file" "$work/stderr"; then
+  echo "FAIL sweep with a FIFO as its base: rc=$rc"; sed 's/^/    stderr: /' "$work/stderr" | head -3; fail=$((fail + 1))
+else
+  pass=$((pass + 1))
+fi
 head -c $((4 * 1024 * 1024 + 1)) /dev/zero | tr '\0' '#' >"$work/huge.yaml"
 expect_bad "$work/huge.yaml" "huge.yaml: file too large (got 4194305 bytes; expected at most 4194304 bytes)"
 if [[ $(id -u) -ne 0 ]]; then  # root reads mode-000 files anyway

@@ -85,6 +85,9 @@ inline constexpr double kReversalTurnMargin_rad = 1e-6;
 // Largest reference CSV file read [bytes], and most rows.
 inline constexpr std::size_t kMaxReferenceFileBytes = 64u * 1024u * 1024u;
 inline constexpr std::size_t kMaxReferenceRows = 2'000'000;
+// Waypoints lie within this of the origin, so that every segment length, speed and time derived from them is
+// finite (1e9 m: beyond any floor; a squared length stays far below the largest double) [m].
+inline constexpr double kMaxPathCoordinate_m = 1e9;
 // Consecutive psi samples further apart than this get a warning: the heading is interpolated as written,
 // so a wrapped angle (3.1 then -3.1) turns the robot almost a full turn [rad].
 // A sampled reference whose psi column steps by more than this between two rows gets the wrap warning [rad].

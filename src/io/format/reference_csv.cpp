@@ -66,16 +66,23 @@ SampleTable read_reference_csv(const std::string& file, const std::string& relat
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) fail(0, 0, "cannot open the reference CSV", "no such file", "an existing CSV file");
   if (S_ISDIR(st.st_mode)) fail(0, 0, "is a directory", "a directory", "a CSV file");
+  if (!S_ISREG(st.st_mode)) fail(0, 0, "is not a regular file", "a FIFO, socket or device", "a CSV file");
   if (static_cast<std::size_t>(st.st_size) > limits::kMaxReferenceFileBytes)
     fail(0, 0, "file too large", std::to_string(st.st_size) + " bytes",
          "at most " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(0, 0, "cannot read file", "permission denied or unreadable", "a readable file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Bounded while reading: a file that grows after the stat cannot exhaust memory.
+  std::string text;
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limits::kMaxReferenceFileBytes)
+      fail(0, 0, "file too large", "more than " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes",
+           "at most " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes");
+  }
   if (in.bad()) fail(0, 0, "cannot read file", "read error", "a readable file");
-  if (text.size() > limits::kMaxReferenceFileBytes)
-    fail(0, 0, "file too large", "more than " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes",
-         "at most " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes");
   if (text.find('\0') != std::string::npos) fail(0, 0, "not a text file", "a NUL byte", "a CSV text file");
 
   SampleTable tb;

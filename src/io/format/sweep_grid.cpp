@@ -301,7 +301,7 @@ Sweep read_sweep(const std::string& path, const std::vector<std::string>& sets) 
     sw.base_file = p.lexically_normal().string();
     Document bdoc = [&] {
       try {
-        return Document::load_file(sw.base_file);
+        return Document::load_file(sw.base_file, true);
       } catch (const InputError& e) {
         doc.fail("base", base, "cannot use the base scenario", describe(base), std::string("a readable scenario: ") + e.what());
       }

@@ -184,7 +184,7 @@ Document Document::clone() const {
   return d;
 }
 
-Document Document::load_file(const std::string& path) {
+Document Document::load_file(const std::string& path, bool regular_only) {
   const bool from_stdin = path == "-";
   const std::string name = from_stdin ? "<stdin>" : path;
   struct stat st {};
@@ -192,6 +192,8 @@ Document Document::load_file(const std::string& path) {
     if (::stat(path.c_str(), &st) != 0)
       throw InputError(compose(path, "", "cannot open file", "no such file", "an existing YAML file"));
     if (S_ISDIR(st.st_mode)) throw InputError(compose(path, "", "is a directory", "a directory", "a YAML file"));
+    if (regular_only && !S_ISREG(st.st_mode))
+      throw InputError(compose(path, "", "is not a regular file", "a FIFO, socket or device", "a YAML file"));
     if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > limits::kMaxInputFileBytes)
       throw InputError(compose(path, "", "file too large", std::to_string(st.st_size) + " bytes",
                                "at most " + std::to_string(limits::kMaxInputFileBytes) + " bytes"));

@@ -11,7 +11,9 @@ namespace ftcsim::io {
 class Document {
  public:
   // Reads and parses a file; throws InputError (missing, unreadable, too large, syntax, limits).
-  static Document load_file(const std::string& path);
+  // "-" reads standard input. `regular_only`: a file that another file names (a sweep's base) must be a
+  // regular file: a FIFO or device there would block or never end.
+  static Document load_file(const std::string& path, bool regular_only = false);
   // Parses text as if it were the file named `source`. kChecked skips the limit and duplicate-key checks, for
   // a text that passed them before (a sweep's base, parsed again for every case).
   enum Checks { kCheck, kChecked };
