@@ -63,6 +63,20 @@ if [[ $rc -ne 2 || -e $work/fifo_sweep ]] || ! grep -qF "base: cannot use the ba
 else
   pass=$((pass + 1))
 fi
+# The largest CSV reference (20,000 rows of 7 columns, every number at its longest): its resolved scenario,
+# which holds every row, runs again. One row more is refused.
+awk 'BEGIN { print "t,x,y,psi,x_dot,y_dot,psi_dot"; for (i = 0; i < 20000; i++)
+  printf "%d.000000000000001,-1.2345678901234567e-100,-1.2345678901234567e-100,-1.2345678901234567e-100,-1.2345678901234567e-100,-1.2345678901234567e-100,-1.2345678901234567e-100\n", i }' >"$work/big.csv"
+printf 'trajectory: {type: csv, file: big.csv}\nsimulation: {duration: 1, dt: 0.01}\n' >"$work/big.yaml"
+if "$bin" validate "$work/big.yaml" --print-resolved >"$work/big_resolved.yaml" 2>"$work/stderr" &&
+  "$bin" run "$work/big_resolved.yaml" -q 2>>"$work/stderr"; then
+  pass=$((pass + 1))
+else
+  echo "FAIL the resolved scenario of a 20,000-row reference does not run"; sed 's/^/    stderr: /' "$work/stderr" | head -3
+  fail=$((fail + 1))
+fi
+echo "20000.000000000000001,0,0,0,0,0,0" >>"$work/big.csv"
+expect_bad "$work/big.yaml" "big.csv:20002:1: too many rows (got more than 20000; expected at most 20000 rows)"
 head -c $((4 * 1024 * 1024 + 1)) /dev/zero | tr '\0' '#' >"$work/huge.yaml"
 expect_bad "$work/huge.yaml" "huge.yaml: file too large (got 4194305 bytes; expected at most 4194304 bytes)"
 if [[ $(id -u) -ne 0 ]]; then  # root reads mode-000 files anyway

@@ -84,7 +84,9 @@ inline constexpr double kStraightTurn_rad = 1e-9;
 inline constexpr double kReversalTurnMargin_rad = 1e-6;
 // Largest reference CSV file read [bytes], and most rows.
 inline constexpr std::size_t kMaxReferenceFileBytes = 64u * 1024u * 1024u;
-inline constexpr std::size_t kMaxReferenceRows = 2'000'000;
+// Rows of a CSV reference: what the resolved scenario, which holds every row, can carry and ftcsim read back
+// (kMaxYamlNodes: 8 nodes a row of 7 columns; kMaxInputFileBytes: at most 191 bytes a row).
+inline constexpr std::size_t kMaxReferenceRows = 20'000;
 // Waypoints lie within this of the origin, so that every segment length, speed and time derived from them is
 // finite (1e9 m: beyond any floor; a squared length stays far below the largest double) [m].
 inline constexpr double kMaxPathCoordinate_m = 1e9;

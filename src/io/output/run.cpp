@@ -1,5 +1,7 @@
 #include "ftcsim/io/output/run.hpp"
 
+#include "ftcsim/core/constants.hpp"
+
 #include <filesystem>
 
 #include "ftcsim/io/output/atomic_file.hpp"
@@ -20,6 +22,10 @@ PreparedRun prepare_plan(const Document& doc, Scenario scenario, const std::stri
   r.scenario = std::move(scenario);
   r.model = plan_scenario(doc, r.scenario, pre);
   r.resolved_yaml = resolved_yaml(r.scenario, r.model);
+  if (r.resolved_yaml.size() > limits::kMaxInputFileBytes)  // whatever ftcsim writes, it must read back
+    throw InputError(doc.source() + ": the resolved scenario would be " + std::to_string(r.resolved_yaml.size()) +
+                     " bytes, and ftcsim reads at most " + std::to_string(limits::kMaxInputFileBytes) +
+                     ": give fewer samples");
   r.sha256 = sha256_hex(r.resolved_yaml);
   for (const auto& w : r.model.warnings) {
     const std::string key = join_key(pre, field_key(w.field));
