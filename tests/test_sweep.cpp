@@ -312,9 +312,9 @@ TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one li
   const fs::path edited = copy_of("edited");
   std::string e = slurp(edited / "runs.csv");
   const auto last_line = e.rfind('\n', e.size() - 2) + 1;
-  const auto ok_at = e.find(",ok,,", last_line);
+  const auto ok_at = e.find(",ok,,,", last_line);  // status ok, no error, no warnings
   REQUIRE(ok_at != std::string::npos);
-  e.insert(ok_at + 5, "9");  // the first metric column, rms_x_m, gains a leading digit
+  e.insert(ok_at + 6, "9");  // the first metric column, rms_x_m, gains a leading digit
   write(edited / "runs.csv", e);
   refused(s1 + " " + edited.string(), "runs.csv and runs.jsonl disagree in column rms_x_m");
   // Deeply nested JSON does not crash the merge.
@@ -520,7 +520,7 @@ TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whate
 
 // Provenance (docs/sweep-format.md): every file a case reads is hashed into the inputs that --resume and merge
 // compare, so are the outputs asked for; the spelling of a path is not.
-TEST_CASE("--resume and merge refuse an edited CSV reference or other outputs, and accept ./s.yaml for s.yaml") {
+TEST_CASE("resume and merge refuse an edited CSV reference or other outputs, and accept ./s.yaml for s.yaml") {
   const fs::path d = dir_for("provenance");
   write(d / "ref.csv", "t,x,y,psi\n0,0,0,0\n1,0.1,0,0\n2,0.2,0,0\n");
   write(d / "s.yaml",
@@ -567,4 +567,36 @@ TEST_CASE("--resume and merge refuse an edited CSV reference or other outputs, a
   REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep ./s.yaml -q --shard 1/2 --out t1") == 0);
   CHECK(sh("cd " + d.string() + " && " + kBin + " merge t1 s2 --out m2") == 0);
   CHECK(slurp(d / "m2/runs.csv") == slurp(d / "a/runs.csv"));
+}
+
+TEST_CASE("a case's warnings are in its row, in runs.jsonl, and counted on stderr, for a sweep and a merge") {
+  const fs::path d = dir_for("warnings");
+  const fs::path f = write(d / "s.yaml", kSmallBase + "  faults: [{wheel: 1, health: 0, onset: 2}]\n"
+                                                      "grid:\n  faults.0.onset: [2, 20]\n");
+  const std::string warning = "faults.0.onset: onset 20 s is after the end of the run (10 s); this fault never acts";
+  for (const std::string how : {"sweep", "merge"}) {
+    INFO(how);
+    const fs::path out = d / how;
+    if (how == "sweep") {
+      REQUIRE(sh(kBin + " sweep " + f.string() + " --out " + out.string() + " 2>" + (d / "err").string()) == 0);
+    } else {
+      for (const char* s : {"1", "2"})
+        REQUIRE(sh(kBin + " sweep " + f.string() + " -q --shard " + s + "/2 --out " + (d / s).string()) == 0);
+      REQUIRE(sh(kBin + " merge " + (d / "1").string() + " " + (d / "2").string() + " --out " + out.string() + " 2>" +
+                 (d / "err").string()) == 0);
+    }
+    CHECK_THAT(slurp(d / "err"), Catch::Contains("warning: 1 of 2 cases have warnings; see the warnings column of " +
+                                                 out.string() + "/runs.csv"));
+    const auto j = read_runs(out);
+    CHECK(j["runs"][0]["warnings"] == nlohmann::json::array());
+    CHECK(j["runs"][1]["warnings"] == nlohmann::json::array({warning}));
+    std::istringstream csv(slurp(out / "runs.csv"));
+    std::string header, row0, row1;
+    std::getline(csv, header);
+    std::getline(csv, row0);
+    std::getline(csv, row1);
+    CHECK_THAT(header, Catch::Contains(",status,error,warnings,rms_x_m,"));
+    CHECK_THAT(row0, Catch::Contains(",ok,,,"));
+    CHECK_THAT(row1, Catch::Contains(",ok,," + warning + ","));  // no comma in it: not quoted
+  }
 }

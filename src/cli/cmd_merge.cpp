@@ -17,6 +17,9 @@ void setup_merge(CLI::App& app, MergeArgs& o) {
 Exit run_merge(const MergeArgs& o) {
   const io::SweepTotals t = io::merge_shards(o.dirs, o.out_dir, o.force);
   print_adopted(o.out_dir, t.adopted);
+  if (t.warned)
+    std::fprintf(stderr, "warning: %zu of %zu cases have warnings; see the warnings column of %s/runs.csv\n", t.warned,
+                 t.cases, o.out_dir.c_str());
   if (t.failed) {
     std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s/runs.csv\n", t.failed,
                  t.cases, o.out_dir.c_str());

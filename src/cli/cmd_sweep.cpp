@@ -107,6 +107,9 @@ Exit run_sweep(const SweepArgs& o) {
     std::fprintf(stderr, "\r%zu cases%s in %.3f s on %u thread%s; %zu failed; wrote %s\n", t.cases, kept.c_str(), wall,
                  opt.jobs, opt.jobs == 1 ? "" : "s", t.failed, csv.c_str());
   }
+  if (t.warned && !o.quiet)
+    std::fprintf(stderr, "warning: %zu of %zu cases have warnings; see the warnings column of %s\n", t.warned, t.cases,
+                 csv.c_str());
   if (t.failed) {
     std::fprintf(stderr, "error: %zu of %zu cases failed; see the status and error columns of %s\n", t.failed, t.cases,
                  csv.c_str());

@@ -130,6 +130,13 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   else
     j.value(o.error);
   row += "," + std::string(to_string(o.status)) + "," + csv_field(o.error);
+  // Warnings of a case that ran (an invalid one has its error instead).
+  const std::vector<std::string> warnings = p.run ? warning_lines(p.run->model) : std::vector<std::string>{};
+  o.warnings = warnings.size();
+  j.key("warnings").begin_array();
+  for (const auto& w : warnings) j.value(w);
+  j.end_array();
+  row += "," + csv_value(ordered_json(warnings));  // as every list column: ';' between items
   const std::size_t n_metric = metric_column_names().size();
   if (o.status == CaseStatus::ok) {
     for (const auto& v : metric_values(*rep)) {
@@ -171,6 +178,7 @@ std::vector<std::string> runs_columns(const Sweep& sw) {
   for (const auto& c : sw.extra_columns) cols.push_back(c);
   cols.push_back("status");
   cols.push_back("error");
+  cols.push_back("warnings");
   for (const auto& c : metric_column_names()) cols.push_back(c);
   cols.push_back("scenario_sha256");
   return cols;

@@ -75,7 +75,8 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
   if (!seed_col || !status_col) return false;
   const std::vector<std::string>& metrics = metric_column_names();
   std::vector<std::size_t> key_cols, metric_cols;
-  const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "scenario_sha256"};
+  // A drawn value may warn for some seeds only (an onset after the end): warnings do not split a group.
+  const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "warnings", "scenario_sha256"};
   const std::set<std::string> metric_set(metrics.begin(), metrics.end());
   for (std::size_t i = 0; i < head.size(); ++i) {
     if (metric_set.count(head[i])) {

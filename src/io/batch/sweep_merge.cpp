@@ -185,7 +185,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   const fs::path part = od.staging(true);
   AtomicFile csv_out((part / "runs.csv").string()), jsonl_out((part / "runs.jsonl").string());
   csv_out.write(header);
-  std::size_t failed = 0;
+  std::size_t failed = 0, warned = 0;
   std::string jline;
   CsvRecord row;
   for (std::size_t i = 0; i < total; ++i) {
@@ -212,6 +212,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     const bool bad = j.value("status", "") != to_string(CaseStatus::ok);
     failed += bad;
     r.failed += bad;
+    warned += j.contains("warnings") && j["warnings"].is_array() && !j["warnings"].empty();
     ++r.rows;
     csv_out.write(row.text + "\n");
     jsonl_out.write(jline + "\n");
@@ -237,7 +238,11 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   AtomicFile m((part / "sweep.json").string());
   m.write(manifest_text(ordered, failed));
   m.commit();
-  SweepTotals t{total, failed, 0, od.adopted()};
+  SweepTotals t;
+  t.cases = total;
+  t.failed = failed;
+  t.warned = warned;
+  t.adopted = od.adopted();
   od.publish(kSweepPublished);
   return t;
 }

@@ -54,12 +54,15 @@ struct Appender {
 };
 
 // How much of an interrupted run's partial files is whole: the rows both files hold completely, checked
-// against the case numbers they must have. Truncates both to that and returns {rows, failed among them}.
-std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& sw, Shard shard, const std::string& header) {
+// against the case numbers they must have. Truncates both to that and counts them.
+struct Recovered {
+  std::size_t rows{0}, failed{0}, warned{0};
+};
+Recovered recover(const fs::path& part, const Sweep& sw, Shard shard, const std::string& header) {
   const fs::path csv_path = part / "runs.csv", jsonl_path = part / "runs.jsonl";
   std::ifstream jin(jsonl_path, std::ios::binary);
   std::vector<std::uintmax_t> json_end;  // byte offset after each complete line
-  std::vector<bool> json_failed;
+  std::vector<bool> json_failed, json_warned;
   std::string line;
   std::uintmax_t off = 0;
   for (char c; jin.get(c);) {
@@ -78,6 +81,7 @@ std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& s
     if (!j.is_object() || j.value("case", static_cast<std::size_t>(-1)) != shard_case(shard, n)) break;
     json_end.push_back(off);
     json_failed.push_back(j.value("status", "") != to_string(CaseStatus::ok));
+    json_warned.push_back(j.contains("warnings") && j["warnings"].is_array() && !j["warnings"].empty());
     line.clear();
   }
   // The CSV: its header, then records; a record ends at a newline outside quotes.
@@ -115,9 +119,13 @@ std::pair<std::size_t, std::size_t> recover(const fs::path& part, const Sweep& s
   fs::resize_file(csv_path, k ? csv_end[k - 1] : header_end, ec);
   if (!ec) fs::resize_file(jsonl_path, k ? json_end[k - 1] : 0, ec);
   if (ec) throw OutputError("--resume: cannot truncate the partial files in " + part.string() + ": " + ec.message());
-  std::size_t failed = 0;
-  for (std::size_t i = 0; i < k; ++i) failed += json_failed[i];
-  return {k, failed};
+  Recovered r;
+  r.rows = k;
+  for (std::size_t i = 0; i < k; ++i) {
+    r.failed += json_failed[i];
+    r.warned += json_warned[i];
+  }
+  return r;
 }
 
 }  // namespace
@@ -142,7 +150,10 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     if (!d.empty())
       throw InputError("--resume: " + dir.string() + " was started with other inputs (they differ in " + d +
                        "); run without --resume to start again");
-    std::tie(t.resumed, t.failed) = recover(part, sw, opt_in.shard, header);
+    const Recovered r = recover(part, sw, opt_in.shard, header);
+    t.resumed = r.rows;
+    t.failed = r.failed;
+    t.warned = r.warned;
     remove_stale_temporaries_below(part);  // per-run files a killed process was writing
   } else {
     od.staging(true);  // a dead run's partial files go
@@ -164,6 +175,7 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     csv.write(o.csv_row + "\n");
     jsonl.write(o.json_row + "\n");
     t.failed += o.status != CaseStatus::ok;
+    t.warned += o.warnings > 0;
   });
   csv.close();
   jsonl.close();

@@ -381,10 +381,14 @@ std::string summary_json(const RunReport& r) {
   if (std::any_of(model.phases.begin(), model.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
     j["unicycle"] = {{"engagements", r.result.unicycle_engagements},
                      {"forward_axis_reversals", r.result.unicycle_flips}};
-  ordered_json warnings = ordered_json::array();
-  for (const auto& w : model.warnings) warnings.push_back(field_key(w.field) + ": " + warning_message(w));
-  j["warnings"] = warnings;
+  j["warnings"] = warning_lines(model);
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+std::vector<std::string> warning_lines(const Model& model) {
+  std::vector<std::string> out;
+  for (const auto& w : model.warnings) out.push_back(field_key(w.field) + ": " + warning_message(w));
+  return out;
 }
 
 std::string summary_csv(const RunReport& r) {

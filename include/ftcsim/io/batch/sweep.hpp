@@ -25,6 +25,7 @@ struct CaseOutcome {
   std::size_t index{0};
   CaseStatus status{CaseStatus::ok};
   std::string error;   // one line, empty when ok
+  std::size_t warnings{0};  // the case's warnings (its warnings column)
   std::string csv_row;
   std::string json_row;  // one compact JSON object
 };
@@ -78,6 +79,7 @@ std::string dry_run_listing(const Sweep& sweep, Shard shard);
 
 struct SweepTotals {
   std::size_t cases{0}, failed{0}, resumed{0};  // resumed: cases kept from an interrupted run
+  std::size_t warned{0};                        // cases with a warning (of those run now, and kept)
   std::vector<std::string> adopted;             // names --force adopted in an unmarked directory
 };
 // Runs the shard into out_dir, claimed as an OutputDir (output_dir.hpp: its marker and lock): streams

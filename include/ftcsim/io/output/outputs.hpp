@@ -54,6 +54,8 @@ template <class W>
 void write_run_figures(W& w, const RunReport& r);
 
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
+// The model's warnings, one line each ("KEY: what"), as summary.json and a sweep's warnings column hold them.
+std::vector<std::string> warning_lines(const Model& model);
 std::string summary_csv(const RunReport& r);   // header + one row
 std::string summary_table(const RunReport& r);  // aligned text for a terminal
 
