@@ -308,6 +308,13 @@ TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one li
   const std::string csv = slurp(cut / "runs.csv");
   write(cut / "runs.csv", csv.substr(0, csv.size() - 40));
   refused(s1 + " " + cut.string(), "is cut off (no final newline): a truncated file");
+  // A line longer than ftcsim ever writes (a 300 MB one took 1.47 GB): refused before it fills memory.
+  const fs::path huge = copy_of("huge");
+  write(huge / "runs.jsonl", slurp(huge / "runs.jsonl") + std::string(std::size_t{5} << 20, 'x') + "\n");
+  refused(s1 + " " + huge.string(), "runs.jsonl: line 4 is longer than 4194304 bytes");
+  const fs::path huge_csv = copy_of("huge_csv");
+  write(huge_csv / "runs.csv", slurp(huge_csv / "runs.csv") + std::string(std::size_t{5} << 20, 'x') + "\n");
+  refused(s1 + " " + huge_csv.string(), "runs.csv: line 6: a record longer than 4194304 bytes");
   // runs.csv disagreeing with runs.jsonl: one RMS value changed in the CSV only.
   const fs::path edited = copy_of("edited");
   std::string e = slurp(edited / "runs.csv");

@@ -61,6 +61,9 @@ inline constexpr std::size_t kOutputBufferBytes = std::size_t{1} << 20;
 // (at most 40 more characters) stays within Linux's PATH_MAX of 4096, and NAME_MAX for one part of it.
 inline constexpr std::size_t kMaxOutputPathChars = 4000;
 inline constexpr std::size_t kMaxPathComponentChars = 255;
+// Longest runs.csv record and runs.jsonl line that merge reads [bytes]; a row is a few kB, with 1,000 stored
+// alarms under 100 kB.
+inline constexpr std::size_t kMaxRunsLineBytes = std::size_t{4} << 20;
 // Largest marker (DIR/.ftcsim) read [bytes]; ftcsim writes under 300.
 inline constexpr std::size_t kMaxMarkerBytes = 65536;
 

@@ -17,6 +17,7 @@
 
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/csv.hpp"
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/io/output/atomic_file.hpp"
 #include "ftcsim/io/output/output_dir.hpp"
 #include "ftcsim/io/format/error.hpp"
@@ -45,12 +46,17 @@ std::size_t manifest_count(const ordered_json& v, const std::string& file, const
 // runs.csv of a shard, a record at a time; a record without its final newline is an error (a truncated file).
 class RunsCsv {
  public:
-  explicit RunsCsv(const fs::path& p) : path_(p.string()), in_(p, std::ios::binary), reader_(in_) {
+  explicit RunsCsv(const fs::path& p)
+      : path_(p.string()), in_(p, std::ios::binary), reader_(in_, false, limits::kMaxRunsLineBytes) {
     if (!in_) throw InputError(path_ + ": cannot read (expected a sweep output's runs.csv)");
   }
   // False at the end of the file.
   bool next(CsvRecord& r) {
-    if (!reader_.next(r)) return false;
+    try {
+      if (!reader_.next(r)) return false;
+    } catch (const InputError& e) {
+      throw InputError("merge: " + path_ + ": " + e.what());
+    }
     ++records_;
     if (!r.terminated)
       throw InputError(path_ + ": row " + std::to_string(records_) + " is cut off (no final newline): a truncated file");
@@ -64,6 +70,29 @@ class RunsCsv {
   CsvReader reader_;
   std::size_t records_{0};
 };
+
+// One line of runs.jsonl, read in blocks and bounded (kMaxRunsLineBytes): none at the end of the file, cut when
+// the last line has no newline.
+enum class Line { none, whole, cut };
+Line read_line(std::istream& in, std::string& line, const fs::path& file, std::size_t line_no) {
+  line.clear();
+  char buf[65536];
+  for (;;) {
+    in.get(buf, sizeof buf, '\n');
+    line.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (line.size() > limits::kMaxRunsLineBytes)
+      throw InputError("merge: " + file.string() + ": line " + std::to_string(line_no) + " is longer than " +
+                       std::to_string(limits::kMaxRunsLineBytes) + " bytes; ftcsim writes a few kB a case");
+    if (in.eof()) return line.empty() ? Line::none : Line::cut;
+    in.clear();  // get() fails when it reads nothing: an empty line
+    const int c = in.peek();
+    if (c == '\n') {
+      in.get();
+      return Line::whole;
+    }
+    if (c == EOF) return line.empty() ? Line::none : Line::cut;
+  }
+}
 
 std::string join_columns(const ordered_json& columns) {
   std::string h;
@@ -201,7 +230,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     if (row.value[0] != std::to_string(i))
       throw InputError("merge: " + r.csv->path() + ": row " + std::to_string(r.rows + 1) + " is case " + row.value[0] +
                        ", expected case " + std::to_string(i) + " (each case once, in order)");
-    if (!std::getline(r.jsonl, jline) || r.jsonl.eof())
+    if (read_line(r.jsonl, jline, parts[s + 1].dir / "runs.jsonl", r.rows + 1) != Line::whole)
       throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + " ends before case " + std::to_string(i) +
                        " (or its last line is cut off)");
     const ordered_json j = parse_json(jline, (parts[s + 1].dir / "runs.jsonl").string());
@@ -221,7 +250,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     Reader& r = readers[s];
     const Part& p = parts[s + 1];
     if (r.csv->next(row)) throw InputError("merge: " + r.csv->path() + " holds more rows than its shard's cases");
-    if (std::getline(r.jsonl, jline)) throw InputError("merge: " + (p.dir / "runs.jsonl").string() + " holds more lines than its shard's cases");
+    if (read_line(r.jsonl, jline, p.dir / "runs.jsonl", r.rows + 1) != Line::none) throw InputError("merge: " + (p.dir / "runs.jsonl").string() + " holds more lines than its shard's cases");
     if (r.rows != p.manifest["shard"]["cases"].get<std::size_t>() || r.failed != p.manifest["failed"].get<std::size_t>())
       throw InputError("merge: " + (p.dir / "sweep.json").string() + " says " + p.manifest["shard"]["cases"].dump() +
                        " cases, " + p.manifest["failed"].dump() + " failed; its files hold " + std::to_string(r.rows) +

@@ -1,6 +1,9 @@
 #include "ftcsim/io/format/csv.hpp"
 
 #include <cstdio>
+#include <string>
+
+#include "ftcsim/io/format/error.hpp"
 
 namespace ftcsim::io {
 
@@ -33,6 +36,9 @@ bool CsvReader::next(CsvRecord& r) {
       return true;
     }
     r.text += c;
+    if (r.text.size() > max_record_bytes_)
+      throw InputError("line " + std::to_string(r.line) + ": a record longer than " + std::to_string(max_record_bytes_) +
+                       " bytes");
     if (quoted) {
       if (c == '"' && peek() == '"') {
         r.text += static_cast<char>(get());

@@ -24,7 +24,9 @@ struct CsvRecord {
 class CsvReader {
  public:
   // comments: skip lines whose first non-blank character is '#' (the reference CSV), quotes and all.
-  explicit CsvReader(std::istream& in, bool comments = false) : in_(in), comments_(comments) {}
+  // max_record_bytes: a longer record throws InputError ("line N: ..."), before it fills memory.
+  explicit CsvReader(std::istream& in, bool comments = false, std::size_t max_record_bytes = SIZE_MAX)
+      : in_(in), comments_(comments), max_record_bytes_(max_record_bytes) {}
   // False at the end of the stream; an empty last line is no record.
   bool next(CsvRecord& r);
   // Continue at a record's offset and line (from an earlier next()).
@@ -36,6 +38,7 @@ class CsvReader {
   bool fill();
   std::istream& in_;
   bool comments_{false};
+  std::size_t max_record_bytes_;
   std::vector<char> buf_ = std::vector<char>(kBufferBytes);
   std::size_t pos_{0}, len_{0};
   std::uint64_t offset_{0};
