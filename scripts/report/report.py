@@ -25,7 +25,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import svg  # noqa: E402
-from ftcsim_out import WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
+from ftcsim_out import MARKER, WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
 
 METRIC = "rms_pos_m"  # the figure of merit the report sorts and maps by
 TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
@@ -232,16 +232,19 @@ def timeseries_of(sweep_dir, manifest, row, ftcsim, tmp):
     is cases/NNNNNN/scenario.resolved.yaml (--per-run) or what `ftcsim sweep --print-case` prints for it."""
     d = case_dir(sweep_dir, row["case"])
     ts = os.path.join(d, "timeseries.csv")
-    if os.path.exists(ts):
+    scen = os.path.join(d, "scenario.resolved.yaml")
+    # A case directory is this row's only if its resolved scenario has the row's hash (docs/report.md).
+    own = os.path.exists(scen) and file_sha256(scen) == row.get("scenario_sha256")
+    if own and os.path.exists(ts):
         return ts, None
     if not ftcsim:
         return None, "ftcsim not found (give --bin)"
-    scen = os.path.join(d, "scenario.resolved.yaml")
-    if not os.path.exists(scen):
+    if not own:
         sw = manifest.get("sweep", {})
         if not os.path.exists(sw.get("file", "")):
-            return None, (f"no cases/ directory, and the sweep file {sw.get('file', '?')} is not found from here: run "
-                          "the report where the sweep was run, or the sweep with --per-run")
+            return None, (f"no case directory of this row (cases/{int(row['case']):06d} is missing, or its scenario "
+                          f"hash is not the row's), and the sweep file {sw.get('file', '?')} is not found from here: "
+                          "run the report where the sweep was run, or the sweep with --per-run")
         cmd = [ftcsim, "sweep", sw["file"], "--print-case", str(row["case"])]
         for s in sw.get("sets", []):
             cmd += ["--set", s]
@@ -263,6 +266,14 @@ def timeseries_of(sweep_dir, manifest, row, ftcsim, tmp):
     if r.returncode != 0:
         return None, f"re-running the case failed: {r.stderr.strip()}"
     return os.path.join(out, "timeseries.csv"), None
+
+
+def file_sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
 
 
 def load_series(path):
@@ -499,12 +510,27 @@ def run_report(d, out):
     if s.get("warnings"):
         page.para("Warnings: " + "; ".join(map(str, s["warnings"])))
     ts = os.path.join(d, "timeseries.csv")
-    if os.path.exists(ts):
+    listed = marker_files(d)
+    if os.path.exists(ts) and listed is not None and "timeseries.csv" not in listed:
+        page.para(f"{ts} is not drawn: {os.path.join(d, MARKER)} does not list it, so it is not this run's.")
+    elif os.path.exists(ts):
         page.heading("Time series", "timeseries")
         case_figures(page, "run", ts, "run")
     else:
         page.para("No timeseries.csv: run with --timeseries (and --every N for long runs) for the figures.")
     return page
+
+
+def marker_files(d):
+    """The files DIR/.ftcsim lists as ftcsim's, or None for a directory without a marker (an older ftcsim)."""
+    try:
+        with open(os.path.join(d, MARKER), encoding="utf-8") as f:
+            files = json.load(f).get("files")
+        return files if isinstance(files, list) else []
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, AttributeError):
+        return []
 
 
 def main():

@@ -48,4 +48,28 @@ check "a planted link is never written through (rc $rc)" "[[ $rc -eq 0 && \$(cat
 check "figure files are named by index" "[[ \$(ls '$work/o/report/figures' | grep -c '^heatmap_0[1-4].svg\$') -eq 4 ]]"
 check "report.md carries no raw <script> or <img" \
   "! grep -q '<script>\|<img' '$work/o/report/report.md' && grep -q '&lt;script&gt;alert(1)&lt;/script&gt;' '$work/o/report/report.md'"
+# The report draws only files that belong to the row or run they are labelled with.
+"$bin" sweep "$work/s.yaml" -q --per-run --timeseries --out "$work/p" || { echo "FAIL: sweep --per-run"; exit 1; }
+cp -r "$work/p" "$work/p_clean" && rm -rf "$work/p_clean/cases" "$work/p_clean/report"
+# No per-case files: the report re-runs the worst case from the sweep file; that is the reference.
+python3 - "$work/p_clean/.ftcsim" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m["files"].remove("cases"); json.dump(m, open(sys.argv[1], "w"))
+PY
+report "$work/p_clean" >/dev/null || { echo "FAIL: report without cases/"; exit 1; }
+for c in "$work"/p/cases/*/; do
+  echo "# edited" >>"$c/scenario.resolved.yaml"
+  printf 't_s,x_m\n0,1e9\n' >"$c/timeseries.csv"
+done
+report "$work/p" >/dev/null 2>"$work/err"; rc=$?
+check "case directories whose hash is not the row's are not drawn (rc $rc)" \
+  "[[ $rc -eq 0 ]] && cmp -s '$work/p/report/figures/worst_case_path.svg' '$work/p_clean/report/figures/worst_case_path.svg'"
+"$bin" run "$src/scenarios/examples/circle_no_fault.yaml" --set simulation.duration=2 -q --timeseries --out "$work/r" || exit 1
+python3 - "$work/r/.ftcsim" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m["files"].remove("timeseries.csv"); json.dump(m, open(sys.argv[1], "w"))
+PY
+report "$work/r" >/dev/null
+check "a run's timeseries.csv that its marker does not list is not drawn" \
+  "grep -q 'timeseries.csv is not drawn' '$work/r/report/report.html' && ! grep -q '<figure>' '$work/r/report/report.html'"
 exit $fail
