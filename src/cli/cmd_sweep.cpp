@@ -62,7 +62,8 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
 Exit run_sweep(const SweepArgs& o) {
   const io::Shard shard = io::parse_shard(o.shard);
   if (o.print_case) {
-    const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
+    // Without the planner: only this case's values are read, so memory and time do not grow with the grid.
+    const io::Sweep sw = io::read_sweep(o.sweep, o.sets);
     if (*o.print_case >= sw.case_count)
       throw io::InputError("sweep: --print-case " + std::to_string(*o.print_case) + ": " + o.sweep + " has " +
                            std::to_string(sw.case_count) + " case(s), 0 .. " + std::to_string(sw.case_count - 1));

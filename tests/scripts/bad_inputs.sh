@@ -90,6 +90,10 @@ expect_bad "$data/good/unicode_name.yaml" "--set controller.gain=[1, 2]:1:1: con
   --set "controller.gain=[1, 2]"
 expect_bad "$data/good/unicode_name.yaml" "--set faults=[{wheel: 9}]:1:10: faults.0.wheel: no such wheel" \
   --set "faults=[{wheel: 9}]"
+# A key of 60,001 parts (one argument holds at most 128 KiB): refused at once; building its path was
+# quadratic (400,000 parts took 65 s).
+deep=$(python3 -c "print('.'.join(['a'] * 60001) + '=1')")
+expect_bad "$data/good/unicode_name.yaml" "key too deep (got 60001 parts; expected at most 64)" --set "$deep"
 
 for f in "$data"/good/*.yaml; do
   warn=$(sed -n '1s/^# warn: //p' "$f")

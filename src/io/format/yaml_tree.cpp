@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -272,6 +273,12 @@ void Document::apply_value(const std::string& key, const std::string& value_text
 }
 
 void Document::assign(const std::string& key, const YAML::Node& value, const std::string& src) {
+  // Counted before anything is built: a key deeper than a file may nest names nothing ftcsim reads, and
+  // building its path took quadratic time.
+  if (const auto n = static_cast<std::size_t>(std::count(key.begin(), key.end(), '.')) + 1;
+      n > static_cast<std::size_t>(limits::kMaxYamlDepth))
+    throw InputError(compose(src, key.substr(0, 80) + (key.size() > 80 ? "..." : ""), "key too deep",
+                             std::to_string(n) + " parts", "at most " + std::to_string(limits::kMaxYamlDepth)));
   const auto parts = split_key(key);
   YAML::Node cur = root_;
   std::string path;
