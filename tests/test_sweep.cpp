@@ -308,6 +308,12 @@ TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one li
   const std::string csv = slurp(cut / "runs.csv");
   write(cut / "runs.csv", csv.substr(0, csv.size() - 40));
   refused(s1 + " " + cut.string(), "is cut off (no final newline): a truncated file");
+  // A field ftcsim does not write, in a line that is otherwise whole: refused, not copied into the merge.
+  const fs::path foreign = copy_of("foreign");
+  std::string fj = slurp(foreign / "runs.jsonl");
+  fj.insert(fj.find("{\"case\":") + 1, "\"injected\":1,");
+  write(foreign / "runs.jsonl", fj);
+  refused(s1 + " " + foreign.string(), "runs.jsonl: line 1 has the key \"injected\", which ftcsim does not write");
   // A line longer than ftcsim ever writes (a 300 MB one took 1.47 GB): refused before it fills memory.
   const fs::path huge = copy_of("huge");
   write(huge / "runs.jsonl", slurp(huge / "runs.jsonl") + std::string(std::size_t{5} << 20, 'x') + "\n");
@@ -606,4 +612,17 @@ TEST_CASE("a case's warnings are in its row, in runs.jsonl, and counted on stder
     CHECK_THAT(row0, Catch::Contains(",ok,,,"));
     CHECK_THAT(row1, Catch::Contains(",ok,," + warning + ","));  // no comma in it: not quoted
   }
+}
+
+TEST_CASE("merge accepts every key ftcsim writes: shards with estimated health, sensors and limits") {
+  const fs::path d = dir_for("merge_keys");
+  const fs::path f = write(d / "s.yaml", "base: " + kSrc + "/scenarios/examples/circle_one_fault_estimated.yaml\n"
+                                         "grid:\n  controller.gain: [1.5, 2]\n  robot.max_wheel_speed: [unlimited, 30]\n");
+  REQUIRE(sh(kBin + " sweep " + f.string() + " -q --set simulation.duration=3 --out " + (d / "ref").string()) == 0);
+  for (const char* s : {"1", "2", "3"})
+    REQUIRE(sh(kBin + " sweep " + f.string() + " -q --set simulation.duration=3 --shard " + s + "/3 --out " + (d / s).string()) == 0);
+  CHECK(sh(kBin + " merge " + (d / "1").string() + " " + (d / "2").string() + " " + (d / "3").string() + " --out " +
+           (d / "m").string()) == 0);
+  CHECK_THAT(slurp(d / "m/runs.jsonl"), Catch::Contains("\"health_stage\""));
+  for (const char* file : {"runs.csv", "runs.jsonl", "sweep.json"}) CHECK(slurp(d / "m" / file) == slurp(d / "ref" / file));
 }

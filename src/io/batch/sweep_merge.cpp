@@ -215,6 +215,8 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   AtomicFile csv_out((part / "runs.csv").string()), jsonl_out((part / "runs.jsonl").string());
   csv_out.write(header);
   std::size_t failed = 0, warned = 0;
+  std::set<std::string> known_keys(cols.begin(), cols.end());
+  known_keys.insert(run_figure_keys().begin(), run_figure_keys().end());
   std::string jline;
   CsvRecord row;
   for (std::size_t i = 0; i < total; ++i) {
@@ -237,6 +239,10 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     if (!j.is_object() || !j.contains("case") || j["case"] != i)
       throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
                        " is not case " + std::to_string(i));
+    for (const auto& [key, value] : j.items())  // the line is copied as it is: nothing foreign may ride along
+      if (!known_keys.count(key))
+        throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
+                         " has the key " + ordered_json(key).dump() + ", which ftcsim does not write");
     check_row_agrees(j, row, cols, where);
     const bool bad = j.value("status", "") != to_string(CaseStatus::ok);
     failed += bad;

@@ -289,6 +289,13 @@ void write_run_figures(W& w, const RunReport& r) {
   if (dyn) w.key("health_stage").value(health_stage_json(r));
 }
 template void write_run_figures<JsonText>(JsonText&, const RunReport&);
+
+const std::vector<std::string>& run_figure_keys() {
+  static const std::vector<std::string> keys{"metrics",   "peak_wheel_speed_rad_s", "wheels",
+                                             "twist_shortfall", "allocator",     "min_allocation_rank",
+                                             "line_of_sight_used", "health_stage"};
+  return keys;
+}
 template void write_run_figures<JsonBuilder>(JsonBuilder&, const RunReport&);
 
 nlohmann::ordered_json run_figures_json(const RunReport& r) {

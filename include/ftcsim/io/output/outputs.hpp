@@ -52,6 +52,8 @@ nlohmann::ordered_json run_figures_json(const RunReport& r);
 // The same members written into an open object of W: JsonText (a runs.jsonl line) or JsonBuilder.
 template <class W>
 void write_run_figures(W& w, const RunReport& r);
+// Every top-level key write_run_figures can write: a runs.jsonl row holds these, its columns and nothing else.
+const std::vector<std::string>& run_figure_keys();
 
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
 // The model's warnings, one line each ("KEY: what"), as summary.json and a sweep's warnings column hold them.
