@@ -14,6 +14,7 @@
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/text.hpp"
 #include "ftcsim/io/format/sha256.hpp"
 #include "ftcsim/io/format/scenario_io.hpp"
 
@@ -73,16 +74,12 @@ SampleTable read_reference_csv(const std::string& file, const std::string& relat
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(0, 0, "cannot read file", "permission denied or unreadable", "a readable file");
   // Bounded while reading: a file that grows after the stat cannot exhaust memory.
-  std::string text;
-  char buf[65536];
-  while (in) {
-    in.read(buf, sizeof buf);
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limits::kMaxReferenceFileBytes)
-      fail(0, 0, "file too large", "more than " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes",
-           "at most " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes");
-  }
+  std::optional<std::string> read = read_at_most(in, limits::kMaxReferenceFileBytes);
+  if (!read)
+    fail(0, 0, "file too large", "more than " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes",
+         "at most " + std::to_string(limits::kMaxReferenceFileBytes) + " bytes");
   if (in.bad()) fail(0, 0, "cannot read file", "read error", "a readable file");
+  const std::string text = std::move(*read);
   if (text.find('\0') != std::string::npos) fail(0, 0, "not a text file", "a NUL byte", "a CSV text file");
 
   SampleTable tb;

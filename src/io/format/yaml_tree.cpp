@@ -14,6 +14,7 @@
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/text.hpp"
 
 namespace ftcsim::io {
 
@@ -206,17 +207,12 @@ Document Document::load_file(const std::string& path, bool regular_only) {
   }
   std::istream& in = from_stdin ? std::cin : file;
   // Bounded read: pipes and devices report no size.
-  std::string text;
-  char buf[65536];
-  while (in) {
-    in.read(buf, sizeof buf);
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limits::kMaxInputFileBytes)
-      throw InputError(compose(name, "", "file too large", "more than " + std::to_string(limits::kMaxInputFileBytes) + " bytes",
-                               "at most " + std::to_string(limits::kMaxInputFileBytes) + " bytes"));
-  }
+  const std::optional<std::string> text = read_at_most(in, limits::kMaxInputFileBytes);
+  if (!text)
+    throw InputError(compose(name, "", "file too large", "more than " + std::to_string(limits::kMaxInputFileBytes) + " bytes",
+                             "at most " + std::to_string(limits::kMaxInputFileBytes) + " bytes"));
   if (in.bad()) throw InputError(compose(name, "", "cannot read file", "read error", "a readable file"));
-  return load_text(text, name);
+  return load_text(*text, name);
 }
 
 void check_duplicate_keys(const Document& doc, const YAML::Node& node, const std::string& key, int depth) {
