@@ -197,7 +197,10 @@ TEST_CASE("run --out replaces its own set: no stale time series, one lock, and n
   const Result second = sh(kBin + " run " + kScenario + " -q --out " + out);
   CHECK(second.code == 2);
   CHECK_THAT(second.err, Catch::Contains("another ftcsim run, sweep or merge is writing into this directory"));
-  CHECK(std::system(("kill -TERM $(cat " + (d / "pid").string() + "); sleep 0.3").c_str()) == 0);
+  // Until the process has gone (its handler removes the staging directory first).
+  const std::string pid = "$(cat " + (d / "pid").string() + ")";
+  CHECK(std::system(("kill -TERM " + pid + "; for i in $(seq 200); do kill -0 " + pid +
+                     " 2>/dev/null || break; sleep 0.05; done").c_str()) == 0);
   CHECK_FALSE(fs::exists(d / "o/.run-partial"));
   CHECK(marker_files(d / "o") == std::vector<std::string>{"scenario.resolved.yaml", "summary.csv", "summary.json"});
 }
