@@ -56,14 +56,13 @@ bool is_temporary_of(const std::string& file, const std::vector<std::string>& na
   return file.compare(file.size() - tag.size() - 6, tag.size(), tag) == 0 && contains(names, stem);
 }
 
-// The first entry below `p` (an entry of own_names(kind)) that ftcsim would not have written, or "".
-std::string foreign_entry(const fs::path& p, const std::string& name, OutputKind kind) {
+// The first entry at or below `p` (one of ftcsim's names) that ftcsim would not have written, or "".
+std::string foreign_entry(const fs::path& p, const std::string& name) {
   std::error_code ec;
   const fs::file_type t = fs::symlink_status(p, ec).type();
   if (name != "cases") return t == fs::file_type::regular ? "" : p.string();
   if (t != fs::file_type::directory) return p.string();
   const std::vector<std::string>& run_files = own_names(OutputKind::run);
-  (void)kind;
   for (const auto& c : fs::directory_iterator(p, ec)) {
     const std::string n = c.path().filename().string();
     if (c.symlink_status().type() != fs::file_type::directory || n.empty() ||
@@ -283,7 +282,7 @@ void OutputDir::claim(const std::string& name, const std::vector<std::string>& i
     }
   for (const auto& f : files_)
     if (present(dir / f)) {
-      const std::string foreign = foreign_entry(dir / f, f, kind);
+      const std::string foreign = foreign_entry(dir / f, f);
       if (!foreign.empty())
         throw InputError(foreign + ": not a file ftcsim wrote, yet " + (dir / f).string() +
                          " is ftcsim's and a new result replaces it: move it out of " + dir.string() +
