@@ -34,13 +34,22 @@ fi
 seeds=$(mktemp -d)
 trap 'rm -rf "$seeds"' EXIT
 case $target in
-  scenario) find scenarios tests/data -name '*.yaml' -exec cp --backup=numbered -t "$seeds" {} + ;;
+  scenario)
+    # A relative "file:" is made absolute so that each seed still reads its CSV reference.
+    n=0
+    while IFS= read -r f; do
+      n=$((n + 1))
+      sed "s|\(file: *\)\([^/ ,}][^ ,}]*\.csv\)|\1$PWD/$(dirname "$f")/\2|" "$f" >"$seeds/$n-$(basename "$f")"
+    done < <(find scenarios tests/data -name '*.yaml')
+    ;;
   sweep)
     for f in scenarios/sweeps/*.yaml scenarios/paper/*.yaml bench/sweep_200.yaml; do
       grep -q '^grid:' "$f" || continue
       sed "s|^base: \([^{ ].*\)|base: $PWD/$(dirname "$f")/\1|" "$f" >"$seeds/$(basename "$f")"
     done
     printf 'base:\n  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n  simulation: {dt: 0.01, duration: 2}\ngrid:\n  controller.gain: [1, 2]\n  seed: {count: 3}\n#SET initial_pose=[1.1,0,0]\n' >"$seeds/inline.yaml"
+    # A CSV reference and fault profiles in the base, so that the files read and the profile checks are reached.
+    printf 'base:\n  trajectory: {type: csv, file: %s/scenarios/examples/csv_reference.csv}\n  faults:\n    - {wheel: 2, type: ramp, health: 0.5, onset: 1.0, duration: 0.5}\n    - {wheel: 3, type: intermittent, health: 0.2, onset: 0.5, period: 0.2, duty: 0.3}\n    - {wheel: 4, type: stuck, speed: 2.0, onset: 1.5}\n  simulation: {dt: 0.01, duration: 3}\ngrid:\n  controller.allocation: [pinv, weighted_pinv]\n  seed: {count: 2}\n' "$PWD" >"$seeds/csv_profiles.yaml"
     ;;
   merge)
     scripts/build.sh >/dev/null

@@ -314,6 +314,19 @@ TEST_CASE("merge refuses every input it cannot vouch for, with exit 2 and one li
   fj.insert(fj.find("{\"case\":") + 1, "\"injected\":1,");
   write(foreign / "runs.jsonl", fj);
   refused(s1 + " " + foreign.string(), "runs.jsonl: line 1 has the key \"injected\", which ftcsim does not write");
+  // The same, nested inside a figure and inside a column: the line would still be copied whole.
+  const fs::path nested = copy_of("nested");
+  std::string nj = slurp(nested / "runs.jsonl");
+  nj.insert(nj.find("\"rms\":{") + 7, "\"injected\":1,");
+  write(nested / "runs.jsonl", nj);
+  refused(s1 + " " + nested.string(), "line 1 has the key \"metrics.rms.injected\", which ftcsim does not write");
+  const fs::path in_column = copy_of("in_column");
+  std::string cj = slurp(in_column / "runs.jsonl");
+  const auto status_at = cj.find("\"status\":\"ok\"");
+  REQUIRE(status_at != std::string::npos);
+  cj.replace(status_at, 13, "\"status\":{\"ok\":{\"injected\":1}}");
+  write(in_column / "runs.jsonl", cj);
+  refused(s1 + " " + in_column.string(), "line 1 has the key \"status.ok\", which ftcsim does not write");
   // A line longer than ftcsim ever writes (a 300 MB one took 1.47 GB): refused before it fills memory.
   const fs::path huge = copy_of("huge");
   write(huge / "runs.jsonl", slurp(huge / "runs.jsonl") + std::string(std::size_t{5} << 20, 'x') + "\n");

@@ -215,8 +215,7 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
   AtomicFile csv_out((part / "runs.csv").string()), jsonl_out((part / "runs.jsonl").string());
   csv_out.write(header);
   std::size_t failed = 0, warned = 0;
-  std::set<std::string> known_keys(cols.begin(), cols.end());
-  known_keys.insert(run_figure_keys().begin(), run_figure_keys().end());
+  const std::set<std::string> columns(cols.begin(), cols.end());
   std::string jline;
   CsvRecord row;
   for (std::size_t i = 0; i < total; ++i) {
@@ -239,10 +238,19 @@ SweepTotals merge_shards(const std::vector<std::string>& dirs, const std::string
     if (!j.is_object() || !j.contains("case") || j["case"] != i)
       throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
                        " is not case " + std::to_string(i));
-    for (const auto& [key, value] : j.items())  // the line is copied as it is: nothing foreign may ride along
-      if (!known_keys.count(key))
+    for (const auto& [key, value] : j.items()) {  // the line is copied as it is: nothing foreign may ride along
+      // A column holds a value or a list of values; a figure holds what run_figure_schema() says, at every depth.
+      std::string unknown;
+      if (!columns.count(key))
+        unknown = unknown_run_figure_key(key, value);
+      else if (value.is_object() || (value.is_array() && std::any_of(value.begin(), value.end(), [](const ordered_json& v) {
+                                        return v.is_object() || v.is_array();
+                                      })))
+        unknown = key + (value.is_object() ? "." + (value.empty() ? std::string("{}") : value.begin().key()) : ".#");
+      if (!unknown.empty())
         throw InputError("merge: " + (parts[s + 1].dir / "runs.jsonl").string() + ": line " + std::to_string(r.rows + 1) +
-                         " has the key " + ordered_json(key).dump() + ", which ftcsim does not write");
+                         " has the key " + ordered_json(unknown).dump() + ", which ftcsim does not write");
+    }
     check_row_agrees(j, row, cols, where);
     const bool bad = j.value("status", "") != to_string(CaseStatus::ok);
     failed += bad;

@@ -290,11 +290,88 @@ void write_run_figures(W& w, const RunReport& r) {
 }
 template void write_run_figures<JsonText>(JsonText&, const RunReport&);
 
+// Written beside write_run_figures and health_stage_json, from the same names: a key added there and not here is
+// refused by merge, which the merge tests of every kind of run catch.
+const nlohmann::ordered_json& run_figure_schema() {
+  using nlohmann::ordered_json;
+  static const ordered_json schema = [] {
+    const ordered_json leaf;  // null: a number, string, bool, null or list of those
+    ordered_json j;
+    ordered_json stats;
+    for (const char* s : kStatNames)
+      for (const char* c : kComponents) stats[s][c] = leaf;
+    j["metrics"] = stats;
+    ordered_json per_wheel, wheels;
+    for (const std::string_view wv : kWheelNames) {
+      const std::string w(wv);
+      per_wheel[w] = leaf;
+      for (const char* k : {"peak_commanded_rad_s", "peak_delivered_rad_s", "saturated_time_s", "rate_limited_time_s"})
+        wheels[w][k] = leaf;
+    }
+    j["peak_wheel_speed_rad_s"] = per_wheel;
+    j["wheels"] = wheels;
+    for (const char* k : {"rms", "max", "rms_u_m_s", "rms_v_m_s", "rms_r_rad_s"}) j["twist_shortfall"][k] = leaf;
+    for (const char* k : {"method", "desaturation", "fallbacks", "wls_solves", "wls_mean_iterations"}) j["allocator"][k] = leaf;
+    j["min_allocation_rank"] = leaf;
+    j["line_of_sight_used"] = leaf;
+    ordered_json hs;
+    for (const char* k : {"health", "seed", "reconfigurations", "alarms", "detections", "missed", "repeat_alarms", "rejected_updates"})
+      hs[k] = leaf;
+    for (const char* k : {"encoder_noise_rad_s", "encoder_ticks_per_revolution", "encoder_sigma_rad_s", "pose_noise_m", "pose_noise_rad"})
+      hs["sensors"][k] = leaf;
+    ordered_json ev;
+    for (const char* k : {"event", "wheel", "wheel_name", "type", "onset_s", "speed_at_onset_rad_s", "detected", "detected_at_s",
+                          "delay_s", "missed", "lambda_hat_at_1s", "lambda_at_1s"})
+      ev[k] = leaf;
+    hs["events"] = ordered_json::array({ev});
+    for (const char* k : {"count", "times_s", "wheels", "times_listed"}) hs["false_alarms"][k] = leaf;
+    for (const char* k : {"lambda_hat", "health_known", "health", "lambda_hat_error"}) hs["final"][k] = leaf;
+    j["health_stage"] = hs;
+    return j;
+  }();
+  return schema;
+}
+
 const std::vector<std::string>& run_figure_keys() {
-  static const std::vector<std::string> keys{"metrics",   "peak_wheel_speed_rad_s", "wheels",
-                                             "twist_shortfall", "allocator",     "min_allocation_rank",
-                                             "line_of_sight_used", "health_stage"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& [key, value] : run_figure_schema().items()) k.push_back(key);
+    return k;
+  }();
   return keys;
+}
+
+namespace {
+// The first key under `path` that `schema` does not have, or "" (lists are checked element by element).
+std::string unknown_key(const nlohmann::ordered_json& value, const nlohmann::ordered_json& schema, const std::string& path) {
+  if (schema.is_null()) {
+    if (value.is_object()) return path + "." + (value.empty() ? std::string("{}") : value.begin().key());
+    if (value.is_array())
+      for (const auto& v : value)
+        if (v.is_object() || v.is_array()) return path + ".#";
+    return "";
+  }
+  if (schema.is_array()) {
+    if (!value.is_array()) return value.is_null() ? "" : path;
+    for (const auto& v : value)
+      if (std::string u = unknown_key(v, schema[0], path + ".#"); !u.empty()) return u;
+    return "";
+  }
+  if (!value.is_object()) return value.is_null() ? "" : path;
+  for (const auto& [key, v] : value.items()) {
+    const auto it = schema.find(key);
+    if (it == schema.end()) return path + "." + key;
+    if (std::string u = unknown_key(v, *it, path + "." + key); !u.empty()) return u;
+  }
+  return "";
+}
+}  // namespace
+
+std::string unknown_run_figure_key(const std::string& key, const nlohmann::ordered_json& value) {
+  const auto& schema = run_figure_schema();
+  const auto it = schema.find(key);
+  if (it == schema.end()) return key;
+  return unknown_key(value, *it, key);
 }
 template void write_run_figures<JsonBuilder>(JsonBuilder&, const RunReport&);
 

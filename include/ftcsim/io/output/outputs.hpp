@@ -52,8 +52,14 @@ nlohmann::ordered_json run_figures_json(const RunReport& r);
 // The same members written into an open object of W: JsonText (a runs.jsonl line) or JsonBuilder.
 template <class W>
 void write_run_figures(W& w, const RunReport& r);
-// Every top-level key write_run_figures can write: a runs.jsonl row holds these, its columns and nothing else.
+// Every key write_run_figures can write, as a tree (null leaves; a list holds its element's tree): a runs.jsonl
+// row holds these, its columns and nothing else.
+const nlohmann::ordered_json& run_figure_schema();
+// Its top-level keys.
 const std::vector<std::string>& run_figure_keys();
+// The dotted path of the first key in the figure `key` = value that the schema lacks ("" if none; "#" for a
+// list element); `key` itself when it is not a figure.
+std::string unknown_run_figure_key(const std::string& key, const nlohmann::ordered_json& value);
 
 std::string summary_json(const RunReport& r);  // pretty, newline-terminated
 // The model's warnings, one line each ("KEY: what"), as summary.json and a sweep's warnings column hold them.
