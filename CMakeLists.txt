@@ -47,6 +47,7 @@ add_library(ftcsim_core
   src/core/model.cpp
   src/core/metrics.cpp
   src/core/simulate.cpp
+  src/core/dynamics.cpp
   src/core/fdi.cpp
   src/core/detection.cpp
   src/core/underactuated.cpp

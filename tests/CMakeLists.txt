@@ -22,7 +22,8 @@ add_executable(ftcsim_tests
   test_unicycle.cpp
   test_fdi.cpp
   test_paths.cpp
-  test_sensors.cpp)
+  test_sensors.cpp
+  test_dynamics.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim::io ftcsim::core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"

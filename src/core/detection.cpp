@@ -37,7 +37,7 @@ DetectionScore score_detection(const Model& model, const RunResult& result) {
     ++f.detections;
     sum_s += es.delay_s;
     keep_max(f.delay_max_s, es.delay_s);
-    if (e.spec.kind != FaultKind::stuck && e.spec.kind != FaultKind::intermittent && !std::isnan(log.estimate_at_check[i]))
+    if (!is_stuck(e.spec.kind) && e.spec.kind != FaultKind::intermittent && !std::isnan(log.estimate_at_check[i]))
       keep_max(f.estimate_error_check_max, std::abs(log.estimate_at_check[i] - log.lambda_at_check[i]));
   }
   if (f.detections > 0) f.delay_mean_s = sum_s / static_cast<double>(f.detections);

@@ -187,7 +187,9 @@ Hold hold_stage(const ControllerSpec& c, const Model& model, bool linear_map) {
   if (!c.hold) return linear_map ? Hold::continuous : Hold::zero_order;
   if (*c.hold == Hold::continuous && !linear_map) {
     std::string why;
-    if (!model.actuators.ideal())
+    if (model.stages.dynamic_plant)
+      why = "the dynamic plant has state (body twist, wheel speeds, motor loops)";
+    else if (!model.actuators.ideal())
       why = "the motors have state (a wheel-speed or acceleration limit, or a motor time constant)";
     else if (model.stages.health_per_sample)
       why = model.stages.sensors ? "the sensors sample the wheels at every step"
@@ -316,6 +318,119 @@ void build_actuators(const Scenario& s, Model& model) {
                           Hint{}, {FieldId::robot_max_wheel_speed}});
 }
 
+// The dynamic plant (docs/dynamics.md): validated, with its geometry, loads and mass matrix derived once.
+void build_plant(const Scenario& s, Model& model) {
+  if (!s.plant || s.plant->type == PlantType::kinematic) return;
+  const PlantSpec& ps = *s.plant;
+  const RobotSpec& rb = s.robot;
+  // Options of the kinematic motor model have no meaning here: the motor is the PI loop and the wheel's inertia.
+  auto kinematic_only = [&](FieldId key, const PerWheel& v, double unset, const char* what) {
+    if ((v.value.array() != unset).any())
+      throw ScenarioError(key, std::string("has no meaning with the dynamic plant: ") + what, "{0}: dynamic",
+                          "no such key with {0}: dynamic (docs/dynamics.md, \"Motor\")", Hint{}, {FieldId::plant_type});
+  };
+  kinematic_only(FieldId::robot_motor_time_constant, rb.motor_time_constant_s, 0.0,
+                 "the motor's response comes from its PI loop and the wheel's inertia");
+  kinematic_only(FieldId::robot_max_wheel_acceleration, rb.max_wheel_acceleration_rad_s2, kUnlimited,
+                 "the wheel's acceleration comes from its torque");
+  if (s.simulation.integrator != Integrator::euler)
+    throw ScenarioError(FieldId::simulation_integrator, "the dynamic plant has its own integrator (linearly implicit Euler)",
+                        to_string(s.simulation.integrator), "euler, or no integrator key, with {0}: dynamic", Hint{},
+                        {FieldId::plant_type});
+  require_positive(FieldId::plant_mass, ps.mass_kg);
+  require_positive(FieldId::plant_yaw_inertia, ps.yaw_inertia_kgm2);
+  require_finite(FieldId::plant_com_offset, ps.com_offset_m);
+  require_positive(FieldId::plant_wheel_inertia, ps.wheel_inertia_kgm2);
+  require_nonnegative(FieldId::plant_wheel_damping, ps.wheel_damping_Nms);
+  require_positive(FieldId::plant_friction, ps.friction);
+  require_positive(FieldId::plant_slip_velocity, ps.slip_velocity_m_s);
+  require_nonnegative(FieldId::plant_rolling_resistance, ps.rolling_resistance);
+  const MotorSpec& mo = ps.motor;
+  require_positive(FieldId::plant_motor_stall_torque, mo.stall_torque_Nm);
+  require_positive(FieldId::plant_motor_free_speed, mo.free_speed_rad_s);
+  require_positive(FieldId::plant_motor_max_torque, mo.max_torque_Nm);
+  require_positive(FieldId::plant_motor_kp, mo.kp_Nms);
+  require_nonnegative(FieldId::plant_motor_ki, mo.ki_Nm);
+  if (ps.substeps < 1 || ps.substeps > limits::kMaxPlantSubsteps)
+    throw ScenarioError(FieldId::plant_substeps, "out of range", std::to_string(ps.substeps),
+                        "an integer 1 .. " + std::to_string(limits::kMaxPlantSubsteps));
+  DynamicPlant P;
+  const Geometry& g = model.kin.geometry;
+  // Normal loads of a rigid chassis on four equal springs: the least-squares solution of sum N = m g and the two
+  // moment balances, N_i = m g / 4 (1 + c_x x_i / L^2 + c_y y_i / d^2).
+  const double cx = ps.com_offset_m.x(), cy = ps.com_offset_m.y();
+  if (!(std::abs(cx) / g.L_m + std::abs(cy) / g.d_m < 1.0))
+    throw ScenarioError(FieldId::plant_com_offset, "the centre of mass lifts a wheel off the ground",
+                        "[" + format_number(cx) + ", " + format_number(cy) + "] m",
+                        "|c_x| / L + |c_y| / d < 1 (L = " + format_number(g.L_m) + " m, d = " + format_number(g.d_m) + " m)");
+  for (int i = 0; i < kWheels; ++i) {
+    const Vec2 p = wheel_position(g, i);
+    P.p[i] = p;
+    // From W's row (1/a) [1, s_i, s_i x_i - y_i]: n_i = (1, s_i) / sqrt(1 + s_i^2), e_i = (-s_i, 1) / sqrt(1 + s_i^2).
+    const double si = std::tan(g.gamma_rad[i]);
+    const double c = 1.0 / std::sqrt(1.0 + si * si);
+    const Vec2 n(c, si * c), e(-si * c, c);
+    P.q[i] = Vec3(n.x(), n.y(), -p.y() * n.x() + p.x() * n.y());  // V_i^T n_i, V_i = [1 0 -y_i; 0 1 x_i]
+    P.w[i] = Vec3(e.x(), e.y(), -p.y() * e.x() + p.x() * e.y());
+    P.a_c(i) = g.a_m * c;
+    P.N(i) = ps.mass_kg * limits::kGravity_m_s2 / 4.0 * (1.0 + cx * p.x() / (g.L_m * g.L_m) + cy * p.y() / (g.d_m * g.d_m));
+  }
+  const double m = ps.mass_kg;
+  P.M << m, 0, -m * cy, 0, m, m * cx, -m * cy, m * cx, ps.yaw_inertia_kgm2 + m * (cx * cx + cy * cy);
+  P.m = m;
+  P.cx = cx;
+  P.cy = cy;
+  P.Jw = ps.wheel_inertia_kgm2;
+  P.bw = ps.wheel_damping_Nms;
+  P.mu = ps.friction;
+  P.vs = ps.slip_velocity_m_s;
+  P.crr = ps.rolling_resistance;
+  P.tau_stall = mo.stall_torque_Nm;
+  P.w_free = mo.free_speed_rad_s;
+  P.tau_max = mo.max_torque_Nm;
+  P.kp = mo.kp_Nms;
+  P.ki = mo.ki_Nm;
+  // The motor period divides dt: as given, or the largest dt / n <= kDefaultMotorPeriod_s.
+  const double dt = model.dt_s;
+  double n = mo.period_s ? dt / *mo.period_s : std::ceil(dt / limits::kDefaultMotorPeriod_s * (1 - limits::kStepRatioAbsTol));
+  if (mo.period_s) {
+    require_positive(FieldId::plant_motor_period, *mo.period_s);
+    const double n_round = std::round(n);
+    if (n_round < 1 || std::abs(n - n_round) > std::max(limits::kStepRatioAbsTol, limits::kStepRatioUlps * 2.2e-16 * n))
+      throw ScenarioError(FieldId::plant_motor_period, "the control step must be a whole number of motor periods",
+                          format_number(*mo.period_s) + " s with dt " + format_number(dt) + " s",
+                          "dt / n for an integer n >= 1 (the loop samples within each control step)");
+    n = n_round;
+  }
+  n = std::max(1.0, n);
+  if (n > static_cast<double>(limits::kMaxMotorStepsPerControlStep))
+    throw ScenarioError(FieldId::plant_motor_period, "too many motor periods per control step", format_number(n),
+                        "at most " + std::to_string(limits::kMaxMotorStepsPerControlStep));
+  P.motor_steps = static_cast<int>(n);
+  P.period_s = dt / n;
+  P.substeps = ps.substeps;
+  // The sampled PI loop on a wheel that slips (no ground torque, inertia J_w alone): with g = T / J_w its poles are
+  // the roots of z^2 - (2 - g Kp) z + (1 - g Kp + g Ki T); Jury's conditions give the two bounds below.
+  const double gk = P.period_s / P.Jw * P.kp, gi = P.period_s / P.Jw * P.ki * P.period_s;
+  if (!(gi < gk) || !(gk < 2.0 + gi / 2.0))
+    throw ScenarioError(FieldId::plant_motor_kp, "the velocity loop is unstable on a wheel that slips",
+                        "Kp T / J_w = " + format_number(gk) + ", Ki T^2 / J_w = " + format_number(gi),
+                        "Ki T < Kp and Kp T / J_w < 2 + Ki T^2 / (2 J_w), with T = " + format_number(P.period_s) +
+                            " s and J_w = " + format_number(P.Jw) + " kg m^2 (docs/dynamics.md, \"Motor\")");
+  auto plausible = [&](FieldId key, double v, double lo, double hi, const char* unit) {
+    if (v >= lo && v <= hi) return;
+    model.warnings.push_back({key, format_number(v) + " " + unit + " is implausible for a mecanum robot (expected " +
+                                       format_number(lo) + " .. " + format_number(hi) + " " + unit + ")"});
+  };
+  plausible(FieldId::plant_mass, m, limits::kPlausibleMassMin_kg, limits::kPlausibleMassMax_kg, "kg");
+  plausible(FieldId::plant_friction, P.mu, limits::kPlausibleFrictionMin, limits::kPlausibleFrictionMax, "(friction coefficient)");
+  plausible(FieldId::plant_motor_stall_torque, P.tau_stall, 0.0, limits::kPlausibleStallTorqueMax_Nm, "N m");
+  plausible(FieldId::plant_motor_free_speed, P.w_free, 0.0, limits::kPlausibleFreeSpeedMax_rad_s, "rad/s");
+  model.dyn = P;
+  model.stages.dynamic_plant = true;
+  model.stages.linear_map = false;
+}
+
 // The trajectory (derived, with its warnings) and the initial pose.
 void build_reference(const Scenario& s, Model& model) {
   validate_trajectory(s.trajectory);
@@ -429,7 +544,7 @@ void draw_fault(std::uint64_t seed, std::size_t f, FaultSpec& fs) {
 
 // The health and the parameters of the event's profile.
 void validate_fault_profile(std::int64_t f, const FaultSpec& fs) {
-  if (fs.kind != FaultKind::stuck) {
+  if (has_health(fs.kind)) {
     require_finite(Field(FieldId::fault_health, f), fs.health);
     if (fs.health < 0 || fs.health > 1)
       throw ScenarioError(Field(FieldId::fault_health, f), "health out of range", format_number(fs.health), "0 <= health <= 1",
@@ -447,6 +562,8 @@ void validate_fault_profile(std::int64_t f, const FaultSpec& fs) {
         throw ScenarioError(Field(FieldId::fault_duty, f), "duty out of range", format_number(fs.duty), "0 < duty < 1");
       break;
     case FaultKind::stuck: require_finite(Field(FieldId::fault_speed, f), fs.stuck_speed_rad_s); break;
+    case FaultKind::locked: break;
+    case FaultKind::free_rolling: break;
   }
 }
 
@@ -468,6 +585,10 @@ void build_fault_events(const Scenario& s, Model& model) {
     FaultEvent e;
     e.spec = fs;
     validate_fault_profile(fi, fs);
+    if (fs.kind == FaultKind::free_rolling && !model.stages.dynamic_plant)
+      throw ScenarioError(Field(FieldId::fault_type, fi),
+                          "a free-rolling wheel needs the dynamic plant (the kinematic plant has no free wheel)", "free_rolling",
+                          "{0}: dynamic, or health 0 (the kinematic plant's dead wheel)", Hint{}, {FieldId::plant_type});
     if (fs.kind == FaultKind::intermittent) {
       // Sampled at dt, an on or off time below one step vanishes: a period at dt would be a permanent fault.
       const double on_s = fs.duty * fs.period_s, off_s = (1 - fs.duty) * fs.period_s;
@@ -480,7 +601,7 @@ void build_fault_events(const Scenario& s, Model& model) {
                             "on and off times of at least dt: period >= " +
                                 format_number(model.dt_s / std::min(fs.duty, 1 - fs.duty)) + " s");
     }
-    dynamic = dynamic || fs.kind != FaultKind::step;
+    dynamic = dynamic || (fs.kind != FaultKind::step && fs.kind != FaultKind::free_rolling);
     require_nonnegative(Field(FieldId::fault_onset, fi), fs.onset_s);
     if (fs.onset_s > sim.duration_s)
       model.warnings.push_back({Field(FieldId::fault_onset, fi), "onset " + format_number(fs.onset_s) + " s is after the end of the run (" +
@@ -615,7 +736,9 @@ WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known) 
       h.lambda = phase < e.spec.duty - limits::kOnsetSlack_steps ? e.spec.health : e.prev_level;
       break;
     }
+    case FaultKind::free_rolling: h.lambda = 0.0; break;
     case FaultKind::stuck:
+    case FaultKind::locked:
       h.lambda = 0.0;
       h.stuck = true;
       h.stuck_speed_rad_s = e.spec.stuck_speed_rad_s;
@@ -662,6 +785,7 @@ Model make_model(const Scenario& s) {
   build_clock(s, model);
   build_controller(s, model);
   build_actuators(s, model);
+  build_plant(s, model);
   build_reference(s, model);
   build_health(s, model);
   build_fault_events(s, model);

@@ -21,6 +21,10 @@ RunResult run_result(const Model& model, const State& st) {
   res.allocation_fallbacks = st.alloc.fallbacks;
   res.unicycle_engagements = st.uni.engagements;
   res.unicycle_flips = st.uni.flips;
+  if (model.stages.dynamic_plant) {
+    res.dynamic_plant = true;
+    res.dynamics = st.dyn_stats.stats(model.dt_s);
+  }
   if (model.stages.health_per_sample) {
     res.dynamic_health = true;
     res.fdi = st.log;

@@ -165,4 +165,35 @@ inline constexpr double kFdiConfidentFraction = 0.5;
 // lambda_hat is compared with lambda this long after each onset [s].
 inline constexpr double kFdiEstimateCheck_s = 1.0;
 
+// --- the dynamic plant (docs/dynamics.md, "Defaults", which gives the source of each) ---
+// A 15 kg four-mecanum base, 0.6 m x 0.4 m, with 0.05 m wheels on 19.2:1 gear motors (312 rpm, 2.38 N m stall).
+inline constexpr double kDefaultMass_kg = 15.0;
+inline constexpr double kDefaultYawInertia_kgm2 = 0.65;      // a uniform 0.6 m x 0.4 m plate: m (l^2 + w^2) / 12
+inline constexpr double kDefaultWheelInertia_kgm2 = 1.0e-3;  // 0.4 kg wheel (5e-4) + reflected rotor (about 4.4e-4)
+inline constexpr double kDefaultWheelDamping_Nms = 2.0e-3;   // no-load torque at free speed / free speed
+inline constexpr double kDefaultFriction = 0.7;              // rubber rollers on an indoor floor
+inline constexpr double kDefaultSlipVelocity_m_s = 0.01;     // regularisation of Coulomb friction, not a material value
+inline constexpr double kDefaultRollingResistance = 0.03;    // roller bearings and tread along the roller axis
+inline constexpr double kDefaultStallTorque_Nm = 2.38;       // 24.3 kg cm
+inline constexpr double kDefaultFreeSpeed_rad_s = 32.7;      // 312 rpm
+inline constexpr double kDefaultMotorKp_Nms = 0.5;           // pole 0.5 on a bare (slipping) wheel at T = 1 ms
+inline constexpr double kDefaultMotorKi_Nm = 10.0;           // integral time Kp / Ki = 50 ms
+inline constexpr double kDefaultMotorPeriod_s = 1.0e-3;      // motor controllers run at 1 kHz
+inline constexpr double kGravity_m_s2 = 9.80665;
+// Most plant steps per motor period, and motor periods per control step.
+inline constexpr int kMaxPlantSubsteps = 1000;
+inline constexpr std::int64_t kMaxMotorStepsPerControlStep = 100000;
+// Values outside these get a warning (a unit slip, most likely).
+inline constexpr double kPlausibleMassMin_kg = 0.5, kPlausibleMassMax_kg = 500.0;
+inline constexpr double kPlausibleFrictionMin = 0.05, kPlausibleFrictionMax = 2.0;
+inline constexpr double kPlausibleStallTorqueMax_Nm = 200.0;
+inline constexpr double kPlausibleFreeSpeedMax_rad_s = 500.0;
+// Newton's method of the implicit plant step stops when no slip changes by more than kNewtonSlipTol v_s, or after
+// kMaxNewtonIterations (counted in the run's figures).
+inline constexpr double kNewtonSlipTol = 1e-6;
+inline constexpr int kMaxNewtonIterations = 50;
+inline constexpr int kMaxLineSearchHalvings = 30;
+// A wheel whose slip across the roller exceeds this counts as slipping in the metrics [m/s].
+inline constexpr double kSlippingSpeed_m_s = 0.05;
+
 }  // namespace ftcsim::limits

@@ -46,7 +46,7 @@ struct FaultEvent {
   std::int64_t k_check{0};  // first sample kFdiEstimateCheck_s after the onset: lambda_hat is recorded there
   double known_onset_s{0};  // onset + delay (health delayed), else onset [s]
   double prev_level{1.0};   // the wheel's level before the event (1 for its first)
-  double level() const { return spec.kind == FaultKind::stuck ? prev_level : spec.health; }
+  double level() const { return is_stuck(spec.kind) ? prev_level : spec.health; }
 };
 
 // The variant of each stage of step(), chosen once by make_model (as MuJoCo's disable flags): the step branches
@@ -62,6 +62,7 @@ struct Stages {
   bool sensors{false};    // encoders (and the pose sensor) measure at every sample
   bool pose_noise{false}; // the controller sees a noisy pose
   bool estimator{false};  // the FDI estimates Hhat from the encoders (health estimated)
+  bool dynamic_plant{false};  // the dynamic plant (Model::dyn) replaces actuate() and the kinematic plant
   Hold hold{Hold::continuous};
 };
 
@@ -87,6 +88,7 @@ struct Model {
   UnicycleGains unicycle;     // gains of guidance unicycle
   bool reference_stands_still{false};  // a set-point (or a line at zero velocity): the polar law and the capture
   ActuatorModel actuators;    // ideal unless a limit or a lag is set
+  DynamicPlant dyn;           // the dynamic plant (stages.dynamic_plant only)
   AllocationSpec allocation;  // as the scenario asks; each phase's alloc.method is the one in effect
   Stages stages;               // which variant of each stage runs (chosen here, once)
   // Sorted by k_begin, phases[0].k_begin == 0. With health per sample they validate the schedule and seed the

@@ -8,6 +8,7 @@
 
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/dynamics.hpp"
 #include "ftcsim/core/fdi.hpp"
 #include "ftcsim/core/guidance.hpp"
 #include "ftcsim/core/integrator.hpp"
@@ -38,9 +39,15 @@ struct RobotSpec {
 };
 
 // How a fault event changes its wheel (docs/fdi.md, "Fault profiles").
-enum class FaultKind { step, ramp, intermittent, stuck };
-inline constexpr EnumName<FaultKind> kFaultKindNames[] = {{"step", FaultKind::step}, {"ramp", FaultKind::ramp}, {"intermittent", FaultKind::intermittent}, {"stuck", FaultKind::stuck}};
+// locked and free_rolling are the physical faults of the dynamic plant (docs/dynamics.md, "Faults"): a braked
+// wheel (stuck at 0 rad/s, also in the kinematic plant) and an unpowered one (torque 0; dynamic plant only).
+enum class FaultKind { step, ramp, intermittent, stuck, locked, free_rolling };
+inline constexpr EnumName<FaultKind> kFaultKindNames[] = {{"step", FaultKind::step}, {"ramp", FaultKind::ramp}, {"intermittent", FaultKind::intermittent}, {"stuck", FaultKind::stuck}, {"locked", FaultKind::locked}, {"free_rolling", FaultKind::free_rolling}};
 inline constexpr const char* to_string(FaultKind v) { return name_of(kFaultKindNames, v); }
+// The wheel turns at a prescribed speed (stuck; locked at 0), whatever its motor does.
+inline constexpr bool is_stuck(FaultKind k) { return k == FaultKind::stuck || k == FaultKind::locked; }
+// The event has a health level lambda (free_rolling: 0, the motor's torque is gone).
+inline constexpr bool has_health(FaultKind k) { return !is_stuck(k); }
 
 // One fault event. A wheel may have several, in time order; each acts until the wheel's next event.
 struct FaultSpec {
@@ -98,6 +105,7 @@ struct Scenario {
   Trajectory trajectory{Setpoint{}};
   std::optional<Pose> initial_pose;  // default: reference pose at t = 0
   SensorSpec sensors;                // absent: ideal, noiseless
+  std::optional<PlantSpec> plant;    // absent: the kinematic plant (docs/dynamics.md)
   SimulationSpec simulation;
 };
 

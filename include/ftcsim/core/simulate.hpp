@@ -50,6 +50,8 @@ struct RunResult {
   Vec4 lambda_final{Vec4::Ones()};  // final true health (0 for a stuck wheel)
   std::int64_t alarm_count{0}, rejected_updates{0};
   std::int64_t reconfiguration_builds{0};  // health per sample: reconfigurations built in the run (cache misses)
+  bool dynamic_plant{false};  // the dynamic plant ran (then dynamics holds its figures)
+  DynamicStats dynamics;
 };
 
 // What an observer sees at each sample t_k (before the step).
@@ -72,6 +74,8 @@ struct Sample {
   const Pose* eta_meas{nullptr};     // pose the controller saw (sensors only)
   const Vec4* omega_meas{nullptr};   // encoder speeds over the step from t_k (sensors only)
   const FdiState* fdi{nullptr};      // detector after that measurement (health estimated only)
+  const DynamicState* dyn{nullptr};  // the dynamic plant's state at t_k (dynamic plant only)
+  const DynamicStep* dyn_step{nullptr};  // what it did over the step from t_k (dynamic plant only)
 };
 
 struct NullObserver {
@@ -268,6 +272,9 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   Vec4 qdot, omega;
   Twist xi;
   ActuatorFlags flags;
+  Pose dyn_eta;  // dynamic plant: the pose at t_{k+1}
+  DynamicState dyn_before;
+  DynamicStep dyn_step;
   if constexpr (V::linear_map) {
     qdot = rc.alloc.A * xi_c;
     xi = Twist(php->M * xi_c);
@@ -275,6 +282,33 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     if (!php->delivers_exactly) [[unlikely]]  // else xi = xi_c up to rounding: the shortfall is 0 by construction
       st.actuation.add_shortfall(xi_c - xi);
     if constexpr (Observer::kWantsSamples) omega = lambda.cwiseProduct(qdot);
+  } else if (model.stages.dynamic_plant) {
+    // The dynamic plant: the command (clipped at the speed limit the allocator knows) drives the PI loops, and the
+    // body and wheels integrate to t_{k+1} here; the integrator stage below takes the pose it reached.
+    qdot = allocate(rc.alloc, xi_c, st.alloc);
+    Vec4 omega_c = qdot;
+    if (model.actuators.speed_limited)
+      for (int w = 0; w < kWheels; ++w) {
+        const double lim = model.actuators.max_speed_rad_s(w);
+        omega_c(w) = std::clamp(qdot(w), -lim, lim);
+        if (std::abs(omega_c(w)) >= lim * (1.0 - limits::kSaturationRelTol)) flags.saturated |= 1u << w;
+      }
+    st.m = omega_c;
+    if (k < model.steps) {
+      dyn_eta = st.eta;
+      dyn_before = st.dyn;
+      dyn_step = advance_dynamic(model.dyn, omega_c, lambda, stuck, stuck_speed, st.dyn, dyn_eta);
+      st.dyn_stats.add(dyn_step, model.dyn.motor_steps * model.dyn.substeps);
+      omega = dyn_step.omega_mean;
+      xi = dyn_step.nu_mean;
+    } else {
+      dyn_before = st.dyn;
+      omega = st.dyn.omega;
+      xi = st.dyn.nu;
+    }
+    st.actuation.add(qdot, omega, xi_c - xi);
+    if (model.stages.health_per_sample) [[unlikely]]
+      detail::sense_and_detect(model, k, omega, lambda, st);
   } else {
     qdot = allocate(rc.alloc, xi_c, st.alloc);
     omega = actuate(model.actuators, dt, qdot, lambda, st.m, flags);
@@ -292,7 +326,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, qdot, omega, lambda, rc.Hhat,
                       flags.saturated, rc.line_of_sight, !V::linear_map && rc.unicycle,
                       model.stages.sensors ? &eta_c : nullptr, model.stages.sensors ? &st.omega_meas : nullptr,
-                      model.stages.estimator ? &st.fdi : nullptr});
+                      model.stages.estimator ? &st.fdi : nullptr,
+                      model.stages.dynamic_plant ? &dyn_before : nullptr, model.stages.dynamic_plant ? &dyn_step : nullptr});
   if (k == model.steps) return false;
   if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited);
 
@@ -303,6 +338,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     const Vec3 k3 = detail::closed_loop_rate(model, traj, *php, t + 0.5 * dt, Pose(st.eta + 0.5 * dt * k2), st.los);
     const Vec3 k4 = detail::closed_loop_rate(model, traj, *php, t + dt, Pose(st.eta + dt * k3), st.los);
     st.eta += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  } else if (!V::linear_map && model.stages.dynamic_plant) {
+    st.eta = dyn_eta;
   } else {
     st.eta = step_held_twist<kIntegrator>(st.eta, xi, dt, c, s);  // Euler: the same for both holds
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ftcsim/core/actuators.hpp"
+#include "ftcsim/core/dynamics.hpp"
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/fdi.hpp"
 #include "ftcsim/core/random.hpp"
@@ -48,7 +49,9 @@ struct State {
   std::int64_t next_phase_k{0};      // first sample of the next phase (INT64_MAX: none)
   // Plant.
   Pose eta;                          // pose [m, m, rad], 3 x 1
-  Vec4 m{Vec4::Zero()};              // motor speeds before the wheel health [rad/s], 4 x 1
+  Vec4 m{Vec4::Zero()};              // motor speeds before the wheel health [rad/s], 4 x 1 (dynamic: the command)
+  DynamicState dyn;                  // the dynamic plant: body twist, wheel speeds, PI loops (starts at rest)
+  DynamicAccumulator dyn_stats;      // its per-run figures
   // Guidance and control law.
   LosState los;                      // held LOS heading [rad]
   UnicycleState uni;                 // engagement, forward-axis sign and capture of the unicycle law

@@ -21,7 +21,7 @@ namespace {
 // A case's Scenario is the base's with the sections its values change replaced (kScenarioSections).
 // In Section order.
 using SectionValue = std::variant<std::string, RobotSpec, std::vector<FaultSpec>, ControllerSpec, Trajectory,
-                                  std::optional<Pose>, SensorSpec, SimulationSpec>;
+                                  std::optional<Pose>, SensorSpec, std::optional<PlantSpec>, SimulationSpec>;
 
 SectionValue get_section(const Scenario& s, int sec) {
   switch (sec) {
@@ -32,6 +32,7 @@ SectionValue get_section(const Scenario& s, int sec) {
     case kTrajectory: return SectionValue(std::in_place_index<kTrajectory>, s.trajectory);
     case kInitialPose: return SectionValue(std::in_place_index<kInitialPose>, s.initial_pose);
     case kSensors: return SectionValue(std::in_place_index<kSensors>, s.sensors);
+    case kPlant: return SectionValue(std::in_place_index<kPlant>, s.plant);
     default: return SectionValue(std::in_place_index<kSimulation>, s.simulation);
   }
 }
@@ -45,6 +46,7 @@ void set_section(Scenario& s, const SectionValue& v) {
     case kTrajectory: s.trajectory = std::get<kTrajectory>(v); break;
     case kInitialPose: s.initial_pose = std::get<kInitialPose>(v); break;
     case kSensors: s.sensors = std::get<kSensors>(v); break;
+    case kPlant: s.plant = std::get<kPlant>(v); break;
     default: s.simulation = std::get<kSimulation>(v); break;
   }
 }

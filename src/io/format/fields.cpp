@@ -91,8 +91,28 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)
     "simulation.duration",
     "simulation.seed",
     "simulation.steady_window",
+    "faults.#.type",
+    "simulation.integrator",
+    "plant",
+    "plant.type",
+    "plant.mass",
+    "plant.yaw_inertia",
+    "plant.com_offset",
+    "plant.wheel_inertia",
+    "plant.wheel_damping",
+    "plant.friction",
+    "plant.slip_velocity",
+    "plant.rolling_resistance",
+    "plant.substeps",
+    "plant.motor",
+    "plant.motor.stall_torque",
+    "plant.motor.free_speed",
+    "plant.motor.max_torque",
+    "plant.motor.kp",
+    "plant.motor.ki",
+    "plant.motor.period",
 };
-static_assert(kKeys.back() == "simulation.steady_window", "kKeys follows FieldId");
+static_assert(kKeys.back() == "plant.motor.period", "kKeys follows FieldId");
 
 }  // namespace
 

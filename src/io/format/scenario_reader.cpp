@@ -630,6 +630,48 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
   }
 
+  if (top.has("plant")) {
+    // Every key but type belongs to the dynamic plant: given with the kinematic one, it is an error at that key.
+    Fields f(doc, top.get("plant"), top.key("plant"),
+             {"type", "mass", "yaw_inertia", "com_offset", "wheel_inertia", "wheel_damping", "friction", "slip_velocity",
+              "rolling_resistance", "substeps", "motor"});
+    PlantSpec& p = s.plant.emplace();
+    if (f.has("type")) p.type = read_choice<PlantType>(doc, f.get("type"), f.key("type"), kPlantTypeNames);
+    if (p.type == PlantType::kinematic)
+      for (const char* k : {"mass", "yaw_inertia", "com_offset", "wheel_inertia", "wheel_damping", "friction", "slip_velocity",
+                            "rolling_resistance", "substeps", "motor"})
+        if (f.has(k))
+          doc.fail(f.key(k), f.get(k), "a key of the dynamic plant, but the plant is kinematic",
+                   f.has("type") ? "plant.type kinematic" : "no plant.type (the default is kinematic)",
+                   "plant.type: dynamic, or no " + std::string(k) + " key");
+    p.mass_kg = f.number("mass", p.mass_kg);
+    p.yaw_inertia_kgm2 = f.number("yaw_inertia", p.yaw_inertia_kgm2);
+    if (f.has("com_offset")) p.com_offset_m = read_vec2(doc, f.get("com_offset"), f.key("com_offset"), "[c_x m, c_y m]");
+    p.wheel_inertia_kgm2 = f.number("wheel_inertia", p.wheel_inertia_kgm2);
+    p.wheel_damping_Nms = f.number("wheel_damping", p.wheel_damping_Nms);
+    p.friction = f.number("friction", p.friction);
+    p.slip_velocity_m_s = f.number("slip_velocity", p.slip_velocity_m_s);
+    p.rolling_resistance = f.number("rolling_resistance", p.rolling_resistance);
+    if (f.has("substeps")) {
+      const long long n = read_integer(doc, f.get("substeps"), f.key("substeps"));
+      if (n < 1 || n > limits::kMaxPlantSubsteps)
+        doc.fail(f.key("substeps"), f.get("substeps"), "out of range", describe(f.get("substeps")),
+                 "an integer 1 .. " + std::to_string(limits::kMaxPlantSubsteps));
+      p.substeps = static_cast<int>(n);
+    }
+    if (f.has("motor")) {
+      Fields m(doc, f.get("motor"), f.key("motor"), {"stall_torque", "free_speed", "max_torque", "kp", "ki", "period"});
+      MotorSpec& mo = p.motor;
+      mo.stall_torque_Nm = m.number("stall_torque", mo.stall_torque_Nm);
+      mo.free_speed_rad_s = m.number("free_speed", mo.free_speed_rad_s);
+      // tau_max defaults to the stall torque given (no current limit below it).
+      mo.max_torque_Nm = m.number("max_torque", mo.stall_torque_Nm);
+      mo.kp_Nms = m.number("kp", mo.kp_Nms);
+      mo.ki_Nm = m.number("ki", mo.ki_Nm);
+      if (m.has("period")) mo.period_s = m.number("period", 0.0);
+    }
+  }
+
   if (!top.has("simulation"))
     doc.fail(top.key("simulation"), root, "missing required section 'simulation'", "", "simulation: {duration: ...}");
   {

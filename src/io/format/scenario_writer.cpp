@@ -52,7 +52,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       std::string item = fmt::format("  - {{wheel: {}", kWheelNames[f.wheel]);
       if (f.kind != FaultKind::step) item += std::string(", type: ") + to_string(f.kind);
       auto uniform = [](const Vec2& ab) { return "{uniform: [" + num(ab.x()) + ", " + num(ab.y()) + "]}"; };
-      if (f.kind != FaultKind::stuck) item += ", health: " + (f.health_uniform ? uniform(*f.health_uniform) : num(f.health));
+      if (f.kind != FaultKind::free_rolling && has_health(f.kind)) item += ", health: " + (f.health_uniform ? uniform(*f.health_uniform) : num(f.health));
       item += ", onset: " + (f.onset_uniform_s ? uniform(*f.onset_uniform_s) : num(f.onset_s));
       if (f.kind == FaultKind::ramp) item += ", duration: " + num(f.duration_s);
       if (f.kind == FaultKind::intermittent) item += ", period: " + num(f.period_s) + ", duty: " + num(f.duty);
@@ -177,6 +177,28 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
          (d.encoder_ticks_per_rev > 0 ? ", ticks_per_revolution: " + num(d.encoder_ticks_per_rev) : std::string()) +
          "}  # sigma_enc [rad/s]");
     line("  pose: {noise_xy: " + num(d.pose_noise_m) + ", noise_psi: " + num(d.pose_noise_rad) + "}  # [m], [rad]");
+  }
+  if (s.plant) {
+    const PlantSpec& p = *s.plant;
+    if (p.type == PlantType::kinematic) {
+      line("plant: {type: kinematic}");
+    } else {
+      const MotorSpec& mo = p.motor;
+      line("plant:");
+      line("  type: dynamic");
+      line("  mass: " + num(p.mass_kg) + "  # m [kg]");
+      line("  yaw_inertia: " + num(p.yaw_inertia_kgm2) + "  # I_z about the centre of mass [kg m^2]");
+      line("  com_offset: " + vec(p.com_offset_m.data(), 2) + "  # [m]");
+      line("  wheel_inertia: " + num(p.wheel_inertia_kgm2) + "  # J_w [kg m^2]");
+      line("  wheel_damping: " + num(p.wheel_damping_Nms) + "  # b_w [N m s/rad]");
+      line("  friction: " + num(p.friction) + "  # mu [-]");
+      line("  slip_velocity: " + num(p.slip_velocity_m_s) + "  # v_s [m/s]");
+      line("  rolling_resistance: " + num(p.rolling_resistance) + "  # c_rr [-]");
+      line("  substeps: " + std::to_string(p.substeps) + "  # plant steps per motor period");
+      line("  motor: {stall_torque: " + num(mo.stall_torque_Nm) + ", free_speed: " + num(mo.free_speed_rad_s) +
+           ", max_torque: " + num(mo.max_torque_Nm) + ", kp: " + num(mo.kp_Nms) + ", ki: " + num(mo.ki_Nm) +
+           ", period: " + num(model.dyn.period_s) + "}  # [N m], [rad/s], [N m], [N m s/rad], [N m/rad], [s]");
+    }
   }
   line("simulation:");
   line("  dt: " + num(s.simulation.dt_s) + "  # [s]");

@@ -137,7 +137,9 @@ std::vector<MetricColumn> make_metric_columns() {
     std::string healths;
     for (const FaultEvent& e : in.r.model->events)
       healths += (healths.empty() ? "" : ";") +
-                 (e.spec.kind == FaultKind::stuck ? std::string("stuck") : format_number(e.spec.health));
+                 (e.spec.kind == FaultKind::step || e.spec.kind == FaultKind::ramp || e.spec.kind == FaultKind::intermittent
+                      ? format_number(e.spec.health)
+                      : std::string(to_string(e.spec.kind)));
     return healths;
   });
   return cols;
@@ -447,9 +449,9 @@ std::string summary_json(const RunReport& r) {
     const FaultSpec& f = model.events[i].spec;
     ordered_json ev = {{"wheel", f.wheel + 1}, {"wheel_name", kWheelNames[f.wheel]}, {"type", to_string(f.kind)},
                        {"onset_s", f.onset_s}, {"onset_drawn", f.onset_uniform_s.has_value()}};
-    if (f.kind == FaultKind::stuck) {
+    if (is_stuck(f.kind)) {
       ev["speed_rad_s"] = f.stuck_speed_rad_s;
-    } else {
+    } else if (f.kind != FaultKind::free_rolling) {
       ev["health"] = f.health;
       ev["health_drawn"] = f.health_uniform.has_value();
     }

@@ -14,9 +14,10 @@ namespace ftcsim::io {
 
 // The top-level sections of a scenario, in the order of Section. read_scenario reads each into its own member of
 // Scenario and looks at no other key for it (the sweep planner relies on that).
-enum Section : int { kName, kRobot, kFaults, kController, kTrajectory, kInitialPose, kSensors, kSimulation, kSections };
+enum Section : int { kName, kRobot, kFaults, kController, kTrajectory, kInitialPose, kSensors, kPlant, kSimulation, kSections };
 inline constexpr std::string_view kScenarioSections[kSections] = {"name",       "robot",        "faults",  "controller",
-                                                                  "trajectory", "initial_pose", "sensors", "simulation"};
+                                                                  "trajectory", "initial_pose", "sensors", "plant",
+                                                                  "simulation"};
 
 // Reads the scenario keys of `node` (the document root, or an inline sweep base). Throws InputError.
 Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
