@@ -2,10 +2,13 @@
 // symmetry, the motor loop and the validation of the plant section.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/number_text.hpp"
 #include "ftcsim/core/simulate.hpp"
+#include "ftcsim/io/output/run.hpp"
 
 using namespace ftcsim;
 
@@ -299,4 +302,30 @@ TEST_CASE("the plant section is validated at its keys") {
   // The default period at dt = 0.01 s is 1 ms: ten motor samples per control step.
   CHECK(make_model(s).dyn.motor_steps == 10);
   CHECK(make_model(s).dyn.period_s == Approx(1e-3));
+}
+
+TEST_CASE("halving dt changes the RMS error by less than 1 % on the shipped dynamic examples, healthy, free-rolling and locked") {
+  namespace fs = std::filesystem;
+  int examples = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(FTCSIM_SOURCE_DIR) / "scenarios/examples")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("dynamic_", 0) != 0 || entry.path().extension() != ".yaml") continue;
+    ++examples;
+    for (const char* faults : {"[]", "[{wheel: 2, type: free_rolling, onset: 20}]", "[{wheel: 2, type: locked, onset: 20}]"}) {
+      double rms[2];
+      for (int half = 0; half < 2; ++half) {
+        const io::PreparedRun base = io::prepare_file(entry.path().string(), {std::string("faults=") + faults});
+        const std::string dt = format_number(base.model.dt_s / (half ? 2.0 : 1.0));
+        const io::PreparedRun p =
+            io::prepare_file(entry.path().string(), {std::string("faults=") + faults, "simulation.dt=" + dt});
+        REQUIRE(p.model.stages.dynamic_plant);
+        const RunResult r = simulate(p.model);
+        REQUIRE(r.status == RunStatus::ok);
+        rms[half] = r.metrics.rms(3);
+      }
+      INFO(name << " with faults " << faults << ": RMS " << rms[0] << " m at dt, " << rms[1] << " m at dt / 2");
+      CHECK(std::abs(rms[1] - rms[0]) < 0.01 * rms[0]);
+    }
+  }
+  CHECK(examples >= 1);
 }

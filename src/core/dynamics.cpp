@@ -144,6 +144,7 @@ DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Ve
     for (int s = 0; s < P.substeps; ++s) {
       for (int w = 0; w < kWheels; ++w)
         tau(w) = ((held >> w) & 1u) ? 0.0 : torque_gain(w) * torque_limit(P, x.tau_request(w), x.omega(w));
+      if (k == 0 && s == 0) out.tau_start = tau;
       const Vec4 omega0 = x.omega;
       const int it = plant_substep(P, h, tau, held, x, eta);
       out.newton_iterations += it;

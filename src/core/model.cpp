@@ -325,16 +325,18 @@ void build_plant(const Scenario& s, Model& model) {
   const RobotSpec& rb = s.robot;
   // Options of the kinematic motor model have no meaning here: the motor is the PI loop and the wheel's inertia.
   auto kinematic_only = [&](FieldId key, const PerWheel& v, double unset, const char* what) {
-    if ((v.value.array() != unset).any())
-      throw ScenarioError(key, std::string("has no meaning with the dynamic plant: ") + what, "{0}: dynamic",
-                          "no such key with {0}: dynamic (docs/dynamics.md, \"Motor\")", Hint{}, {FieldId::plant_type});
+    if ((v.value.array() == unset).all()) return;
+    std::string got = format_number(v.value(0));
+    if (v.per_wheel) got = "[" + got + ", " + format_number(v.value(1)) + ", " + format_number(v.value(2)) + ", " + format_number(v.value(3)) + "]";
+    throw ScenarioError(key, std::string("has no meaning with the dynamic plant: ") + what, got,
+                        "no such key with {0}: dynamic (docs/dynamics.md, \"Motor\")", Hint{}, {FieldId::plant_type});
   };
   kinematic_only(FieldId::robot_motor_time_constant, rb.motor_time_constant_s, 0.0,
                  "the motor's response comes from its PI loop and the wheel's inertia");
   kinematic_only(FieldId::robot_max_wheel_acceleration, rb.max_wheel_acceleration_rad_s2, kUnlimited,
                  "the wheel's acceleration comes from its torque");
   if (s.simulation.integrator != Integrator::euler)
-    throw ScenarioError(FieldId::simulation_integrator, "the dynamic plant has its own integrator (linearly implicit Euler)",
+    throw ScenarioError(FieldId::simulation_integrator, "the dynamic plant has its own integrator (implicit Euler)",
                         to_string(s.simulation.integrator), "euler, or no integrator key, with {0}: dynamic", Hint{},
                         {FieldId::plant_type});
   require_positive(FieldId::plant_mass, ps.mass_kg);

@@ -73,6 +73,7 @@ struct DynamicStep {
   Vec4 omega_mean{Vec4::Zero()};  // mean wheel speed over the step [rad/s] (the encoders' angle change / dt)
   Twist nu_mean;                  // mean body twist over the step [m/s, m/s, rad/s]
   Vec4 tau{Vec4::Zero()};         // delivered torque at the end of the step [N m]
+  Vec4 tau_start{Vec4::Zero()};   // and at its start, t_k [N m]
   Vec4 slip{Vec4::Zero()};        // slip across the roller sigma_i at the end of the step [m/s]
   Vec4 energy_J{Vec4::Zero()};    // int tau omega dt over the step, per wheel [J]
   unsigned torque_limited{0};     // bit w: wheel w's request was clipped at a motor sample of the step

@@ -303,6 +303,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
       xi = dyn_step.nu_mean;
     } else {
       dyn_before = st.dyn;
+      dyn_step.tau_start.setConstant(std::numeric_limits<double>::quiet_NaN());  // no step from the last sample
       omega = st.dyn.omega;
       xi = st.dyn.nu;
     }

@@ -289,6 +289,25 @@ void write_run_figures(W& w, const RunReport& r) {
   w.key("min_allocation_rank").value(dyn ? r.result.fdi.min_allocation_rank : min_rank(*r.model));
   w.key("line_of_sight_used").value(dyn ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model));
   if (dyn) w.key("health_stage").value(health_stage_json(r));
+  if (r.result.dynamic_plant) {
+    const DynamicStats& d = r.result.dynamics;
+    w.key("plant").begin_object().key("type").value("dynamic").key("motor_period_s").value(r.model->dyn.period_s);
+    w.key("wheels").begin_object();
+    for (int i = 0; i < 4; ++i)
+      w.key(kWheelNames[i])
+          .begin_object()
+          .key("slip_rms_m_s").value(d.slip_rms_m_s(i))
+          .key("slipping_time_s").value(d.slipping_time_s(i))
+          .key("peak_torque_Nm").value(d.peak_torque_Nm(i))
+          .key("torque_limited_time_s").value(d.torque_limited_time_s(i))
+          .key("energy_J").value(d.energy_J(i))
+          .end_object();
+    w.end_object();
+    w.key("energy_J").value(d.energy_J.sum())
+        .key("newton_mean_iterations").value(d.newton_mean_iterations)
+        .key("unconverged_steps").value(d.unconverged_steps)
+        .end_object();
+  }
 }
 template void write_run_figures<JsonText>(JsonText&, const RunReport&);
 
@@ -329,6 +348,12 @@ const nlohmann::ordered_json& run_figure_schema() {
     for (const char* k : {"count", "times_s", "wheels", "times_listed"}) hs["false_alarms"][k] = leaf;
     for (const char* k : {"lambda_hat", "health_known", "health", "lambda_hat_error"}) hs["final"][k] = leaf;
     j["health_stage"] = hs;
+    ordered_json pl;
+    for (const char* k : {"type", "motor_period_s", "energy_J", "newton_mean_iterations", "unconverged_steps"}) pl[k] = leaf;
+    for (const std::string_view wv : kWheelNames)
+      for (const char* k : {"slip_rms_m_s", "slipping_time_s", "peak_torque_Nm", "torque_limited_time_s", "energy_J"})
+        pl["wheels"][std::string(wv)][k] = leaf;
+    j["plant"] = pl;
     return j;
   }();
   return schema;
@@ -516,6 +541,19 @@ std::string summary_table(const RunReport& r) {
   o += "peak |qdot| [rad/s]:";
   for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_commanded_rad_s(w));
   o += "\n";
+  if (r.result.dynamic_plant) {
+    const DynamicStats& d = r.result.dynamics;
+    o += "dynamic plant, slip RMS [m/s]:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], d.slip_rms_m_s(w));
+    o += "\npeak torque [N m]:";
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], d.peak_torque_Nm(w));
+    o += fmt::format("\nenergy [J]: {:.4g}; time at the torque limit [s]:", d.energy_J.sum());
+    for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], d.torque_limited_time_s(w));
+    o += "\n";
+    if (d.unconverged_steps > 0)
+      o += fmt::format("warning: {} plant steps stopped at {} Newton iterations (plant.substeps may help)\n",
+                       d.unconverged_steps, limits::kMaxNewtonIterations);
+  }
   if (!model.actuators.ideal()) {
     o += "peak delivered [rad/s]:";
     for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_delivered_rad_s(w));
@@ -580,7 +618,8 @@ inline char* put(char* p, char* end, double v) {
 }  // namespace
 
 TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every)
-    : f_(f), sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated), every_(every), last_k_(model.steps) {
+    : f_(f), sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated),
+      dynamic_(model.stages.dynamic_plant), model_(&model), every_(every), last_k_(model.steps) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -596,6 +635,12 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_
   if (fdi_) {
     for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",lambda_hat_{}_{}", w + 1, kWheelNames[w]);
     for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",cusum_{}_{}", w + 1, kWheelNames[w]);
+  }
+  if (dynamic_) {
+    fmt::format_to(std::back_inserter(buf_), ",u_m_s,v_m_s,r_rad_s");
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",wheel_speed_{}_{}_rad_s", w + 1, kWheelNames[w]);
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",slip_{}_{}_m_s", w + 1, kWheelNames[w]);
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",torque_{}_{}_Nm", w + 1, kWheelNames[w]);
   }
   buf_.push_back('\n');
 }
@@ -615,7 +660,7 @@ void TimeseriesWriter::sample(const Sample& s) {
                              s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,
                              s.unicycle ? 1.0 : 0.0};
   constexpr std::size_t kValues = sizeof(v) / sizeof(v[0]);
-  constexpr std::size_t kExtraMax = 7 + 8;                      // sensors, then fdi
+  constexpr std::size_t kExtraMax = 7 + 8 + 15;                 // sensors, fdi, then the dynamic plant
   constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
   const std::size_t used = buf_.size();
   buf_.resize(used + kRowMax);
@@ -643,6 +688,17 @@ void TimeseriesWriter::sample(const Sample& s) {
     }
     for (int w = 0; w < 4; ++w) {
       p = put(p, end, s.fdi->cusum(w));
+      *p++ = ',';
+    }
+  }
+  if (dynamic_) {
+    const DynamicState& x = *s.dyn;
+    const ContactForces c = contact_forces(model_->dyn, x.nu, x.omega);
+    const double d[] = {x.nu(0),  x.nu(1),  x.nu(2),  x.omega(0), x.omega(1), x.omega(2), x.omega(3), c.sigma(0),
+                        c.sigma(1), c.sigma(2), c.sigma(3), s.dyn_step->tau_start(0), s.dyn_step->tau_start(1),
+                        s.dyn_step->tau_start(2), s.dyn_step->tau_start(3)};
+    for (const double x_i : d) {
+      p = put(p, end, x_i);
       *p++ = ',';
     }
   }
