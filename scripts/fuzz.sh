@@ -50,6 +50,7 @@ case $target in
     printf 'base:\n  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n  simulation: {dt: 0.01, duration: 2}\ngrid:\n  controller.gain: [1, 2]\n  seed: {count: 3}\n#SET initial_pose=[1.1,0,0]\n' >"$seeds/inline.yaml"
     # A CSV reference and fault profiles in the base, so that the files read and the profile checks are reached.
     printf 'base:\n  trajectory: {type: csv, file: %s/scenarios/examples/csv_reference.csv}\n  faults:\n    - {wheel: 2, type: ramp, health: 0.5, onset: 1.0, duration: 0.5}\n    - {wheel: 3, type: intermittent, health: 0.2, onset: 0.5, period: 0.2, duty: 0.3}\n    - {wheel: 4, type: stuck, speed: 2.0, onset: 1.5}\n  simulation: {dt: 0.01, duration: 3}\ngrid:\n  controller.allocation: [pinv, weighted_pinv]\n  seed: {count: 2}\n' "$PWD" >"$seeds/csv_profiles.yaml"
+    printf 'base:\n  trajectory: {type: circle, radius: 1.0, speed: 0.2}\n  plant: {type: dynamic, motor: {period: 0.001}}\n  faults: [{wheel: 2, type: locked, onset: 0.5}]\n  simulation: {dt: 0.01, duration: 1}\ngrid:\n  plant.friction: [0.5, 0.9]\n  faults.0.type: [locked, free_rolling]\n' >"$seeds/dynamic.yaml"
     ;;
   merge)
     scripts/build.sh >/dev/null

@@ -419,15 +419,16 @@ void build_plant(const Scenario& s, Model& model) {
                         "Kp T / J_w = " + format_number(gk) + ", Ki T^2 / J_w = " + format_number(gi),
                         "Ki T < Kp and Kp T / J_w < 2 + Ki T^2 / (2 J_w), with T = " + format_number(P.period_s) +
                             " s and J_w = " + format_number(P.Jw) + " kg m^2 (docs/dynamics.md, \"Motor\")");
-  auto plausible = [&](FieldId key, double v, double lo, double hi, const char* unit) {
+  // Values no mecanum robot has are most likely a unit slip: warned, never changed. unit: " kg" or "" [-].
+  auto plausible = [&](FieldId key, double v, double lo, double hi, const std::string& unit) {
     if (v >= lo && v <= hi) return;
-    model.warnings.push_back({key, format_number(v) + " " + unit + " is implausible for a mecanum robot (expected " +
-                                       format_number(lo) + " .. " + format_number(hi) + " " + unit + ")"});
+    model.warnings.push_back({key, format_number(v) + unit + " is implausible for a mecanum robot (expected " +
+                                       format_number(lo) + " .. " + format_number(hi) + unit + ")"});
   };
-  plausible(FieldId::plant_mass, m, limits::kPlausibleMassMin_kg, limits::kPlausibleMassMax_kg, "kg");
-  plausible(FieldId::plant_friction, P.mu, limits::kPlausibleFrictionMin, limits::kPlausibleFrictionMax, "(friction coefficient)");
-  plausible(FieldId::plant_motor_stall_torque, P.tau_stall, 0.0, limits::kPlausibleStallTorqueMax_Nm, "N m");
-  plausible(FieldId::plant_motor_free_speed, P.w_free, 0.0, limits::kPlausibleFreeSpeedMax_rad_s, "rad/s");
+  plausible(FieldId::plant_mass, m, limits::kPlausibleMassMin_kg, limits::kPlausibleMassMax_kg, " kg");
+  plausible(FieldId::plant_friction, P.mu, limits::kPlausibleFrictionMin, limits::kPlausibleFrictionMax, "");
+  plausible(FieldId::plant_motor_stall_torque, P.tau_stall, 0.0, limits::kPlausibleStallTorqueMax_Nm, " N m");
+  plausible(FieldId::plant_motor_free_speed, P.w_free, 0.0, limits::kPlausibleFreeSpeedMax_rad_s, " rad/s");
   model.dyn = P;
   model.stages.dynamic_plant = true;
   model.stages.linear_map = false;
