@@ -193,6 +193,23 @@ void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
 void BM_health_true_sensors(benchmark::State& st) { run_health(st, HealthMode::true_health, true); }
 void BM_health_estimated(benchmark::State& st) { run_health(st, HealthMode::estimated, true); }
 
+// The dynamic plant (docs/dynamics.md) on Table 1's circle at dt = 1 ms (one motor period and one plant step per
+// control step), 1e6 steps; the fault at 20 s leaves wheel 1 without torque (free rolling).
+void BM_dynamic_plant(benchmark::State& st) {
+  Scenario s = table1();
+  s.simulation.dt_s = 1e-3;
+  s.simulation.duration_s = 1e-3 * static_cast<double>(kSteps);
+  PlantSpec p;
+  p.type = PlantType::dynamic;
+  s.plant = p;
+  const Model model = make_model(s);
+  RunResult r;
+  for (auto _ : st) benchmark::DoNotOptimize(r = simulate(model));
+  st.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(model.steps) * static_cast<double>(st.iterations()),
+                                                  benchmark::Counter::kIsRate);
+  st.counters["newton_iterations_per_step"] = r.dynamics.newton_mean_iterations;
+}
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -207,6 +224,7 @@ BENCHMARK(BM_two_fault_unicycle_centre)->Unit(benchmark::kMillisecond)->UseRealT
 BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {

@@ -62,6 +62,12 @@ print(f"fast path (health true, no sensors): {f / 1e6:7.2f} M steps/s")
 print(f"health true, noisy encoders:     {ts / 1e6:7.2f} M steps/s; cost per step {f / ts:.2f}x the fast path")
 print(f"health estimated (CUSUM + RLS):  {est / 1e6:7.2f} M steps/s; cost per step {f / est:.2f}x the fast path, "
       f"{ts / est:.2f}x with the encoders alone")
+print()
+print("## The dynamic plant (Table 1's circle at dt = 1 ms, free-rolling wheel 1 from 20 s, median of 9)")
+dyn = rate["BM_dynamic_plant"]
+it = b["BM_dynamic_plant/real_time"]["newton_iterations_per_step"]
+print(f"dynamic plant:                   {dyn / 1e6:7.2f} M steps/s (target >= 3); cost per step {f / dyn:.1f}x the "
+      f"kinematic fast path; {it:.3f} Newton iterations per step")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
