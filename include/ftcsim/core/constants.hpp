@@ -190,7 +190,7 @@ inline constexpr double kPlausibleStallTorqueMax_Nm = 200.0;
 inline constexpr double kPlausibleFreeSpeedMax_rad_s = 500.0;
 // Newton's method of the implicit plant step stops when no slip changes by more than kNewtonSlipTol v_s, or after
 // kMaxNewtonIterations (counted in the run's figures).
-inline constexpr double kNewtonSlipTol = 1e-6;
+inline constexpr double kNewtonSlipTol = 1e-3;
 inline constexpr int kMaxNewtonIterations = 50;
 inline constexpr int kMaxLineSearchHalvings = 30;
 // A wheel whose slip across the roller exceeds this counts as slipping in the metrics [m/s].
