@@ -398,7 +398,7 @@ void build_plant(const Scenario& s, Model& model) {
   if (mo.period_s) {
     require_positive(FieldId::plant_motor_period, *mo.period_s);
     const double n_round = std::round(n);
-    if (n_round < 1 || std::abs(n - n_round) > std::max(limits::kStepRatioAbsTol, limits::kStepRatioUlps * 2.2e-16 * n))
+    if (n_round < 1 || std::abs(n - n_round) > std::max(limits::kStepRatioAbsTol, limits::kStepRatioUlps * std::numeric_limits<double>::epsilon() * n))
       throw ScenarioError(FieldId::plant_motor_period, "the control step must be a whole number of motor periods",
                           format_number(*mo.period_s) + " s with dt " + format_number(dt) + " s",
                           "dt / n for an integer n >= 1 (the loop samples within each control step)");

@@ -296,13 +296,13 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     st.m = omega_c;
     if (k < model.steps) {
       dyn_eta = st.eta;
-      dyn_before = st.dyn;
+      if constexpr (Observer::kWantsSamples) dyn_before = st.dyn;  // the state at t_k, for the time series only
       dyn_step = advance_dynamic(model.dyn, omega_c, lambda, stuck, stuck_speed, st.dyn, dyn_eta);
       st.dyn_stats.add(dyn_step, model.dyn.motor_steps * model.dyn.substeps);
       omega = dyn_step.omega_mean;
       xi = dyn_step.nu_mean;
     } else {
-      dyn_before = st.dyn;
+      if constexpr (Observer::kWantsSamples) dyn_before = st.dyn;
       dyn_step.tau_start.setConstant(std::numeric_limits<double>::quiet_NaN());  // no step from the last sample
       omega = st.dyn.omega;
       xi = st.dyn.nu;
