@@ -2,7 +2,8 @@
 # The main job: installs what is missing, builds, and regenerates the paper's Tables 1-4 with the
 # comparison against the published values (results/paper/, docs/paper-reproduction.md), and the allocation-
 # under-limits tables (results/allocation_under_limits/), and the two-failed-wheel comparison of line of sight and
-# the unicycle law (results/two_fault/), and the fault-detection Monte Carlo (results/fdi/).
+# the unicycle law (results/two_fault/), the fault-detection Monte Carlo (results/fdi/), and the dynamic plant's
+# fault study (results/dynamic/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -15,3 +16,5 @@ scripts/two-fault.sh
 echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv, summary.md, cases.md, figures/"
 scripts/fdi.sh
 echo "wrote results/fdi/detection.csv, healthy.csv, monte_carlo.csv, summary.md"
+scripts/dynamic.sh
+echo "wrote results/dynamic/table.csv, summary.md, runs_circle.csv, runs_square.csv, runs_circle_kinematic.csv, runs_square_kinematic.csv"

@@ -300,3 +300,35 @@ TEST_CASE("without speed limits every limit-aware method is the weighted pseudo-
     CHECK(P.A == weighted_pinv(B, lambda));
   }
 }
+
+TEST_CASE("column_removal: the live wheels' rows of W = B^+ and zero for the dead; a weak wheel is not removed") {
+  const Mat34 B = B_of(1);
+  const Mat43 W = B.completeOrthogonalDecomposition().pseudoInverse();
+  AllocationSpec spec;
+  spec.method = Allocation::column_removal;
+  // No dead wheel: W itself, the fault-unaware pinv.
+  const AllocationProblem healthy = make_allocation_problem(spec, B, Vec4::Ones(), Vec4::Constant(kUnlimited));
+  CHECK((healthy.A - W).cwiseAbs().maxCoeff() < 1e-12);
+  // A weak wheel is not removed: only a known health of exactly 0 removes it.
+  const AllocationProblem weak = make_allocation_problem(spec, B, Vec4(1, 0.3, 1, 1), Vec4::Constant(kUnlimited));
+  CHECK((weak.A - W).cwiseAbs().maxCoeff() < 1e-12);
+  for (int dead = 0; dead < 4; ++dead) {
+    Vec4 H = Vec4::Ones();
+    H(dead) = 0.0;
+    const AllocationProblem P = make_allocation_problem(spec, B, H, Vec4::Constant(kUnlimited));
+    CHECK(P.locked == (1u << dead));
+    CHECK(P.A.row(dead).cwiseAbs().maxCoeff() == 0.0);
+    for (int w = 0; w < 4; ++w)
+      if (w != dead) CHECK((P.A.row(w) - W.row(w)).cwiseAbs().maxCoeff() < 1e-12);
+    // The three live rows of W are independent: omega_live = W_live xi fixes xi, so each command is the exact
+    // inverse of the live wheels' own no-slip kinematics.
+    Eigen::Matrix3d W_live;
+    for (int w = 0, r = 0; w < 4; ++w)
+      if (w != dead) W_live.row(r++) = W.row(w);
+    const Vec3 xi(0.2, -0.1, 0.3);
+    Eigen::Vector3d live;
+    for (int w = 0, r = 0; w < 4; ++w)
+      if (w != dead) live(r++) = (P.A * xi)(w);
+    CHECK((W_live.partialPivLu().solve(live) - xi).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}

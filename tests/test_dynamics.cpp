@@ -329,3 +329,73 @@ TEST_CASE("halving dt changes the RMS error by less than 1 % on the shipped dyna
   }
   CHECK(examples >= 1);
 }
+
+TEST_CASE("a plant radius unlike the controller's: the robot drives at the true radius times the wheel speed") {
+  // Straight ahead every wheel turns at u / a (configuration 1); with no rolling resistance nothing loads the
+  // contact in steady state, so the PI loops hold the command and the platform moves at a_plant * omega.
+  for (const double ratio : {1.0, 1.02, 0.97}) {
+    PlantSpec p = dynamic_plant();
+    p.rolling_resistance = 0.0;
+    p.wheel_radius_m = 0.05 * ratio;
+    const DynamicPlant P = plant_of(p);
+    DynamicState x;
+    Pose eta(0, 0, 0);
+    const double omega_c = 4.0;  // [rad/s]: 0.2 m/s at a = 0.05 m
+    for (int k = 0; k < 5000; ++k) advance_dynamic(P, Vec4::Constant(omega_c), Vec4::Ones(), 0u, Vec4::Zero(), x, eta);
+    INFO("ratio " << ratio << ": u " << x.nu(0) << " m/s, omega " << x.omega.transpose());
+    CHECK(x.nu(0) == Approx(0.05 * ratio * omega_c).epsilon(1e-6));
+    CHECK(std::abs(x.nu(1)) < 1e-9);
+    CHECK(x.omega.cwiseAbs().minCoeff() == Approx(omega_c).epsilon(1e-6));
+  }
+  // Validation: a radius at the key, and a warning beyond 20 % of the controller's.
+  Scenario s;
+  s.trajectory = Setpoint{};
+  s.simulation.duration_s = 1.0;
+  PlantSpec p = dynamic_plant();
+  p.wheel_radius_m = -0.05;
+  s.plant = p;
+  try {
+    make_model(s);
+    FAIL("a negative plant radius was accepted");
+  } catch (const ScenarioError& e) {
+    CHECK(e.field().id == FieldId::plant_wheel_radius);
+  }
+  s.plant->wheel_radius_m = 0.07;
+  const Model m = make_model(s);
+  REQUIRE(m.warnings.size() == 1);
+  CHECK(m.warnings[0].field.id == FieldId::plant_wheel_radius);
+}
+
+TEST_CASE("column removal: with a free-rolling wheel the three live wheels realise the command, weighted_pinv does not") {
+  // A free wheel exerts no force across its rollers (no torque), so in the rigid limit the live wheels' no-slip
+  // constraints W_live nu = omega_live fix the twist: commanding omega_live = W_live xi_c realises xi_c, and the
+  // robot tracks as if healthy; what remains is the free wheel's drag (its inertia, damping and roller resistance),
+  // small against the live wheels' traction. weighted_pinv's (B Hhat)^+ assumes the dead wheel is dragged in the
+  // least-squares sense and realises another twist. The run starts on the reference, so the error is the fault's.
+  const auto rms_with = [](Allocation a, bool fault) {
+    Scenario s = table1_circle();
+    s.simulation.dt_s = 0.001;
+    s.initial_pose.reset();
+    s.plant = dynamic_plant();
+    s.plant->yaw_inertia_kgm2 = 0.36;  // a uniform 0.5 m x 0.2 m plate of 15 kg
+    s.controller.allocation = a;
+    if (fault) {
+      FaultSpec f;
+      f.wheel = 1;
+      f.kind = FaultKind::free_rolling;
+      f.onset_s = 20.0;
+      s.faults.push_back(f);
+    }
+    const Model m = make_model(s);
+    NullObserver none;
+    const RunResult r = simulate(m, none);
+    REQUIRE(r.status == RunStatus::ok);
+    return r.metrics.rms(3);
+  };
+  const double healthy = rms_with(Allocation::column_removal, false);
+  const double removed = rms_with(Allocation::column_removal, true);
+  const double weighted = rms_with(Allocation::weighted_pinv, true);
+  INFO("RMS position [m]: healthy " << healthy << ", column_removal " << removed << ", weighted_pinv " << weighted);
+  CHECK(removed < 2.5 * healthy);
+  CHECK(weighted > 10.0 * removed);
+}

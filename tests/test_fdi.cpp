@@ -318,3 +318,55 @@ TEST_CASE("a stuck wheel is detected and isolated like any other fault") {
     CHECK(static_cast<double>(r.fdi.detected[0] - model.events[0].k_on) * model.dt_s <= 0.1);
   }
 }
+
+TEST_CASE("known_health: the controller is told the given health from the known onset, whatever the fault") {
+  Scenario s = circle(10.0);
+  s.sensors.present = false;
+  s.controller.health = HealthMode::true_health;
+  FaultSpec f = fault(1, 0.3, 2.0);
+  const auto rms = [](const Scenario& sc) {
+    const Model m = make_model(sc);
+    NullObserver none;
+    const RunResult r = simulate(m, none);
+    REQUIRE(r.status == RunStatus::ok);
+    return r.metrics.rms;
+  };
+  // Told 1, weighted_pinv allocates as if healthy: the fault-unaware pinv's run.
+  f.known_health = 1.0;
+  s.faults = {f};
+  const Model told_one = make_model(s);
+  CHECK(told_one.phases.back().Hhat == Vec4::Ones());
+  const Vec4 weighted_told_one = rms(s);
+  Scenario p = s;
+  p.controller.allocation = Allocation::pinv;
+  p.faults[0].known_health.reset();
+  const Vec4 plain = rms(p);
+  CHECK((weighted_told_one - plain).cwiseAbs().maxCoeff() <= 1e-12 * plain.cwiseAbs().maxCoeff());
+  // Told 0 of a weak wheel: its column is removed from Hhat while it still turns at 30 %.
+  s.faults[0].known_health = 0.0;
+  const Model told_zero = make_model(s);
+  CHECK(told_zero.phases.back().Hhat(1) == 0.0);
+  CHECK(told_zero.phases.back().lambda(1) == 0.3);
+  CHECK(told_zero.phases.back().alloc.A.row(1).cwiseAbs().maxCoeff() == 0.0);
+  // Not with the estimator, which decides the health; in [0, 1]; pinv ignores it (a warning).
+  const auto refused = [](const Scenario& sc, const std::string& fragment) {
+    try {
+      make_model(sc);
+      FAIL("accepted");
+    } catch (const ScenarioError& e) {
+      CHECK(e.field().id == FieldId::fault_known_health);
+      CHECK_THAT(e.problem() + " " + e.expected(), Catch::Matchers::Contains(fragment));
+    }
+  };
+  Scenario est = circle(10.0);
+  est.faults = {f};
+  est.faults[0].known_health = 0.0;
+  refused(est, "estimator");
+  s.faults[0].known_health = 1.5;
+  refused(s, "0 <= health <= 1");
+  s.faults[0].known_health = 0.0;
+  s.controller.allocation = Allocation::pinv;
+  const Model warned = make_model(s);
+  REQUIRE(warned.warnings.size() == 1);
+  CHECK(warned.warnings[0].field.id == FieldId::fault_known_health);
+}

@@ -208,7 +208,7 @@ TEST_CASE("no actuator key means ideal wheels and the fast path; unlimited means
 TEST_CASE("settings that cannot act are refused or warned about, at their key") {
   using Catch::Contains;
   CHECK_THAT(error_of(kCircleOnly + "controller: {allocation: direct, desaturation: scale}\n"),
-             Contains("s.yaml:5:48: controller.desaturation: desaturation applies to pinv and weighted_pinv only"));
+             Contains("s.yaml:5:48: controller.desaturation: desaturation applies to the linear methods pinv, weighted_pinv and column_removal only"));
   CHECK_THAT(error_of(kCircleOnly + "controller: {allocation: weighted_pinv, wls: {gamma: 1e7}}\n"),
              Contains("controller.wls: wls settings given, but the allocation is not wls"));
   const PreparedRun a = load(kCircleOnly + "controller: {allocation: wls}\n");

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,8 @@
 
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
+#include "ftcsim/io/format/scenario_io.hpp"
+#include "ftcsim/io/output/outputs.hpp"
 
 using namespace ftcsim::io;
 namespace fs = std::filesystem;
@@ -104,6 +107,51 @@ TEST_CASE("the grid is the Cartesian product with the first key outermost") {
   CHECK_THROWS_AS(parse_shard("0/3"), InputError);
   CHECK_THROWS_AS(parse_shard("4/3"), InputError);
   CHECK_THROWS_AS(parse_shard("x"), InputError);
+}
+
+TEST_CASE("the plant columns: present when a case can be dynamic, empty for a kinematic case, never a clash with a grid key") {
+  const fs::path d = dir_for("plant_columns");
+  // A grid over the whole plant section: its column is named "plant", so the figure may not be.
+  const fs::path f = write(d / "s.yaml", kSmallBase +
+                                             "grid:\n"
+                                             "  plant: [{type: kinematic}, {type: dynamic, friction: 0.5}]\n");
+  const Sweep sw = load_sweep(f.string(), {});
+  CHECK(sw.plant_columns);
+  const std::vector<std::string> cols = runs_columns(sw);
+  CHECK(std::find(cols.begin(), cols.end(), "plant") != cols.end());
+  // A grid column is a scenario key path, so a figure named like a section would be a duplicate JSON key.
+  for (const std::string& k : run_figure_keys()) {
+    INFO("figure key " << k);
+    for (std::string_view section : ftcsim::io::kScenarioSections) CHECK(k != section);
+  }
+  REQUIRE(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "out").string()) == 0);
+  const nlohmann::json runs = read_runs(d / "out");
+  REQUIRE(runs["runs"].size() == 2);
+  CHECK(runs["runs"][0]["plant"] == "{type: kinematic}");
+  CHECK_FALSE(runs["runs"][0].contains("dynamic_plant"));
+  CHECK(runs["runs"][1]["dynamic_plant"]["wheels"]["front_left"].contains("slip_rms_m_s"));
+  // runs.csv: the plant columns after the metrics, empty for the kinematic case, numbers for the dynamic one.
+  std::istringstream csv(slurp(d / "out" / "runs.csv"));
+  std::string header, kin, dyn;
+  std::getline(csv, header);
+  std::getline(csv, kin);
+  std::getline(csv, dyn);
+  CHECK(header.find(",slip_rms_front_left_m_s,") != std::string::npos);
+  CHECK(header.find(",energy_total_J,newton_mean_iterations,plant_unconverged_steps,scenario_sha256") != std::string::npos);
+  const auto tail = [](const std::string& row, int n) {  // the n fields before the hash
+    std::size_t pos = row.rfind(',');
+    for (int i = 0; i < n; ++i) pos = row.rfind(',', pos - 1);
+    return row.substr(pos + 1, row.rfind(',') - pos - 1);
+  };
+  const auto n_plant = static_cast<int>(plant_column_names().size());
+  CHECK(tail(kin, n_plant) == std::string(static_cast<std::size_t>(n_plant - 1), ','));
+  CHECK(tail(dyn, 1) == "0");  // plant_unconverged_steps
+  // A sweep with no dynamic case keeps the columns it always had.
+  const fs::path g = write(d / "k.yaml", kSmallBase + "grid:\n  controller.gain: [1, 2]\n");
+  const Sweep kinematic = load_sweep(g.string(), {});
+  CHECK_FALSE(kinematic.plant_columns);
+  const std::vector<std::string> kcols = runs_columns(kinematic);
+  CHECK(std::find(kcols.begin(), kcols.end(), "energy_total_J") == kcols.end());
 }
 
 TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {

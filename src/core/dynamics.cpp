@@ -137,7 +137,8 @@ DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Ve
       const double request = P.kp * e + P.ki * x.integral(w);
       const double delivered = torque_limit(P, request, x.omega(w));
       const bool clipped = delivered != request;
-      if (clipped && !((held >> w) & 1u)) out.torque_limited |= 1u << w;  // a held wheel ignores its motor
+      // A held wheel ignores its motor, and an unpowered one (free_rolling, gain 0) has none acting.
+      if (clipped && !((held >> w) & 1u) && torque_gain(w) > 0.0) out.torque_limited |= 1u << w;
       if (!clipped || e * request < 0.0) x.integral(w) += e * P.period_s;
       x.tau_request(w) = request;
     }

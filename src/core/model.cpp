@@ -116,7 +116,7 @@ ActuatorModel make_actuators(const RobotSpec& rb, double dt_s) {
 void validate_allocation(const ControllerSpec& c) {
   if (limit_aware(c.allocation) && c.desaturation != Desaturation::none)
     throw ScenarioError(FieldId::controller_desaturation,
-                        std::string("desaturation applies to pinv and weighted_pinv only; ") + to_string(c.allocation) +
+                        std::string("desaturation applies to the linear methods pinv, weighted_pinv and column_removal only; ") + to_string(c.allocation) +
                             " respects the limits itself",
                         to_string(c.desaturation), "no desaturation key with allocation " + std::string(to_string(c.allocation)));
   if (c.wls && c.allocation != Allocation::wls)
@@ -347,6 +347,8 @@ void build_plant(const Scenario& s, Model& model) {
   require_positive(FieldId::plant_friction, ps.friction);
   require_positive(FieldId::plant_slip_velocity, ps.slip_velocity_m_s);
   require_nonnegative(FieldId::plant_rolling_resistance, ps.rolling_resistance);
+  const double a_plant_m = ps.wheel_radius_m.value_or(s.robot.wheel_radius_m);
+  require_positive(FieldId::plant_wheel_radius, a_plant_m);
   const MotorSpec& mo = ps.motor;
   require_positive(FieldId::plant_motor_stall_torque, mo.stall_torque_Nm);
   require_positive(FieldId::plant_motor_free_speed, mo.free_speed_rad_s);
@@ -374,7 +376,7 @@ void build_plant(const Scenario& s, Model& model) {
     const Vec2 n(c, si * c), e(-si * c, c);
     P.q[i] = Vec3(n.x(), n.y(), -p.y() * n.x() + p.x() * n.y());  // V_i^T n_i, V_i = [1 0 -y_i; 0 1 x_i]
     P.w[i] = Vec3(e.x(), e.y(), -p.y() * e.x() + p.x() * e.y());
-    P.a_c(i) = g.a_m * c;
+    P.a_c(i) = a_plant_m * c;
     P.N(i) = ps.mass_kg * limits::kGravity_m_s2 / 4.0 * (1.0 + cx * p.x() / (g.L_m * g.L_m) + cy * p.y() / (g.d_m * g.d_m));
   }
   const double m = ps.mass_kg;
@@ -429,6 +431,12 @@ void build_plant(const Scenario& s, Model& model) {
   plausible(FieldId::plant_friction, P.mu, limits::kPlausibleFrictionMin, limits::kPlausibleFrictionMax, "");
   plausible(FieldId::plant_motor_stall_torque, P.tau_stall, 0.0, limits::kPlausibleStallTorqueMax_Nm, " N m");
   plausible(FieldId::plant_motor_free_speed, P.w_free, 0.0, limits::kPlausibleFreeSpeedMax_rad_s, " rad/s");
+  if (std::abs(a_plant_m / g.a_m - 1.0) > limits::kPlausibleRadiusMismatch)
+    model.warnings.push_back({FieldId::plant_wheel_radius,
+                              format_number(a_plant_m) + " m differs from {0} " + format_number(g.a_m) +
+                                  " m by more than " + format_number(100 * limits::kPlausibleRadiusMismatch) +
+                                  " % (a model mismatch of a few per cent is usual)",
+                              Hint{}, {FieldId::robot_wheel_radius}});
   model.dyn = P;
   model.stages.dynamic_plant = true;
   model.stages.linear_map = false;
@@ -545,16 +553,19 @@ void draw_fault(std::uint64_t seed, std::size_t f, FaultSpec& fs) {
   }
 }
 
+// A health lambda or Hhat in [0, 1], with the percentage hint.
+void require_health(Field key, double health) {
+  require_finite(key, health);
+  if (health < 0 || health > 1)
+    throw ScenarioError(key, "health out of range", format_number(health), "0 <= health <= 1",
+                        health >= limits::kHealthPercentHintMin && health <= 100
+                            ? Hint{HintKind::fraction_not_percent, health}
+                            : Hint{});
+}
+
 // The health and the parameters of the event's profile.
 void validate_fault_profile(std::int64_t f, const FaultSpec& fs) {
-  if (has_health(fs.kind)) {
-    require_finite(Field(FieldId::fault_health, f), fs.health);
-    if (fs.health < 0 || fs.health > 1)
-      throw ScenarioError(Field(FieldId::fault_health, f), "health out of range", format_number(fs.health), "0 <= health <= 1",
-                          fs.health >= limits::kHealthPercentHintMin && fs.health <= 100
-                              ? Hint{HintKind::fraction_not_percent, fs.health}
-                              : Hint{});
-  }
+  if (has_health(fs.kind)) require_health(Field(FieldId::fault_health, f), fs.health);
   switch (fs.kind) {
     case FaultKind::step: break;
     case FaultKind::ramp: require_positive(Field(FieldId::fault_duration, f), fs.duration_s); break;
@@ -615,6 +626,17 @@ void build_fault_events(const Scenario& s, Model& model) {
                             std::string("health ") + to_string(model.health_mode), "{0}: delayed, or no detection_delay key",
                             Hint{}, {FieldId::controller_health});
       require_nonnegative(Field(FieldId::fault_detection_delay, fi), *fs.detection_delay_s);
+    }
+    if (fs.known_health) {
+      if (model.health_mode == HealthMode::estimated)
+        throw ScenarioError(Field(FieldId::fault_known_health, fi),
+                            "the known health applies to health true or delayed; the estimator decides it",
+                            "health estimated", "{0}: true or delayed, or no known_health key", Hint{},
+                            {FieldId::controller_health});
+      require_health(Field(FieldId::fault_known_health, fi), *fs.known_health);
+      if (!knows_health(c.allocation))
+        model.warnings.push_back({Field(FieldId::fault_known_health, fi),
+                                  "allocation pinv does not use the known health; known_health has no effect"});
     }
     const double delay =
         model.health_mode == HealthMode::delayed ? fs.detection_delay_s.value_or(c.detection_delay_s) : 0.0;
@@ -724,6 +746,10 @@ WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known) 
   }
   if (h.event < 0) return h;
   const FaultEvent& e = model.events[static_cast<std::size_t>(h.event)];
+  if (known && e.spec.known_health) {
+    h.lambda = *e.spec.known_health;
+    return h;
+  }
   const double t = static_cast<double>(k) * model.dt_s;
   const double t0 = known ? e.known_onset_s : e.spec.onset_s;
   switch (e.spec.kind) {

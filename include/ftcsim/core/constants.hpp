@@ -187,6 +187,7 @@ inline constexpr std::int64_t kMaxMotorStepsPerControlStep = 100000;
 inline constexpr double kPlausibleMassMin_kg = 0.5, kPlausibleMassMax_kg = 500.0;
 inline constexpr double kPlausibleFrictionMin = 0.05, kPlausibleFrictionMax = 2.0;
 inline constexpr double kPlausibleStallTorqueMax_Nm = 200.0;
+inline constexpr double kPlausibleRadiusMismatch = 0.2;      // |plant.wheel_radius / robot.wheel_radius - 1|
 inline constexpr double kPlausibleFreeSpeedMax_rad_s = 500.0;
 // Newton's method of the implicit plant step stops when no slip changes by more than kNewtonSlipTol v_s, or after
 // kMaxNewtonIterations (counted in the run's figures).

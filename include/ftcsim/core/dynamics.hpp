@@ -40,6 +40,8 @@ struct PlantSpec {
   double friction{limits::kDefaultFriction};                     // mu [-]
   double slip_velocity_m_s{limits::kDefaultSlipVelocity_m_s};    // v_s [m/s]
   double rolling_resistance{limits::kDefaultRollingResistance};  // c_rr [-]
+  // The wheels' true radius a [m]; absent: robot.wheel_radius, the radius the controller's model (W, B) assumes.
+  std::optional<double> wheel_radius_m;
   MotorSpec motor;
   int substeps{1};  // plant steps per motor period
 };

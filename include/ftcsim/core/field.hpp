@@ -107,6 +107,8 @@ enum class FieldId : std::uint8_t {
   plant_motor_kp,
   plant_motor_ki,
   plant_motor_period,
+  fault_known_health,
+  plant_wheel_radius,
   count_,  // not a field: the number of ids
 };
 

@@ -63,6 +63,9 @@ struct FaultSpec {
   std::optional<Vec2> onset_uniform_s{};
   std::optional<Vec2> health_uniform{};
   std::optional<double> detection_delay_s{};  // health delayed: this event's delay (default: the controller's)
+  // health true or delayed: the health Hhat the controller is told from the known onset (default: lambda, 0 for
+  // stuck, locked and free_rolling); to study which health an allocator should know (docs/dynamics.md).
+  std::optional<double> known_health{};
 };
 
 // The health the controller knows.

@@ -137,12 +137,17 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   for (const auto& w : warnings) j.value(w);
   j.end_array();
   row += "," + csv_value(ordered_json(warnings));  // as every list column: ';' between items
-  const std::size_t n_metric = metric_column_names().size();
+  const std::size_t n_metric = metric_column_names().size() + (sw.plant_columns ? plant_column_names().size() : 0);
   if (o.status == CaseStatus::ok) {
     for (const auto& v : metric_values(*rep)) {
       row += ',';
       row += v;
     }
+    if (sw.plant_columns)
+      for (const auto& v : plant_values(*rep)) {
+        row += ',';
+        row += v;
+      }
     row += "," + p.run->sha256;
     write_run_figures(j, *rep);
     j.key("scenario_sha256").value(p.run->sha256);
@@ -180,6 +185,8 @@ std::vector<std::string> runs_columns(const Sweep& sw) {
   cols.push_back("error");
   cols.push_back("warnings");
   for (const auto& c : metric_column_names()) cols.push_back(c);
+  if (sw.plant_columns)
+    for (const auto& c : plant_column_names()) cols.push_back(c);
   cols.push_back("scenario_sha256");
   return cols;
 }

@@ -77,7 +77,8 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
   std::vector<std::size_t> key_cols, metric_cols;
   // A drawn value may warn for some seeds only (an onset after the end): warnings do not split a group.
   const std::set<std::string> not_key = {"case", "simulation.seed", "status", "error", "warnings", "scenario_sha256"};
-  const std::set<std::string> metric_set(metrics.begin(), metrics.end());
+  std::set<std::string> metric_set(metrics.begin(), metrics.end());
+  metric_set.insert(plant_column_names().begin(), plant_column_names().end());
   for (std::size_t i = 0; i < head.size(); ++i) {
     if (metric_set.count(head[i])) {
       if (head[i] != "line_of_sight_used") metric_cols.push_back(i);

@@ -148,6 +148,12 @@ void plan_sweep(Sweep& sw) {
     if (ax.section >= 0) pl->section_axes[ax.section].push_back(ai);
     pl->axes.push_back(std::move(ax));
   }
+  // The plant columns: a case can be dynamic only through the base or a plant-section value.
+  const auto dynamic = [](const std::optional<PlantSpec>& p) { return p && p->type == PlantType::dynamic; };
+  sw.plant_columns = dynamic(pl->base.plant);
+  for (const auto& ax : pl->axes)
+    for (const auto& v : ax.values)
+      if (v.index() == kPlant && dynamic(std::get<kPlant>(v))) sw.plant_columns = true;
   // The files the cases read: the base's and every axis value's (each was read above).
   const auto note = [&sw](const Trajectory& t) {
     if (const auto* s = std::get_if<Sampled>(&t); s && s->table && !s->table->source.empty())

@@ -111,8 +111,10 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)
     "plant.motor.kp",
     "plant.motor.ki",
     "plant.motor.period",
+    "faults.#.known_health",
+    "plant.wheel_radius",
 };
-static_assert(kKeys.back() == "plant.motor.period", "kKeys follows FieldId");
+static_assert(kKeys.back() == "plant.wheel_radius", "kKeys follows FieldId");
 
 }  // namespace
 

@@ -476,7 +476,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     for (std::size_t i = 0; i < fl.size(); ++i) {
       const std::string ki = k + "." + std::to_string(i);
       Fields f(doc, fl[i], ki,
-               {"wheel", "type", "health", "onset", "duration", "period", "duty", "speed", "detection_delay"});
+               {"wheel", "type", "health", "onset", "duration", "period", "duty", "speed", "detection_delay", "known_health"});
       f.require("wheel", "wheel: 1..4 or front_left | rear_left | rear_right | front_right (or FL | RL | RR | FR)");
       const YAML::Node w = f.get("wheel");
       const std::string wtext = read_string(doc, w, f.key("wheel"));
@@ -524,6 +524,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       fs.duty = f.number("duty", 0.0);
       fs.stuck_speed_rad_s = f.number("speed", 0.0);
       if (f.has("detection_delay")) fs.detection_delay_s = f.number("detection_delay", 0.0);
+      if (f.has("known_health")) fs.known_health = f.number("known_health", 0.0);
       s.faults.push_back(fs);
     }
   }
@@ -634,12 +635,12 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     // Every key but type belongs to the dynamic plant: given with the kinematic one, it is an error at that key.
     Fields f(doc, top.get("plant"), top.key("plant"),
              {"type", "mass", "yaw_inertia", "com_offset", "wheel_inertia", "wheel_damping", "friction", "slip_velocity",
-              "rolling_resistance", "substeps", "motor"});
+              "rolling_resistance", "wheel_radius", "substeps", "motor"});
     PlantSpec& p = s.plant.emplace();
     if (f.has("type")) p.type = read_choice<PlantType>(doc, f.get("type"), f.key("type"), kPlantTypeNames);
     if (p.type == PlantType::kinematic)
       for (const char* k : {"mass", "yaw_inertia", "com_offset", "wheel_inertia", "wheel_damping", "friction", "slip_velocity",
-                            "rolling_resistance", "substeps", "motor"})
+                            "rolling_resistance", "wheel_radius", "substeps", "motor"})
         if (f.has(k))
           doc.fail(f.key(k), f.get(k), "a key of the dynamic plant, but the plant is kinematic",
                    f.has("type") ? "plant.type kinematic" : "no plant.type (the default is kinematic)",
@@ -652,6 +653,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     p.friction = f.number("friction", p.friction);
     p.slip_velocity_m_s = f.number("slip_velocity", p.slip_velocity_m_s);
     p.rolling_resistance = f.number("rolling_resistance", p.rolling_resistance);
+    if (f.has("wheel_radius")) p.wheel_radius_m = f.number("wheel_radius", 0.0);
     if (f.has("substeps")) {
       const long long n = read_integer(doc, f.get("substeps"), f.key("substeps"));
       if (n < 1 || n > limits::kMaxPlantSubsteps)

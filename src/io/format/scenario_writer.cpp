@@ -58,6 +58,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       if (f.kind == FaultKind::intermittent) item += ", period: " + num(f.period_s) + ", duty: " + num(f.duty);
       if (f.kind == FaultKind::stuck) item += ", speed: " + num(f.stuck_speed_rad_s);
       if (f.detection_delay_s) item += ", detection_delay: " + num(*f.detection_delay_s);
+      if (f.known_health) item += ", known_health: " + num(*f.known_health);
       std::string units = "onset [s]";
       const std::size_t ev = static_cast<std::size_t>(&f - s.faults.data());
       std::string drawn;
@@ -69,6 +70,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) units += ", duration/period [s]";
       if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
       if (f.detection_delay_s) units += ", detection_delay [s]";
+      if (f.known_health) units += ", known_health: the health the controller is told";
       line(item + fmt::format("}}  # wheel {}, {}{}", f.wheel + 1, units, drawn));
     }
   }
@@ -194,6 +196,8 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       line("  friction: " + num(p.friction) + "  # mu [-]");
       line("  slip_velocity: " + num(p.slip_velocity_m_s) + "  # v_s [m/s]");
       line("  rolling_resistance: " + num(p.rolling_resistance) + "  # c_rr [-]");
+      line("  wheel_radius: " + num(p.wheel_radius_m.value_or(s.robot.wheel_radius_m)) +
+           "  # the wheels' true a [m]; the controller's model assumes robot.wheel_radius");
       line("  substeps: " + std::to_string(p.substeps) + "  # plant steps per motor period");
       line("  motor: {stall_torque: " + num(mo.stall_torque_Nm) + ", free_speed: " + num(mo.free_speed_rad_s) +
            ", max_torque: " + num(mo.max_torque_Nm) + ", kp: " + num(mo.kp_Nms) + ", ki: " + num(mo.ki_Nm) +

@@ -149,7 +149,50 @@ const std::vector<MetricColumn>& metric_table() {
   static const std::vector<MetricColumn> cols = make_metric_columns();
   return cols;
 }
+
+// The dynamic plant's per-wheel figures: runs.jsonl's plant.wheels keys and, with the wheel's name inserted
+// before the unit, runs.csv's columns (slip_rms_front_left_m_s).
+struct PlantWheelFigure {
+  const char* key;   // in runs.jsonl
+  const char* stem;  // of the column
+  const char* unit;
+  const Vec4 DynamicStats::*value;
+};
+constexpr PlantWheelFigure kPlantWheelFigures[] = {
+    {"slip_rms_m_s", "slip_rms", "m_s", &DynamicStats::slip_rms_m_s},
+    {"slipping_time_s", "slipping_time", "s", &DynamicStats::slipping_time_s},
+    {"peak_torque_Nm", "peak_torque", "Nm", &DynamicStats::peak_torque_Nm},
+    {"torque_limited_time_s", "torque_limited_time", "s", &DynamicStats::torque_limited_time_s},
+    {"energy_J", "energy", "J", &DynamicStats::energy_J},
+};
 }  // namespace
+
+const std::vector<std::string>& plant_column_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& f : kPlantWheelFigures)
+      for (int w = 0; w < 4; ++w) n.push_back(fmt::format("{}_{}_{}", f.stem, kWheelNames[w], f.unit));
+    n.insert(n.end(), {"energy_total_J", "newton_mean_iterations", "plant_unconverged_steps"});
+    return n;
+  }();
+  return names;
+}
+
+std::vector<std::string> plant_values(const RunReport& r) {
+  std::vector<std::string> out;
+  out.reserve(plant_column_names().size());
+  if (!r.result.dynamic_plant) {
+    out.resize(plant_column_names().size());  // a kinematic case in a sweep that also has dynamic ones
+    return out;
+  }
+  const DynamicStats& d = r.result.dynamics;
+  for (const auto& f : kPlantWheelFigures)
+    for (int w = 0; w < 4; ++w) out.push_back(format_number((d.*f.value)(w)));
+  out.push_back(format_number(d.energy_J.sum()));
+  out.push_back(format_number(d.newton_mean_iterations));
+  out.push_back(std::to_string(d.unconverged_steps));
+  return out;
+}
 
 const std::vector<std::string>& metric_column_names() {
   static const std::vector<std::string> names = [] {
@@ -165,6 +208,10 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
   std::vector<std::string> values = metric_values(r);
   std::vector<std::pair<std::string, std::string>> out;
   for (std::size_t i = 0; i < values.size(); ++i) out.emplace_back(names[i], std::move(values[i]));
+  if (r.result.dynamic_plant) {
+    std::vector<std::string> pv = plant_values(r);
+    for (std::size_t i = 0; i < pv.size(); ++i) out.emplace_back(plant_column_names()[i], std::move(pv[i]));
+  }
   return out;
 }
 
@@ -291,17 +338,13 @@ void write_run_figures(W& w, const RunReport& r) {
   if (dyn) w.key("health_stage").value(health_stage_json(r));
   if (r.result.dynamic_plant) {
     const DynamicStats& d = r.result.dynamics;
-    w.key("plant").begin_object().key("type").value("dynamic").key("motor_period_s").value(r.model->dyn.period_s);
+    w.key("dynamic_plant").begin_object().key("type").value("dynamic").key("motor_period_s").value(r.model->dyn.period_s);
     w.key("wheels").begin_object();
-    for (int i = 0; i < 4; ++i)
-      w.key(kWheelNames[i])
-          .begin_object()
-          .key("slip_rms_m_s").value(d.slip_rms_m_s(i))
-          .key("slipping_time_s").value(d.slipping_time_s(i))
-          .key("peak_torque_Nm").value(d.peak_torque_Nm(i))
-          .key("torque_limited_time_s").value(d.torque_limited_time_s(i))
-          .key("energy_J").value(d.energy_J(i))
-          .end_object();
+    for (int i = 0; i < 4; ++i) {
+      w.key(kWheelNames[i]).begin_object();
+      for (const auto& f : kPlantWheelFigures) w.key(f.key).value((d.*f.value)(i));
+      w.end_object();
+    }
     w.end_object();
     w.key("energy_J").value(d.energy_J.sum())
         .key("newton_mean_iterations").value(d.newton_mean_iterations)
@@ -351,9 +394,8 @@ const nlohmann::ordered_json& run_figure_schema() {
     ordered_json pl;
     for (const char* k : {"type", "motor_period_s", "energy_J", "newton_mean_iterations", "unconverged_steps"}) pl[k] = leaf;
     for (const std::string_view wv : kWheelNames)
-      for (const char* k : {"slip_rms_m_s", "slipping_time_s", "peak_torque_Nm", "torque_limited_time_s", "energy_J"})
-        pl["wheels"][std::string(wv)][k] = leaf;
-    j["plant"] = pl;
+      for (const auto& f : kPlantWheelFigures) pl["wheels"][std::string(wv)][f.key] = leaf;
+    j["dynamic_plant"] = pl;
     return j;
   }();
   return schema;

@@ -10,8 +10,11 @@
 
 namespace ftcsim {
 
-enum class Allocation { pinv, weighted_pinv, cgi, wls, direct };
-inline constexpr EnumName<Allocation> kAllocationNames[] = {{"pinv", Allocation::pinv}, {"weighted_pinv", Allocation::weighted_pinv}, {"cgi", Allocation::cgi}, {"wls", Allocation::wls}, {"direct", Allocation::direct}};
+// column_removal: the live wheels' rows of W = B^+ and 0 for the wheels known dead (PX4's actuator removal): right
+// when a dead wheel turns freely with the floor (a free-rolling wheel of the dynamic plant), where weighted_pinv's
+// (B Hhat)^+ assumes it is dragged in the least-squares sense (docs/allocation.md, docs/dynamics.md).
+enum class Allocation { pinv, weighted_pinv, cgi, wls, direct, column_removal };
+inline constexpr EnumName<Allocation> kAllocationNames[] = {{"pinv", Allocation::pinv}, {"weighted_pinv", Allocation::weighted_pinv}, {"cgi", Allocation::cgi}, {"wls", Allocation::wls}, {"direct", Allocation::direct}, {"column_removal", Allocation::column_removal}};
 inline constexpr const char* to_string(Allocation v) { return name_of(kAllocationNames, v); }
 // True for the methods that allocate with the known health Hhat (all but the fault-unaware pinv).
 inline constexpr bool knows_health(Allocation a) { return a != Allocation::pinv; }
@@ -20,7 +23,12 @@ inline constexpr bool limit_aware(Allocation a) {
   return a == Allocation::cgi || a == Allocation::wls || a == Allocation::direct;
 }
 
-// Post-processing of the linear methods (pinv, weighted_pinv).
+// True for the methods whose allocation is the fixed linear map A (then optionally scaled into the limits).
+inline constexpr bool is_linear(Allocation a) {
+  return a == Allocation::pinv || a == Allocation::weighted_pinv || a == Allocation::column_removal;
+}
+
+// Post-processing of the linear methods (pinv, weighted_pinv, column_removal).
 enum class Desaturation { none, scale };
 inline constexpr EnumName<Desaturation> kDesaturationNames[] = {{"none", Desaturation::none}, {"scale", Desaturation::scale}};
 inline constexpr const char* to_string(Desaturation v) { return name_of(kDesaturationNames, v); }
@@ -42,7 +50,7 @@ struct AllocationSpec {
 // wheel speed makes, the bounds, the locked wheels, and the linear map every method starts from or falls back to.
 struct Effectiveness {
   Mat34 BH{Mat34::Zero()};      // B Hhat: the twist the controller believes each wheel speed makes
-  Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv) or (B Hhat)^+ (eq. 11)
+  Mat43 A{Mat43::Zero()};       // linear allocation: W = B^+ (pinv), (B Hhat)^+ (eq. 11), W without dead rows (column_removal)
   Vec4 qdot_max{Vec4::Zero()};  // |qdot_i| <= qdot_max_i [rad/s]; 0 for wheels known to be dead; inf: unlimited
   unsigned locked{0};           // bit w: wheel w known dead (bounds 0/0, column zero)
 };
@@ -99,7 +107,8 @@ Vec4 allocate_direct(const AllocationProblem& P, const Vec3& xi_c);
 inline Vec4 allocate(const AllocationProblem& P, const Vec3& xi_c, AllocatorState& st) {
   switch (P.method) {
     case Allocation::pinv:
-    case Allocation::weighted_pinv: {
+    case Allocation::weighted_pinv:
+    case Allocation::column_removal: {
       const Vec4 qdot = P.A * xi_c;
       return P.desaturation == Desaturation::scale ? scale_to_limits(qdot, P.qdot_max) : qdot;
     }

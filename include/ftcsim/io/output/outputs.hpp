@@ -46,6 +46,11 @@ std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport&
 // The values alone, in the same order (a sweep's rows).
 std::vector<std::string> metric_values(const RunReport& r);
 const std::vector<std::string>& metric_column_names();
+// The dynamic plant's columns (docs/dynamics.md, "Outputs"): in summary.csv of a dynamic run and in runs.csv
+// of a sweep where some case has the dynamic plant, after the metrics; plant_values is empty strings for a
+// kinematic run.
+const std::vector<std::string>& plant_column_names();
+std::vector<std::string> plant_values(const RunReport& r);
 // The run's figures (metrics, wheels, twist shortfall, allocation counters) as JSON members; shared by
 // summary.json and the sweep's runs.jsonl rows, so that the two never disagree.
 nlohmann::ordered_json run_figures_json(const RunReport& r);

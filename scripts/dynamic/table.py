@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""Tables of the dynamic plant's fault study (docs/dynamics.md, "Faults in a world that slips"). Standard library
+only.
+
+  table.py check DIR...          fail unless every case of the sweeps in DIR... ran and every plant step converged
+  table.py OUT_DIR DIR...        write OUT_DIR/table.csv and OUT_DIR/summary.md from DIR/runs.jsonl of the sweeps
+                                 dynamic_circle, dynamic_square and their _kinematic answers
+  table.py readme OUT_DIR        refresh the generated block of README.md from OUT_DIR/summary.md
+"""
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from ftcsim_out import WHEELS, begin_marker, read_jsonl, replace_block, sig, write_csv, write_text  # noqa: E402
+
+BEGIN = begin_marker("scripts/dynamic/table.py")
+PATHS = ["circle", "square"]
+FAULTS = ["none", "weak", "free_rolling", "locked"]
+# (allocation, what it is told): the rows of each fault type, in order.
+METHODS = [("pinv", "1"), ("weighted_pinv", "λ"), ("weighted_pinv", "0"), ("wls", "λ"), ("wls", "0"),
+           ("column_removal", "λ"), ("column_removal", "0")]
+
+
+def fault_of(r):
+    """(fault type, told health) of a case from its faults.0 grid value."""
+    v = r["faults.0"]
+    if "free_rolling" in v:
+        return "free_rolling", "0"
+    if "locked" in v:
+        return "locked", "0"
+    if r["health"] == [1.0]:
+        return "none", "1"
+    return "weak", "0" if "known_health" in v else "λ"
+
+
+def told_of(r):
+    kind, told = fault_of(r)
+    return "1" if r["allocation"] == "pinv" else told
+
+
+def wheel_of(r):
+    return None if fault_of(r)[0] == "none" else r["failed_wheel_names"][0]
+
+
+def check(dirs):
+    for d in dirs:
+        runs = read_jsonl(os.path.join(d, "runs.jsonl"))
+        bad = [r for r in runs if r["status"] != "ok"]
+        if bad:
+            sys.exit(f"error: {d}: {len(bad)} case(s) did not run; first: case {bad[0]['case']}: {bad[0]['error']}")
+        for r in runs:
+            if "dynamic_plant" in r and r["dynamic_plant"]["unconverged_steps"] != 0:
+                sys.exit(f"error: {d}: case {r['case']}: {r['dynamic_plant']['unconverged_steps']} plant steps did not converge")
+    print(f"dynamic study: every case of {len(dirs)} sweeps ran; every plant step converged")
+
+
+def load(dirs):
+    """Every case as a flat row: path, plant, wheel_radius_m, fault, wheel, allocation, told, figures."""
+    rows = []
+    for d in dirs:
+        runs = read_jsonl(os.path.join(d, "runs.jsonl"))
+        for r in runs:
+            name = os.path.basename(os.path.normpath(d))
+            m = re.fullmatch(r"dynamic_(circle|square)(_kinematic)?", name)
+            if not m:
+                sys.exit(f"error: {d}: expected a directory named dynamic_circle, dynamic_square or their _kinematic")
+            dyn = "dynamic_plant" in r
+            kind, _ = fault_of(r)
+            row = {"path": m.group(1), "plant": "dynamic" if dyn else "kinematic",
+                   "wheel_radius_m": float(r["plant.wheel_radius"]) if dyn else 0.05,
+                   "fault": kind, "wheel": wheel_of(r) or "", "allocation": r["allocation"], "told": told_of(r),
+                   "rms_pos_m": r["metrics"]["rms"]["pos"], "max_abs_pos_m": r["metrics"]["max_abs"]["pos"],
+                   "rms_psi_rad": r["metrics"]["rms"]["psi"]}
+            if dyn:
+                w = r["dynamic_plant"]["wheels"]
+                row.update({"peak_torque_max_Nm": max(w[x]["peak_torque_Nm"] for x in WHEELS),
+                            "torque_limited_time_max_s": max(w[x]["torque_limited_time_s"] for x in WHEELS),
+                            "energy_J": r["dynamic_plant"]["energy_J"]})
+                for x in WHEELS:
+                    row[f"slip_rms_{x}_m_s"] = w[x]["slip_rms_m_s"]
+            rows.append(row)
+    return rows
+
+
+COLUMNS = (["path", "plant", "wheel_radius_m", "fault", "wheel", "allocation", "told", "rms_pos_m", "max_abs_pos_m",
+            "rms_psi_rad", "peak_torque_max_Nm", "torque_limited_time_max_s", "energy_J"]
+           + [f"slip_rms_{x}_m_s" for x in WHEELS])
+
+
+def worst(rows, key):
+    vals = [r[key] for r in rows if key in r]
+    return max(vals) if vals else None
+
+
+def tables(out_dir, dirs):
+    rows = load(dirs)
+    os.makedirs(out_dir, exist_ok=True)
+    order = {f: i for i, f in enumerate(FAULTS)}
+    meth = {m: i for i, m in enumerate(METHODS)}
+    rows.sort(key=lambda r: (PATHS.index(r["path"]), r["plant"] == "dynamic", r["wheel_radius_m"], order[r["fault"]],
+                             WHEELS.index(r["wheel"]) if r["wheel"] else -1, meth.get((r["allocation"], r["told"]), -1), r["allocation"]))
+    write_csv(os.path.join(out_dir, "table.csv"),
+              [[("" if r.get(c) is None else r.get(c, "")) if not isinstance(r.get(c), float) else repr(r[c])
+                for c in COLUMNS] for r in rows], COLUMNS)
+    md = ["Generated by scripts/dynamic.sh from scenarios/sweeps/dynamic_*.yaml; every figure is the **worst of the "
+          "four wheels** the fault can hit (table.csv has each wheel). RMS position error [m] in the kinematic plant, "
+          "in the dynamic plant, and in the dynamic plant whose wheels are 2 % larger than the controller's model "
+          "(0.051 against 0.05 m); then, for the dynamic plant without mismatch, the peak torque of any wheel, the "
+          "longest time a wheel spent at its torque limit, the largest RMS slip of a wheel and the energy the "
+          "motors used. Told: the health the allocator knows for the faulty wheel (λ = 0.3 for weak, 0 for "
+          "free_rolling and locked; pinv knows none, as told 1). column_removal of a weak wheel told λ removes "
+          "nothing and is pinv. Free-rolling has no kinematic counterpart (–).", ""]
+    for path in PATHS:
+        md += [f"**{'Table 1 circle (13 m at 0.2 m/s, fault at 20 s)' if path == 'circle' else '2 m square (0.3 m/s, fault at 10 s)'}**", "",
+               "| fault | allocation | told | kinematic | dynamic | dynamic, a +2 % | peak τ [N m] | τ-limited [s] | "
+               "slip RMS [m/s] | energy [J] |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for fault in FAULTS:
+            for alloc, told in METHODS:
+                if fault == "none" and (alloc, told) != ("pinv", "1"):
+                    continue
+                if fault in ("free_rolling", "locked") and told == "λ":
+                    continue
+                sel = [r for r in rows if r["path"] == path and r["fault"] == fault and r["allocation"] == alloc
+                       and r["told"] == told]
+                kin = [r for r in sel if r["plant"] == "kinematic"]
+                dyn = [r for r in sel if r["plant"] == "dynamic" and r["wheel_radius_m"] == 0.05]
+                mis = [r for r in sel if r["plant"] == "dynamic" and r["wheel_radius_m"] != 0.05]
+                if not dyn:
+                    sys.exit(f"error: no dynamic case for {path} {fault} {alloc} told {told}")
+                slip = max(worst(dyn, f"slip_rms_{x}_m_s") for x in WHEELS)
+                md.append("| " + " | ".join([
+                    "none" if fault == "none" else fault, alloc, told,
+                    sig(worst(kin, "rms_pos_m")) if kin else "–", sig(worst(dyn, "rms_pos_m")),
+                    sig(worst(mis, "rms_pos_m")), sig(worst(dyn, "peak_torque_max_Nm"), 3),
+                    sig(worst(dyn, "torque_limited_time_max_s"), 3), sig(slip, 3), sig(worst(dyn, "energy_J"), 3)]) + " |")
+        md.append("")
+    write_text(os.path.join(out_dir, "summary.md"), "\n".join(md))
+    print(f"wrote {out_dir}/table.csv ({len(rows)} rows) and summary.md")
+
+
+def readme(out_dir):
+    with open(os.path.join(out_dir, "summary.md"), encoding="utf-8") as f:
+        text = f.read()
+    # The README shows the circle; summary.md has both paths.
+    circle = text.split("**2 m square")[0].rstrip() + "\n\nThe square, table.csv and every wheel: results/dynamic/.\n"
+    replace_block(os.path.join(ROOT, "README.md"), circle, BEGIN)
+
+
+if __name__ == "__main__":
+    a = sys.argv[1:]
+    if len(a) >= 2 and a[0] == "check":
+        check(a[1:])
+    elif len(a) == 2 and a[0] == "readme":
+        readme(a[1])
+    elif len(a) >= 2:
+        tables(a[0], a[1:])
+    else:
+        sys.exit(__doc__)
