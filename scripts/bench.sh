@@ -151,6 +151,21 @@ print(f"{cases}-case sweep, --jobs 2 (median of 5): {run:.3f} s; ideal {ideal:.3
       f"{steps / (2 * fast) / run:.2f} x")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
+# The same ideal for 10,000 dynamic-plant cases (bench/sweep_dynamic_10k.yaml).
+build/bench/ftcsim_bench_sweep bench/sweep_dynamic_10k.yaml 3 >"$tmp/dcases.json"
+hyperfine -N -w 1 -r 5 --export-json "$tmp/dj.json" "$bin sweep bench/sweep_dynamic_10k.yaml -q --jobs 2 --out $tmp/sd10k" >/dev/null 2>&1
+build/bench/ftcsim_bench_sweep bench/sweep_dynamic_10k.yaml 3 >"$tmp/dcases2.json"
+python3 - "$tmp/dj.json" "$tmp/dcases.json" "$tmp/dcases2.json" <<'PY'
+import json, statistics, sys
+run = json.load(open(sys.argv[1]))["results"][0]["median"]
+before, after = (json.load(open(p)) for p in sys.argv[2:4])
+cases, steps = before["cases"], before["steps"]
+rate = statistics.mean([before["step_rate_per_s"], after["step_rate_per_s"]])
+ideal = steps / (2 * rate)
+print(f"{cases}-case dynamic sweep (bench/sweep_dynamic_10k.yaml), --jobs 2 (median of 5): {run:.3f} s; single-run rate "
+      f"{rate / 1e6:.2f} M steps/s (before {before['step_rate_per_s'] / 1e6:.2f}, after {after['step_rate_per_s'] / 1e6:.2f}); "
+      f"ideal {ideal:.3f} s: {ideal / run:.2f} x the ideal (target >= 0.8)")
+PY
 /usr/bin/time -f "%e %M" -o "$tmp/1M" "$bin" sweep bench/sweep_1M.yaml -q --jobs 2 --out "$tmp/s1M"
 read -r wall rss <"$tmp/1M"
 echo "1,000,000-case sweep of 100-step cases (bench/sweep_1M.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs ftcsim's build dependencies from Debian 12 packages; with --test also what only the tests use (a
-# local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report headless).
+# local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report headless; numpy and
+# scipy for the independent implementation of the dynamic plant, tests/reference).
 # Idempotent; needs root (or sudo).
 set -euo pipefail
 extra=()
-[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge chromium)
+[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge chromium python3-numpy python3-scipy)
 packages=(
   build-essential cmake git
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2 libssl-dev

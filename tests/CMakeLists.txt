@@ -96,3 +96,9 @@ set_tests_properties(installed_core_links_from_another_project PROPERTIES TIMEOU
 add_test(NAME python_scripts_shared_module_and_paper_classification
   COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_scripts_shared_module_and_paper_classification PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})
+
+# The dynamic plant against an independent implementation of its equations (scipy's stiff solver; Debian
+# python3-scipy, python3-numpy): five manoeuvres and a second fault within 1e-3 of the path (docs/dynamics.md).
+add_test(NAME dynamic_plant_matches_an_independent_implementation
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/dynamic_reference.py $<TARGET_FILE:ftcsim>)
+set_tests_properties(dynamic_plant_matches_an_independent_implementation PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})
