@@ -319,6 +319,16 @@ def case_figures(page, name, ts_path, title):
         [(t, c["xi_c_u_m_s"], "u [m/s]", svg.COLORS[0], None), (t, c["xi_c_v_m_s"], "v [m/s]", svg.COLORS[1], None),
          (t, c["xi_c_r_rad_s"], "r [rad/s]", svg.COLORS[2], None)], "t [s]", "xi_c", f"{title}: twist command xi_c"),
         f"{title}: the twist command of eq. (12)")
+    if f"torque_1_{WHEELS[0]}_Nm" in c:  # the dynamic plant (docs/dynamics.md, "Outputs")
+        tk, nk = t[:-1], len(t) - 1  # the torque from t_k has no value at the last sample
+        page.figure(f"{name}_torque", svg.lines_plot(
+            [(tk, c[f"torque_{w + 1}_{wheel}_Nm"][:nk], wheel, svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
+            "t [s]", "torque [N m]", f"{title}: delivered motor torque", vlines=onsets),
+            f"{title}: the torque each motor delivers at the wheel (dynamic plant)")
+        page.figure(f"{name}_slip", svg.lines_plot(
+            [(t, c[f"slip_{w + 1}_{wheel}_m_s"], wheel, svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
+            "t [s]", "slip [m/s]", f"{title}: slip across the rollers", vlines=onsets),
+            f"{title}: slip across the rollers, sigma_i = n_i . v_ci - a cos(gamma_i) omega_i (dynamic plant)")
 
 
 # --- sweep ---
@@ -509,6 +519,17 @@ def run_report(d, out):
                [[k] + [svg.fmt(m[k].get(c), 6) for c in units] for k in m if isinstance(m[k], dict)])
     if s.get("warnings"):
         page.para("Warnings: " + "; ".join(map(str, s["warnings"])))
+    dp = s.get("dynamic_plant")
+    if isinstance(dp, dict):
+        page.heading("Dynamic plant", "dynamic_plant")
+        wh = dp.get("wheels", {})
+        keys = [("slip_rms_m_s", "RMS slip [m/s]"), ("slipping_time_s", "slipping [s]"), ("peak_torque_Nm", "peak torque [N m]"),
+                ("torque_limited_time_s", "at the torque limit [s]"), ("energy_J", "energy [J]")]
+        page.table(["wheel"] + [label for _, label in keys],
+                   [[w] + [svg.fmt(wh.get(w, {}).get(k), 4) for k, _ in keys] for w in WHEELS])
+        page.para(f"Motor period {svg.fmt(dp.get('motor_period_s'), 4)} s; energy used {svg.fmt(dp.get('energy_J'), 4)} J; "
+                  f"Newton iterations per plant step {svg.fmt(dp.get('newton_mean_iterations'), 4)}; unconverged plant "
+                  f"steps {dp.get('unconverged_steps')}.")
     ts = os.path.join(d, "timeseries.csv")
     listed = marker_files(d)
     if os.path.exists(ts) and listed is not None and "timeseries.csv" not in listed:

@@ -63,6 +63,13 @@ python3 "$src/scripts/report/report.py" "$work/run" >/dev/null
 chrome --dump-dom "file://$work/run/report/report.html" >"$work/dom_run.html"
 rbody=$(grep -o '<body[^>]*>' "$work/dom_run.html" | head -1)
 check "a run report renders its 5 figures" "[[ '$rbody' == *'data-figures=\"5/5\"'* && '$rbody' == *'data-errors=\"0\"'* ]]"
+# A dynamic-plant run: the torque and slip figures and the plant's table as well.
+"$bin" run "$src/scenarios/examples/dynamic_circle.yaml" --set simulation.duration=30 -q --timeseries --every 10 --out "$work/dyn"
+python3 "$src/scripts/report/report.py" "$work/dyn" >/dev/null
+chrome --dump-dom "file://$work/dyn/report/report.html" >"$work/dom_dyn.html"
+dbody=$(grep -o '<body[^>]*>' "$work/dom_dyn.html" | head -1)
+check "a dynamic run report renders its 7 figures" "[[ '$dbody' == *'data-figures=\"7/7\"'* && '$dbody' == *'data-errors=\"0\"'* ]]"
+check "and the plant's table" "grep -q 'peak torque \\[N m\\]' '$work/dyn/report/report.html' && [[ -s '$work/dyn/report/figures/run_torque.svg' && -s '$work/dyn/report/figures/run_slip.svg' ]]"
 
 # Refusals: exit 2 and one line.
 mkdir -p "$work/partial" && touch "$work/partial/runs.csv"
