@@ -148,6 +148,14 @@ TEST_CASE("wheel numbers and names parse alike") {
   CHECK(parse_wheel("4") == 3);
   CHECK_FALSE(parse_wheel("5").has_value());
   CHECK_FALSE(parse_wheel("left").has_value());
+  // Any case, and '-' or ' ' for '_'; the short names too.
+  CHECK(parse_wheel("front-left") == 0);
+  CHECK(parse_wheel("Front Left") == 0);
+  CHECK(parse_wheel("REAR-RIGHT") == 2);
+  CHECK(parse_wheel("FL") == 0);
+  CHECK(parse_wheel("fr") == 3);
+  CHECK_FALSE(parse_wheel("front--left").has_value());
+  CHECK_FALSE(parse_wheel("frontleft").has_value());
 }
 
 TEST_CASE("A partly healthy wheel: its command is 4 lambda / (1 + 3 lambda^2) of the healthy one (docs/model.md)") {

@@ -10,10 +10,13 @@ namespace ftcsim {
 
 std::optional<int> parse_wheel(std::string_view text) {
   if (text.size() == 1 && text[0] >= '1' && text[0] <= '4') return text[0] - '1';
-  auto same = [](std::string_view a, std::string_view b) {  // ASCII, ignoring case
+  // ASCII, ignoring case, with '-' or ' ' for '_': "front-left" and "Front Left" are front_left.
+  auto same = [](std::string_view a, std::string_view b) {
     if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const char c = a[i] == '-' || a[i] == ' ' ? '_' : a[i];
+      if (std::tolower(static_cast<unsigned char>(c)) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    }
     return true;
   };
   for (int i = 0; i < kWheels; ++i)

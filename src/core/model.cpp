@@ -309,6 +309,24 @@ void build_actuators(const Scenario& s, Model& model) {
   const ControllerSpec& c = s.controller;
   model.actuators = make_actuators(rb, model.dt_s);
   model.stages.linear_map = model.actuators.ideal();  // the phases may still rule it out
+  // Limits no mecanum robot has are most likely a unit slip (rpm for rad/s, ms for s): warned, never changed.
+  const auto plausible = [&](FieldId id, const PerWheel& v, double lo, double hi, const char* unit, HintKind too_big) {
+    for (int w = 0; w < kWheels; ++w) {
+      const double x = v.value(w);
+      if (!std::isfinite(x) || x == 0.0 || (x >= lo && x <= hi)) continue;  // unlimited, no lag, or plausible
+      model.warnings.push_back({v.per_wheel ? Field(id, w) : Field(id),
+                                format_number(x) + " " + unit + " is implausible for a mecanum robot (expected " +
+                                    format_number(lo) + " .. " + format_number(hi) + " " + unit + ")",
+                                x > hi ? Hint{too_big, x} : Hint{}});
+      if (!v.per_wheel) break;
+    }
+  };
+  plausible(FieldId::robot_max_wheel_speed, rb.max_wheel_speed_rad_s, limits::kPlausibleWheelSpeedMin_rad_s,
+            limits::kPlausibleWheelSpeedMax_rad_s, "rad/s", HintKind::rad_s_not_rpm);
+  plausible(FieldId::robot_max_wheel_acceleration, rb.max_wheel_acceleration_rad_s2, limits::kPlausibleWheelAccelMin_rad_s2,
+            limits::kPlausibleWheelAccelMax_rad_s2, "rad/s^2", HintKind::none);
+  plausible(FieldId::robot_motor_time_constant, rb.motor_time_constant_s, limits::kPlausibleMotorTimeConstantMin_s,
+            limits::kPlausibleMotorTimeConstantMax_s, "s", HintKind::seconds_not_milliseconds);
   if (!model.actuators.speed_limited && c.desaturation != Desaturation::none)
     model.warnings.push_back({FieldId::controller_desaturation, "has no effect without {0} (the wheels are unlimited)", Hint{},
                           {FieldId::robot_max_wheel_speed}});

@@ -31,6 +31,14 @@ inline constexpr double kPlausibleWheelRadiusMin_m = 0.005;
 inline constexpr double kPlausibleWheelRadiusMax_m = 1.0;
 inline constexpr double kPlausibleHalfSizeMin_m = 0.01;
 inline constexpr double kPlausibleHalfSizeMax_m = 10.0;
+// Actuator limits outside these get a warning. Speed at the wheel: a 0.05 m mecanum wheel at 1 rad/s moves 5 cm/s,
+// at 200 rad/s 10 m/s, beyond any mecanum base (gear motors of such bases run at 10..100 rad/s at the output, e.g.
+// goBILDA 5203 312 rpm = 32.7 rad/s). Acceleration: 30 rad/s reached in 3 ms to 30 s. Motor time constant: the
+// mechanical time constant of small DC gear motors, 1 ms .. 1 s.
+inline constexpr double kPlausibleWheelSpeedMin_rad_s = 1.0, kPlausibleWheelSpeedMax_rad_s = 200.0;
+inline constexpr double kPlausibleWheelAccelMin_rad_s2 = 1.0, kPlausibleWheelAccelMax_rad_s2 = 1.0e4;
+inline constexpr double kPlausibleMotorTimeConstantMin_s = 1.0e-3, kPlausibleMotorTimeConstantMax_s = 1.0;
+inline constexpr double kRadPerSecondPerRpm = 2.0 * 3.14159265358979323846 / 60.0;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
 // A time that far beyond any run (kMaxSteps) maps to this sample: "never", with no overflow of the index.

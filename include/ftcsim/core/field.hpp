@@ -137,6 +137,8 @@ enum class HintKind : std::uint8_t {
   none,
   fraction_not_percent,  // a health of 30 meant 0.3
   metres_not_millimetres,  // a size of 47.5 meant 0.0475 m
+  rad_s_not_rpm,  // a speed limit of 3000 meant 3000 rpm = 314 rad/s
+  seconds_not_milliseconds,  // a time constant of 50 meant 50 ms = 0.05 s
 };
 struct Hint {
   HintKind kind{HintKind::none};

@@ -1,8 +1,10 @@
 #include "ftcsim/io/format/fields.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/format/error.hpp"
 
@@ -158,6 +160,11 @@ std::string hint_text(const Hint& h) {
       return "; did you mean " + format_number(h.value / 100) + "? (health is a fraction, not a percentage)";
     case HintKind::metres_not_millimetres:
       return "; did you mean " + format_number(h.value / 1000) + " (" + format_number(h.value) + " mm)?";
+    case HintKind::rad_s_not_rpm:
+      return "; is it in rpm? " + format_number(h.value) + " rpm = " +
+             format_number(std::round(h.value * limits::kRadPerSecondPerRpm * 10) / 10) + " rad/s (the key is in rad/s)";
+    case HintKind::seconds_not_milliseconds:
+      return "; did you mean " + format_number(h.value / 1000) + " (" + format_number(h.value) + " ms)?";
   }
   return {};
 }

@@ -1,4 +1,4 @@
-# expect: faults.0.wheel: no such wheel (got front-left;
+# expect: faults.0.wheel: no such wheel (got frontleft;
 trajectory: {type: circle, radius: 2.0, speed: 0.2}
 simulation: {duration: 10, dt: 0.01}
-faults: [{wheel: front-left}]
+faults: [{wheel: frontleft}]
