@@ -88,21 +88,22 @@ TEST_CASE("the grid is the Cartesian product with the first key outermost") {
                                              "  faults: {wheels: [none, 3], health: [0, 0.5]}\n"
                                              "  controller.gain: [1, 2, 3]\n");
   const Sweep sw = load_sweep(f.string(), {});
-  REQUIRE(sw.case_count == 2 * 4 * 3);
+  // none is one case whatever the health list (a run without a fault has no health): 1 + 2 fault values.
+  REQUIRE(sw.case_count == 2 * 3 * 3);
   auto value = [&](std::size_t i, const char* key) {
     for (const auto& o : sw.case_at(i).overrides)
       if (o.key == key) return o.yaml;
     return std::string();
   };
   CHECK(value(0, "robot.configuration") == "1");
-  CHECK(value(12, "robot.configuration") == "2");
+  CHECK(value(9, "robot.configuration") == "2");
   CHECK(value(0, "controller.gain") == "1");
   CHECK(value(1, "controller.gain") == "2");
   CHECK(value(3, "controller.gain") == "1");
   CHECK(value(0, "faults") == "[]");
-  CHECK(value(3, "faults") == "[]");  // none x health 0.5: still no fault
-  CHECK(value(6, "faults") == "[{wheel: 3, health: 0, onset: 0}]");
-  CHECK(value(9, "faults") == "[{wheel: 3, health: 0.5, onset: 0}]");
+  CHECK(value(3, "faults") == "[{wheel: 3, health: 0, onset: 0}]");
+  CHECK(value(6, "faults") == "[{wheel: 3, health: 0.5, onset: 0}]");
+  CHECK(sw.warnings.empty());
   CHECK(shard_cases(24, Shard{2, 3}) == std::vector<std::size_t>{1, 4, 7, 10, 13, 16, 19, 22});
   CHECK_THROWS_AS(parse_shard("0/3"), InputError);
   CHECK_THROWS_AS(parse_shard("4/3"), InputError);
@@ -152,6 +153,25 @@ TEST_CASE("the plant columns: present when a case can be dynamic, empty for a ki
   CHECK_FALSE(kinematic.plant_columns);
   const std::vector<std::string> kcols = runs_columns(kinematic);
   CHECK(std::find(kcols.begin(), kcols.end(), "energy_total_J") == kcols.end());
+}
+
+TEST_CASE("a seed axis over cases that draw nothing from the seed is warned about once") {
+  const fs::path d = dir_for("seed_warning");
+  const fs::path f = write(d / "s.yaml", kSmallBase + "grid:\n  controller.gain: [1, 2]\n  seed: {count: 3}\n");
+  const Sweep sw = load_sweep(f.string(), {});
+  REQUIRE(sw.warnings.size() == 1);
+  CHECK_THAT(sw.warnings[0], Catch::Matchers::Contains("s.yaml:") &&
+                                 Catch::Matchers::Contains("simulation.seed: no case draws anything from the seed") &&
+                                 Catch::Matchers::Contains("all 3 seeds give the same result"));
+  REQUIRE(sh(kBin + " sweep " + f.string() + " -q --out " + (d / "out").string() + " 2>" + (d / "err").string()) == 0);
+  const std::string err = slurp(d / "err");
+  CHECK(err.find("warning: ") == 0);
+  CHECK(err.find("warning: ", 1) == std::string::npos);  // once, not per case
+  // Noisy encoders (in the base or in a grid value) or a drawn onset use the seed: no warning.
+  const fs::path g = write(d / "n.yaml", kSmallBase + "grid:\n  sensors: [{encoders: {noise: 0.01}}]\n  seed: [1, 2]\n");
+  CHECK(load_sweep(g.string(), {}).warnings.empty());
+  const fs::path h = write(d / "u.yaml", kSmallBase + "grid:\n  faults: {wheels: [1], onset: [{uniform: [1, 2]}]}\n  seed: [1, 2]\n");
+  CHECK(load_sweep(h.string(), {}).warnings.empty());
 }
 
 TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {

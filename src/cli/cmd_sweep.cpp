@@ -74,6 +74,7 @@ Exit run_sweep(const SweepArgs& o) {
   if (!o.dry_run && o.out_dir.empty())
     throw io::InputError("sweep: --out DIR is required (a non-empty name; or use --dry-run)");
   const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
+  for (const std::string& w : sw.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (o.dry_run) {
     const std::string s = io::dry_run_listing(sw, shard);
     std::fwrite(s.data(), 1, s.size(), stdout);

@@ -1,6 +1,7 @@
 // Case preparation without YAML: the base is parsed and read once, each axis value once, and a case is the
 // base's Scenario with the sections its values change copied in (docs/sweep-format.md, "How a case is
 // prepared"). Any failure is redone by the parsing path, which gives the message with its file and line.
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -148,6 +149,25 @@ void plan_sweep(Sweep& sw) {
     if (ax.section >= 0) pl->section_axes[ax.section].push_back(ai);
     pl->axes.push_back(std::move(ax));
   }
+  // A seed axis over cases that draw nothing from the seed: every seed gives the same result. A case can draw
+  // only through sensors (noise) or a drawn onset or health, from the base or a sensors or faults value.
+  const auto random = [](const Scenario& s) {
+    return s.sensors.present || std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) {
+             return f.onset_uniform_s || f.health_uniform;
+           });
+  };
+  bool can_draw = random(pl->base);
+  for (const auto& ax : pl->axes)
+    for (const auto& v : ax.values) {
+      if (v.index() == kSensors) can_draw = can_draw || std::get<kSensors>(v).present;
+      if (v.index() == kFaults)
+        for (const FaultSpec& f : std::get<kFaults>(v)) can_draw = can_draw || f.onset_uniform_s || f.health_uniform;
+    }
+  for (std::size_t ai = 0; ai < sw.axes.size(); ++ai)
+    if (pl->axes[ai].section < 0 && !can_draw)
+      sw.warnings.push_back(sw.axes[ai].at(0).location + ": simulation.seed: no case draws anything from the seed (no "
+                            "sensors section, no onset or health {uniform: [a, b]}), so all " +
+                            std::to_string(sw.axes[ai].size()) + " seeds give the same result");
   // The plant columns: a case can be dynamic only through the base or a plant-section value.
   const auto dynamic = [](const std::optional<PlantSpec>& p) { return p && p->type == PlantType::dynamic; };
   sw.plant_columns = dynamic(pl->base.plant);

@@ -142,14 +142,19 @@ std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node
   if (!wheels.IsSequence() || wheels.size() == 0)
     doc.fail(wkey, wheels, "wrong type", describe(wheels), "a non-empty list, e.g. [single, double]");
   std::vector<GridOverride> axis;
+  bool have_none = false;  // a run without a fault has no health or onset: one case, not one per value
   for (std::size_t i = 0; i < wheels.size(); ++i) {
     const std::string ki = wkey + "." + std::to_string(i);
-    for (const auto& ws : read_wheel_item(doc, wheels[i], ki))
+    for (const auto& ws : read_wheel_item(doc, wheels[i], ki)) {
+      if (ws.empty()) {
+        if (!have_none) axis.push_back({"faults", faults_yaml(ws, health[0], onset[0]), loc(doc.source(), wheels[i]), wheel_set_label(ws)});
+        have_none = true;
+        continue;
+      }
       for (const auto& h : health)
-        for (const auto& o : onset) {
-          std::string label = wheel_set_label(ws);
-          axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), label});
-        }
+        for (const auto& o : onset)
+          axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), wheel_set_label(ws)});
+    }
   }
   return axis;
 }
