@@ -98,7 +98,9 @@ def main():
             fault, wheel = ("locked", man["locked"]) if "locked" in man else (
                 ("free_rolling", man["free"]) if "free" in man else ("none", 0))
             mj_out = os.path.join(work, "mj.csv")
-            subprocess.run([driver, model, ts, mj_out, fault, str(wheel), str(man.get("onset", 1e9))], check=True)
+            # In the temporary directory: MuJoCo writes MUJOCO_LOG.TXT into the working directory on a warning.
+            subprocess.run([driver, model, ts, mj_out, fault, str(wheel), str(man.get("onset", 1e9))], check=True,
+                           cwd=work)
             mj = read_pose(mj_out)
             rel = pose - pose[0]
             dv = rel - mj

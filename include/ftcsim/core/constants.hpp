@@ -38,7 +38,7 @@ inline constexpr double kPlausibleHalfSizeMax_m = 10.0;
 inline constexpr double kPlausibleWheelSpeedMin_rad_s = 1.0, kPlausibleWheelSpeedMax_rad_s = 200.0;
 inline constexpr double kPlausibleWheelAccelMin_rad_s2 = 1.0, kPlausibleWheelAccelMax_rad_s2 = 1.0e4;
 inline constexpr double kPlausibleMotorTimeConstantMin_s = 1.0e-3, kPlausibleMotorTimeConstantMax_s = 1.0;
-inline constexpr double kRadPerSecondPerRpm = 2.0 * 3.14159265358979323846 / 60.0;
+inline constexpr double kRadPerSecondPerRpm = 2.0 * std::numbers::pi / 60.0;
 // An onset t0 takes effect at the first sample k with k*dt >= t0 - kOnsetSlack_steps*dt.
 inline constexpr double kOnsetSlack_steps = 1e-9;
 // A time that far beyond any run (kMaxSteps) maps to this sample: "never", with no overflow of the index.

@@ -23,11 +23,6 @@ inline constexpr bool limit_aware(Allocation a) {
   return a == Allocation::cgi || a == Allocation::wls || a == Allocation::direct;
 }
 
-// True for the methods whose allocation is the fixed linear map A (then optionally scaled into the limits).
-inline constexpr bool is_linear(Allocation a) {
-  return a == Allocation::pinv || a == Allocation::weighted_pinv || a == Allocation::column_removal;
-}
-
 // Post-processing of the linear methods (pinv, weighted_pinv, column_removal).
 enum class Desaturation { none, scale };
 inline constexpr EnumName<Desaturation> kDesaturationNames[] = {{"none", Desaturation::none}, {"scale", Desaturation::scale}};

@@ -63,8 +63,8 @@ struct Sweep {
   std::vector<std::string> extra_columns;  // grid keys shown as their own columns
   std::vector<GridAxis> axes;           // in file order, the first outermost
   std::size_t case_count{1};
-  bool plant_columns{false};
-  std::vector<std::string> warnings;  // about the sweep as a whole (FILE:LINE:COL: key: text), set by load_sweep  // the base or an axis value has the dynamic plant: runs.csv has plant_column_names()
+  bool plant_columns{false};  // the base or an axis value has the dynamic plant: runs.csv has plant_column_names()
+  std::vector<std::string> warnings;  // about the sweep as a whole (FILE:LINE:COL: key: text), set by load_sweep
   std::shared_ptr<const detail::CasePlanner> planner;  // set by load_sweep
   // Every file the cases read besides the sweep and base (CSV references), as named, with the SHA-256 of its
   // bytes: set by load_sweep, part of the provenance that --resume and merge check.
