@@ -23,7 +23,8 @@ add_executable(ftcsim_tests
   test_fdi.cpp
   test_paths.cpp
   test_sensors.cpp
-  test_dynamics.cpp)
+  test_dynamics.cpp
+  test_fdi_dynamic.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim::io ftcsim::core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"
@@ -65,6 +66,9 @@ set_tests_properties(figures_are_valid_png_and_svg PROPERTIES SKIP_RETURN_CODE 7
 
 add_test(NAME fdi_numbers_hold_with_20_seeds
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fdi.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
+
+add_test(NAME dynamic_detection_numbers_hold_with_10_seeds
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/dynamic_detection.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME slurm_array_job_and_merge_on_a_local_cluster
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_cluster.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})

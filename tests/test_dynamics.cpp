@@ -235,13 +235,13 @@ TEST_CASE("the motor loop: torque-speed line, conditional integration, and a loc
   DynamicState x;
   Pose eta(0, 0, 0);
   for (int k = 0; k < 2000; ++k) {
-    const DynamicStep d = advance_dynamic(P, Vec4::Constant(1000.0), Vec4::Ones(), 0u, Vec4::Zero(), x, eta);
+    const DynamicStep d = advance_dynamic(P, Vec4::Constant(1000.0), Vec4::Ones(), 0u, Vec4::Zero(), 0u, x, eta);
     CHECK(d.torque_limited == 0xFu);
   }
   CHECK(x.integral.cwiseAbs().maxCoeff() == 0.0);
   // A locked wheel: its speed stays exactly 0 while the others drive.
   DynamicState y;
-  for (int k = 0; k < 1000; ++k) advance_dynamic(P, Vec4::Constant(5.0), Vec4::Ones(), 0b0010u, Vec4::Zero(), y, eta);
+  for (int k = 0; k < 1000; ++k) advance_dynamic(P, Vec4::Constant(5.0), Vec4::Ones(), 0b0010u, Vec4::Zero(), 0u, y, eta);
   CHECK(y.omega(1) == 0.0);
   CHECK(y.omega(0) > 1.0);
 }
@@ -341,7 +341,7 @@ TEST_CASE("a plant radius unlike the controller's: the robot drives at the true 
     DynamicState x;
     Pose eta(0, 0, 0);
     const double omega_c = 4.0;  // [rad/s]: 0.2 m/s at a = 0.05 m
-    for (int k = 0; k < 5000; ++k) advance_dynamic(P, Vec4::Constant(omega_c), Vec4::Ones(), 0u, Vec4::Zero(), x, eta);
+    for (int k = 0; k < 5000; ++k) advance_dynamic(P, Vec4::Constant(omega_c), Vec4::Ones(), 0u, Vec4::Zero(), 0u, x, eta);
     INFO("ratio " << ratio << ": u " << x.nu(0) << " m/s, omega " << x.omega.transpose());
     CHECK(x.nu(0) == Approx(0.05 * ratio * omega_c).epsilon(1e-6));
     CHECK(std::abs(x.nu(1)) < 1e-9);

@@ -118,7 +118,7 @@ TEST_CASE("CUSUM alarms at the sample its arithmetic predicts, and the estimate 
   int alarm_k = -1;
   for (int k = 0; k < 20 && alarm_k < 0; ++k) {
     const Vec4 y(0.4 * 5.0, 5.0, 5.0, 5.0);
-    if (fdi_update(prm, 1.0, 0.001, B, m, y, k + 1, st) != 0) alarm_k = k + 1;
+    if (fdi_update(prm, FdiChannel::speed, 1.0, prm.min_excitation_rad_s, 0.001, B, m, y, 0xFu, k + 1, st) != 0) alarm_k = k + 1;
   }
   CHECK(alarm_k == 8);
   CHECK(st.wheel[0].alarmed);
@@ -126,7 +126,7 @@ TEST_CASE("CUSUM alarms at the sample its arithmetic predicts, and the estimate 
   CHECK(st.wheel[0].lambda_hat == Approx(0.4).epsilon(1e-12));  // noise-free least squares since the change point
   // sigma sqrt(P) = 1 / sqrt(8 * 25) = 0.07 is not yet confident (< 0.025): Hhat waits, then follows.
   CHECK(st.Hhat(0) == 1.0);
-  for (int k = 8; k < 400; ++k) fdi_update(prm, 1.0, 0.001, B, m, Vec4(2.0, 5.0, 5.0, 5.0), k + 1, st);
+  for (int k = 8; k < 400; ++k) fdi_update(prm, FdiChannel::speed, 1.0, prm.min_excitation_rad_s, 0.001, B, m, Vec4(2.0, 5.0, 5.0, 5.0), 0xFu, k + 1, st);
   CHECK(st.Hhat(0) == Approx(0.4).epsilon(1e-9));
   CHECK(st.alarm_count == 1);
 }
@@ -134,9 +134,9 @@ TEST_CASE("CUSUM alarms at the sample its arithmetic predicts, and the estimate 
 TEST_CASE("the detector refuses an estimate that would leave fewer than two working wheels") {
   FdiParams prm;
   FdiState st;
-  st.Hhat = Vec4(0.0, 0.0, 1.0, 1.0);
+  st.Hhat = st.known = Vec4(0.0, 0.0, 1.0, 1.0);  // on the speed channel the residual assumes Hhat
   const Mat34 B = make_kinematics(Geometry{0.05, 0.3, 0.2, {kPi / 4, -kPi / 4, kPi / 4, -kPi / 4}}).B;
-  for (int k = 0; k < 50; ++k) fdi_update(prm, 0.05, 0.001, B, Vec4::Constant(5.0), Vec4(0, 0, 0, 5.0), k + 1, st);
+  for (int k = 0; k < 50; ++k) fdi_update(prm, FdiChannel::speed, 0.05, prm.min_excitation_rad_s, 0.001, B, Vec4::Constant(5.0), Vec4(0, 0, 0, 5.0), 0xFu, k + 1, st);
   CHECK(st.wheel[2].alarmed);
   CHECK(st.Hhat(2) == 1.0);
   // Wheel 2 stops (y = 0 at m = 5 rad/s, sigma 0.05): r = 100 sigmas, so the CUSUM passes h = 7 at every sample;

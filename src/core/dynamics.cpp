@@ -121,7 +121,7 @@ int plant_substep(const DynamicPlant& P, double h, const Vec4& tau, unsigned hel
 }
 
 DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Vec4& torque_gain, unsigned held,
-                            const Vec4& held_speed, DynamicState& x, Pose& eta) {
+                            const Vec4& held_speed, unsigned off, DynamicState& x, Pose& eta) {
   DynamicStep out;
   const double h = P.period_s / P.substeps;
   Vec4 angle = Vec4::Zero();
@@ -138,13 +138,21 @@ DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Ve
       const double delivered = torque_limit(P, request, x.omega(w));
       const bool clipped = delivered != request;
       // A held wheel ignores its motor, and an unpowered one (free_rolling, gain 0) has none acting.
-      if (clipped && !((held >> w) & 1u) && torque_gain(w) > 0.0) out.torque_limited |= 1u << w;
+      if (clipped) out.request_clipped |= 1u << w;
+      if (clipped && !((held >> w) & 1u) && !((off >> w) & 1u) && torque_gain(w) > 0.0) out.torque_limited |= 1u << w;
+      out.tau_request_mean(w) += request;
       if (!clipped || e * request < 0.0) x.integral(w) += e * P.period_s;
       x.tau_request(w) = request;
     }
     for (int s = 0; s < P.substeps; ++s) {
-      for (int w = 0; w < kWheels; ++w)
-        tau(w) = ((held >> w) & 1u) ? 0.0 : torque_gain(w) * torque_limit(P, x.tau_request(w), x.omega(w));
+      for (int w = 0; w < kWheels; ++w) {
+        // A held wheel's motor is intact and pushes against the lock: its current flows, no torque reaches the wheel.
+        const bool is_held = (held >> w) & 1u;
+        const double gain = ((off >> w) & 1u) ? 0.0 : is_held ? 1.0 : torque_gain(w);
+        const double motor = gain * torque_limit(P, x.tau_request(w), x.omega(w));
+        out.tau_motor_mean(w) += h * motor;
+        tau(w) = is_held ? 0.0 : motor;
+      }
       if (k == 0 && s == 0) out.tau_start = tau;
       const Vec4 omega0 = x.omega;
       const int it = plant_substep(P, h, tau, held, x, eta);
@@ -157,6 +165,8 @@ DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Ve
   }
   const double dt = P.period_s * P.motor_steps;
   out.omega_mean = angle / dt;
+  out.tau_motor_mean /= dt;
+  out.tau_request_mean /= static_cast<double>(P.motor_steps);
   out.nu_mean = Twist(travel / dt);
   out.tau = tau;
   for (int i = 0; i < kWheels; ++i) out.slip(i) = P.q[i].dot(x.nu) - P.a_c(i) * x.omega(i);

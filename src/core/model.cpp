@@ -165,6 +165,7 @@ void validate_sensors(const SensorSpec& sn) {
   require_nonnegative(FieldId::sensors_encoders_ticks_per_revolution, sn.encoder_ticks_per_rev);
   require_nonnegative(FieldId::sensors_pose_noise_xy, sn.pose_noise_m);
   require_nonnegative(FieldId::sensors_pose_noise_psi, sn.pose_noise_rad);
+  if (sn.current_noise_Nm) require_nonnegative(FieldId::sensors_current_noise, *sn.current_noise_Nm);
 }
 
 void validate_fdi(const FdiParams& f) {
@@ -534,6 +535,28 @@ void build_health(const Scenario& s, Model& model) {
                         "a {1} section (encoder noise defaults to " +
                             format_number(limits::kDefaultEncoderNoise_rad_s) + " rad/s)",
                         Hint{}, {FieldId::sensors_encoders, FieldId::sensors});
+  // The dynamic plant's motors report their currents wherever sensors are fitted (docs/fdi.md, "On the dynamic plant").
+  const bool dynamic = model.stages.dynamic_plant;
+  if (s.sensors.current_given && !dynamic)
+    throw ScenarioError(FieldId::sensors_current, "a sensor of the dynamic plant's motors, but the plant is kinematic",
+                        "{1} absent or kinematic", "plant: {type: dynamic}, or no current key", Hint{},
+                        {FieldId::sensors_current, FieldId::plant_type});
+  model.stages.current_sensor = dynamic && s.sensors.present;
+  model.current_sigma_Nm =
+      model.stages.current_sensor ? s.sensors.current_noise_Nm.value_or(limits::kDefaultCurrentNoise_Nm) : 0.0;
+  if (dynamic && model.health_mode == HealthMode::estimated) {
+    if (!(model.current_sigma_Nm > 0))
+      throw ScenarioError(FieldId::sensors_current_noise,
+                          "estimated health on the dynamic plant normalises its torque residual by the current noise",
+                          "0", "a noise > 0 [N m] (default " + format_number(limits::kDefaultCurrentNoise_Nm) + ")");
+    FdiLockModel& lm = model.fdi_lock;
+    lm.Jw_kgm2 = model.dyn.Jw;
+    lm.bw_Nms = model.dyn.bw;
+    // The controller's radius: the detector knows the platform only as its model does.
+    for (int i = 0; i < kWheels; ++i)
+      lm.traction_Nm(i) = limits::kFdiTractionMargin * model.kin.geometry.a_m * std::cos(model.kin.geometry.gamma_rad[i]) *
+                          model.dyn.mu * model.dyn.N(i);
+  }
   if (model.health_mode != HealthMode::true_health && !knows_health(c.allocation))
     model.warnings.push_back({FieldId::controller_health, std::string("allocation pinv does not use the known health; health ") +
                                                    to_string(model.health_mode) + " changes nothing but the outputs"});

@@ -172,6 +172,15 @@ inline constexpr std::size_t kFdiMaxStoredAlarms = 1000;
 inline constexpr double kFdiConfidentFraction = 0.5;
 // lambda_hat is compared with lambda this long after each onset [s].
 inline constexpr double kFdiEstimateCheck_s = 1.0;
+// On the dynamic plant (docs/fdi.md, "On the dynamic plant"): sigma of the motor-current sensor, as torque at the
+// wheel, when the sensors section gives none [N m] (25 mA rms on a 6 A stall current of 2.38 N m).
+inline constexpr double kDefaultCurrentNoise_Nm = 0.01;
+// The torque RLS updates only while the expected torque is at least this [N m] (2 sigma of the default sensor).
+inline constexpr double kFdiDefaultMinExcitation_Nm = 0.02;
+// The lock test: the wheel's unexplained torque, low-passed over this window [s], may not exceed the most the floor
+// can exert, a cos(gamma) mu N, times this margin (mu is not known better than that).
+inline constexpr double kFdiLockWindow_s = 0.05;
+inline constexpr double kFdiTractionMargin = 1.25;
 
 // --- the dynamic plant (docs/dynamics.md, "Defaults", which gives the source of each) ---
 // A 15 kg four-mecanum base, 0.6 m x 0.4 m, with 0.05 m wheels on 19.2:1 gear motors (312 rpm, 2.38 N m stall).

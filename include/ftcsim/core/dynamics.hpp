@@ -78,6 +78,9 @@ struct DynamicStep {
   Vec4 tau_start{Vec4::Zero()};   // and at its start, t_k [N m]
   Vec4 slip{Vec4::Zero()};        // slip across the roller sigma_i at the end of the step [m/s]
   Vec4 energy_J{Vec4::Zero()};    // int tau omega dt over the step, per wheel [J]
+  Vec4 tau_motor_mean{Vec4::Zero()};    // mean motor torque over the step, also against a lock (the current) [N m]
+  Vec4 tau_request_mean{Vec4::Zero()};  // mean PI request over the step's motor periods [N m]
+  unsigned request_clipped{0};    // bit w: wheel w's request met the torque-speed line or tau_max in the step
   unsigned torque_limited{0};     // bit w: wheel w's request was clipped at a motor sample of the step
   std::int64_t newton_iterations{0};  // over the step's plant steps
   std::int64_t unconverged{0};        // plant steps that stopped at kMaxNewtonIterations
@@ -151,8 +154,8 @@ int plant_substep(const DynamicPlant& P, double h_s, const Vec4& tau, unsigned h
 
 // One control step: motor_steps periods of the PI loop on the command omega_c, each with substeps plant steps.
 // torque_gain is the delivered fraction of each motor's torque (the true health lambda of a weak or free-rolling
-// wheel); held wheels turn at held_speed.
+// wheel); held wheels turn at held_speed; off: bit w switches wheel w's motor off (a wheel the allocation removed).
 DynamicStep advance_dynamic(const DynamicPlant& P, const Vec4& omega_c, const Vec4& torque_gain, unsigned held,
-                            const Vec4& held_speed, DynamicState& x, Pose& eta);
+                            const Vec4& held_speed, unsigned off, DynamicState& x, Pose& eta);
 
 }  // namespace ftcsim

@@ -38,22 +38,51 @@ struct FdiWheel {
   bool alarmed{false};     // an alarm was raised on this wheel: Hhat_i follows lambda_hat_i
   bool pending{false};     // alarmed, and waiting for a confident estimate before Hhat_i changes
   std::int64_t last_change_k{0};
+  // The lock test (dynamic plant): low-passed torque balance and wheel speed, and whether it has fired.
+  double u_f{0.0};   // LPF of tau_meas - b_w omega_meas [N m]
+  double w_f{0.0};   // LPF of omega_meas [rad/s]
+  bool locked{false};
 };
 
 struct FdiState {
   std::array<FdiWheel, kWheels> wheel;
   Vec4 Hhat{Vec4::Ones()};  // the health the allocator uses
+  // The health the residual assumes: Hhat on the kinematic plant; on the dynamic plant the torque health, of which
+  // the allocator is told only whether it is 0 (docs/fdi.md, "On the dynamic plant").
+  Vec4 known{Vec4::Ones()};
   std::vector<FdiAlarm> alarms;
   std::int64_t alarm_count{0};
   std::int64_t rejected_updates{0};  // Hhat updates refused: they would leave fewer than two working wheels
   double cusum(int w) const { return wheel[w].g_pos > wheel[w].g_neg ? wheel[w].g_pos : wheel[w].g_neg; }
 };
 
-// One encoder measurement: m are the motor speeds over the step (the controller's motor model, which is exact
-// here) [rad/s], omega_meas the measured wheel speeds [rad/s], sigma_rad_s the residual's standard deviation,
-// B the forward kinematics, k_end the sample at which the measurement arrives. Updates s.Hhat
-// (never to fewer than two working wheels, nor to rank(B Hhat) < 2). Returns the alarms raised (bit w: wheel w).
-unsigned fdi_update(const FdiParams& prm, double sigma_rad_s, double dt_s, const Mat34& B, const Vec4& m,
-                const Vec4& omega_meas, std::int64_t k_end, FdiState& s);
+// What a residual channel measures and how its health reaches the allocator.
+enum class FdiChannel {
+  speed,   // kinematic plant: y = lambda m in wheel speed [rad/s]; Hhat = the estimate
+  torque,  // dynamic plant: y = lambda m in motor torque [N m]; Hhat = 0 for a dead wheel, else 1
+};
+
+// One measurement: m is what the controller's model expects before the health (the motor speed on the kinematic
+// plant, which is exact there [rad/s]; the PI loop's torque request on the dynamic plant [N m]), y what was measured
+// (encoder speed or motor current), sigma the residual's standard deviation, min_excitation the |m| below which
+// the RLS does not update, valid: bit w clear skips wheel w this sample (a request at the motor's limit, whose
+// delivered torque the model does not know). B is the forward kinematics, k_end the sample at which the
+// measurement arrives. Updates s.known and s.Hhat (never to fewer than two working wheels, nor to
+// rank(B Hhat) < 2). Returns the alarms raised (bit w: wheel w).
+unsigned fdi_update(const FdiParams& prm, FdiChannel channel, double sigma, double min_excitation, double dt_s,
+                    const Mat34& B, const Vec4& m, const Vec4& y, unsigned valid, std::int64_t k_end, FdiState& s);
+
+// The lock test of the dynamic plant: a wheel's torque balance J_w omega' = tau - b_w omega - a cos(gamma) f leaves
+// the contact torque a cos(gamma) f, which no floor makes larger than a cos(gamma) mu N. traction_Nm is that
+// bound times kFdiTractionMargin, per wheel.
+struct FdiLockModel {
+  double Jw_kgm2{0}, bw_Nms{0};
+  Vec4 traction_Nm{Vec4::Zero()};
+};
+
+// One sample of the lock test on the measured torques and speeds: a wheel whose low-passed unexplained torque
+// exceeds its traction bound is declared locked (Hhat_i = 0, known_i = 0). Returns the alarms raised.
+unsigned fdi_lock_update(const FdiLockModel& lm, double dt_s, const Mat34& B, const Vec4& tau_meas,
+                         const Vec4& omega_meas, std::int64_t k_end, FdiState& s);
 
 }  // namespace ftcsim

@@ -109,6 +109,8 @@ enum class FieldId : std::uint8_t {
   plant_motor_period,
   fault_known_health,
   plant_wheel_radius,
+  sensors_current,
+  sensors_current_noise,
   count_,  // not a field: the number of ids
 };
 

@@ -63,6 +63,7 @@ struct Stages {
   bool pose_noise{false}; // the controller sees a noisy pose
   bool estimator{false};  // the FDI estimates Hhat from the encoders (health estimated)
   bool dynamic_plant{false};  // the dynamic plant (Model::dyn) replaces actuate() and the kinematic plant
+  bool current_sensor{false};  // the dynamic plant's motor currents are measured (sensors with plant dynamic)
   Hold hold{Hold::continuous};
 };
 
@@ -99,6 +100,8 @@ struct Model {
   FdiParams fdi;
   SensorSpec sensors;
   double encoder_sigma_rad_s{0.0};  // residual normalisation of the FDI (sensors.hpp, encoder_sigma)
+  double current_sigma_Nm{0.0};     // sigma_tau of the motor-current sensors (stages.current_sensor)
+  FdiLockModel fdi_lock;            // the lock test's wheel model and traction bounds (dynamic plant, estimated)
   std::uint64_t seed{0};
   Guidance guidance{Guidance::automatic};
   LosAxis los_axis{LosAxis::body_x};

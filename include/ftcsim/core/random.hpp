@@ -13,6 +13,7 @@ namespace ftcsim {
 inline constexpr std::uint64_t kStreamEncoder0 = 0;  // wheel w's encoder is stream kStreamEncoder0 + w
 inline constexpr std::uint64_t kStreamPose = 4;      // the pose sensor: x, y, psi in that order
 inline constexpr std::uint64_t kStreamFault0 = 5;    // fault event f is stream kStreamFault0 + f: onset, health
+inline constexpr std::uint64_t kStreamCurrent0 = 1ull << 32;  // wheel w's motor-current sensor (dynamic plant)
 
 // splitmix64 (Steele, Lea, Flood 2014; Vigna's reference code): advances x and returns the next output.
 inline std::uint64_t splitmix64(std::uint64_t& x) {

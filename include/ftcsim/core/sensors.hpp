@@ -3,6 +3,7 @@
 // sees only these; the metrics stay on the true pose.
 #pragma once
 #include <cmath>
+#include <optional>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/random.hpp"
@@ -16,6 +17,10 @@ struct SensorSpec {
   double encoder_ticks_per_rev{0};  // 0: no quantisation
   double pose_noise_m{0.0};         // sigma_xy
   double pose_noise_rad{0.0};       // sigma_psi
+  // The motor-current sensors of the dynamic plant, as torque at the wheel: sigma_tau [N m] as given (sensors.current);
+  // absent: kDefaultCurrentNoise_Nm when the plant is dynamic (Model::current_sensor).
+  std::optional<double> current_noise_Nm;
+  bool current_given{false};  // a sensors.current key (refused with the kinematic plant)
 };
 
 // The encoders' per-run state: wheel angles and tick counts.
@@ -51,6 +56,14 @@ inline Vec4 measure_wheels(const SensorSpec& s, double dt_s, const Vec4& omega, 
     }
     if (s.encoder_noise_rad_s > 0) y(w) += s.encoder_noise_rad_s * e.rng[w].normal();
   }
+  return y;
+}
+
+// Measured motor torques [N m]: the mean delivered torque over the step plus Gaussian noise of sigma_Nm.
+inline Vec4 measure_current(double sigma_Nm, const Vec4& tau_mean, Rng (&rng)[kWheels]) {
+  Vec4 y = tau_mean;
+  if (sigma_Nm > 0)
+    for (int w = 0; w < kWheels; ++w) y(w) += sigma_Nm * rng[w].normal();
   return y;
 }
 

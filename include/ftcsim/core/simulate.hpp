@@ -148,12 +148,26 @@ inline const Reconfiguration& health_per_sample(const Model& model, std::int64_t
   return *st.Hhat_rc;
 }
 
-// The encoders, the detector, and the per-event records (all after the step's actuation).
-inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st) {
+// The encoders (and on the dynamic plant the motor currents), the detector, and the per-event records (all after
+// the step's actuation). dyn: what the dynamic plant did over the step (nullptr on the kinematic plant).
+inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st,
+                             const DynamicStep* dyn) {
   if (model.stages.sensors) st.omega_meas = measure_wheels(model.sensors, model.dt_s, omega, st.enc);
+  if (model.stages.current_sensor && dyn && k < model.steps)
+    st.tau_meas = measure_current(model.current_sigma_Nm, dyn->tau_motor_mean, st.current_rng);
   unsigned raised = 0;
-  if (model.stages.estimator && k < model.steps)
-    raised = fdi_update(model.fdi, model.encoder_sigma_rad_s, model.dt_s, model.kin.B, st.m, st.omega_meas, k + 1, st.fdi);
+  if (model.stages.estimator && k < model.steps) {
+    if (dyn) {
+      // The torque the PI loop asked for against the current, where the motor is not at its limit; then the lock test.
+      raised = fdi_update(model.fdi, FdiChannel::torque, model.current_sigma_Nm, limits::kFdiDefaultMinExcitation_Nm,
+                          model.dt_s, model.kin.B, dyn->tau_request_mean, st.tau_meas, ~dyn->request_clipped & 0xFu, k + 1,
+                          st.fdi);
+      raised |= fdi_lock_update(model.fdi_lock, model.dt_s, model.kin.B, st.tau_meas, st.omega_meas, k + 1, st.fdi);
+    } else {
+      raised = fdi_update(model.fdi, FdiChannel::speed, model.encoder_sigma_rad_s, model.fdi.min_excitation_rad_s,
+                          model.dt_s, model.kin.B, st.m, st.omega_meas, 0xFu, k + 1, st.fdi);
+    }
+  }
   for (std::size_t i = 0; i < model.events.size(); ++i) {
     const FaultEvent& e = model.events[i];
     const int w = e.spec.wheel;
@@ -297,7 +311,9 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     if (k < model.steps) {
       dyn_eta = st.eta;
       if constexpr (Observer::kWantsSamples) dyn_before = st.dyn;  // the state at t_k, for the time series only
-      dyn_step = advance_dynamic(model.dyn, omega_c, lambda, stuck, stuck_speed, st.dyn, dyn_eta);
+      // A wheel column_removal removed is switched off, so that it rolls free as that allocation assumes.
+      const unsigned off = rc.alloc.method == Allocation::column_removal ? rc.alloc.locked : 0u;
+      dyn_step = advance_dynamic(model.dyn, omega_c, lambda, stuck, stuck_speed, off, st.dyn, dyn_eta);
       st.dyn_stats.add(dyn_step, model.dyn.motor_steps * model.dyn.substeps);
       omega = dyn_step.omega_mean;
       xi = dyn_step.nu_mean;
@@ -309,7 +325,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     }
     st.actuation.add(qdot, omega, xi_c - xi);
     if (model.stages.health_per_sample) [[unlikely]]
-      detail::sense_and_detect(model, k, omega, lambda, st);
+      detail::sense_and_detect(model, k, omega, lambda, st, &dyn_step);
   } else {
     qdot = allocate(rc.alloc, xi_c, st.alloc);
     omega = actuate(model.actuators, dt, qdot, lambda, st.m, flags);
@@ -320,7 +336,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     st.actuation.add(qdot, omega, xi_c - xi);
     // Encoders and estimator.
     if (model.stages.health_per_sample) [[unlikely]]
-      detail::sense_and_detect(model, k, omega, lambda, st);
+      detail::sense_and_detect(model, k, omega, lambda, st, nullptr);
   }
 
   if constexpr (Observer::kWantsSamples)

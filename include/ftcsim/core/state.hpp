@@ -67,6 +67,8 @@ struct State {
   EncoderState enc;                  // wheel angles [rad], tick counts, one RNG stream per encoder
   Rng pose_rng;                      // the pose sensor's stream
   Vec4 omega_meas{Vec4::Zero()};     // the last encoder measurement [rad/s], 4 x 1
+  Rng current_rng[kWheels];          // the motor-current sensors' streams (dynamic plant)
+  Vec4 tau_meas{Vec4::Zero()};       // the last motor-current measurement, as torque [N m], 4 x 1
   FdiState fdi;                      // CUSUM and RLS per wheel, the Hhat they give
   FdiLog log;                        // detections against the true events (bookkeeping, not seen by the controller)
   // Metrics.
@@ -87,6 +89,8 @@ inline State initial_state(const Model& model) {
   if (model.stages.health_per_sample) {
     for (int w = 0; w < kWheels; ++w) st.enc.rng[w] = Rng(model.seed, kStreamEncoder0 + static_cast<std::uint64_t>(w));
     st.pose_rng = Rng(model.seed, kStreamPose);
+    if (model.stages.current_sensor)
+      for (int w = 0; w < kWheels; ++w) st.current_rng[w] = Rng(model.seed, kStreamCurrent0 + static_cast<std::uint64_t>(w));
     st.log.active = model.health_mode == HealthMode::estimated;
     st.log.onset_speed_rad_s.assign(model.events.size(), std::numeric_limits<double>::quiet_NaN());
     st.log.estimate_at_check.assign(model.events.size(), std::numeric_limits<double>::quiet_NaN());

@@ -115,8 +115,10 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)
     "plant.motor.period",
     "faults.#.known_health",
     "plant.wheel_radius",
+    "sensors.current",
+    "sensors.current.noise",
 };
-static_assert(kKeys.back() == "plant.wheel_radius", "kKeys follows FieldId");
+static_assert(kKeys.back() == "sensors.current.noise", "kKeys follows FieldId");
 
 }  // namespace
 

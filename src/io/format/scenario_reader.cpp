@@ -611,7 +611,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     SensorSpec& d = s.sensors;
     d.present = true;
     {
-      Fields f(doc, sn, top.key("sensors"), {"encoders", "pose"});
+      Fields f(doc, sn, top.key("sensors"), {"encoders", "pose", "current"});
       if (f.has("encoders")) {
         Fields e(doc, f.get("encoders"), f.key("encoders"), {"noise", "ticks_per_revolution"});
         d.encoder_noise_rad_s = e.number("noise", d.encoder_noise_rad_s);
@@ -622,6 +622,11 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
                      describe(e.get("ticks_per_revolution")), "an integer >= 1, or no key for no quantisation");
           d.encoder_ticks_per_rev = static_cast<double>(t);
         }
+      }
+      if (f.has("current")) {
+        Fields q(doc, f.get("current"), f.key("current"), {"noise"});
+        d.current_given = true;
+        if (q.has("noise")) d.current_noise_Nm = q.number("noise", 0.0);
       }
       if (f.has("pose")) {
         Fields q(doc, f.get("pose"), f.key("pose"), {"noise_xy", "noise_psi"});

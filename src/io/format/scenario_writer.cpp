@@ -179,6 +179,8 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
          (d.encoder_ticks_per_rev > 0 ? ", ticks_per_revolution: " + num(d.encoder_ticks_per_rev) : std::string()) +
          "}  # sigma_enc [rad/s]");
     line("  pose: {noise_xy: " + num(d.pose_noise_m) + ", noise_psi: " + num(d.pose_noise_rad) + "}  # [m], [rad]");
+    if (model.stages.current_sensor)
+      line("  current: {noise: " + num(model.current_sigma_Nm) + "}  # sigma_tau of the motor currents, as torque at the wheel [N m]");
   }
   if (s.plant) {
     const PlantSpec& p = *s.plant;

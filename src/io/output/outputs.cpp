@@ -244,6 +244,7 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
                                                   {"pose_noise_m", model.sensors.pose_noise_m},
                                                   {"pose_noise_rad", model.sensors.pose_noise_rad}}
                                      : ordered_json(nullptr);
+  if (model.stages.current_sensor) j["sensors"]["current_noise_Nm"] = model.current_sigma_Nm;  // dynamic plant only
   j["reconfigurations"] = log.reconfigurations;
   ordered_json events = ordered_json::array();
   for (std::size_t i = 0; i < model.events.size(); ++i) {
@@ -381,7 +382,8 @@ const nlohmann::ordered_json& run_figure_schema() {
     ordered_json hs;
     for (const char* k : {"health", "seed", "reconfigurations", "alarms", "detections", "missed", "repeat_alarms", "rejected_updates"})
       hs[k] = leaf;
-    for (const char* k : {"encoder_noise_rad_s", "encoder_ticks_per_revolution", "encoder_sigma_rad_s", "pose_noise_m", "pose_noise_rad"})
+    for (const char* k : {"encoder_noise_rad_s", "encoder_ticks_per_revolution", "encoder_sigma_rad_s", "pose_noise_m", "pose_noise_rad",
+                          "current_noise_Nm"})
       hs["sensors"][k] = leaf;
     ordered_json ev;
     for (const char* k : {"event", "wheel", "wheel_name", "type", "onset_s", "speed_at_onset_rad_s", "detected", "detected_at_s",
