@@ -54,12 +54,13 @@ FaultSpec fault(int wheel, FaultKind kind, double health = 0.0) {
 struct MotorRecorder {
   static constexpr bool kWantsSamples = true;
   std::vector<double> t_s;
-  std::vector<Vec4> tau_motor, slip;
+  std::vector<Vec4> tau_motor, slip, tau_meas;
   void sample(const Sample& s) {
     if (!s.dyn_step || std::isnan(s.dyn_step->tau_start(0))) return;
     t_s.push_back(s.t_s);
     tau_motor.push_back(s.dyn_step->tau_motor_mean);
     slip.push_back(s.dyn_step->slip);
+    if (s.tau_meas) tau_meas.push_back(*s.tau_meas);
   }
 };
 
@@ -194,4 +195,30 @@ TEST_CASE("the motor-current sensor is validated at its keys") {
     CHECK(m.stages.current_sensor);
     CHECK(m.current_sigma_Nm == limits::kDefaultCurrentNoise_Nm);
   }
+}
+
+TEST_CASE("the current sensors measure the motor torque plus white noise of sigma_tau, one stream per wheel") {
+  // 20,000 samples: the mean error is within 4 sigma / sqrt(n) of 0 and the standard deviation within 3 % of sigma
+  // (its relative standard error is 1 / sqrt(2 n) = 0.5 %); neighbouring wheels' errors are uncorrelated.
+  Scenario s = circle_estimated(11, 20.0);
+  s.controller.health = HealthMode::true_health;
+  s.sensors.current_noise_Nm = 0.02;
+  const Model m = make_model(s);
+  MotorRecorder rec;
+  REQUIRE(simulate(m, rec).status == RunStatus::ok);
+  REQUIRE(rec.tau_meas.size() == rec.tau_motor.size());
+  const auto n = static_cast<double>(rec.tau_meas.size());
+  Vec4 sum = Vec4::Zero(), sq = Vec4::Zero();
+  double cross = 0.0;
+  for (std::size_t k = 0; k < rec.tau_meas.size(); ++k) {
+    const Vec4 e = rec.tau_meas[k] - rec.tau_motor[k];
+    sum += e;
+    sq += e.cwiseAbs2();
+    cross += e(0) * e(1);
+  }
+  for (int w = 0; w < kWheels; ++w) {
+    CHECK(std::abs(sum(w) / n) < 4.0 * 0.02 / std::sqrt(n));
+    CHECK(std::sqrt(sq(w) / n) == Approx(0.02).epsilon(0.03));
+  }
+  CHECK(std::abs(cross / n) / (0.02 * 0.02) < 4.0 / std::sqrt(n));
 }

@@ -76,6 +76,7 @@ struct Sample {
   const FdiState* fdi{nullptr};      // detector after that measurement (health estimated only)
   const DynamicState* dyn{nullptr};  // the dynamic plant's state at t_k (dynamic plant only)
   const DynamicStep* dyn_step{nullptr};  // what it did over the step from t_k (dynamic plant only)
+  const Vec4* tau_meas{nullptr};  // motor currents over the step from t_k, as torque [N m] (current sensor only)
 };
 
 struct NullObserver {
@@ -344,7 +345,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
                       flags.saturated, rc.line_of_sight, !V::linear_map && rc.unicycle,
                       model.stages.sensors ? &eta_c : nullptr, model.stages.sensors ? &st.omega_meas : nullptr,
                       model.stages.estimator ? &st.fdi : nullptr,
-                      model.stages.dynamic_plant ? &dyn_before : nullptr, model.stages.dynamic_plant ? &dyn_step : nullptr});
+                      model.stages.dynamic_plant ? &dyn_before : nullptr, model.stages.dynamic_plant ? &dyn_step : nullptr,
+                      model.stages.current_sensor ? &st.tau_meas : nullptr});
   if (k == model.steps) return false;
   if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited);
 

@@ -663,7 +663,8 @@ inline char* put(char* p, char* end, double v) {
 
 TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every)
     : f_(f), sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated),
-      dynamic_(model.stages.dynamic_plant), model_(&model), every_(every), last_k_(model.steps) {
+      dynamic_(model.stages.dynamic_plant), current_(model.stages.current_sensor), model_(&model), every_(every),
+      last_k_(model.steps) {
   fmt::format_to(std::back_inserter(buf_),
                  "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -686,6 +687,8 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_
     for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",slip_{}_{}_m_s", w + 1, kWheelNames[w]);
     for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",torque_{}_{}_Nm", w + 1, kWheelNames[w]);
   }
+  if (current_)
+    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",current_meas_{}_{}_Nm", w + 1, kWheelNames[w]);
   buf_.push_back('\n');
 }
 
@@ -704,7 +707,7 @@ void TimeseriesWriter::sample(const Sample& s) {
                              s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,
                              s.unicycle ? 1.0 : 0.0};
   constexpr std::size_t kValues = sizeof(v) / sizeof(v[0]);
-  constexpr std::size_t kExtraMax = 7 + 8 + 15;                 // sensors, fdi, then the dynamic plant
+  constexpr std::size_t kExtraMax = 7 + 8 + 15 + 4;             // sensors, fdi, the dynamic plant, its currents
   constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
   const std::size_t used = buf_.size();
   buf_.resize(used + kRowMax);
@@ -746,6 +749,11 @@ void TimeseriesWriter::sample(const Sample& s) {
       *p++ = ',';
     }
   }
+  if (current_)
+    for (int w = 0; w < 4; ++w) {  // no step, no current from the last sample
+      p = put(p, end, s.k == last_k_ ? std::numeric_limits<double>::quiet_NaN() : (*s.tau_meas)(w));
+      *p++ = ',';
+    }
   p[-1] = '\n';
   buf_.resize(used + static_cast<std::size_t>(p - begin));
   if (buf_.size() > limits::kOutputBufferBytes) flush();

@@ -89,7 +89,7 @@ class TimeseriesWriter {
 
  private:
   std::FILE* f_;
-  bool sensors_{false}, fdi_{false}, dynamic_{false};
+  bool sensors_{false}, fdi_{false}, dynamic_{false}, current_{false};
   const Model* model_{nullptr};
   std::int64_t every_{1}, last_k_{0};
   fmt::memory_buffer buf_;
