@@ -3,11 +3,16 @@
 # comparison against the published values (results/paper/, docs/paper-reproduction.md), and the allocation-
 # under-limits tables (results/allocation_under_limits/), and the two-failed-wheel comparison of line of sight and
 # the unicycle law (results/two_fault/), the fault-detection Monte Carlo (results/fdi/), and the dynamic plant's
-# fault study (results/dynamic/).
+# fault study and its detection study (results/dynamic/). Builds only the tool; scripts/test.sh builds the tests and
+# benchmarks. Prints how long each part took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+part() { echo "main.sh: $1: $((SECONDS - start)) s"; start=$SECONDS; }
+start=$SECONDS
 scripts/install-deps.sh
-scripts/build.sh >/dev/null
+part "install"
+scripts/build.sh --tool >/dev/null
+part "build (the tool only)"
 scripts/reproduce-paper.sh
 echo "wrote results/paper/table1.csv .. table4.csv, tables.json, comparison.csv, comparison.md"
 scripts/allocation-under-limits.sh
@@ -17,4 +22,5 @@ echo "wrote results/two_fault/setpoint.csv, circle.csv, saturation.csv, symmetry
 scripts/fdi.sh
 echo "wrote results/fdi/detection.csv, healthy.csv, monte_carlo.csv, summary.md"
 scripts/dynamic.sh
-echo "wrote results/dynamic/table.csv, summary.md, runs_circle.csv, runs_square.csv, runs_circle_kinematic.csv, runs_square_kinematic.csv"
+echo "wrote results/dynamic/table.csv, summary.md, runs_circle.csv, runs_square.csv, runs_circle_kinematic.csv, runs_square_kinematic.csv, detection.csv, weak.csv, detection.md"
+part "the main job"

@@ -621,7 +621,12 @@ TEST_CASE("resume and merge refuse an edited CSV reference or other outputs, and
         "base:\n  trajectory: {type: csv, file: ref.csv}\n  simulation: {dt: 0.0002, duration: 2}\n"
         "grid:\n  controller.gain: [1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6, 6.5]\n");
   // 10 M steps a case: 0.3 s on the fast path of a 2026 desktop core, so the kill lands mid-sweep (1e6 steps did not).
+  // Under the sanitizers a step is about 50 x slower (0.8 M steps/s on a 2-core machine) and 1 M steps a case does.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string slow = " --set simulation.dt=0.000002";
+#else
   const std::string slow = " --set simulation.dt=0.0000002";
+#endif
   const auto manifest = [&](const std::string& dir) { return nlohmann::json::parse(slurp(d / dir / "sweep.json")); };
   REQUIRE(sh("cd " + d.string() + " && " + kBin + " sweep s.yaml -q --out a") == 0);
   const auto files = manifest("a")["sweep"]["files_read"];

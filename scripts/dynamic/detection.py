@@ -82,9 +82,9 @@ def tables(runs_dir, out_dir):
 
     det = [["fault", "wheel", "health", "mass_kg", "seeds", "onset_speed_min_rad_s", "isolated",
             f"within_{DEAD_WITHIN_S}s", "delay_p50_ms", "delay_p95_ms", "delay_max_ms", "false_alarm_runs",
-            "torque_limited_time_max_s", "rms_pos_p50_m"]]
+            "rms_pos_p50_m"]]
     fa = [int(r["fdi_false_alarms"]) for r in healthy]
-    det.append(["none", "", "1", "15", len(healthy), "", "", "", "", "", "", sum(1 for x in fa if x > 0), "",
+    det.append(["none", "", "1", "15", len(healthy), "", "", "", "", "", "", sum(1 for x in fa if x > 0),
                 sig(percentile([number(r["rms_pos_m"]) for r in healthy], 0.5), 6)])
     order = [(w, t) for t in ("free_rolling", "locked") for w in WHEELS]
     for wheel, kind in order:
@@ -93,7 +93,7 @@ def tables(runs_dir, out_dir):
         p50, p95, mx = delays_ms(rs)
         det.append([kind, wheel, "0", "15", len(rs), sig(min(number(r["onset_speed_min_rad_s"]) for r in rs), 3),
                     sum(1 for r in rs if isolated(r)), within, sig(p50), sig(p95), sig(mx),
-                    sum(1 for r in rs if r["fdi_false_alarms"] != "0"), "",
+                    sum(1 for r in rs if r["fdi_false_alarms"] != "0"),
                     sig(percentile([number(r["rms_pos_m"]) for r in rs], 0.5), 6)])
     write_csv(os.path.join(out_dir, "detection.csv"), det[1:], det[0])
 
