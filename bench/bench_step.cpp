@@ -46,7 +46,7 @@ Scenario table1(Integrator in = Integrator::euler, Allocation alloc = Allocation
 }
 
 struct Baseline {
-  double sum[4]{}, sumsq[4]{}, maxabs[4]{}, ss[4]{}, last[4]{}, peak[4]{};
+  double sum[5]{}, sumsq[5]{}, maxabs[5]{}, ss[5]{}, last[5]{}, peak[4]{};
   std::int64_t n{0}, ss_n{0};
 };
 
@@ -59,6 +59,10 @@ Baseline handwritten(const Model& model) {
   Baseline b;
   Vec3 eta = model.eta0;
   const double dt = model.dt_s, w = c.omega_rad_s, R = c.radius_m;
+  // The pose error: the contact points placed by both poses (the reference's heading is fixed).
+  const double cd = std::cos(c.heading_rad), sd = std::sin(c.heading_rad);
+  const double px[4] = {model.contacts.x_m(0), model.contacts.x_m(1), model.contacts.x_m(2), model.contacts.x_m(3)};
+  const double py[4] = {model.contacts.y_m(0), model.contacts.y_m(1), model.contacts.y_m(2), model.contacts.y_m(3)};
   for (std::int64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     const bool faulted = k >= k_fault;
@@ -66,9 +70,15 @@ Baseline handwritten(const Model& model) {
     const double cth = std::cos(th), sth = std::sin(th);
     const double ex = c.center_m.x() + R * cth - eta(0), ey = c.center_m.y() + R * sth - eta(1);
     const double epsi = wrap_angle(c.heading_rad - eta(2));
-    const double e[4] = {ex, ey, epsi, std::sqrt(ex * ex + ey * ey)};
-    const bool steady = k >= model.k_steady_begin;
+    const double cp = std::cos(eta(2)), sp = std::sin(eta(2));
+    double pose = 0;
     for (int i = 0; i < 4; ++i) {
+      const double dx = ex + (cd - cp) * px[i] - (sd - sp) * py[i], dy = ey + (sd - sp) * px[i] + (cd - cp) * py[i];
+      pose += std::sqrt(dx * dx + dy * dy);
+    }
+    const double e[5] = {ex, ey, epsi, std::sqrt(ex * ex + ey * ey), 0.25 * pose};
+    const bool steady = k >= model.k_steady_begin;
+    for (int i = 0; i < 5; ++i) {
       const double a = std::abs(e[i]);
       b.sum[i] += e[i];
       b.sumsq[i] += e[i] * e[i];
@@ -78,11 +88,10 @@ Baseline handwritten(const Model& model) {
     }
     b.ss_n += steady;
     ++b.n;
-    const double cp = std::cos(eta(2)), sp = std::sin(eta(2));
     const double v0 = -R * w * sth + model.Kp(0) * ex, v1 = R * w * cth + model.Kp(1) * ey, v2 = model.Kp(2) * epsi;
     const Vec3 xi_c(cp * v0 + sp * v1, -sp * v0 + cp * v1, v2);
     const Vec4 qdot = (faulted ? A1 : A0) * xi_c;
-    for (int i = 0; i < 4; ++i) b.peak[i] = std::max(b.peak[i], std::abs(qdot(i)));
+    for (int i = faulted ? 1 : 0; i < 4; ++i) b.peak[i] = std::max(b.peak[i], std::abs(qdot(i)));  // wheel 1 known dead
     if (k == model.steps) break;
     const Vec3 xi = (faulted ? M1 : M0) * xi_c;
     eta += dt * Vec3(cp * xi(0) - sp * xi(1), sp * xi(0) + cp * xi(1), xi(2));
@@ -233,12 +242,11 @@ bool same_metrics() {
   const Baseline b = handwritten(model);
   const double n = static_cast<double>(b.n);
   bool ok = b.n == r.samples;
-  for (int i = 0; i < 4; ++i) {
-    auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(y)); };
+  for (int i = 0; i < 5; ++i)
     ok = ok && near(std::sqrt(b.sumsq[i] / n), r.metrics.rms(i)) && near(b.sum[i] / n, r.metrics.mean(i)) &&
-         near(b.maxabs[i], r.metrics.max_abs(i)) && near(b.peak[i], r.actuation.peak_commanded_rad_s(i)) &&
-         near(b.ss[i] / static_cast<double>(b.ss_n), r.metrics.steady_state(i));
-  }
+         near(b.maxabs[i], r.metrics.max_abs(i)) && near(b.ss[i] / static_cast<double>(b.ss_n), r.metrics.steady_state(i));
+  for (int i = 0; i < 4; ++i) ok = ok && near(b.peak[i], r.actuation.peak_commanded_rad_s(i));
   return ok;
 }
 

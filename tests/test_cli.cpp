@@ -106,7 +106,7 @@ TEST_CASE("cli: --timeseries streams N + 1 rows") {
   REQUIRE(r.code == 0);
   const std::string ts = slurp(out / "timeseries.csv");
   CHECK(lines(ts) == 1 + 2001);
-  CHECK_THAT(ts, Catch::StartsWith("t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad,"
+  CHECK_THAT(ts, Catch::StartsWith("t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,e_pose_m,psi_c_rad,"
                                    "qdot_1_front_left_rad_s"));
 }
 

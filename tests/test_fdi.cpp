@@ -336,11 +336,11 @@ TEST_CASE("known_health: the controller is told the given health from the known 
   s.faults = {f};
   const Model told_one = make_model(s);
   CHECK(told_one.phases.back().Hhat == Vec4::Ones());
-  const Vec4 weighted_told_one = rms(s);
+  const ErrorVec weighted_told_one = rms(s);
   Scenario p = s;
   p.controller.allocation = Allocation::pinv;
   p.faults[0].known_health.reset();
-  const Vec4 plain = rms(p);
+  const ErrorVec plain = rms(p);
   CHECK((weighted_told_one - plain).cwiseAbs().maxCoeff() <= 1e-12 * plain.cwiseAbs().maxCoeff());
   // Told 0 of a weak wheel: its column is removed from Hhat while it still turns at 30 %.
   s.faults[0].known_health = 0.0;

@@ -71,11 +71,12 @@ def tables(runs_dir, out_dir):
     md = []
     for lim in limits:
         if lim is None:
-            md.append("**No limit.** RMS position error [m], and the largest commanded wheel speed [rad/s] in brackets. "
+            md.append("**No limit.** RMS position error [m], and the largest commanded wheel speed [rad/s] in brackets (of the "
+                      "wheels the controller is not told are dead: what pinv keeps sending a dead wheel is left out). "
                       "Without limits every limit-aware method is weighted_pinv, and scale changes nothing.\n")
         else:
             md.append(f"**Limit {lim:g} rad/s on every wheel.** RMS position error [m], and in brackets the time the "
-                      "wheels spent at the limit [s], summed over the four wheels.\n")
+                      "wheels spent at the limit [s], summed over the four wheels (a wheel the controller is told is dead never counts).\n")
         md.append("| faults | " + " | ".join(labels) + " |")
         md.append("|---|" + "---|" * len(labels))
         for fl in faults:

@@ -27,7 +27,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import svg  # noqa: E402
 from ftcsim_out import MARKER, WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
 
-METRIC = "rms_pos_m"  # the figure of merit the report sorts and maps by
+# The figure of merit the report sorts and maps by: the pose error, which counts the heading (docs/model.md, "Metrics").
+METRIC = "rms_pose_m"
+METRIC_TEXT = "RMS pose error"  # in titles: what METRIC is, in words
 TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
 WORST_BARS = 15
 MAX_MAPS = 12  # heat maps drawn at most; more combinations are pooled
@@ -185,8 +187,8 @@ def read_json(path):
 
 # The runs.csv columns a sweep report reads besides the descriptive ones (those before `status`); the rest are
 # not kept, so that a large sweep's table fits in memory.
-RUN_COLUMNS = ("case", "status", "error", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m",
-               "rms_psi_rad", "twist_shortfall_rms", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
+RUN_COLUMNS = ("case", "status", "error", "rms_pose_m", "mean_pose_m", "max_abs_pose_m", "steady_state_pose_m",
+               "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m", "rms_psi_rad", "twist_shortfall_rms", "fdi_alarms", "fdi_detections", "fdi_missed", "fdi_false_alarms",
                "detection_delay_max_s", "detection_delay_mean_s", "scenario_sha256")
 
 
@@ -342,6 +344,11 @@ def sweep_report(d, out, ftcsim, top):
                             lambda c: c in described or c in RUN_COLUMNS or c.startswith("saturated_time_"))
     sw = manifest.get("sweep", {})
     page = Page(f"ftcsim sweep report: {sw.get('name', os.path.basename(d))}")
+    global METRIC, METRIC_TEXT
+    if METRIC not in header and "rms_pos_m" in header:  # a sweep written before the pose error existed
+        METRIC, METRIC_TEXT = "rms_pos_m", "RMS position error"
+        page.para("This sweep's runs.csv has no rms_pose_m (an earlier ftcsim wrote it): the report ranks and maps by "
+                  "rms_pos_m, which does not count the heading.")
     page.heading("Manifest", "manifest")
     fc = manifest.get("ftcsim", {})
     shard = manifest.get("shard", {})
@@ -374,7 +381,7 @@ def sweep_report(d, out, ftcsim, top):
         combos = sorted({tuple(r.get(c, "") for c in candidates) for r in rows})
         split = candidates if len(combos) * len({r.get("allocation", "") for r in rows}) <= MAX_MAPS else []
         pooled = [c for c in aggregated if c not in split]
-        page.para("Each cell is the median of rms_pos_m [m] over the ok cases with that fault set and configuration"
+        page.para(f"Each cell is the median of {METRIC} [m] over the ok cases with that fault set and configuration"
                   + (f", pooled over {', '.join(pooled)}" if pooled else "") +
                   "; ✗n: n cases not ok; grey: no ok case. The colour scale is logarithmic and shared by the maps.")
         allocs = sorted({(r.get("allocation", ""),) + tuple(r.get(c, "") for c in split) for r in rows})
@@ -400,8 +407,8 @@ def sweep_report(d, out, ftcsim, top):
                 return m, svg.fmt(m, 2) + (f" ✗{bad}" if bad else ""), (
                     f"{fs}, configuration {cfg}, {title_of(a)}: median {svg.fmt(m, 4)} m over {len(good)} ok case(s)"
                     + (f", {bad} not ok" if bad else "") + f"; range {svg.fmt(min(good), 3)}..{svg.fmt(max(good), 3)} m")
-            page.figure(name_of(a), svg.heatmap(sets, configs, cell, f"rms_pos_m [m], {title_of(a)}", "m", lo, hi),
-                        f"Median RMS position error, {title_of(a)}: rows are the failed wheels, columns the configuration")
+            page.figure(name_of(a), svg.heatmap(sets, configs, cell, f"{METRIC} [m], {title_of(a)}", "m", lo, hi),
+                        f"Median {METRIC_TEXT}, {title_of(a)}: rows are the failed wheels, columns the configuration")
         page.table(["maps", "fault set"] + [f"config {c}" for c in configs],
                    [[title_of(a), fs] + [svg.fmt(statistics.median([number(r[METRIC]) for r in cells.get((a, fs, c), [])
                                                           if r["status"] == "ok"]), 3)
@@ -411,8 +418,8 @@ def sweep_report(d, out, ftcsim, top):
         page.heading("Worst cases", "worst")
         worst = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))[:WORST_BARS]
         page.figure("worst_cases", svg.bars([case_label(r, extra, short=True) for r in worst], [number(r[METRIC]) for r in worst],
-                                            f"The {len(worst)} largest RMS position errors", "rms_pos_m [m]"),
-                    f"The {len(worst)} ok cases with the largest rms_pos_m")
+                                            f"The {len(worst)} largest {METRIC_TEXT}s", f"{METRIC} [m]"),
+                    f"The {len(worst)} ok cases with the largest {METRIC}")
 
     # The case table: the worst `top` cases by the metric, then any case that is not ok.
     page.heading("Cases", "cases")
@@ -421,7 +428,7 @@ def sweep_report(d, out, ftcsim, top):
     page.para(f"{len(shown)} of {len(rows)} cases: the {min(top, len(ranked))} with the largest {METRIC} and up to {top} "
               "that are not ok. Click a header to sort. Every case is in runs.csv.")
     cols = ["case"] + [c for c in ("configuration", "failed_wheel_names", "health", "onset_s", "allocation") if c in header]
-    cols += extra + ["status", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m", "rms_psi_rad"]
+    cols += extra + ["status", "rms_pose_m", "rms_pos_m", "mean_pos_m", "max_abs_pos_m", "steady_state_pos_m", "rms_psi_rad"]
     sat_cols = [c for c in header if c.startswith("saturated_time_")]
     has_sat = any(number(r.get(c)) for r in rows for c in sat_cols)
     has_fdi = "fdi_detections" in header and any(r.get("fdi_detections", "") != "" for r in rows)
@@ -476,8 +483,8 @@ def sweep_report(d, out, ftcsim, top):
         label = lambda g: f"group {g.get('group', '')}: " + ", ".join(
             f"{k}={g[k]}" for k in varying if g.get(k, "") != "")
         stats = [{s: number(g.get(f"{METRIC}_{s}")) for s in ("mean", "sd", "p5", "p50", "p95")} for g in groups]
-        page.figure("monte_carlo_bands", svg.bands([label(g) for g in groups], stats, "rms_pos_m over the seeds of each group",
-                                                   "rms_pos_m [m]"),
+        page.figure("monte_carlo_bands", svg.bands([label(g) for g in groups], stats, f"{METRIC} over the seeds of each group",
+                                                   f"{METRIC} [m]"),
                     "Each group of cases that differ only in the seed (groups.csv)")
         page.table(["group", "runs", "ok"] + [f"{METRIC}_{s}" for s in ("mean", "sd", "p5", "p50", "p95")],
                    [[label(g), g.get("runs", ""), g.get("ok", "")] + [svg.fmt(number(g.get(f"{METRIC}_{s}")), 4)
@@ -491,7 +498,7 @@ def sweep_report(d, out, ftcsim, top):
             for tag, r in (("worst", worst), ("best", best)):
                 ts, why = timeseries_of(d, manifest, r, ftcsim, tmp)
                 title = f"{tag} case {r['case']}"
-                page.para(f"The {tag} case: {case_label(r, extra)}; rms_pos_m {svg.fmt(number(r[METRIC]), 4)} m.")
+                page.para(f"The {tag} case: {case_label(r, extra)}; {METRIC} {svg.fmt(number(r[METRIC]), 4)} m.")
                 if ts:
                     case_figures(page, f"{tag}_case", ts, title)
                 else:

@@ -8,11 +8,11 @@ ErrorStats ErrorAccumulator::stats() const {
   ErrorStats s;
   if (n == 0) return s;
   const double dn = static_cast<double>(n);
-  s.rms = (sumsq / dn).sqrt().matrix();
-  s.mean = (sum / dn).matrix();
-  s.max_abs = maxabs.matrix();
-  s.final = last.matrix();
-  if (ss_n > 0) s.steady_state = (ss_sum_abs / static_cast<double>(ss_n)).matrix();
+  s.rms << (sumsq / dn).sqrt().matrix(), std::sqrt(pose_sumsq / dn);
+  s.mean << (sum / dn).matrix(), pose_sum / dn;
+  s.max_abs << maxabs.matrix(), pose_max;
+  s.final << last.matrix(), pose_last;
+  if (ss_n > 0) s.steady_state << (ss_sum_abs / static_cast<double>(ss_n)).matrix(), pose_ss_sum / static_cast<double>(ss_n);
   return s;
 }
 

@@ -240,6 +240,11 @@ void build_geometry(const Scenario& s, Model& model) {
     }
   }
   model.kin = make_kinematics(g, layout_key);
+  for (int i = 0; i < kWheels; ++i) {
+    const Vec2 p = wheel_position(g, i);
+    model.contacts.x_m(i) = p.x();
+    model.contacts.y_m(i) = p.y();
+  }
 }
 
 // The simulation clock: dt, the number of steps and the steady-state window.
@@ -738,7 +743,7 @@ void build_phases(const Scenario& s, Model& model) {
     if (k > model.steps) break;
     // The worst the wheels can be from k on: an intermittent fault at the lower of its two levels, a stuck wheel
     // as a dead one.
-    Vec4 lambda, Hhat = Vec4::Ones();
+    Vec4 lambda, Hhat = Vec4::Ones(), told = Vec4::Ones();
     Vec4 worst;
     for (int w = 0; w < kWheels; ++w) {
       const WheelHealth h = wheel_health(model, w, k, false);
@@ -748,8 +753,8 @@ void build_phases(const Scenario& s, Model& model) {
         const FaultEvent& e = model.events[static_cast<std::size_t>(h.event)];
         worst(w) = std::min(e.spec.health, e.prev_level);
       }
-      if (knows_health(c.allocation) && model.health_mode != HealthMode::estimated)
-        Hhat(w) = wheel_health(model, w, k, true).lambda;
+      if (model.health_mode != HealthMode::estimated) told(w) = wheel_health(model, w, k, true).lambda;
+      if (knows_health(c.allocation)) Hhat(w) = told(w);
     }
     const double t_k = static_cast<double>(k) * model.dt_s;
     const HealthScope scope = health_scope(B, worst);
@@ -763,6 +768,7 @@ void build_phases(const Scenario& s, Model& model) {
       throw ScenarioError(FieldId::faults, "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
                           "rank(B H) < 2", "rank(B H) >= 2");
     Phase ph = make_phase(model, lambda, Hhat);
+    ph.known_dead = known_dead_mask(told);  // what the controller is told, whether or not its allocation uses it
     ph.k_begin = k;
     ph.t_begin_s = t_k;
     model.stages.linear_map = model.stages.linear_map && !ph.unicycle && !model.stages.health_per_sample;

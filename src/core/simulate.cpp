@@ -12,7 +12,7 @@ RunResult run_result(const Model& model, const State& st) {
   ActuationAccumulator act = st.actuation;
   if (model.stages.linear_map) {
     // The peak |k| of the last phase is still to fold in; omega = lambda k, so the samples are the errors'.
-    act.fold_phase(st.phase_peak_cmd, model.phases[st.phase].lambda);
+    act.fold_phase(st.phase_peak_cmd, model.phases[st.phase].lambda, model.phases[st.phase].known_dead);
     act.n = st.errors.n;
   }
   res.actuation = act.stats(model.dt_s);

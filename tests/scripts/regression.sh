@@ -2,7 +2,10 @@
 # Every shipped example, every paper base scenario and every good test input gives the same summary.json (less
 # the ftcsim version block) and the same timeseries.csv as the release recorded in
 # tests/data/regression/previous-release.sha256. The digests were recorded by the revision named in that file,
-# before the step loop was rewritten: they are the previous release's outputs, not this build's.
+# before the step loop was rewritten, and recorded again only by a release meant to move a result: the one that
+# added the pose error (a metric per statistic and a time-series column) and left a wheel told dead out of the peak
+# and saturation figures. Its outputs were compared with the earlier release's first: they differed in exactly those
+# keys and that column, and in one example's peak (circle_one_fault_pinv: front_left 22.32 -> 5.30 rad/s).
 # Usage: regression.sh BIN SRC [--record]   (--record rewrites the file from BIN; only for a release that is
 # meant to move a result, and the commit says why)
 set -uo pipefail

@@ -142,6 +142,9 @@ inline constexpr double kAxleAtCentreRel = 1e-3;
 inline constexpr double kCaptureReleaseFactor = 2.0;
 // sin(a)/a is its series 1 - a^2/6 below this |a|: the next term, a^4/120, is under 1e-18 there [rad].
 inline constexpr double kSincSeriesBelow_rad = 1e-4;
+// The pose error takes cos(a) - 1 and sin(a) from their series to a^12 and a^11 below this |a|: the first terms
+// left out, a^14/14! and a^13/13!, are under 5e-20 and 3e-18 there, below half an ulp of the values [rad].
+inline constexpr double kPoseSeriesBelow_rad = 0.25;
 // Two unit constraint vectors c within this (entrywise) are the same constraint: the unicycle law stays engaged.
 inline constexpr double kSameConstraintTol = 1e-9;
 // Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].

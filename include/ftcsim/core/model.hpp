@@ -9,6 +9,7 @@
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/kinematics.hpp"
+#include "ftcsim/core/metrics.hpp"
 #include "ftcsim/core/scenario.hpp"
 #include "ftcsim/core/underactuated.hpp"
 #include "ftcsim/core/unicycle.hpp"
@@ -36,6 +37,7 @@ struct Phase : Reconfiguration {
   Mat3 M{Mat3::Identity()};    // linear map: achieved body twist xi = B H A xi_c [-], 3 x 3
   bool delivers_exactly{true};  // |M - I| <= kExactTwistTol: xi = xi_c, the shortfall is 0 (linear map)
   int effective_rank{3};        // rank of B H A
+  unsigned known_dead{0};       // bit w: the controller is told wheel w is dead (the told Hhat_w = 0, any method)
 };
 
 // One validated fault event with its sample indices.
@@ -78,6 +80,7 @@ struct WheelHealth {
 // A problem that does not stop the run, e.g. an onset after the end.
 struct Model {
   Kinematics kin;
+  ContactPoints contacts;  // the wheels' contact points in the body frame, for the pose error [m]
   Trajectory trajectory;
   Vec3 Kp{2, 2, 2};  // diagonal gain [1/s]
   Integrator integrator{Integrator::euler};

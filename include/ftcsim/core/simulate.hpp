@@ -62,12 +62,14 @@ struct Sample {
   const Pose& eta_d;         // reference pose
   const Vec3& e;             // eta_d - eta, heading wrapped to (-pi, pi]
   double e_pos_m;            // sqrt(e_x^2 + e_y^2)
+  double e_pose_m;           // the pose error: mean displacement of the wheel contact points (pose_error_m)
   double psi_c_rad;          // heading reference the controller used (LOS or the trajectory's)
   const Twist& xi_c;         // twist command of eq. (12) [m/s, m/s, rad/s]
   const Vec4& qdot;          // commanded wheel speeds, the paper's k (eq. 3) [rad/s]
   const Vec4& omega;         // delivered wheel speeds lambda m [rad/s]
   const Vec4& lambda;        // true health
-  const Vec4& Hhat;          // known health (diag of Hhat)
+  const Vec4& Hhat;          // known health (diag of Hhat; ones for pinv, which does not use it)
+  unsigned known_dead;       // bit w: the controller is told wheel w is dead (left out of peaks and saturation)
   unsigned saturated;        // bit w: wheel w at its speed limit
   bool line_of_sight;        // LOS heading guidance active
   bool unicycle;             // the unicycle law produced xi_c
@@ -230,12 +232,14 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   Vec4 stuck_speed = Vec4::Zero();
   const Reconfiguration* rcp;
   const Phase* php = nullptr;
+  unsigned known_dead;
   if (!V::linear_map && model.stages.health_per_sample) [[unlikely]] {
     rcp = &detail::health_per_sample(model, k, st, lambda, stuck, stuck_speed);
+    known_dead = known_dead_mask(st.Hhat);
   } else {
     if (k == st.next_phase_k) [[unlikely]] {
       if constexpr (V::linear_map) {
-        st.actuation.fold_phase(st.phase_peak_cmd, model.phases[st.phase].lambda);
+        st.actuation.fold_phase(st.phase_peak_cmd, model.phases[st.phase].lambda, model.phases[st.phase].known_dead);
         st.phase_peak_cmd.setZero();
       }
       ++st.phase;
@@ -245,6 +249,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     php = &model.phases[st.phase];
     rcp = php;
     lambda = php->lambda;
+    known_dead = php->known_dead;
   }
   const Reconfiguration& rc = *rcp;
 
@@ -252,7 +257,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   const Reference r = traj.at(t);
   Vec3 e;
   const Eigen::Array4d e4 = detail::tracking_error(r, st.eta, e);
-  st.errors.add(e4, k >= model.k_steady_begin);
+  const double e_pose = pose_error_m(model.contacts, e, c, s);
+  st.errors.add(e4, e_pose, k >= model.k_steady_begin);
   if (!(e4(3) <= limits::kDivergedError_m)) [[unlikely]]
     return detail::fail(st, k);
 
@@ -324,7 +330,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
       omega = st.dyn.omega;
       xi = st.dyn.nu;
     }
-    st.actuation.add(qdot, omega, xi_c - xi);
+    st.actuation.add(qdot, omega, xi_c - xi, known_dead);
     if (model.stages.health_per_sample) [[unlikely]]
       detail::sense_and_detect(model, k, omega, lambda, st, &dyn_step);
   } else {
@@ -334,21 +340,21 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
       for (int w = 0; w < kWheels; ++w)
         if ((stuck >> w) & 1u) omega(w) = stuck_speed(w);  // a stuck wheel ignores its motor
     xi = body_twist(model.kin.B, omega);
-    st.actuation.add(qdot, omega, xi_c - xi);
+    st.actuation.add(qdot, omega, xi_c - xi, known_dead);
     // Encoders and estimator.
     if (model.stages.health_per_sample) [[unlikely]]
       detail::sense_and_detect(model, k, omega, lambda, st, nullptr);
   }
 
   if constexpr (Observer::kWantsSamples)
-    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), psi_c, xi_c, qdot, omega, lambda, rc.Hhat,
+    obs.sample(Sample{k, t, st.eta, r.eta_d, e, e4(3), e_pose, psi_c, xi_c, qdot, omega, lambda, rc.Hhat, known_dead,
                       flags.saturated, rc.line_of_sight, !V::linear_map && rc.unicycle,
                       model.stages.sensors ? &eta_c : nullptr, model.stages.sensors ? &st.omega_meas : nullptr,
                       model.stages.estimator ? &st.fdi : nullptr,
                       model.stages.dynamic_plant ? &dyn_before : nullptr, model.stages.dynamic_plant ? &dyn_step : nullptr,
                       model.stages.current_sensor ? &st.tau_meas : nullptr});
   if (k == model.steps) return false;
-  if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited);
+  if constexpr (!V::linear_map) st.actuation.add_flags(flags.saturated, flags.rate_limited, known_dead);
 
   // Integrator.
   if constexpr (V::hold == Hold::continuous && kIntegrator == Integrator::rk4) {

@@ -18,11 +18,11 @@ namespace ftcsim::io {
 
 namespace {
 
-constexpr const char* kComponents[4] = {"x", "y", "psi", "pos"};
-constexpr const char* kUnits[4] = {"m", "m", "rad", "m"};
+constexpr const char* kComponents[kErrorComponents] = {"x", "y", "psi", "pos", "pose"};
+constexpr const char* kUnits[kErrorComponents] = {"m", "m", "rad", "m", "m"};
 constexpr const char* kStatNames[5] = {"rms", "mean", "max_abs", "final", "steady_state"};
 
-const Vec4& stat(const ErrorStats& m, int i) {
+const ErrorVec& stat(const ErrorStats& m, int i) {
   switch (i) {
     case 0: return m.rms;
     case 1: return m.mean;
@@ -86,9 +86,12 @@ std::vector<MetricColumn> make_metric_columns() {
   std::vector<MetricColumn> cols;
   auto add = [&](std::string name, MetricValue v, int arg = 0) { cols.push_back({std::move(name), v, arg}); };
   for (int s = 0; s < 5; ++s)
-    for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < kErrorComponents; ++c)
       add(fmt::format("{}_{}_{}", kStatNames[s], kComponents[c], kUnits[c]),
-          [](const MetricInputs& in, int sc) { return format_number(stat(in.r.result.metrics, sc / 4)(sc % 4)); }, s * 4 + c);
+          [](const MetricInputs& in, int sc) {
+            return format_number(stat(in.r.result.metrics, sc / kErrorComponents)(sc % kErrorComponents));
+          },
+          s * kErrorComponents + c);
   for (int w = 0; w < 4; ++w)
     add(fmt::format("peak_qdot_{}_rad_s", kWheelNames[w]),
         [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.peak_commanded_rad_s(i)); }, w);
@@ -298,7 +301,7 @@ void write_run_figures(W& w, const RunReport& r) {
   w.key("metrics").begin_object();
   for (int s = 0; s < 5; ++s) {
     w.key(kStatNames[s]).begin_object();
-    for (int c = 0; c < 4; ++c) w.key(kComponents[c]).value(stat(r.result.metrics, s)(c));
+    for (int c = 0; c < kErrorComponents; ++c) w.key(kComponents[c]).value(stat(r.result.metrics, s)(c));
     w.end_object();
   }
   w.end_object();
@@ -486,6 +489,7 @@ std::string summary_json(const RunReport& r) {
                 {"y", "m"},
                 {"psi", "rad"},
                 {"pos", "m"},
+                {"pose", "m, mean displacement of the wheel contact points"},
                 {"peak_wheel_speed", "rad/s"},
                 {"twist_shortfall", "norm of [m/s, m/s, rad/s], body frame"}};
   const ActuatorModel& act = model.actuators;
@@ -572,17 +576,18 @@ std::string summary_table(const RunReport& r) {
   o += fmt::format("{} | {} | {} | {} | {} steps of {} s\n", r.scenario_name.empty() ? r.scenario_file : r.scenario_name,
                    trajectory_type(s.trajectory), to_string(s.controller.allocation), to_string(s.simulation.integrator),
                    model.steps, format_number(model.dt_s));
-  o += fmt::format("{:<14}{:>13}{:>13}{:>13}{:>13}\n", "error", "x [m]", "y [m]", "psi [rad]", "pos [m]");
+  o += fmt::format("{:<14}{:>13}{:>13}{:>13}{:>13}{:>13}\n", "error", "x [m]", "y [m]", "psi [rad]", "pos [m]", "pose [m]");
   const char* labels[5] = {"rms", "mean", "max |e|", "final", "steady |e|"};
   for (int st = 0; st < 5; ++st) {
-    const Vec4& v = stat(r.result.metrics, st);
-    o += fmt::format("{:<14}{:>13.6g}{:>13.6g}{:>13.6g}{:>13.6g}\n", labels[st], v(0), v(1), v(2), v(3));
+    const ErrorVec& v = stat(r.result.metrics, st);
+    o += fmt::format("{:<14}{:>13.6g}{:>13.6g}{:>13.6g}{:>13.6g}{:>13.6g}\n", labels[st], v(0), v(1), v(2), v(3), v(4));
   }
+  o += "pose: mean displacement of the wheel contact points from the reference pose's\n";
   o += fmt::format("steady window: last {} s (from t = {} s)\n",
                    format_number(static_cast<double>(model.steps - model.k_steady_begin) * model.dt_s),
                    format_number(static_cast<double>(model.k_steady_begin) * model.dt_s));
   const ActuationStats& a = r.result.actuation;
-  o += "peak |qdot| [rad/s]:";
+  o += "peak |qdot| [rad/s]:";  // a wheel the controller is told is dead is left out (docs/model.md)
   for (int w = 0; w < 4; ++w) o += fmt::format(" {} {:.4g}", kWheelNames[w], a.peak_commanded_rad_s(w));
   o += "\n";
   if (r.result.dynamic_plant) {
@@ -666,7 +671,7 @@ TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_
       dynamic_(model.stages.dynamic_plant), current_(model.stages.current_sensor), model_(&model), every_(every),
       last_k_(model.steps) {
   fmt::format_to(std::back_inserter(buf_),
-                 "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,psi_c_rad");
+                 "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,e_pose_m,psi_c_rad");
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_{}_{}", w + 1, kWheelNames[w]);
   for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_{}_{}_rad_s", w + 1, kWheelNames[w]);
@@ -698,7 +703,7 @@ void TimeseriesWriter::sample(const Sample& s) {
   if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
   const double v[] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
                              s.eta_d(1),      s.eta_d(2),      s.e(0),          s.e(1),          s.e(2),
-                             s.e_pos_m,       s.psi_c_rad,     s.qdot(0),   s.qdot(1),   s.qdot(2),
+                             s.e_pos_m,       s.e_pose_m,      s.psi_c_rad,     s.qdot(0),   s.qdot(1),   s.qdot(2),
                              s.qdot(3),   s.lambda(0),     s.lambda(1),     s.lambda(2),     s.lambda(3),
                              s.omega(0),      s.omega(1),      s.omega(2),      s.omega(3),      s.Hhat(0),
                              s.Hhat(1), s.Hhat(2), s.Hhat(3),
