@@ -44,9 +44,11 @@ Scenario circle(double duration) {
 
 struct Trace {
   static constexpr bool kWantsSamples = true;
-  std::vector<Vec4> lambda_hat, known, omega_meas, omega;
+  std::vector<Vec4> lambda_hat, known, omega_meas, omega, qdot, cusum;
   void sample(const Sample& s) {
     known.push_back(s.Hhat);
+    qdot.push_back(s.qdot);
+    if (s.fdi) cusum.push_back(Vec4(s.fdi->cusum(0), s.fdi->cusum(1), s.fdi->cusum(2), s.fdi->cusum(3)));
     omega.push_back(s.omega);
     if (s.omega_meas) omega_meas.push_back(*s.omega_meas);
     if (s.fdi) {
@@ -150,6 +152,7 @@ TEST_CASE("a seeded run repeats exactly, and another seed changes only the noise
   Scenario s = circle(22.0);
   s.faults = {fault(1, 0.3, 20.0)};
   s.simulation.seed = 11;
+  s.sensors.encoder_ticks_per_rev = 0;  // ideal encoders: the measurement error is the noise alone
   const Model model = make_model(s);
   REQUIRE(model.stages.health_per_sample);
   REQUIRE_FALSE(model.stages.linear_map);
@@ -369,4 +372,95 @@ TEST_CASE("known_health: the controller is told the given health from the known 
   const Model warned = make_model(s);
   REQUIRE(warned.warnings.size() == 1);
   CHECK(warned.warnings[0].field.id == FieldId::fault_known_health);
+}
+
+TEST_CASE("the speed residual's window: its default, its sigma, and the detector it feeds replayed from the samples") {
+  SensorSpec enc;
+  enc.present = true;
+  enc.encoder_noise_rad_s = 0.05;
+  // One count 2 pi / 2048 = 3.07e-3 rad is at most 0.3 rad/s over 10.23 ms: 11 steps of 1 ms.
+  CHECK(default_fdi_window_s(enc, 0.001) == Approx(0.011).epsilon(1e-15));
+  enc.encoder_ticks_per_rev = 4096;  // 5.11 ms: 6 steps
+  CHECK(default_fdi_window_s(enc, 0.001) == Approx(0.006).epsilon(1e-15));
+  enc.encoder_ticks_per_rev = 65536;  // 0.32 ms: one step
+  CHECK(default_fdi_window_s(enc, 0.001) == 0.001);
+  enc.encoder_ticks_per_rev = 0;
+  CHECK(default_fdi_window_s(enc, 0.001) == 0.001);
+  enc.encoder_ticks_per_rev = 2048;
+  const double q11 = 2 * kPi / 2048 / 0.011;  // one count over the window [rad/s]
+  CHECK(encoder_sigma(enc, 0.001, 11) == Approx(std::sqrt(0.05 * 0.05 / 11 + q11 * q11 / 6)).epsilon(1e-14));
+
+  // The run's detector against fdi_update driven here from the recorded commands and encoder speeds, with the
+  // window's means formed here: the same alarm sample and the same final estimates.
+  for (double ticks : {0.0, 2048.0}) {
+    INFO("ticks " << ticks);
+    Scenario s = circle(21.5);
+    s.sensors.encoder_ticks_per_rev = ticks;
+    s.faults = {fault(2, 0.3, 20.0)};
+    s.simulation.seed = 5;
+    const Model model = make_model(s);
+    REQUIRE(model.fdi_window_steps == (ticks > 0 ? 11 : 1));
+    Trace tr;
+    const RunResult r = simulate(model, tr);
+    REQUIRE(r.fdi.detected[0] > 0);
+    FdiParams prm = model.fdi;
+    prm.forgetting = std::pow(prm.forgetting, model.fdi_window_steps);
+    const double sigma = encoder_sigma(model.sensors, model.dt_s, model.fdi_window_steps);
+    FdiState st;
+    std::int64_t alarm_k = -1;
+    Vec4 sm = Vec4::Zero(), sy = Vec4::Zero();
+    int n = 0;
+    for (std::size_t k = 0; k + 1 < tr.qdot.size(); ++k) {  // ideal actuators: the motor speed m is qdot
+      sm += tr.qdot[k];
+      sy += tr.omega_meas[k];
+      if (++n < model.fdi_window_steps) continue;
+      const unsigned raised = fdi_update(prm, FdiChannel::speed, sigma, prm.min_excitation_rad_s, model.dt_s, model.kin.B,
+                                         Vec4(sm / n), Vec4(sy / n), 0xFu, static_cast<std::int64_t>(k) + 1, st);
+      if (raised && alarm_k < 0) alarm_k = static_cast<std::int64_t>(k) + 1;
+      sm.setZero();
+      sy.setZero();
+      n = 0;
+    }
+    CHECK(alarm_k == r.fdi.detected[0]);
+    for (int w = 0; w < 4; ++w) CHECK(st.wheel[static_cast<std::size_t>(w)].lambda_hat == r.lambda_hat(w));
+  }
+}
+
+TEST_CASE("counted speeds: without noise a healthy wheel's CUSUM stays below sqrt(6) - kappa, window or not") {
+  // Over any run of windows the residuals sum to (angle - counted angle) at its ends over (W dt sigma_W): less than
+  // one count, which is sqrt(6) sigma_W with no noise; the drift takes kappa per window.
+  for (double window_s : {0.001, 0.011}) {
+    INFO("window " << window_s);
+    Scenario s = circle(60.0);
+    s.sensors.encoder_noise_rad_s = 0.0;
+    s.sensors.encoder_ticks_per_rev = 2048;
+    FdiParams prm;
+    prm.window_s = window_s;
+    s.controller.fdi = prm;
+    Trace tr;
+    const RunResult r = simulate(make_model(s), tr);
+    double peak = 0;
+    for (const Vec4& g : tr.cusum) peak = std::max(peak, g.maxCoeff());
+    CHECK(peak <= std::sqrt(6.0) - limits::kFdiDefaultDrift + 1e-9);
+    CHECK(r.alarm_count == 0);
+  }
+}
+
+TEST_CASE("with 2048 counts a slow wheel's complete fault is seen through the window and missed without it") {
+  // At 20 s rear_right turns at 1.97 rad/s: per sample (sigma 1.25 rad/s) the shift is 1.57 sigma, below the drift
+  // of 2; over 11-ms windows (sigma 0.115 rad/s) it is 17 sigma.
+  Scenario s = circle(21.5);
+  s.faults = {fault(2, 0.0, 20.0)};
+  s.simulation.seed = 2;
+  const Model windowed = make_model(s);
+  REQUIRE(windowed.fdi_window_steps == 11);
+  const RunResult a = simulate(windowed);
+  REQUIRE(a.fdi.detected[0] > 0);
+  CHECK(static_cast<double>(a.fdi.detected[0] - windowed.events[0].k_on) * windowed.dt_s <= 0.1);
+  FdiParams per_sample;
+  per_sample.window_s = 0.001;
+  s.controller.fdi = per_sample;
+  const Model m1 = make_model(s);
+  const RunResult b = simulate(m1);
+  CHECK((b.fdi.detected[0] < 0 || static_cast<double>(b.fdi.detected[0] - m1.events[0].k_on) * m1.dt_s > 0.1));
 }

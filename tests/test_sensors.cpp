@@ -19,6 +19,7 @@ TEST_CASE("encoder_sigma adds the noise and the quantisation of two tick counts 
 TEST_CASE("a noise-free encoder without ticks measures the delivered speed exactly") {
   SensorSpec s;
   s.encoder_noise_rad_s = 0;
+  s.encoder_ticks_per_rev = 0;  // ticks_per_revolution: none
   EncoderState e;
   const Vec4 omega(1.0, -2.0, 0.0, 3.5);
   for (int k = 0; k < 10; ++k) CHECK(measure_wheels(s, 0.01, omega, e) == omega);
@@ -48,6 +49,7 @@ TEST_CASE("ticks: each measurement is a whole number of ticks per step, and thei
 TEST_CASE("encoder noise has the given standard deviation and zero mean, and is reproducible from the seed") {
   SensorSpec s;
   s.encoder_noise_rad_s = 0.2;
+  s.encoder_ticks_per_rev = 0;  // the noise alone
   EncoderState a, b;
   for (int w = 0; w < kWheels; ++w) a.rng[w] = b.rng[w] = Rng(7, kStreamEncoder0 + static_cast<std::uint64_t>(w));
   const int n = 200000;

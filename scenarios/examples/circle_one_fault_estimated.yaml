@@ -1,6 +1,7 @@
 # The one-fault circle of circle_one_fault_weighted.yaml, with active fault tolerance: the controller does not
-# know the health. Noisy wheel encoders (sigma 0.05 rad/s) feed a per-wheel CUSUM detector and a
-# least-squares health estimate (docs/fdi.md); on the alarm the allocator re-plans with the estimate.
+# know the health. Wheel encoders of 2048 counts per revolution (the default), read at 1 kHz, with 0.05 rad/s of
+# noise feed a per-wheel CUSUM detector, over windows of 11 ms, and a least-squares health estimate (docs/fdi.md);
+# on the alarm the allocator re-plans with the estimate.
 name: circle_one_fault_estimated
 robot:
   wheel_radius: 0.05        # a [m]
@@ -14,7 +15,7 @@ controller:
   gain: 2.0                 # Kp [1/s]
   health: estimated         # or true (the paper's), delayed (with detection_delay [s])
 sensors:
-  encoders: {noise: 0.05}   # sigma_enc [rad/s]; ticks_per_revolution quantises
+  encoders: {noise: 0.05, ticks_per_revolution: 2048}   # sigma_enc [rad/s]; counts per wheel revolution
 trajectory:
   type: circle
   center: [0, 0]            # [m]

@@ -534,6 +534,21 @@ void build_health(const Scenario& s, Model& model) {
   model.sensors = s.sensors;
   model.seed = sim.seed.value_or(0);
   model.encoder_sigma_rad_s = s.sensors.present ? encoder_sigma(s.sensors, model.dt_s) : 0.0;
+  if (model.fdi.window_s) {
+    const double w = *model.fdi.window_s;
+    require_finite(FieldId::controller_fdi_window, w);
+    if (!(w > 0) || w > static_cast<double>(model.steps) * model.dt_s)
+      throw ScenarioError(FieldId::controller_fdi_window, "out of range", format_number(w) + " s",
+                          "0 < window <= the duration (" + format_number(static_cast<double>(model.steps) * model.dt_s) +
+                              " s); it is rounded up to whole steps of dt");
+  }
+  if (model.health_mode == HealthMode::estimated && s.sensors.present) {
+    const double w = model.fdi.window_s.value_or(default_fdi_window_s(s.sensors, model.dt_s));
+    model.fdi_window_steps = static_cast<int>(std::max(1.0, std::ceil(w / model.dt_s - limits::kOnsetSlack_steps)));
+    model.fdi_sigma_rad_s = encoder_sigma(s.sensors, model.dt_s, model.fdi_window_steps);
+    model.fdi_per_window = model.fdi;
+    model.fdi_per_window.forgetting = std::pow(model.fdi.forgetting, model.fdi_window_steps);
+  }
   if (model.health_mode == HealthMode::estimated && !(model.encoder_sigma_rad_s > 0))
     throw ScenarioError(FieldId::controller_health, "estimated health needs wheel encoders with noise or ticks",
                         s.sensors.present ? "{0} with noise 0 and no ticks" : "no {1} section",
@@ -562,6 +577,9 @@ void build_health(const Scenario& s, Model& model) {
       lm.traction_Nm(i) = limits::kFdiTractionMargin * model.kin.geometry.a_m * std::cos(model.kin.geometry.gamma_rad[i]) *
                           model.dyn.mu * model.dyn.N(i);
   }
+  if (dynamic && model.fdi.window_s)
+    model.warnings.push_back({FieldId::controller_fdi_window, "the dynamic plant's detector reads the motor currents at every "
+                                                             "sample; the window of the speed residual is unused"});
   if (model.health_mode != HealthMode::true_health && !knows_health(c.allocation))
     model.warnings.push_back({FieldId::controller_health, std::string("allocation pinv does not use the known health; health ") +
                                                    to_string(model.health_mode) + " changes nothing but the outputs"});

@@ -6,6 +6,10 @@
 # added the pose error (a metric per statistic and a time-series column) and left a wheel told dead out of the peak
 # and saturation figures. Its outputs were compared with the earlier release's first: they differed in exactly those
 # keys and that column, and in one example's peak (circle_one_fault_pinv: front_left 22.32 -> 5.30 rad/s).
+# Recorded again by the release that made the default encoder count 2048 per revolution and windowed the speed
+# residual: the estimated-health examples moved; fault_profiles (65536 counts, a one-sample window) kept its time
+# series byte for byte, and its summary changed only by the window's two keys, the count written as an integer
+# and the resolved scenario's hash.
 # Usage: regression.sh BIN SRC [--record]   (--record rewrites the file from BIN; only for a release that is
 # meant to move a result, and the commit says why)
 set -uo pipefail

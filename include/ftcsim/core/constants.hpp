@@ -153,6 +153,14 @@ inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
 // --- sensors and fault detection (docs/fdi.md) ---
 // sigma_enc of a sensors section that does not give one [rad/s].
 inline constexpr double kDefaultEncoderNoise_rad_s = 0.05;
+// Counts per wheel revolution of an encoder a sensors section does not describe: a 512-line optical incremental
+// encoder read in quadrature (4 counts a line) on the wheel shaft, read at every control step (docs/fdi.md,
+// "Sensors"). At 1 kHz one count is 3.07 rad/s: 0.89 rad/s RMS for one reading, 1.25 rad/s for a speed.
+inline constexpr double kDefaultEncoderTicksPerRev = 2048;
+// The speed residual's default window: long enough that one tick over it is at most this speed, so that the
+// quantisation of counted speeds (bounded, and telescoping over a window) stays below the faults the detector
+// is asked to see (docs/fdi.md, "The window") [rad/s]. 2048 counts at 1 kHz: 11 samples, 11 ms.
+inline constexpr double kFdiWindowTickSpeed_rad_s = 0.3;
 // CUSUM drift kappa and threshold h, in residual standard deviations: h = 7 gives a one-sided in-control run
 // length of about 1.9e13 samples (Siegmund's approximation): 2.6 million hours per wheel, both sides, at 1 ms.
 inline constexpr double kFdiDefaultDrift = 2.0;

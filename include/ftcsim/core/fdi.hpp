@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "ftcsim/core/constants.hpp"
@@ -20,6 +21,10 @@ struct FdiParams {
   double hysteresis{limits::kFdiDefaultHysteresis};  // Hhat_i follows lambda_hat_i past this difference [-]
   double hold_s{limits::kFdiDefaultHold_s};          // and at least this long after its last change [s]
   double dead_health{limits::kFdiDefaultDeadHealth};  // an estimate below this: a dead wheel, Hhat_i = 0 [-]
+  // The speed residual is taken over windows of this length, its mean command against its mean measured speed
+  // [s]; absent: default_fdi_window_s (sensors.hpp). The drift and threshold then count windows; the forgetting
+  // stays per sample (mu^W per window of W samples).
+  std::optional<double> window_s;
 };
 
 struct FdiAlarm {

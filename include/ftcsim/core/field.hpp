@@ -111,6 +111,7 @@ enum class FieldId : std::uint8_t {
   plant_wheel_radius,
   sensors_current,
   sensors_current_noise,
+  controller_fdi_window,
   count_,  // not a field: the number of ids
 };
 

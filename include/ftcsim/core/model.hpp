@@ -102,7 +102,12 @@ struct Model {
   HealthMode health_mode{HealthMode::true_health};
   FdiParams fdi;
   SensorSpec sensors;
-  double encoder_sigma_rad_s{0.0};  // residual normalisation of the FDI (sensors.hpp, encoder_sigma)
+  double encoder_sigma_rad_s{0.0};  // sigma of one encoder speed (sensors.hpp, encoder_sigma)
+  // The speed residual (kinematic plant, health estimated): its window in samples, the sigma of a speed averaged
+  // over it (the residual's normalisation), and the FDI parameters per window (forgetting mu^W).
+  int fdi_window_steps{1};
+  double fdi_sigma_rad_s{0.0};
+  FdiParams fdi_per_window;
   double current_sigma_Nm{0.0};     // sigma_tau of the motor-current sensors (stages.current_sensor)
   FdiLockModel fdi_lock;            // the lock test's wheel model and traction bounds (dynamic plant, estimated)
   std::uint64_t seed{0};

@@ -2,6 +2,7 @@
 // optionally counted in ticks, plus Gaussian noise; the pose sensor adds Gaussian noise to eta. The controller
 // sees only these; the metrics stay on the true pose.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -14,7 +15,7 @@ namespace ftcsim {
 struct SensorSpec {
   bool present{false};            // a sensors section: the general loop runs and the time series shows them
   double encoder_noise_rad_s{limits::kDefaultEncoderNoise_rad_s};  // sigma_enc when sensors are present
-  double encoder_ticks_per_rev{0};  // 0: no quantisation
+  double encoder_ticks_per_rev{limits::kDefaultEncoderTicksPerRev};  // counts per revolution; 0: no quantisation
   double pose_noise_m{0.0};         // sigma_xy
   double pose_noise_rad{0.0};       // sigma_psi
   // The motor-current sensors of the dynamic plant, as torque at the wheel: sigma_tau [N m] as given (sensors.current);
@@ -30,15 +31,25 @@ struct EncoderState {
   Rng rng[kWheels];
 };
 
-// Standard deviation of the measured speed [rad/s]: the noise, and the quantisation of a difference of two tick
-// counts, (tick / dt)^2 / 6 (two independent uniform rounding errors).
-inline double encoder_sigma(const SensorSpec& s, double dt_s) {
-  double var = s.encoder_noise_rad_s * s.encoder_noise_rad_s;
+// Standard deviation of the measured speed averaged over `samples` steps of dt_s [rad/s]: the noise, sigma^2 / samples,
+// and the quantisation of a difference of two tick counts, (tick / (samples dt))^2 / 6 (two independent uniform
+// rounding errors; the counts in between cancel).
+inline double encoder_sigma(const SensorSpec& s, double dt_s, int samples = 1) {
+  const double n = static_cast<double>(samples);
+  double var = s.encoder_noise_rad_s * s.encoder_noise_rad_s / n;
   if (s.encoder_ticks_per_rev > 0) {
-    const double q = 2.0 * kPi / s.encoder_ticks_per_rev / dt_s;
+    const double q = 2.0 * kPi / s.encoder_ticks_per_rev / (n * dt_s);
     var += q * q / 6.0;
   }
   return std::sqrt(var);
+}
+
+// The speed residual's window when controller.fdi.window is absent [s]: one sample for an encoder without ticks; else
+// the whole number of samples over which one tick is at most kFdiWindowTickSpeed_rad_s.
+inline double default_fdi_window_s(const SensorSpec& s, double dt_s) {
+  if (!(s.encoder_ticks_per_rev > 0)) return dt_s;
+  const double tick_rad = 2.0 * kPi / s.encoder_ticks_per_rev;
+  return std::max(1.0, std::ceil(tick_rad / limits::kFdiWindowTickSpeed_rad_s / dt_s - limits::kOnsetSlack_steps)) * dt_s;
 }
 
 // Measured speeds over the step of dt_s in which the wheels delivered omega [rad/s].

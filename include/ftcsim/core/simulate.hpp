@@ -167,8 +167,17 @@ inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& ome
                           st.fdi);
       raised |= fdi_lock_update(model.fdi_lock, model.dt_s, model.kin.B, st.tau_meas, st.omega_meas, k + 1, st.fdi);
     } else {
-      raised = fdi_update(model.fdi, FdiChannel::speed, model.encoder_sigma_rad_s, model.fdi.min_excitation_rad_s,
-                          model.dt_s, model.kin.B, st.m, st.omega_meas, 0xFu, k + 1, st.fdi);
+      // The mean command against the mean measured speed over each window (one sample by default without ticks).
+      st.window_m += st.m;
+      st.window_y += st.omega_meas;
+      if (++st.window_n == model.fdi_window_steps) {
+        const double n = static_cast<double>(st.window_n);
+        raised = fdi_update(model.fdi_per_window, FdiChannel::speed, model.fdi_sigma_rad_s, model.fdi.min_excitation_rad_s,
+                            model.dt_s, model.kin.B, Vec4(st.window_m / n), Vec4(st.window_y / n), 0xFu, k + 1, st.fdi);
+        st.window_m.setZero();
+        st.window_y.setZero();
+        st.window_n = 0;
+      }
     }
   }
   for (std::size_t i = 0; i < model.events.size(); ++i) {

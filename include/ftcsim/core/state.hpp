@@ -70,6 +70,8 @@ struct State {
   Rng current_rng[kWheels];          // the motor-current sensors' streams (dynamic plant)
   Vec4 tau_meas{Vec4::Zero()};       // the last motor-current measurement, as torque [N m], 4 x 1
   FdiState fdi;                      // CUSUM and RLS per wheel, the Hhat they give
+  Vec4 window_m{Vec4::Zero()}, window_y{Vec4::Zero()};  // sums of m and omega_meas over the speed residual's window [rad/s]
+  int window_n{0};                   // samples in those sums
   FdiLog log;                        // detections against the true events (bookkeeping, not seen by the controller)
   // Metrics.
   ErrorAccumulator errors;           // tracking-error statistics [m, m, rad, m]

@@ -117,8 +117,9 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)
     "plant.wheel_radius",
     "sensors.current",
     "sensors.current.noise",
+    "controller.fdi.window",
 };
-static_assert(kKeys.back() == "sensors.current.noise", "kKeys follows FieldId");
+static_assert(kKeys.back() == "controller.fdi.window", "kKeys follows FieldId");
 
 }  // namespace
 

@@ -581,7 +581,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
     if (f.has("fdi")) {
       Fields d(doc, f.get("fdi"), f.key("fdi"),
-               {"cusum_drift", "cusum_threshold", "forgetting", "min_excitation", "hysteresis", "hold", "dead_health"});
+               {"cusum_drift", "cusum_threshold", "forgetting", "min_excitation", "hysteresis", "hold", "dead_health", "window"});
       FdiParams& q = c.fdi.emplace();
       q.cusum_drift = d.number("cusum_drift", q.cusum_drift);
       q.cusum_threshold = d.number("cusum_threshold", q.cusum_threshold);
@@ -590,6 +590,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       q.hysteresis = d.number("hysteresis", q.hysteresis);
       q.hold_s = d.number("hold", q.hold_s);
       q.dead_health = d.number("dead_health", q.dead_health);
+      if (d.has("window")) q.window_s = d.number("window", 0.0);
     }
     c.detection_delay_s = f.number("detection_delay", 0.0);
     c.lookahead_s = f.number("lookahead", 0.0);
@@ -616,11 +617,17 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
         Fields e(doc, f.get("encoders"), f.key("encoders"), {"noise", "ticks_per_revolution"});
         d.encoder_noise_rad_s = e.number("noise", d.encoder_noise_rad_s);
         if (e.has("ticks_per_revolution")) {
-          const long long t = read_integer(doc, e.get("ticks_per_revolution"), e.key("ticks_per_revolution"));
-          if (t < 1)
-            doc.fail(e.key("ticks_per_revolution"), e.get("ticks_per_revolution"), "must be positive",
-                     describe(e.get("ticks_per_revolution")), "an integer >= 1, or no key for no quantisation");
-          d.encoder_ticks_per_rev = static_cast<double>(t);
+          const YAML::Node t_node = e.get("ticks_per_revolution");
+          if (t_node.IsScalar() && t_node.Scalar() == "none") {
+            d.encoder_ticks_per_rev = 0;  // an ideal encoder: no quantisation
+          } else {
+            const long long t = read_integer(doc, t_node, e.key("ticks_per_revolution"));
+            if (t < 1)
+              doc.fail(e.key("ticks_per_revolution"), t_node, "must be positive", describe(t_node),
+                       "an integer >= 1, or none for no quantisation (default " +
+                           format_number(limits::kDefaultEncoderTicksPerRev) + ")");
+            d.encoder_ticks_per_rev = static_cast<double>(t);
+          }
         }
       }
       if (f.has("current")) {

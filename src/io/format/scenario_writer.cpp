@@ -111,6 +111,9 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
     line("    hysteresis: " + num(d.hysteresis) + "  # [-]");
     line("    hold: " + num(d.hold_s) + "  # [s]");
     line("    dead_health: " + num(d.dead_health) + "  # [-]");
+    if (!model.stages.dynamic_plant)
+      line("    window: " + num(static_cast<double>(model.fdi_window_steps) * model.dt_s) + "  # [s], " +
+           std::to_string(model.fdi_window_steps) + " step(s) of dt");
   }
   line("  lookahead: " + num(c.lookahead_s) + "  # [s]");
   // Only when given: by default the hold follows from the actuators, guidance and health (docs/model.md).
@@ -175,9 +178,9 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   if (s.sensors.present) {
     const SensorSpec& d = s.sensors;
     line("sensors:");
-    line("  encoders: {noise: " + num(d.encoder_noise_rad_s) +
-         (d.encoder_ticks_per_rev > 0 ? ", ticks_per_revolution: " + num(d.encoder_ticks_per_rev) : std::string()) +
-         "}  # sigma_enc [rad/s]");
+    line("  encoders: {noise: " + num(d.encoder_noise_rad_s) + ", ticks_per_revolution: " +
+         (d.encoder_ticks_per_rev > 0 ? num(d.encoder_ticks_per_rev) : std::string("none")) +
+         "}  # sigma_enc [rad/s], counts per wheel revolution");
     line("  pose: {noise_xy: " + num(d.pose_noise_m) + ", noise_psi: " + num(d.pose_noise_rad) + "}  # [m], [rad]");
     if (model.stages.current_sensor)
       line("  current: {noise: " + num(model.current_sigma_Nm) + "}  # sigma_tau of the motor currents, as torque at the wheel [N m]");

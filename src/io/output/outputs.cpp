@@ -241,13 +241,17 @@ nlohmann::ordered_json health_stage_json(const RunReport& r) {
   j["seed"] = model.seed;
   j["sensors"] = model.sensors.present ? ordered_json{{"encoder_noise_rad_s", model.sensors.encoder_noise_rad_s},
                                                   {"encoder_ticks_per_revolution", model.sensors.encoder_ticks_per_rev > 0
-                                                                                       ? ordered_json(model.sensors.encoder_ticks_per_rev)
+                                                                                       ? ordered_json(static_cast<std::int64_t>(model.sensors.encoder_ticks_per_rev))
                                                                                        : ordered_json(nullptr)},
                                                   {"encoder_sigma_rad_s", model.encoder_sigma_rad_s},
                                                   {"pose_noise_m", model.sensors.pose_noise_m},
                                                   {"pose_noise_rad", model.sensors.pose_noise_rad}}
                                      : ordered_json(nullptr);
   if (model.stages.current_sensor) j["sensors"]["current_noise_Nm"] = model.current_sigma_Nm;  // dynamic plant only
+  if (model.health_mode == HealthMode::estimated && !model.stages.dynamic_plant) {  // the speed residual's window
+    j["fdi_window_s"] = static_cast<double>(model.fdi_window_steps) * model.dt_s;
+    j["fdi_residual_sigma_rad_s"] = model.fdi_sigma_rad_s;
+  }
   j["reconfigurations"] = log.reconfigurations;
   ordered_json events = ordered_json::array();
   for (std::size_t i = 0; i < model.events.size(); ++i) {
@@ -383,7 +387,8 @@ const nlohmann::ordered_json& run_figure_schema() {
     j["min_allocation_rank"] = leaf;
     j["line_of_sight_used"] = leaf;
     ordered_json hs;
-    for (const char* k : {"health", "seed", "reconfigurations", "alarms", "detections", "missed", "repeat_alarms", "rejected_updates"})
+    for (const char* k : {"health", "seed", "reconfigurations", "alarms", "detections", "missed", "repeat_alarms", "rejected_updates",
+                          "fdi_window_s", "fdi_residual_sigma_rad_s"})
       hs[k] = leaf;
     for (const char* k : {"encoder_noise_rad_s", "encoder_ticks_per_revolution", "encoder_sigma_rad_s", "pose_noise_m", "pose_noise_rad",
                           "current_noise_Nm"})
