@@ -335,7 +335,102 @@ def case_figures(page, name, ts_path, title):
 
 # --- sweep ---
 
-def sweep_report(d, out, ftcsim, top):
+def parse_baseline(text):
+    """--baseline COLUMN=VALUE[,COLUMN=VALUE...], e.g. allocation=pinv or allocation=pinv,desaturation=none."""
+    conds = []
+    for part in (text or "").split(","):
+        col, sep, val = part.partition("=")
+        if not sep or not col.strip() or not val.strip():
+            raise ReportError(f"--baseline {text}: expected COLUMN=VALUE[,COLUMN=VALUE...], e.g. allocation=pinv")
+        conds.append((col.strip(), val.strip()))
+    return conds
+
+
+def baseline_section(page, header, rows, baseline):
+    """Per fault set, each other value of the baseline's first column against the baseline cases: the median over
+    pairs of cases that agree in every other describing column of METRIC / METRIC(baseline), and the pairs won and
+    lost."""
+    desc = descriptive_columns(header)
+    for c, v in baseline:
+        if c not in desc:
+            raise ReportError(f"--baseline {c}={v}: {c} is not a column that describes the cases; expected one of "
+                              + ", ".join(desc))
+        present = sorted({r.get(c, "") for r in rows})
+        if v not in present:
+            raise ReportError(f"--baseline {c}={v}: no case has {c} {v}; its values are " + ", ".join(present))
+    col, val = baseline[0]
+    named = {c for c, _ in baseline}
+    label = ", ".join(f"{c} {v}" for c, v in baseline)
+    is_base = lambda r: all(r.get(c, "") == v for c, v in baseline)
+    # A column whose every value goes with one value of the compared column (a grid axis that sets it, such as a
+    # controller mapping that names the allocation) cannot be equal across a pair: it is left out of the pairing.
+    with_col = {}
+    for r in rows:
+        for c in desc:
+            with_col.setdefault(c, {}).setdefault(r.get(c, ""), set()).add(r.get(col, ""))
+    tied = [c for c in desc if c not in named and all(len(vs) == 1 for vs in with_col[c].values())]
+    others = [c for c in desc if c not in named and c not in tied]
+    key = lambda r: tuple(r.get(c, "") for c in others)
+    base = {}
+    for r in rows:
+        if is_base(r):
+            base.setdefault(key(r), r)
+
+    def partner(r):
+        """The baseline case with r's key; a column r leaves blank (not applicable to it, such as desaturation for
+        wls) matches any value, if that leaves exactly one candidate."""
+        if key(r) in base:
+            return base[key(r)]
+        k = key(r)
+        if "" not in k:
+            return None
+        cands = [b for bk, b in base.items() if all(x == "" or x == y for x, y in zip(k, bk))]
+        return cands[0] if len(cands) == 1 else None
+    values = sorted({r.get(col, "") for r in rows} - {val})
+    pairs = {}  # (fault set, value) -> ratios
+    members = {}  # (fault set, value) -> the cases paired
+    unpaired = []
+    for r in rows:
+        v = r.get(col, "")
+        if v == val:
+            continue
+        b = partner(r)
+        m, mb = number(r.get(METRIC)), None if b is None else number(b.get(METRIC))
+        if b is None or r["status"] != "ok" or b["status"] != "ok" or m is None or not mb:
+            unpaired.append(r)
+            continue
+        pairs.setdefault((fault_set(r), v), []).append(m / mb)
+        members.setdefault((fault_set(r), v), []).append(r)
+    order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
+    sets = sorted({fault_set(r) for r in rows}, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
+    page.heading(f"Against {label}", "baseline")
+    # Pooled: the columns that differ between the cases of one cell.
+    varying = [c for c in others + [c for c, _ in baseline[1:]]
+               if any(len({r.get(c, "") for r in rs}) > 1 for rs in members.values())]
+    # The columns that keep unpaired cases from every baseline case: a value no baseline case has.
+    base_vals = {c: {r.get(c, "") for r in rows if is_base(r)} for c in others}
+    blocking = sorted({c for r in unpaired for c in others if r.get(c, "") not in base_vals[c]})
+    page.para(f"{METRIC} of each {col} divided by that of {label} on the same case (every other describing column "
+              f"equal), per fault set: the median ratio over the pairs, then the pairs won (ratio < 1, better than "
+              f"the baseline) and lost (> 1). " + (f"Pooled over {', '.join(varying)}. " if varying else "")
+              + (f"Not compared, since each of their values goes with one {col}: {', '.join(tied)}. " if tied else "")
+              + (f"{len(unpaired)} case(s) without an ok partner, or with a partner at 0, are left out" if unpaired else "")
+              + (f"; the baseline has none of their values of {', '.join(blocking)}: name the value to compare with "
+                 f"in --baseline (e.g. --baseline {col}={val},{blocking[0]}=VALUE)." if blocking else "."
+                 if unpaired else ""))
+
+    def cell(fs, v):
+        rs = pairs.get((fs, v), [])
+        if not rs:
+            return "–"
+        med = statistics.median(rs)
+        won, lost = sum(x < 1 for x in rs), sum(x > 1 for x in rs)
+        mark = "better" if med < 1 else "worse" if med > 1 else "equal"
+        return f"{svg.fmt(med, 3)} {mark} (won {won}, lost {lost} of {len(rs)})"
+    page.table(["fault set"] + [f"{col} {v}" for v in values], [[fs] + [cell(fs, v) for v in values] for fs in sets])
+
+
+def sweep_report(d, out, ftcsim, top, baseline=None):
     manifest = read_json(os.path.join(d, "sweep.json"))
     columns = manifest.get("columns", [])
     described = set(columns[1:columns.index("status")]) if "status" in columns else None
@@ -422,6 +517,9 @@ def sweep_report(d, out, ftcsim, top):
                     f"The {len(worst)} ok cases with the largest {METRIC}")
 
     # The case table: the worst `top` cases by the metric, then any case that is not ok.
+    if baseline:
+        baseline_section(page, header, rows, baseline)
+
     page.heading("Cases", "cases")
     ranked = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))
     shown = ranked[:top] + [r for r in rows if r["status"] != "ok" or number(r.get(METRIC)) is None][:top]
@@ -571,15 +669,21 @@ def main():
                          "report.html, report.md and figures/")
     ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default $FTCSIM, else ftcsim on the PATH)")
     ap.add_argument("--top", type=int, default=200, help="cases in the table (default 200)")
+    ap.add_argument("--baseline", metavar="COLUMN=VALUE",
+                    help="a sweep's ratio table against the cases with these values, e.g. allocation=pinv or "
+                         "allocation=pinv,desaturation=none; the first column is the one compared")
     a = ap.parse_args()
     d = a.dir.rstrip("/") or "/"
     out = a.out or os.path.join(d, "report")
     try:
         if os.path.exists(os.path.join(d, "sweep.json")):
-            make = lambda: sweep_report(d, out, find_ftcsim(a.bin), a.top)
+            baseline = parse_baseline(a.baseline) if a.baseline is not None else None
+            make = lambda: sweep_report(d, out, find_ftcsim(a.bin), a.top, baseline)
         elif os.path.exists(os.path.join(d, ".sweep-partial")) or os.path.exists(os.path.join(d, "runs.csv")):
             raise ReportError(f"{d}: the sweep has not finished (no sweep.json); finish it with ftcsim sweep --resume")
         elif os.path.exists(os.path.join(d, "summary.json")):
+            if a.baseline is not None:
+                raise ReportError(f"--baseline {a.baseline}: a ratio table needs a sweep; {d} is one run")
             make = lambda: run_report(d, out)
         else:
             raise ReportError(f"{d}: not an ftcsim output directory (expected sweep.json or summary.json)")

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The report's ratio table against a baseline (--baseline allocation=pinv): every cell equals a hand computation
+# from runs.csv (pairs of cases with the same fault set and speed limit, the median of rms_pose_m / the pinv
+# case's, and the pairs won and lost), and bad --baseline values are refused with a message naming them.
+set -uo pipefail
+bin=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+report() { /usr/bin/python3 "$src/scripts/report/report.py" "$@" --bin "$bin"; }
+
+cat >"$work/s.yaml" <<'YAML'
+base:
+  trajectory: {type: circle, radius: 2.0, speed: 0.2}
+  initial_pose: [2.1, -0.1, 0.1]
+  simulation: {dt: 0.01, duration: 30}
+grid:
+  faults: {wheels: [none, single, double], health: [0.0], onset: [10.0]}
+  controller.allocation: [pinv, weighted_pinv, wls]
+  robot.max_wheel_speed: [20, 8]
+YAML
+"$bin" sweep "$work/s.yaml" -q --out "$work/o" || { echo "FAIL: sweep"; exit 1; }
+report "$work/o" --baseline allocation=pinv >/dev/null || { echo "FAIL: report"; exit 1; }
+/usr/bin/python3 - "$work/o" <<'PY'
+import csv, statistics, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(f"{d}/runs.csv", encoding="utf-8")))
+fs = lambda r: r["failed_wheel_names"].replace(";", "+") or "none"
+base = {(fs(r), r["robot.max_wheel_speed"]): float(r["rms_pose_m"]) for r in rows if r["allocation"] == "pinv"}
+want = {}
+for r in rows:
+    if r["allocation"] == "pinv":
+        continue
+    want.setdefault((fs(r), r["allocation"]), []).append(float(r["rms_pose_m"]) / base[(fs(r), r["robot.max_wheel_speed"])])
+md = open(f"{d}/report/report.md", encoding="utf-8").read().split("## Against allocation pinv", 1)[1].split("\n## ", 1)[0]
+lines = [l for l in md.splitlines() if l.startswith("| ") and not l.startswith("| fault set") and "---" not in l]
+head = [l for l in md.splitlines() if l.startswith("| fault set")][0].strip("| ").split(" | ")
+methods = [h.split(" ", 1)[1] for h in head[1:]]
+bad, n = 0, 0
+for l in lines:
+    cells = l.strip("| ").split(" | ")
+    for m, c in zip(methods, cells[1:]):
+        rs = want[(cells[0], m)]
+        med = statistics.median(rs)
+        expect = f"{med:.3g} {'better' if med < 1 else 'worse' if med > 1 else 'equal'} " \
+                 f"(won {sum(x < 1 for x in rs)}, lost {sum(x > 1 for x in rs)} of {len(rs)})"
+        n += 1
+        if c != expect:
+            bad += 1
+            print(f"  {cells[0]} {m}: report '{c}', hand '{expect}'")
+ok = bad == 0 and n == 11 * 2 and len(lines) == 11
+print(("ok" if ok else "FAIL") + f": the baseline table's {n} cells equal the hand computation from runs.csv ({bad} differ)")
+# The swept limit is pooled in this table, and the report says so.
+print(("ok" if "Pooled over robot.max_wheel_speed. " in md else "FAIL") + ": the table names what it pools")
+sys.exit(0 if ok and "Pooled over robot.max_wheel_speed. " in md else 1)
+PY
+[[ $? -eq 0 ]] || fail=1
+report "$work/o" --baseline allocation=cgi --force >/dev/null 2>"$work/err"; rc=$?
+check "a value no case has is refused, with the values (rc $rc)" \
+  "[[ $rc -eq 2 ]] && grep -q 'no case has allocation cgi; its values are pinv, weighted_pinv, wls' '$work/err'"
+report "$work/o" --baseline method=pinv --force >/dev/null 2>"$work/err"; rc=$?
+check "a column that does not describe the cases is refused (rc $rc)" \
+  "[[ $rc -eq 2 ]] && grep -q 'method is not a column that describes the cases; expected one of' '$work/err'"
+report "$work/o" --baseline pinv --force >/dev/null 2>"$work/err"; rc=$?
+check "a baseline without = is refused (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'expected COLUMN=VALUE' '$work/err'"
+"$bin" run "$src/scenarios/examples/circle_no_fault.yaml" -q --out "$work/run" || fail=1
+report "$work/run" --baseline allocation=pinv >/dev/null 2>"$work/err"; rc=$?
+check "a single run has no baseline table (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'a ratio table needs a sweep' '$work/err'"
+exit $fail
