@@ -56,7 +56,7 @@ add_test(NAME bad_and_good_input_files
 
 add_test(NAME report_output_directory_and_labels
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_output.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
-add_test(NAME report_baseline_ratios_match_runs_csv
+add_test(NAME report_baseline_ratios_and_worst_configurations
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_baseline.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
 
 add_test(NAME interrupt_leaves_no_partial_file

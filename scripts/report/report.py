@@ -32,6 +32,7 @@ METRIC = "rms_pose_m"
 METRIC_TEXT = "RMS pose error"  # in titles: what METRIC is, in words
 TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that it writes about this many rows
 WORST_BARS = 15
+SHORT = {"configuration": "config", "robot.max_wheel_speed": "max_wheel_speed"}  # label names of describing columns
 MAX_MAPS = 12  # heat maps drawn at most; more combinations are pooled
 
 
@@ -220,6 +221,41 @@ def case_label(row, extra, short=False):
              row.get("allocation", "")]
     parts += [row[c] if short else f"{c}={row[c]}" for c in extra if row.get(c, "") != ""]
     return (" · " if short else ", ").join(p for p in parts if p)
+
+
+def worst_groups(header, ok):
+    """The WORST_BARS configurations with the largest median METRIC: the ok cases grouped by every describing column
+    but the seed, so that one configuration's seeds take one row."""
+    cols = [c for c in descriptive_columns(header) if c != "simulation.seed"]
+    groups = {}
+    for r in ok:
+        groups.setdefault(tuple(r.get(c, "") for c in cols), []).append(r)
+    ranked = sorted(groups.values(), key=lambda g: (-statistics.median(number(r[METRIC]) for r in g), int(g[0]["case"])))
+    return ranked[:WORST_BARS]
+
+
+def normalised(v):
+    """A list of equal values ("0;0", one per failed wheel) is that one value."""
+    parts = v.split(";")
+    return parts[0] if len(set(parts)) == 1 else v
+
+
+def group_label(header, ok, g):
+    """The values that vary over the ok cases first (the fault set leading), then the seed range and the cases. A
+    column varies when it takes two or more values after normalising; a blank (not applicable) is not a value."""
+    cols = [c for c in descriptive_columns(header)
+            if c not in ("simulation.seed", "failed_wheels", "fault_count", "active_pair")
+            and len({normalised(r.get(c, "")) for r in ok} - {""}) > 1]
+    first = g[0]
+    parts = [fault_set(first) if c == "failed_wheel_names" else f"{SHORT.get(c, c.rsplit('.', 1)[-1])} {normalised(first.get(c, ''))}"
+             for c in sorted(cols, key=lambda c: c != "failed_wheel_names")]
+    if "failed_wheel_names" not in cols and "failed_wheel_names" in header:
+        parts.insert(0, fault_set(first))
+    vals = [number(r[METRIC]) for r in g]
+    if len(g) > 1:
+        parts.append(f"{len(g)} seeds, {svg.fmt(min(vals), 3)}..{svg.fmt(max(vals), 3)} m")
+    parts.append(f"case {first['case']}" + (f"+{len(g) - 1}" if len(g) > 1 else ""))
+    return " · ".join(p for p in parts if p)
 
 
 def descriptive_columns(header):
@@ -511,10 +547,15 @@ def sweep_report(d, out, ftcsim, top, baseline=None):
                     for a in allocs for fs in sets])
 
         page.heading("Worst cases", "worst")
-        worst = sorted(ok, key=lambda r: (-number(r[METRIC]), int(r["case"])))[:WORST_BARS]
-        page.figure("worst_cases", svg.bars([case_label(r, extra, short=True) for r in worst], [number(r[METRIC]) for r in worst],
-                                            f"The {len(worst)} largest {METRIC_TEXT}s", f"{METRIC} [m]"),
-                    f"The {len(worst)} ok cases with the largest {METRIC}")
+        groups = worst_groups(header, ok)
+        seeded = any(len(g) > 1 for g in groups)
+        labels = [group_label(header, ok, g) for g in groups]
+        page.figure("worst_cases", svg.bars(labels, [statistics.median(number(r[METRIC]) for r in g) for g in groups],
+                                            f"The {len(groups)} largest {METRIC_TEXT}s" + (", median over the seeds" if seeded else ""),
+                                            f"{METRIC} [m]"),
+                    f"The {len(groups)} " + ("configurations (cases that differ only in the seed are one row, with the "
+                                             "median and the range over the seeds)" if seeded else "ok cases")
+                    + f" with the largest {METRIC}; each label leads with the values that vary")
 
     # The case table: the worst `top` cases by the metric, then any case that is not ok.
     if baseline:

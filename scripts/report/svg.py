@@ -214,20 +214,25 @@ def heatmap(rows, cols, cell, title, unit, lo, hi):
 
 
 LABEL_CHARS = 64  # row labels of bar and band charts are cut to this many characters
+BAR_LABEL_CHARS = 110  # bar charts widen their label column up to this many characters
+LABEL_PX_PER_CHAR = 6.3  # the width of a character of the 11-px sans-serif labels, on average [px]
 
 
-def row_chart(labels, title, width, bh, bottom):
-    """The frame of a chart with one labelled row each: (labels cut to LABEL_CHARS, height, elements)."""
-    labels = [lab if len(lab) <= LABEL_CHARS else lab[:LABEL_CHARS - 1] + "…" for lab in labels]
+def row_chart(labels, title, width, bh, bottom, cut=LABEL_CHARS):
+    """The frame of a chart with one labelled row each: (labels cut to `cut` characters, height, elements)."""
+    labels = [lab if len(lab) <= cut else lab[:cut - 1] + "…" for lab in labels]
     e = [f"<text x='{f1(width / 2)}' y='18' text-anchor='middle' font-size='14' {FONT}>{esc(title)}</text>"]
     return labels, 34 + bh * len(labels) + bottom, e
 
 
 def bars(labels, values, title, unit, width=760):
-    """Horizontal bars, largest first as given."""
-    bh, left, top = 18, 420, 34
+    """Horizontal bars, largest first as given. The label column widens to its longest label (up to
+    BAR_LABEL_CHARS), so that a label's last part, often the value that varies, is not cut."""
+    bh, top = 18, 34
+    longest = min(BAR_LABEL_CHARS, max([len(lab) for lab in labels] or [0]))
+    left = max(420, int(LABEL_PX_PER_CHAR * longest) + 12)
     width = max(width, left + 240)
-    labels, h, e = row_chart(labels, title, width, bh, 40)
+    labels, h, e = row_chart(labels, title, width, bh, 40, cut=BAR_LABEL_CHARS)
     vmax = max([v for v in values if v is not None and math.isfinite(v)] or [1.0]) or 1.0
     pw = width - left - 90
     for i, (lab, v) in enumerate(zip(labels, values)):

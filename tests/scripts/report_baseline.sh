@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The report's ratio table against a baseline (--baseline allocation=pinv): every cell equals a hand computation
 # from runs.csv (pairs of cases with the same fault set and speed limit, the median of rms_pose_m / the pinv
-# case's, and the pairs won and lost), and bad --baseline values are refused with a message naming them.
+# case's, and the pairs won and lost), and bad --baseline values are refused with a message naming them. The
+# worst-case list of a seeded sweep has one row per configuration and labels that show what varies.
 set -uo pipefail
 bin=$1
 src=$2
@@ -57,6 +58,35 @@ print(("ok" if "Pooled over robot.max_wheel_speed. " in md else "FAIL") + ": the
 sys.exit(0 if ok and "Pooled over robot.max_wheel_speed. " in md else 1)
 PY
 [[ $? -eq 0 ]] || fail=1
+# Worst cases over a seeded sweep: one row per configuration (its seeds pooled, with their range), labels that
+# lead with the fault set and keep the swept limit's value.
+cat >"$work/mc.yaml" <<'YAML'
+base:
+  trajectory: {type: circle, radius: 2.0, speed: 0.2}
+  initial_pose: [2.1, -0.1, 0.1]
+  sensors: {encoders: {noise: 0.05}}
+  controller: {health: estimated}
+  simulation: {dt: 0.002, duration: 15}
+grid:
+  faults: {wheels: [single, double], health: [0.0], onset: [5.0]}
+  controller.allocation: [pinv, weighted_pinv]
+  robot.max_wheel_speed: [20, 8]
+  seed: {count: 3, first: 1}
+YAML
+"$bin" sweep "$work/mc.yaml" -q --out "$work/mc" || { echo "FAIL: seeded sweep"; exit 1; }
+report "$work/mc" >/dev/null || { echo "FAIL: seeded report"; exit 1; }
+/usr/bin/python3 - "$work/mc" <<'PY' || fail=1
+import re, sys
+svg = open(f"{sys.argv[1]}/report/figures/worst_cases.svg", encoding="utf-8").read()
+labels = re.findall(r"text-anchor='end'[^>]*>([^<]*)<", svg)
+heads = [l.split(" · 3 seeds")[0] for l in labels]
+ok = len(labels) == 15 and len(set(heads)) == 15 and all("3 seeds" in l and "…" not in l for l in labels) \
+    and all(re.search(r"max_wheel_speed (20|8) ", l) for l in labels) and all(l.split(" · ")[0].replace("+", "").replace("_", "").isalpha() for l in labels)
+print(("ok" if ok else "FAIL") + ": 15 distinct configurations, 3 seeds each, labels uncut, fault set first, the limit shown")
+if not ok:
+    print("\n".join("  " + l for l in labels))
+sys.exit(0 if ok else 1)
+PY
 report "$work/o" --baseline allocation=cgi --force >/dev/null 2>"$work/err"; rc=$?
 check "a value no case has is refused, with the values (rc $rc)" \
   "[[ $rc -eq 2 ]] && grep -q 'no case has allocation cgi; its values are pinv, weighted_pinv, wls' '$work/err'"
