@@ -223,6 +223,148 @@ def case_label(row, extra, short=False):
     return (" · " if short else ", ").join(p for p in parts if p)
 
 
+FAULT_SET = "failed_wheel_names"  # the describing column behind "fault set" (shown as front_left+rear_right, none)
+FAULT_COLUMNS = ("failed_wheels", "failed_wheel_names", "fault_count", "active_pair")  # all say the fault set
+SEED = "simulation.seed"
+
+
+def axis_value(r, c):
+    return fault_set(r) if c == FAULT_SET else normalised(r.get(c, ""))
+
+
+def varies(rows, c):
+    """A column varies when it takes two or more values after normalising; a blank (not applicable) is no value."""
+    return len({axis_value(r, c) for r in rows} - {""}) > 1
+
+
+def determined_by(rows, c, axes):
+    """Every combination of the axes' values goes with one value of c (c adds nothing to them)."""
+    seen = {}
+    for r in rows:
+        seen.setdefault(tuple(axis_value(r, a) for a in axes), set()).add(axis_value(r, c))
+    return bool(axes) and all(len(v) == 1 for v in seen.values())
+
+
+def choose_layout(header, rows, want_rows=None, want_cols=None, want_facet=None):
+    """The heat maps' rows, columns and facets: as asked, else the fault set on rows, the first other varying
+    describing column on columns, and the rest as facets; a column the chosen axes already determine is left out."""
+    desc = descriptive_columns(header)
+    for name, c in (("--rows", want_rows), ("--cols", want_cols)):
+        if c is not None and c not in desc:
+            raise ReportError(f"{name} {c}: not a column that describes the cases; expected one of " + ", ".join(desc))
+    facet_cols = None
+    if want_facet is not None:
+        facet_cols = [] if want_facet == "none" else [c.strip() for c in want_facet.split(",") if c.strip()]
+        for c in facet_cols:
+            if c not in desc:
+                raise ReportError(f"--facet {c}: not a column that describes the cases; expected one of "
+                                  + ", ".join(desc) + ", or none")
+    row_axis = want_rows or (FAULT_SET if FAULT_SET in desc else None)
+    candidates = [c for c in desc if c != SEED and c not in FAULT_COLUMNS and varies(rows, c)]
+    chosen = [c for c in (row_axis,) if c]
+    col_axis = want_cols
+    given = [c for c in [row_axis, col_axis] + (facet_cols or []) if c]
+    if len(set(given)) < len(given):
+        raise ReportError("--rows, --cols and --facet name " + ", ".join(given) + ": a column can be on one axis only")
+    if col_axis is None:
+        col_axis = next((c for c in candidates if c not in chosen and c not in (facet_cols or [])
+                         and not determined_by(rows, c, chosen)), None)
+    chosen += [col_axis] if col_axis else []
+    if facet_cols is None:
+        facet_cols = []
+        for c in candidates:
+            if c not in chosen and not determined_by(rows, c, chosen + facet_cols):
+                facet_cols.append(c)
+    if row_axis is None:
+        raise ReportError("no fault set column to put on the rows; name one with --rows")
+    # Beyond MAX_MAPS maps the last facet columns are pooled.
+    pooled = []
+    while facet_cols and len({tuple(axis_value(r, c) for c in facet_cols) for r in rows}) > MAX_MAPS:
+        pooled.insert(0, facet_cols.pop())
+    axes = [row_axis] + ([col_axis] if col_axis else []) + facet_cols
+    pooled += [c for c in candidates if c not in axes and c not in pooled and not determined_by(rows, c, axes)]
+    return {"rows": row_axis, "cols": col_axis, "facets": facet_cols, "pooled": pooled}
+
+
+def axis_name(c):
+    return "fault set" if c == FAULT_SET else c
+
+
+def sorted_values(rows, c):
+    vals = {axis_value(r, c) for r in rows}
+    if c == FAULT_SET:
+        order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
+        return sorted(vals, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
+    return sorted(vals, key=lambda v: (number(v) is None, number(v) or 0, v))
+
+
+def seed_effect(header, ok):
+    """What the seed does: the largest spread (max - min) / median of METRIC over the seeds of one configuration, or
+    None without a seed axis."""
+    if SEED not in header or len({r.get(SEED, "") for r in ok}) < 2:
+        return None
+    cols = [c for c in descriptive_columns(header) if c != SEED]
+    groups = {}
+    for r in ok:
+        groups.setdefault(tuple(r.get(c, "") for c in cols), []).append(number(r[METRIC]))
+    spread = 0.0
+    for vals in groups.values():
+        med = statistics.median(vals)
+        if len(vals) > 1 and med > 0:
+            spread = max(spread, (max(vals) - min(vals)) / med)
+    return spread
+
+
+def heatmap_section(page, header, rows, ok, layout):
+    R, C, F = layout["rows"], layout["cols"], layout["facets"]
+    page.heading(f"{METRIC_TEXT} by {axis_name(R)}" + (f" and {axis_name(C)}" if C else ""), "heatmaps")
+    pooled = list(layout["pooled"])
+    effect = seed_effect(header, ok)
+    seed_text = ""
+    if effect is not None:
+        pooled.append(SEED)
+        seed_text = (" The seed changes nothing here: every seed of a configuration gives the same result."
+                     if effect == 0 else
+                     f" The seeds are pooled after this check: over the seeds of one configuration {METRIC} varies "
+                     f"by up to {svg.fmt(100 * effect, 3)} % of its median.")
+    page.para(f"Rows: {axis_name(R)}; columns: {axis_name(C) if C else '(none)'}; one map per "
+              + (", ".join(axis_name(c) for c in F) if F else "sweep (no facet)")
+              + f" (--rows, --cols, --facet choose them). Each cell is the median of {METRIC} [m] over its ok cases"
+              + (f", pooled over {', '.join(pooled)}" if pooled else "")
+              + "; ✗n: n cases not ok; grey: no ok case. The colour scale is logarithmic and shared by the maps."
+              + seed_text)
+    row_vals = sorted_values(rows, R)
+    col_vals = sorted_values(rows, C) if C else [""]
+    facet_of = lambda r: tuple(axis_value(r, c) for c in F)
+    facets = sorted({facet_of(r) for r in rows}, key=lambda t: tuple((number(v) is None, number(v) or 0, v) for v in t))
+    title_of = lambda f: ", ".join(f"{axis_name(c)} {v or '(blank)'}" for c, v in zip(F, f)) or "all cases"
+    cells = {}
+    for r in rows:
+        cells.setdefault((facet_of(r), axis_value(r, R), axis_value(r, C) if C else ""), []).append(r)
+    vals = [number(r[METRIC]) for r in ok if number(r[METRIC]) > 0]
+    lo, hi = (min(vals), max(vals)) if vals else (1e-6, 1.0)
+    cname = axis_name(C) if C else ""
+    for i, f in enumerate(facets):
+        def cell(rv, cv, f=f):
+            group = cells.get((f, rv, cv), [])
+            good = [number(r[METRIC]) for r in group if r["status"] == "ok" and number(r[METRIC]) is not None]
+            where = f"{rv}" + (f", {cname} {cv}" if C else "")
+            if not good:
+                return None, "", f"{where}: no ok case of {len(group)}"
+            m = statistics.median(good)
+            bad = len(group) - len(good)
+            return m, svg.fmt(m, 2) + (f" ✗{bad}" if bad else ""), (
+                f"{where}, {title_of(f)}: median {svg.fmt(m, 4)} m over {len(good)} ok case(s)"
+                + (f", {bad} not ok" if bad else "") + f"; range {svg.fmt(min(good), 3)}..{svg.fmt(max(good), 3)} m")
+        page.figure(f"heatmap_{i + 1:02d}",  # by index: labels can be anything
+                    svg.heatmap(row_vals, col_vals, cell, f"{METRIC} [m], {title_of(f)}", "m", lo, hi),
+                    f"Median {METRIC_TEXT}, {title_of(f)}: rows {axis_name(R)}" + (f", columns {cname}" if C else ""))
+    med = lambda g: svg.fmt(statistics.median([number(r[METRIC]) for r in g if r["status"] == "ok"]), 3) \
+        if any(r["status"] == "ok" for r in g) else "–"
+    page.table(["map", axis_name(R)] + ([f"{cname} {v}" for v in col_vals] if C else [METRIC]),
+               [[title_of(f), rv] + [med(cells.get((f, rv, cv), [])) for cv in col_vals] for f in facets for rv in row_vals])
+
+
 def worst_groups(header, ok):
     """The WORST_BARS configurations with the largest median METRIC: the ok cases grouped by every describing column
     but the seed, so that one configuration's seeds take one row."""
@@ -466,7 +608,7 @@ def baseline_section(page, header, rows, baseline):
     page.table(["fault set"] + [f"{col} {v}" for v in values], [[fs] + [cell(fs, v) for v in values] for fs in sets])
 
 
-def sweep_report(d, out, ftcsim, top, baseline=None):
+def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
     manifest = read_json(os.path.join(d, "sweep.json"))
     columns = manifest.get("columns", [])
     described = set(columns[1:columns.index("status")]) if "status" in columns else None
@@ -495,56 +637,15 @@ def sweep_report(d, out, ftcsim, top, baseline=None):
         status[r["status"]] = status.get(r["status"], 0) + 1
     ok = [r for r in rows if r["status"] == "ok" and number(r.get(METRIC)) is not None]
     page.para("Cases by status: " + ", ".join(f"{k} {v}" for k, v in sorted(status.items())) + ".")
+    layout = choose_layout(header, rows, *axes)
     desc = descriptive_columns(header)
     fixed = {"configuration", "fault_count", "failed_wheels", "failed_wheel_names", "active_pair", "health",
              "onset_s", "allocation", "desaturation"}
     extra = [c for c in desc if c not in fixed and len({r.get(c, "") for r in rows}) > 1]
 
-    # Heat maps: fault set x configuration, one per allocation; a cell is the median over its cases.
+    # Heat maps: rows x columns, one map per facet; a cell is the median over its cases (docs/report.md, "Layout").
     if ok:
-        page.heading("RMS position error by fault set and configuration", "heatmaps")
-        aggregated = [c for c in desc if c not in ("configuration", "failed_wheels", "failed_wheel_names", "allocation",
-                                                   "fault_count", "active_pair")
-                      and len({r.get(c, "") for r in rows}) > 1]
-        # One map per allocation and per combination of the other columns that vary, up to MAX_MAPS maps;
-        # beyond that, those columns are pooled into the median.
-        candidates = [c for c in aggregated if c != "simulation.seed"]  # the seed is always pooled
-        combos = sorted({tuple(r.get(c, "") for c in candidates) for r in rows})
-        split = candidates if len(combos) * len({r.get("allocation", "") for r in rows}) <= MAX_MAPS else []
-        pooled = [c for c in aggregated if c not in split]
-        page.para(f"Each cell is the median of {METRIC} [m] over the ok cases with that fault set and configuration"
-                  + (f", pooled over {', '.join(pooled)}" if pooled else "") +
-                  "; ✗n: n cases not ok; grey: no ok case. The colour scale is logarithmic and shared by the maps.")
-        allocs = sorted({(r.get("allocation", ""),) + tuple(r.get(c, "") for c in split) for r in rows})
-        alloc_of = lambda r: (r.get("allocation", ""),) + tuple(r.get(c, "") for c in split)
-        title_of = lambda a: f"allocation {a[0]}" + "".join(f", {c}={v}" for c, v in zip(split, a[1:]))
-        name_of = lambda a: f"heatmap_{allocs.index(a) + 1:02d}"  # by index: labels can be anything
-        configs = sorted({r.get("configuration", "") for r in rows}, key=lambda v: (number(v) is None, number(v) or 0, v))
-        order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
-        sets = sorted({fault_set(r) for r in rows}, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
-        cells = {}
-        for r in rows:
-            cells.setdefault((alloc_of(r), fault_set(r), r.get("configuration", "")), []).append(r)
-        vals = [number(r[METRIC]) for r in ok if number(r[METRIC]) > 0]
-        lo, hi = (min(vals), max(vals)) if vals else (1e-6, 1.0)
-        for a in allocs:
-            def cell(fs, cfg, a=a):
-                group = cells.get((a, fs, cfg), [])
-                good = [number(r[METRIC]) for r in group if r["status"] == "ok" and number(r[METRIC]) is not None]
-                if not good:
-                    return None, "", f"{fs}, configuration {cfg}: no ok case of {len(group)}"
-                m = statistics.median(good)
-                bad = len(group) - len(good)
-                return m, svg.fmt(m, 2) + (f" ✗{bad}" if bad else ""), (
-                    f"{fs}, configuration {cfg}, {title_of(a)}: median {svg.fmt(m, 4)} m over {len(good)} ok case(s)"
-                    + (f", {bad} not ok" if bad else "") + f"; range {svg.fmt(min(good), 3)}..{svg.fmt(max(good), 3)} m")
-            page.figure(name_of(a), svg.heatmap(sets, configs, cell, f"{METRIC} [m], {title_of(a)}", "m", lo, hi),
-                        f"Median {METRIC_TEXT}, {title_of(a)}: rows are the failed wheels, columns the configuration")
-        page.table(["maps", "fault set"] + [f"config {c}" for c in configs],
-                   [[title_of(a), fs] + [svg.fmt(statistics.median([number(r[METRIC]) for r in cells.get((a, fs, c), [])
-                                                          if r["status"] == "ok"]), 3)
-                               if any(r["status"] == "ok" for r in cells.get((a, fs, c), [])) else "–" for c in configs]
-                    for a in allocs for fs in sets])
+        heatmap_section(page, header, rows, ok, layout)
 
         page.heading("Worst cases", "worst")
         groups = worst_groups(header, ok)
@@ -710,6 +811,10 @@ def main():
                          "report.html, report.md and figures/")
     ap.add_argument("--bin", help="the ftcsim binary, to re-run the worst and best cases (default $FTCSIM, else ftcsim on the PATH)")
     ap.add_argument("--top", type=int, default=200, help="cases in the table (default 200)")
+    ap.add_argument("--rows", metavar="COLUMN", help="the heat maps' rows (default the fault set, failed_wheel_names)")
+    ap.add_argument("--cols", metavar="COLUMN", help="their columns (default the first other describing column that varies)")
+    ap.add_argument("--facet", metavar="COLUMN[,COLUMN...]",
+                    help="one map per combination of these (default the other varying columns; none: one map)")
     ap.add_argument("--baseline", metavar="COLUMN=VALUE",
                     help="a sweep's ratio table against the cases with these values, e.g. allocation=pinv or "
                          "allocation=pinv,desaturation=none; the first column is the one compared")
@@ -719,12 +824,13 @@ def main():
     try:
         if os.path.exists(os.path.join(d, "sweep.json")):
             baseline = parse_baseline(a.baseline) if a.baseline is not None else None
-            make = lambda: sweep_report(d, out, find_ftcsim(a.bin), a.top, baseline)
+            make = lambda: sweep_report(d, out, find_ftcsim(a.bin), a.top, baseline, (a.rows, a.cols, a.facet))
         elif os.path.exists(os.path.join(d, ".sweep-partial")) or os.path.exists(os.path.join(d, "runs.csv")):
             raise ReportError(f"{d}: the sweep has not finished (no sweep.json); finish it with ftcsim sweep --resume")
         elif os.path.exists(os.path.join(d, "summary.json")):
-            if a.baseline is not None:
-                raise ReportError(f"--baseline {a.baseline}: a ratio table needs a sweep; {d} is one run")
+            for opt, v in (("--baseline", a.baseline), ("--rows", a.rows), ("--cols", a.cols), ("--facet", a.facet)):
+                if v is not None:
+                    raise ReportError(f"{opt} {v}: applies to a sweep's report; {d} is one run")
             make = lambda: run_report(d, out)
         else:
             raise ReportError(f"{d}: not an ftcsim output directory (expected sweep.json or summary.json)")

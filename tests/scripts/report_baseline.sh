@@ -2,7 +2,8 @@
 # The report's ratio table against a baseline (--baseline allocation=pinv): every cell equals a hand computation
 # from runs.csv (pairs of cases with the same fault set and speed limit, the median of rms_pose_m / the pinv
 # case's, and the pairs won and lost), and bad --baseline values are refused with a message naming them. The
-# worst-case list of a seeded sweep has one row per configuration and labels that show what varies.
+# worst-case list of a seeded sweep has one row per configuration and labels that show what varies, and the heat
+# maps' layout follows what varies (the swept limit a facet, not pooled) or --rows/--cols/--facet.
 set -uo pipefail
 bin=$1
 src=$2
@@ -87,6 +88,27 @@ if not ok:
     print("\n".join("  " + l for l in labels))
 sys.exit(0 if ok else 1)
 PY
+# The heat maps' layout: by default the fault set on rows, the allocation (the first varying column) on columns,
+# one map per swept limit (a facet, not pooled), the seed pooled after saying what it changes; and as asked.
+/usr/bin/python3 - "$work/mc/report/report.md" <<'PY' || fail=1
+import sys
+md = open(sys.argv[1], encoding="utf-8").read()
+maps = [l for l in md.splitlines() if l.startswith("![Median RMS pose error")]
+ok = maps == ["![Median RMS pose error, robot.max_wheel_speed 8: rows fault set, columns allocation](figures/heatmap_01.svg)",
+              "![Median RMS pose error, robot.max_wheel_speed 20: rows fault set, columns allocation](figures/heatmap_02.svg)"]
+ok = ok and "| map | fault set | allocation pinv | allocation weighted_pinv |" in md
+ok = ok and "pooled over simulation.seed" in md and "over the seeds of one configuration rms_pose_m varies by up to" in md
+print(("ok" if ok else "FAIL") + ": the limit is a facet (two maps), the columns are the allocations, the seed is pooled with its effect stated")
+sys.exit(0 if ok else 1)
+PY
+report "$work/mc" --rows failed_wheel_names --cols robot.max_wheel_speed --facet allocation --force >/dev/null || fail=1
+check "--cols and --facet choose the layout" \
+  "grep -q 'Median RMS pose error, allocation pinv: rows fault set, columns robot.max_wheel_speed' '$work/mc/report/report.md' && grep -q '| map | fault set | robot.max_wheel_speed 8 | robot.max_wheel_speed 20 |' '$work/mc/report/report.md'"
+report "$work/mc" --facet none --force >/dev/null || fail=1
+check "--facet none draws one map, pooling the limit" \
+  "[[ \$(grep -c '^!\[Median RMS pose error' '$work/mc/report/report.md') -eq 1 ]] && grep -q 'pooled over robot.max_wheel_speed, simulation.seed' '$work/mc/report/report.md'"
+report "$work/mc" --cols speed --force >/dev/null 2>"$work/err"; rc=$?
+check "an unknown --cols column is refused (rc $rc)" "[[ $rc -eq 2 ]] && grep -q -- '--cols speed: not a column that describes the cases' '$work/err'"
 report "$work/o" --baseline allocation=cgi --force >/dev/null 2>"$work/err"; rc=$?
 check "a value no case has is refused, with the values (rc $rc)" \
   "[[ $rc -eq 2 ]] && grep -q 'no case has allocation cgi; its values are pinv, weighted_pinv, wls' '$work/err'"
@@ -97,5 +119,5 @@ report "$work/o" --baseline pinv --force >/dev/null 2>"$work/err"; rc=$?
 check "a baseline without = is refused (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'expected COLUMN=VALUE' '$work/err'"
 "$bin" run "$src/scenarios/examples/circle_no_fault.yaml" -q --out "$work/run" || fail=1
 report "$work/run" --baseline allocation=pinv >/dev/null 2>"$work/err"; rc=$?
-check "a single run has no baseline table (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'a ratio table needs a sweep' '$work/err'"
+check "a single run has no baseline table (rc $rc)" "[[ $rc -eq 2 ]] && grep -q 'applies to a sweep' '$work/err'"
 exit $fail

@@ -44,7 +44,9 @@ for f in report.html report.md; do ln -s "$work/precious.txt" "$work/o/report/$f
 report "$work/o" >/dev/null 2>&1; rc=$?
 check "a planted link is never written through (rc $rc)" "[[ $rc -eq 0 && \$(cat '$work/precious.txt') == precious ]]"
 
-# Labels: four names give four heat maps (not two files for 'a b' and 'ab'), and report.md shows them as text.
+# Labels: four names as facets give four heat maps (not two files for 'a b' and 'ab'), and report.md shows them
+# as text. (By default the one varying column is the maps' columns: one map.)
+report "$work/o" --facet name >/dev/null || { echo "FAIL: report --facet name"; exit 1; }
 check "figure files are named by index" "[[ \$(ls '$work/o/report/figures' | grep -c '^heatmap_0[1-4].svg\$') -eq 4 ]]"
 check "report.md carries no raw <script> or <img" \
   "! grep -q '<script>\|<img' '$work/o/report/report.md' && grep -q '&lt;script&gt;alert(1)&lt;/script&gt;' '$work/o/report/report.md'"
