@@ -579,8 +579,7 @@ def baseline_section(page, header, rows, baseline):
             continue
         pairs.setdefault((fault_set(r), v), []).append(m / mb)
         members.setdefault((fault_set(r), v), []).append(r)
-    order = lambda fs: [WHEELS.index(w) if w in WHEELS else len(WHEELS) for w in fs.split("+")]
-    sets = sorted({fault_set(r) for r in rows}, key=lambda fs: (fs != "none", fs.count("+"), order(fs), fs))
+    sets = sorted_values(rows, FAULT_SET)
     page.heading(f"Against {label}", "baseline")
     # Pooled: the columns that differ between the cases of one cell.
     varying = [c for c in others + [c for c, _ in baseline[1:]]
