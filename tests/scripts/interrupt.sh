@@ -41,9 +41,20 @@ done
 # A sweep interrupted by SIGINT: the complete files of the earlier sweep in that directory stay as they were;
 # the interrupted one's rows wait in .sweep-partial/ for --resume, which finishes it byte-identical to a run
 # that was never interrupted.
+# The step is chosen so that the sweep lasts about 3 s on this binary (a sanitizer build is 10-20 times slower than
+# Release): long enough to be interrupted after 1 s, and no longer than that needs.
 sweep=$src/bench/sweep_200.yaml
-slow=(--set simulation.dt=0.0001)
-"$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$work/ref" || { echo "FAIL: reference sweep"; exit 1; }
+t0=$(date +%s%N)
+"$bin" sweep "$sweep" -q --jobs 2 --set simulation.dt=0.001 --out "$work/ref" || { echo "FAIL: reference sweep"; exit 1; }
+probe_ms=$((($(date +%s%N) - t0) / 1000000))
+# The largest step, of those that divide the duration, at which it takes about 3 s or more.
+dt=$(python3 -c "print(next((d for d in ('0.001', '0.0005', '0.00025', '0.0002') if float(d) <= 1e-3 * $probe_ms / 3000), '0.0001'))")
+slow=(--set simulation.dt=$dt)
+echo "sweep at dt 0.001 took $probe_ms ms: the interrupted sweeps run at dt $dt"
+if [[ $dt != 0.001 ]]; then
+  rm -rf "$work/ref"
+  "$bin" sweep "$sweep" -q --jobs 2 "${slow[@]}" --out "$work/ref" || { echo "FAIL: reference sweep"; exit 1; }
+fi
 same_as_ref() {  # DIR LABEL
   for f in runs.csv runs.jsonl sweep.json; do
     cmp -s "$work/ref/$f" "$1/$f" || { echo "FAIL $2: $f differs from the uninterrupted sweep"; fail=1; }
