@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Installs ftcsim's build dependencies from Debian 12 packages; with --test also what only the tests use (a
-# local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report headless; numpy and
-# scipy for the independent implementation of the dynamic plant, tests/reference).
+# Installs ftcsim's build dependencies from Debian 12 packages; with --report also what the report draws with
+# (python3-plotly, python3-matplotlib; scripts/report.sh asks for them); with --test all that and what only the
+# tests use (a local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report
+# headless; numpy and scipy for the independent implementation of the dynamic plant, tests/reference).
 # Idempotent; needs root (or sudo).
 set -euo pipefail
+report=(python3-plotly python3-matplotlib)
 extra=()
-[[ ${1:-} == --test ]] && extra=(slurmctld slurmd slurm-client munge chromium python3-numpy python3-scipy)
+[[ ${1:-} == --report ]] && extra=("${report[@]}")
+[[ ${1:-} == --test ]] && extra=("${report[@]}" slurmctld slurmd slurm-client munge chromium python3-numpy python3-scipy)
 packages=(
   build-essential cmake git
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2 libssl-dev

@@ -4,16 +4,18 @@
   report.py DIR [--out REPORT_DIR] [--force] [--bin FTCSIM] [--top N]
 
 DIR is a finished `ftcsim sweep --out DIR` (sweep.json, runs.csv[, groups.csv][, cases/]) or an
-`ftcsim run --out DIR` (summary.json[, timeseries.csv]). REPORT_DIR (default DIR/report) gets report.html, with
-every figure inline and no network access, and report.md with the same content, its figures in figures/*.svg.
-REPORT_DIR must be new, empty, or an earlier report's (its marker REPORT_DIR/.ftcsim); --force also writes beside
-other files and replaces only report.html, report.md and figures/. Stdlib only; the same inputs give the same bytes.
+`ftcsim run --out DIR` (summary.json[, timeseries.csv]). REPORT_DIR (default DIR/report) gets report.html, an
+interactive page that embeds plotly.js and needs no network, and report.md with the same content, its figures in
+figures/*.svg (matplotlib). REPORT_DIR must be new, empty, or an earlier report's (its marker REPORT_DIR/.ftcsim);
+--force also writes beside other files and replaces only report.html, report.md and figures/. Needs python3-plotly
+and python3-matplotlib (scripts/install-deps.sh --report); the same inputs give the same bytes.
 """
 import argparse
 import csv
 import hashlib
 import html
 import json
+import math
 import os
 import re
 import shutil
@@ -24,7 +26,11 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-import svg  # noqa: E402
+try:
+    import charts  # noqa: E402  (plotly and matplotlib)
+except ImportError as e:
+    sys.exit(f"error: the report draws with python3-plotly and python3-matplotlib ({e}); scripts/install-deps.sh "
+             "installs them")
 from ftcsim_out import MARKER, WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
 
 # The figure of merit the report sorts and maps by: the pose error, which counts the heading (docs/model.md, "Metrics").
@@ -34,6 +40,7 @@ TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that i
 WORST_BARS = 15
 SHORT = {"configuration": "config", "robot.max_wheel_speed": "max_wheel_speed"}  # label names of describing columns
 MAX_MAPS = 12  # heat maps drawn at most; more combinations are pooled
+DELIVERED_DIFFERS_rad_s = 1e-9  # a wheel's delivered speed is drawn apart from the commanded one beyond this
 
 
 class ReportError(Exception):
@@ -52,7 +59,8 @@ class Page:
 
     def __init__(self, title):
         self.title = title
-        self.html, self.md, self.figures = [], [f"# {title}\n"], []
+        self.html, self.md, self.figures, self.charts = [], [f"# {title}\n"], [], []
+        self.explorer = None
 
     def heading(self, text, anchor):
         self.html.append(f"<h2 id='{anchor}'>{html.escape(text)}</h2>")
@@ -77,19 +85,36 @@ class Page:
         self.md.append("\n| " + " | ".join(md_cell(c) for c in header) + " |\n|" + "---|" * len(header) + "\n" +
                        "".join("| " + " | ".join(md_cell(v) for v in r) + " |\n" for r in rows))
 
-    def figure(self, name, svg_text, caption):
+    def figure(self, name, fig, caption):
+        """A chart: drawn by plotly.js in report.html, an SVG file beside report.md. `fig` None: no data."""
+        if fig is None:
+            self.para(f"{caption}: no data to draw.")
+            return
+        self.html.append(f"<figure><div class='chart' id='chart-{len(self.charts)}' style='height:{fig.height_px}px'>"
+                         f"</div><figcaption>{html.escape(caption)}</figcaption></figure>")
+        self.charts.append(fig.chart)
+        self.md_figure(name, fig.svg, caption)
+
+    def md_figure(self, name, svg_text, caption):
         self.figures.append((name, svg_text))
-        self.html.append(f"<figure>{svg_text}<figcaption>{html.escape(caption)}</figcaption></figure>")
         alt = md_text(caption).replace("[", "\\[").replace("]", "\\]")
         self.md.append(f"\n![{alt}](figures/{name}.svg)\n\n{md_text(caption)}\n")
+
+    def html_only(self, text):
+        self.html.append(text)
 
     def write(self, out_dir):
         os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
         for name, text in self.figures:
             write_text(os.path.join(out_dir, "figures", name + ".svg"), text)
         write_text(os.path.join(out_dir, "report.md"), "".join(self.md))
-        write_text(os.path.join(out_dir, "report.html"), HTML_HEAD.replace("@TITLE@", html.escape(self.title)) +
-                   f"<h1>{html.escape(self.title)}</h1>\n" + "\n".join(self.html) + HTML_TAIL)
+        scripts = [f"<script>window.CHARTS = {charts.to_json(self.charts)};</script>"]
+        if self.explorer is not None:
+            with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "explorer.js"), encoding="utf-8") as f:
+                scripts.append(f"<script>window.EXPLORER = {charts.to_json(self.explorer)};</script>\n<script>{f.read()}</script>")
+        write_text(os.path.join(out_dir, "report.html"), HTML_HEAD.replace("@TITLE@", html.escape(self.title))
+                   .replace("@PLOTLY@", charts.plotly_js()) +
+                   f"<h1>{html.escape(self.title)}</h1>\n" + "\n".join(self.html) + "\n" + "\n".join(scripts) + HTML_TAIL)
 
 
 def md_text(text):
@@ -122,14 +147,20 @@ th, td { border: 1px solid #ccc; padding: 3px 6px; text-align: right; white-spac
 th { background: #f3f3f3; cursor: pointer; }
 td:first-child, th:first-child { text-align: left; }
 .scroll { max-height: 520px; overflow: auto; }
-figure { margin: 12px 0; display: inline-block; vertical-align: top; }
-figcaption { font-size: 12px; color: #555; max-width: 760px; }
+figure { margin: 12px 0; }
+figcaption { font-size: 12px; color: #555; max-width: 900px; }
+.chart { width: 100%; }
+.explorer-map { display: inline-block; vertical-align: top; margin: 4px; }
+.controls label { margin-right: 14px; font-size: 13px; }
+.controls select { font-size: 13px; }
+#ex-note { font-size: 12px; color: #555; }
 th.asc::after { content: ' \\25B2'; } th.desc::after { content: ' \\25BC'; }
 </style>
 <script>
 window.reportErrors = [];
 window.addEventListener('error', function (e) { window.reportErrors.push(String(e.message)); });
 </script>
+<script>@PLOTLY@</script>
 </head><body>
 """
 
@@ -160,16 +191,33 @@ document.querySelectorAll('table.sortable').forEach(function (table) {
     });
   });
 });
-// What a browser test checks: every figure drawn with a size, every table filled, no script error.
+// The charts, from their JSON (report.py, charts.py); then what a browser test checks: every chart and map drawn
+// with a size, every table filled, no script error.
 (function () {
-  var figs = document.querySelectorAll('figure svg'), drawn = 0;
-  figs.forEach(function (s) { var b = s.getBoundingClientRect(); if (b.width > 0 && b.height > 0) drawn++; });
-  var rows = 0;
-  document.querySelectorAll('table tbody').forEach(function (t) { rows += t.rows.length; });
-  document.body.setAttribute('data-figures', figs.length + '/' + drawn);
-  document.body.setAttribute('data-table-rows', String(rows));
-  document.body.setAttribute('data-errors', String(window.reportErrors.length));
-  document.body.setAttribute('data-rendered', 'yes');
+  var plots = [];
+  try {
+    (window.CHARTS || []).forEach(function (c, i) {
+      plots.push(Plotly.newPlot('chart-' + i, c.data, c.layout, { displaylogo: false, responsive: true }));
+    });
+    if (window.explorerReady) plots.push(window.explorerReady());
+  } catch (err) {
+    window.reportErrors.push(String(err));
+  }
+  function status() {
+    var figs = document.querySelectorAll('.chart, .explorer-map'), drawn = 0;
+    figs.forEach(function (d) {
+      var s = d.querySelector('.main-svg');
+      var b = s ? s.getBoundingClientRect() : { width: 0, height: 0 };
+      if (b.width > 0 && b.height > 0 && d.querySelector('.plot')) drawn++;
+    });
+    var rows = 0;
+    document.querySelectorAll('table tbody').forEach(function (t) { rows += t.rows.length; });
+    document.body.setAttribute('data-figures', figs.length + '/' + drawn);
+    document.body.setAttribute('data-table-rows', String(rows));
+    document.body.setAttribute('data-errors', String(window.reportErrors.length));
+    document.body.setAttribute('data-rendered', 'yes');
+  }
+  Promise.all(plots).then(status, function (err) { window.reportErrors.push(String(err)); status(); });
 })();
 </script>
 </body></html>
@@ -326,10 +374,10 @@ def heatmap_section(page, header, rows, ok, layout):
         seed_text = (" The seed changes nothing here: every seed of a configuration gives the same result."
                      if effect == 0 else
                      f" The seeds are pooled after this check: over the seeds of one configuration {METRIC} varies "
-                     f"by up to {svg.fmt(100 * effect, 3)} % of its median.")
+                     f"by up to {charts.fmt(100 * effect, 3)} % of its median.")
     page.para(f"Rows: {axis_name(R)}; columns: {axis_name(C) if C else '(none)'}; one map per "
               + (", ".join(axis_name(c) for c in F) if F else "sweep (no facet)")
-              + f" (--rows, --cols, --facet choose them). Each cell is the median of {METRIC} [m] over its ok cases"
+              + f" (--rows, --cols, --facet choose them; in report.html, so do the controls above the maps, and the metric too). Each cell is the median of {METRIC} [m] over its ok cases"
               + (f", pooled over {', '.join(pooled)}" if pooled else "")
               + "; ✗n: n cases not ok; grey: no ok case. The colour scale is logarithmic and shared by the maps."
               + seed_text)
@@ -344,25 +392,94 @@ def heatmap_section(page, header, rows, ok, layout):
     vals = [number(r[METRIC]) for r in ok if number(r[METRIC]) > 0]
     lo, hi = (min(vals), max(vals)) if vals else (1e-6, 1.0)
     cname = axis_name(C) if C else ""
+    good_of = lambda group: [number(r[METRIC]) for r in group if r["status"] == "ok" and number(r[METRIC]) is not None]
+    # report.html: the explorer draws the maps in the page, from these cases, and checks its cells of this layout
+    # against `expected` (explorer.js); report.md: the same maps as SVG files.
+    expected = {}
+    for (f, rv, cv), group in cells.items():
+        if good_of(group):
+            expected[EXPLORER_SEP.join(f) + EXPLORER_KEY + rv + EXPLORER_KEY + cv] = statistics.median(good_of(group))
+    page.explorer = explorer_data(header, rows, layout, expected)
+    page.html_only(explorer_controls(page.explorer))
     for i, f in enumerate(facets):
         def cell(rv, cv, f=f):
             group = cells.get((f, rv, cv), [])
-            good = [number(r[METRIC]) for r in group if r["status"] == "ok" and number(r[METRIC]) is not None]
-            where = f"{rv}" + (f", {cname} {cv}" if C else "")
+            good = good_of(group)
             if not good:
-                return None, "", f"{where}: no ok case of {len(group)}"
-            m = statistics.median(good)
+                return None, ""
             bad = len(group) - len(good)
-            return m, svg.fmt(m, 2) + (f" ✗{bad}" if bad else ""), (
-                f"{where}, {title_of(f)}: median {svg.fmt(m, 4)} m over {len(good)} ok case(s)"
-                + (f", {bad} not ok" if bad else "") + f"; range {svg.fmt(min(good), 3)}..{svg.fmt(max(good), 3)} m")
-        page.figure(f"heatmap_{i + 1:02d}",  # by index: labels can be anything
-                    svg.heatmap(row_vals, col_vals, cell, f"{METRIC} [m], {title_of(f)}", "m", lo, hi),
-                    f"Median {METRIC_TEXT}, {title_of(f)}: rows {axis_name(R)}" + (f", columns {cname}" if C else ""))
-    med = lambda g: svg.fmt(statistics.median([number(r[METRIC]) for r in g if r["status"] == "ok"]), 3) \
+            return statistics.median(good), charts.fmt(statistics.median(good), 2) + (f" ✗{bad}" if bad else "")
+        page.md_figure(f"heatmap_{i + 1:02d}",  # by index: labels can be anything
+                       charts.heatmap_svg(row_vals, col_vals, cell, f"{METRIC} [m], {title_of(f)}", "m", lo, hi,
+                                          cname, axis_name(R)),
+                       f"Median {METRIC_TEXT}, {title_of(f)}: rows {axis_name(R)}" + (f", columns {cname}" if C else ""))
+    med = lambda g: charts.fmt(statistics.median([number(r[METRIC]) for r in g if r["status"] == "ok"]), 3) \
         if any(r["status"] == "ok" for r in g) else "–"
     page.table(["map", axis_name(R)] + ([f"{cname} {v}" for v in col_vals] if C else [METRIC]),
                [[title_of(f), rv] + [med(cells.get((f, rv, cv), [])) for cv in col_vals] for f in facets for rv in row_vals])
+
+
+EXPLORER_SEP, EXPLORER_KEY = "\u0001", "\u0002"  # join facet values, and facet, row and column values (explorer.js)
+# The metrics the page's explorer offers: (runs.csv column or derived name, text, unit).
+EXPLORER_METRICS = [("rms_pose_m", "RMS pose error", "m"), ("rms_pos_m", "RMS position error", "m"),
+                    ("rms_psi_rad", "RMS heading error", "rad"),
+                    ("peak_commanded_rad_s", "peak commanded wheel speed, known-dead wheels left out", "rad/s"),
+                    ("saturated_time_s", "saturated time, summed over the wheels", "s"),
+                    ("detection_delay_mean_s", "mean detection delay", "s")]
+
+
+def metric_values(rows, name):
+    """Per case: a runs.csv column's number, or a derived one (the largest peak_qdot_*, the sum of saturated_time_*)."""
+    if name == "peak_commanded_rad_s":
+        cols = [f"peak_qdot_{w}_rad_s" for w in WHEELS]
+        return [max((number(r.get(c)) for c in cols if number(r.get(c)) is not None), default=None) for r in rows]
+    if name == "saturated_time_s":
+        cols = [f"saturated_time_{w}_s" for w in WHEELS]
+        return [sum(number(r.get(c)) for c in cols) if all(number(r.get(c)) is not None for c in cols) else None
+                for r in rows]
+    return [number(r.get(name)) for r in rows]
+
+
+def explorer_data(header, rows, layout, expected):
+    """What explorer.js needs: each axis column's sorted values and each case's index into them, the metrics per
+    case, which cases are ok, the default layout and report.py's medians for it."""
+    desc = descriptive_columns(header)
+    axes = [layout["rows"]] + ([layout["cols"]] if layout["cols"] else []) + layout["facets"]
+    names = [c for c in desc if c in axes or (c != SEED and (c == FAULT_SET or c not in FAULT_COLUMNS) and varies(rows, c))]
+    columns = []
+    for c in names:
+        vals = sorted_values(rows, c)
+        at = {v: i for i, v in enumerate(vals)}
+        columns.append({"name": c, "title": axis_name(c), "values": vals, "index": [at[axis_value(r, c)] for r in rows]})
+    metrics = []
+    for name, text, unit in EXPLORER_METRICS:
+        vals = metric_values(rows, name)
+        if name == METRIC or any(v is not None for v in vals):
+            metrics.append({"name": name, "title": text, "unit": unit,
+                            "values": [v if v is not None and math.isfinite(v) else None for v in vals]})
+    return {"columns": columns, "metrics": metrics, "ok": [1 if r["status"] == "ok" else 0 for r in rows],
+            "defaults": {"metric": METRIC, "rows": layout["rows"], "cols": layout["cols"] or "", "facets": layout["facets"]},
+            "expected": expected, "max_maps": MAX_MAPS}
+
+
+def explorer_controls(ex):
+    """The explorer's selects, set to the default layout, and the box its maps are drawn into."""
+    d = ex["defaults"]
+
+    def select(ident, text, options, chosen):
+        opts = "".join(f"<option value='{html.escape(v)}'{' selected' if v == chosen else ''}>{html.escape(t)}</option>"
+                       for v, t in options)
+        return f"<label>{html.escape(text)} <select id='{ident}'>{opts}</select></label>"
+    cols = [(c["name"], c["title"]) for c in ex["columns"]]
+    facet_opts = [("", "none (one map)")] + cols
+    if len(d["facets"]) > 1:
+        facet_opts.insert(1, (",".join(d["facets"]), " and ".join(axis_name(c) for c in d["facets"])))
+    return ("<div class='controls'>"
+            + select("ex-metric", "metric", [(m["name"], f"{m['name']}: {m['title']} [{m['unit']}]") for m in ex["metrics"]], d["metric"])
+            + select("ex-rows", "rows", cols, d["rows"])
+            + select("ex-cols", "columns", [("", "none")] + cols, d["cols"])
+            + select("ex-facet", "one map per", facet_opts, ",".join(d["facets"]))
+            + "</div><p id='ex-note'></p><div id='ex-maps'></div>")
 
 
 def worst_groups(header, ok):
@@ -395,7 +512,7 @@ def group_label(header, ok, g):
         parts.insert(0, fault_set(first))
     vals = [number(r[METRIC]) for r in g]
     if len(g) > 1:
-        parts.append(f"{len(g)} seeds, {svg.fmt(min(vals), 3)}..{svg.fmt(max(vals), 3)} m")
+        parts.append(f"{len(g)} seeds, {charts.fmt(min(vals), 3)}..{charts.fmt(max(vals), 3)} m")
     parts.append(f"case {first['case']}" + (f"+{len(g) - 1}" if len(g) > 1 else ""))
     return " · ".join(p for p in parts if p)
 
@@ -475,38 +592,45 @@ def case_figures(page, name, ts_path, title):
         h = c[f"health_{w + 1}_{wheel}"]
         for k in range(1, len(h)):
             if h[k] != h[k - 1]:
-                onsets.append((t[k], f"{wheel} {svg.fmt(h[k], 2)}"))
-    page.figure(f"{name}_path", svg.lines_plot(
-        [(c["x_d_m"], c["y_d_m"], "reference", "#555", "5 3"), (c["x_m"], c["y_m"], "robot", svg.COLORS[0], None)],
+                onsets.append((t[k], f"{wheel} {charts.fmt(h[k], 2)}"))
+    page.figure(f"{name}_path", charts.lines(
+        [(c["x_d_m"], c["y_d_m"], "reference", "#555", "dash"), (c["x_m"], c["y_m"], "robot", charts.COLORS[0], None)],
         "x [m]", "y [m]", f"{title}: path", equal=True), f"{title}: the reference and the robot's path")
-    page.figure(f"{name}_error", svg.lines_plot(
-        [(t, c["e_pos_m"], "position error [m]", svg.COLORS[1], None),
-         (t, [abs(v) for v in c["e_psi_rad"]], "|heading error| [rad]", svg.COLORS[2], None)],
-        "t [s]", "error", f"{title}: errors", vlines=onsets), f"{title}: position and heading error; dashed lines mark health changes")
-    series = []
+    page.figure(f"{name}_error", charts.lines(
+        [(t, c["e_pos_m"], "position error [m]", charts.COLORS[1], None),
+         (t, [abs(v) for v in c["e_psi_rad"]], "|heading error| [rad]", charts.COLORS[2], None)],
+        "t [s]", "error", f"{title}: errors", vlines=onsets), f"{title}: position and heading error; dash-dotted lines mark health changes, named in the legend")
+    series, differ = [], False
     for w, wheel in enumerate(WHEELS):
-        series.append((t, c[f"qdot_{w + 1}_{wheel}_rad_s"], f"{wheel} commanded", svg.COLORS[w], "4 2"))
-        series.append((t, c[f"omega_{w + 1}_{wheel}_rad_s"], f"{wheel} delivered", svg.COLORS[w], None))
-    page.figure(f"{name}_wheels", svg.lines_plot(series, "t [s]", "wheel speed [rad/s]", f"{title}: wheel speeds",
-                                                 vlines=onsets), f"{title}: commanded (dashed) and delivered wheel speeds")
-    series = [(t, c[f"health_known_{w + 1}_{wheel}"], f"{wheel} known", svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)]
-    series += [(t, [0.02 * w + v * 0.5 for v in c[f"saturated_{w + 1}_{wheel}"]], f"{wheel} saturated (0/0.5)", svg.COLORS[w], "2 2")
+        q, om = c[f"qdot_{w + 1}_{wheel}_rad_s"], c[f"omega_{w + 1}_{wheel}_rad_s"]
+        if any(abs(a - b) > DELIVERED_DIFFERS_rad_s for a, b in zip(q, om)):
+            differ = True
+            series.append((t, q, f"{wheel} commanded", charts.COLORS[w], "dash"))
+            series.append((t, om, f"{wheel} delivered", charts.COLORS[w], None))
+        else:
+            series.append((t, q, f"{wheel} commanded = delivered", charts.COLORS[w], None))
+    page.figure(f"{name}_wheels", charts.lines(series, "t [s]", "wheel speed [rad/s]", f"{title}: wheel speeds",
+                                               vlines=onsets),
+                f"{title}: " + ("commanded (dashed) and delivered wheel speeds, where they differ" if differ else
+                                "wheel speeds (every wheel delivers what it is commanded)"))
+    series = [(t, c[f"health_known_{w + 1}_{wheel}"], f"{wheel} known", charts.COLORS[w], None) for w, wheel in enumerate(WHEELS)]
+    series += [(t, [0.02 * w + v * 0.5 for v in c[f"saturated_{w + 1}_{wheel}"]], f"{wheel} saturated (0/0.5)", charts.COLORS[w], "dot")
                for w, wheel in enumerate(WHEELS) if any(c[f"saturated_{w + 1}_{wheel}"])]
-    series.append((t, [0.5 * v for v in c["line_of_sight"]], "line of sight on (0.5)", "#000", "6 3"))
-    page.figure(f"{name}_health", svg.lines_plot(series, "t [s]", "[-]", f"{title}: known health, saturation, guidance"),
+    series.append((t, [0.5 * v for v in c["line_of_sight"]], "line of sight on (0.5)", "#000", "dash"))
+    page.figure(f"{name}_health", charts.lines(series, "t [s]", "[-]", f"{title}: known health, saturation, guidance"),
                 f"{title}: the health the controller knows, saturation flags and the LOS flag (offset to stay visible)")
-    page.figure(f"{name}_xi_c", svg.lines_plot(
-        [(t, c["xi_c_u_m_s"], "u [m/s]", svg.COLORS[0], None), (t, c["xi_c_v_m_s"], "v [m/s]", svg.COLORS[1], None),
-         (t, c["xi_c_r_rad_s"], "r [rad/s]", svg.COLORS[2], None)], "t [s]", "xi_c", f"{title}: twist command xi_c"),
+    page.figure(f"{name}_xi_c", charts.lines(
+        [(t, c["xi_c_u_m_s"], "u [m/s]", charts.COLORS[0], None), (t, c["xi_c_v_m_s"], "v [m/s]", charts.COLORS[1], None),
+         (t, c["xi_c_r_rad_s"], "r [rad/s]", charts.COLORS[2], None)], "t [s]", "xi_c", f"{title}: twist command xi_c"),
         f"{title}: the twist command of eq. (12)")
     if f"torque_1_{WHEELS[0]}_Nm" in c:  # the dynamic plant (docs/dynamics.md, "Outputs")
         tk, nk = t[:-1], len(t) - 1  # the torque from t_k has no value at the last sample
-        page.figure(f"{name}_torque", svg.lines_plot(
-            [(tk, c[f"torque_{w + 1}_{wheel}_Nm"][:nk], wheel, svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
+        page.figure(f"{name}_torque", charts.lines(
+            [(tk, c[f"torque_{w + 1}_{wheel}_Nm"][:nk], wheel, charts.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
             "t [s]", "torque [N m]", f"{title}: delivered motor torque", vlines=onsets),
             f"{title}: the torque each motor delivers at the wheel (dynamic plant)")
-        page.figure(f"{name}_slip", svg.lines_plot(
-            [(t, c[f"slip_{w + 1}_{wheel}_m_s"], wheel, svg.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
+        page.figure(f"{name}_slip", charts.lines(
+            [(t, c[f"slip_{w + 1}_{wheel}_m_s"], wheel, charts.COLORS[w], None) for w, wheel in enumerate(WHEELS)],
             "t [s]", "slip [m/s]", f"{title}: slip across the rollers", vlines=onsets),
             f"{title}: slip across the rollers, sigma_i = n_i . v_ci - a cos(gamma_i) omega_i (dynamic plant)")
 
@@ -603,7 +727,7 @@ def baseline_section(page, header, rows, baseline):
         med = statistics.median(rs)
         won, lost = sum(x < 1 for x in rs), sum(x > 1 for x in rs)
         mark = "better" if med < 1 else "worse" if med > 1 else "equal"
-        return f"{svg.fmt(med, 3)} {mark} (won {won}, lost {lost} of {len(rs)})"
+        return f"{charts.fmt(med, 3)} {mark} (won {won}, lost {lost} of {len(rs)})"
     page.table(["fault set"] + [f"{col} {v}" for v in values], [[fs] + [cell(fs, v) for v in values] for fs in sets])
 
 
@@ -613,7 +737,7 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
     described = set(columns[1:columns.index("status")]) if "status" in columns else None
     header, rows = read_csv(os.path.join(d, "runs.csv"),
                             None if described is None else
-                            lambda c: c in described or c in RUN_COLUMNS or c.startswith("saturated_time_"))
+                            lambda c: c in described or c in RUN_COLUMNS or c.startswith(("saturated_time_", "peak_qdot_")))
     sw = manifest.get("sweep", {})
     page = Page(f"ftcsim sweep report: {sw.get('name', os.path.basename(d))}")
     global METRIC, METRIC_TEXT
@@ -650,7 +774,7 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
         groups = worst_groups(header, ok)
         seeded = any(len(g) > 1 for g in groups)
         labels = [group_label(header, ok, g) for g in groups]
-        page.figure("worst_cases", svg.bars(labels, [statistics.median(number(r[METRIC]) for r in g) for g in groups],
+        page.figure("worst_cases", charts.bars(labels, [statistics.median(number(r[METRIC]) for r in g) for g in groups],
                                             f"The {len(groups)} largest {METRIC_TEXT}s" + (", median over the seeds" if seeded else ""),
                                             f"{METRIC} [m]"),
                     f"The {len(groups)} " + ("configurations (cases that differ only in the seed are one row, with the "
@@ -679,10 +803,10 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
 
     def value(r, c):
         if c == "saturated_time_s (sum)":
-            return svg.fmt(sum(number(r.get(s)) or 0 for s in sat_cols), 4)
+            return charts.fmt(sum(number(r.get(s)) or 0 for s in sat_cols), 4)
         v = r.get(c, "")
         n = number(v)
-        return svg.fmt(n, 4) if n is not None and c not in ("case", "configuration") and not c.startswith("fdi_") else v
+        return charts.fmt(n, 4) if n is not None and c not in ("case", "configuration") and not c.startswith("fdi_") else v
     page.table(cols, [[value(r, c) for c in cols] for r in shown], sortable=True, numeric=numeric_cols)
 
     if has_sat:
@@ -694,8 +818,8 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
                 continue
             sat = [sum(number(r.get(s)) or 0 for s in sat_cols) for r in group]
             short = [number(r.get("twist_shortfall_rms")) or 0 for r in group]
-            lines.append([a, len(group), sum(1 for v in sat if v > 0), svg.fmt(statistics.mean(sat), 4),
-                          svg.fmt(max(sat), 4), svg.fmt(statistics.mean(short), 4)])
+            lines.append([a, len(group), sum(1 for v in sat if v > 0), charts.fmt(statistics.mean(sat), 4),
+                          charts.fmt(max(sat), 4), charts.fmt(statistics.mean(short), 4)])
         page.table(["allocation", "ok cases", "cases with saturation", "mean saturated time [s] (all wheels)",
                     "max saturated time [s]", "mean twist shortfall rms"], lines)
     if has_fdi:
@@ -708,8 +832,8 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
             lines.append([k or "all", len(group), sum(int(number(r.get("fdi_detections")) or 0) for r in group),
                           sum(int(number(r.get("fdi_missed")) or 0) for r in group),
                           sum(int(number(r.get("fdi_false_alarms")) or 0) for r in group),
-                          svg.fmt(statistics.mean(delays), 4) if delays else "–",
-                          svg.fmt(max(delays), 4) if delays else "–"])
+                          charts.fmt(statistics.mean(delays), 4) if delays else "–",
+                          charts.fmt(max(delays), 4) if delays else "–"])
         page.table([key or "cases", "ok cases", "detections", "missed", "false alarms", "mean detection delay [s]",
                     "max of the mean delays [s]"], lines)
 
@@ -718,15 +842,16 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
         gh, groups = read_csv(groups_path)
         page.heading("Monte Carlo bands", "bands")
         keys = gh[1:gh.index("runs")] if "runs" in gh else []
-        varying = [k for k in keys if len({g.get(k, "") for g in groups}) > 1] or keys[:1]
+        varying = [k for k in keys if len({g.get(k, "") for g in groups}) > 1
+                   and (k == FAULT_SET or k not in FAULT_COLUMNS or FAULT_SET not in keys)] or keys[:1]
         label = lambda g: f"group {g.get('group', '')}: " + ", ".join(
             f"{k}={g[k]}" for k in varying if g.get(k, "") != "")
         stats = [{s: number(g.get(f"{METRIC}_{s}")) for s in ("mean", "sd", "p5", "p50", "p95")} for g in groups]
-        page.figure("monte_carlo_bands", svg.bands([label(g) for g in groups], stats, f"{METRIC} over the seeds of each group",
+        page.figure("monte_carlo_bands", charts.bands([label(g) for g in groups], stats, f"{METRIC} over the seeds of each group",
                                                    f"{METRIC} [m]"),
                     "Each group of cases that differ only in the seed (groups.csv)")
         page.table(["group", "runs", "ok"] + [f"{METRIC}_{s}" for s in ("mean", "sd", "p5", "p50", "p95")],
-                   [[label(g), g.get("runs", ""), g.get("ok", "")] + [svg.fmt(number(g.get(f"{METRIC}_{s}")), 4)
+                   [[label(g), g.get("runs", ""), g.get("ok", "")] + [charts.fmt(number(g.get(f"{METRIC}_{s}")), 4)
                                                                       for s in ("mean", "sd", "p5", "p50", "p95")]
                     for g in groups])
 
@@ -737,7 +862,7 @@ def sweep_report(d, out, ftcsim, top, baseline=None, axes=(None, None, None)):
             for tag, r in (("worst", worst), ("best", best)):
                 ts, why = timeseries_of(d, manifest, r, ftcsim, tmp)
                 title = f"{tag} case {r['case']}"
-                page.para(f"The {tag} case: {case_label(r, extra)}; {METRIC} {svg.fmt(number(r[METRIC]), 4)} m.")
+                page.para(f"The {tag} case: {case_label(r, extra)}; {METRIC} {charts.fmt(number(r[METRIC]), 4)} m.")
                 if ts:
                     case_figures(page, f"{tag}_case", ts, title)
                 else:
@@ -762,7 +887,7 @@ def run_report(d, out):
     page.heading("Tracking errors", "errors")
     units = {"x": "m", "y": "m", "psi": "rad", "pos": "m"}
     page.table(["statistic"] + [f"{c} [{u}]" for c, u in units.items()],
-               [[k] + [svg.fmt(m[k].get(c), 6) for c in units] for k in m if isinstance(m[k], dict)])
+               [[k] + [charts.fmt(m[k].get(c), 6) for c in units] for k in m if isinstance(m[k], dict)])
     if s.get("warnings"):
         page.para("Warnings: " + "; ".join(map(str, s["warnings"])))
     dp = s.get("dynamic_plant")
@@ -772,9 +897,9 @@ def run_report(d, out):
         keys = [("slip_rms_m_s", "RMS slip [m/s]"), ("slipping_time_s", "slipping [s]"), ("peak_torque_Nm", "peak torque [N m]"),
                 ("torque_limited_time_s", "at the torque limit [s]"), ("energy_J", "energy [J]")]
         page.table(["wheel"] + [label for _, label in keys],
-                   [[w] + [svg.fmt(wh.get(w, {}).get(k), 4) for k, _ in keys] for w in WHEELS])
-        page.para(f"Motor period {svg.fmt(dp.get('motor_period_s'), 4)} s; energy used {svg.fmt(dp.get('energy_J'), 4)} J; "
-                  f"Newton iterations per plant step {svg.fmt(dp.get('newton_mean_iterations'), 4)}; unconverged plant "
+                   [[w] + [charts.fmt(wh.get(w, {}).get(k), 4) for k, _ in keys] for w in WHEELS])
+        page.para(f"Motor period {charts.fmt(dp.get('motor_period_s'), 4)} s; energy used {charts.fmt(dp.get('energy_J'), 4)} J; "
+                  f"Newton iterations per plant step {charts.fmt(dp.get('newton_mean_iterations'), 4)}; unconverged plant "
                   f"steps {dp.get('unconverged_steps')}.")
     ts = os.path.join(d, "timeseries.csv")
     listed = marker_files(d)

@@ -77,11 +77,17 @@ YAML
 "$bin" sweep "$work/mc.yaml" -q --out "$work/mc" || { echo "FAIL: seeded sweep"; exit 1; }
 report "$work/mc" >/dev/null || { echo "FAIL: seeded report"; exit 1; }
 /usr/bin/python3 - "$work/mc" <<'PY' || fail=1
-import re, sys
+import html, json, re, sys
+# The labels as report.html's chart draws them, and each of them whole in report.md's SVG.
+page = open(f"{sys.argv[1]}/report/report.html", encoding="utf-8").read()
+chart_list = json.loads(re.search(r"window\.CHARTS = (\[.*?\]);</script>", page, re.S).group(1))
+bars = [c for c in chart_list if "largest" in c["layout"]["title"]["text"]]
+labels = [html.unescape(y) for y in bars[0]["data"][0]["y"]] if len(bars) == 1 else []
 svg = open(f"{sys.argv[1]}/report/figures/worst_cases.svg", encoding="utf-8").read()
-labels = re.findall(r"text-anchor='end'[^>]*>([^<]*)<", svg)
+in_svg = all(html.escape(l, quote=False) in svg for l in labels)
+print(("ok" if in_svg and labels else "FAIL") + ": the SVG twin shows the same labels whole")
 heads = [l.split(" · 3 seeds")[0] for l in labels]
-ok = len(labels) == 15 and len(set(heads)) == 15 and all("3 seeds" in l and "…" not in l for l in labels) \
+ok = in_svg and len(labels) == 15 and len(set(heads)) == 15 and all("3 seeds" in l and "…" not in l for l in labels) \
     and all(re.search(r"max_wheel_speed (20|8) ", l) for l in labels) and all(l.split(" · ")[0].replace("+", "").replace("_", "").isalpha() for l in labels)
 print(("ok" if ok else "FAIL") + ": 15 distinct configurations, 3 seeds each, labels uncut, fault set first, the limit shown")
 if not ok:

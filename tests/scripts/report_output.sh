@@ -10,7 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
-report() { python3 "$src/scripts/report/report.py" "$@" --bin "$bin"; }
+report() { /usr/bin/python3 "$src/scripts/report/report.py" "$@" --bin "$bin"; }
 
 cat >"$work/s.yaml" <<'YAML'
 base:
