@@ -9,7 +9,10 @@
 
 Every figure is written as PNG and SVG, the same bytes for the same inputs. Text is drawn as written
 (noenhanced: an underscore is an underscore). Long series are decimated before plotting (decimate()), so that
-the drawn line is within PIXEL_TOLERANCE of the full one.
+the drawn line is within PIXEL_TOLERANCE of the full one. Legends sit outside the plots (below a panel, right of
+a path), so they never cover data; health changes at one time are one marker, named in the legend; a set point
+is marked as the target; a wheel whose delivered speed differs from its command gets both lines; the wheel-speed
+panels of one figure share one y-scale.
 """
 import csv
 import json
@@ -26,6 +29,8 @@ PAIR_TITLE = {p: f"both {p.replace('_', ' ')} wheels active" for p in PAIRS}
 PLOT_WIDTH_PX = 1200  # the plot area of a 1400-px figure, the finest it can show
 PIXEL_TOLERANCE = 1.0  # [px] the largest distance between the decimated and the full line
 MIN_PATH_SPAN = 0.25  # an axis of a path figure spans at least this fraction of the other (and 0.1 m)
+DELIVERED_DIFFERS_rad_s = 1e-9  # a wheel's delivered speed is drawn beside its command when they differ by more
+ONSET_STYLE = "dt 2 lw 1.5 lc rgb 'gray30'"
 COLORS = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
 
 
@@ -42,7 +47,7 @@ def gnuplot(script, out_base):
                       ("svg size 1400,900 font 'DejaVu Sans,13' linewidth 1.5 background rgb 'white' noenhanced", "svg")):
         tmp_out = f"{out_base}.{ext}.tmp"
         head = (f"set terminal {term}\nset output {gq(tmp_out)}\n"
-                "set datafile separator ','\nset datafile columnheaders\nset grid\nset key box opaque\n"
+                "set datafile separator ','\nset datafile columnheaders\nset grid\nset key box\n"
                 "set autoscale xfix\n")
         with tempfile.NamedTemporaryFile("w", suffix=".gp", delete=False) as f:
             f.write(head + script + "\nunset output\n")
@@ -62,6 +67,39 @@ def onset_of(run_dir):
     with open(os.path.join(run_dir, "summary.json")) as f:
         s = json.load(f)
     return s["phases"][1]["t_begin_s"] if len(s["phases"]) > 1 else None
+
+
+def onsets_of(run_dir):
+    """Every health change of a run: its phases' start times after the first."""
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        return [p["t_begin_s"] for p in json.load(f)["phases"][1:]]
+
+
+def fmt_t(t):
+    return f"{t:g} s"
+
+
+KEY_COLUMNS = 3  # entries per row of a legend below a panel
+XLABEL_T = "set xlabel 't [s]' offset 0,0.3\n"
+
+
+def key_below(entries):
+    """A legend below each panel, in rows of KEY_COLUMNS, with a bottom margin that holds the tick labels, the
+    x label and `entries` entries, the same for every panel of a figure so that the panels keep one height."""
+    rows = -(-entries // KEY_COLUMNS)
+    return (f"set key outside below horizontal maxcols {KEY_COLUMNS} font ',10'\n"
+            f"set bmargin {3.5 + 1.2 * rows:.1f}\n")
+
+
+def onset_marks(times):
+    """Vertical lines at the health changes, each time once, and one legend entry naming them (plotted as NaN, so
+    that the label sits in the legend and not over the data). Returns (set-commands, plot-clause or None)."""
+    times = sorted(set(times))
+    if not times:
+        return "", None
+    s = "".join(f"set arrow from {t!r}, graph 0 to {t!r}, graph 1 nohead {ONSET_STYLE}\n" for t in times)
+    name = ("fault onset " if len(times) == 1 else "health changes ") + ", ".join(fmt_t(t) for t in times)
+    return s, f"NaN with lines {ONSET_STYLE} title {gq(name)}"
 
 
 def final_health(run_dir):
@@ -171,11 +209,6 @@ def series(run_dir):
     return _series[run_dir]
 
 
-def onset_line(t):
-    return "" if t is None else f"set arrow from {t}, graph 0 to {t}, graph 1 nohead dt 2 lc rgb 'gray30'\n" \
-                                f"set label 'fault onset' at {t}, graph 0.04 offset 0.5,0 textcolor rgb 'gray30'\n"
-
-
 def path_ranges(runs):
     """x and y ranges of the paths, padded, with neither axis spanning less than MIN_PATH_SPAN of the other."""
     xs = [v for r in runs for c in ("x_m", "x_d_m") for v in series(r).values(c)]
@@ -191,22 +224,37 @@ def path_ranges(runs):
 
 
 def path_figure(runs, labels, out_base, title):
-    """Desired and actual x-y paths, start and fault onset marked (Fig. S5); several runs overlaid."""
+    """Desired and actual x-y paths, start and fault onset marked (Fig. S5), a set point marked as the target;
+    several runs overlaid. Onsets that fall on one point (the runs agree until then) are one marker."""
     t0 = onset_of(runs[0])
     (x0, x1), (y0, y1) = path_ranges(runs)
     per_px = max(x1 - x0, y1 - y0) / (PLOT_WIDTH_PX * 0.6)  # the plot is about 0.6 of the width with the key outside
     first = series(runs[0]).path_xy([("x_d_m", "y_d_m"), ("x_m", "y_m")], per_px, t0)
-    plots = [f"{gq(first)} using 'x_d_m':'y_d_m' with lines lw 2 lc rgb 'black' title 'desired'"]
     ref = (series(runs[0]).values("x_d_m"), series(runs[0]).values("y_d_m"))
+    fixed = len(set(zip(*ref))) == 1  # a set point: a line of one point would not show
+    plots = [f"{gq(first)} every ::0::0 using 'x_d_m':'y_d_m' with points pt 3 ps 4 lw 2 lc rgb 'black' "
+             f"title 'target (set point)'" if fixed else
+             f"{gq(first)} using 'x_d_m':'y_d_m' with lines lw 2 lc rgb 'black' title 'desired'"]
+    marks = []  # (x, y, colour, [labels]) of the fault onsets, merged when within a pixel
     for i, (r, lab) in enumerate(zip(runs, labels)):
         c = COLORS[i % len(COLORS)]
         f = series(r).path_xy([("x_d_m", "y_d_m"), ("x_m", "y_m")], per_px, t0) if i else first
         if i and (series(r).values("x_d_m"), series(r).values("y_d_m")) != ref:
             plots.append(f"{gq(f)} using 'x_d_m':'y_d_m' with lines lw 1.5 dt 2 lc rgb '{c}' title {gq('desired (' + lab + ')')}")
         plots.append(f"{gq(f)} using 'x_m':'y_m' with lines lc rgb '{c}' title {gq(lab)}")
-        if t0 is not None:
-            plots.append(f"{gq(f)} using 'x_m':(abs(column('t_s') - {t0}) < 1e-9 ? column('y_m') : 1/0) "
-                         f"with points pt 7 ps 2 lc rgb '{c}' title {gq('fault onset (' + lab + ')')}")
+        t_on = onset_of(r)
+        if t_on is not None:
+            k = min(range(len(series(r).t)), key=lambda j: abs(series(r).t[j] - t_on))
+            x, y = series(r).values("x_m")[k], series(r).values("y_m")[k]
+            near = [m for m in marks if max(abs(m[0] - x), abs(m[1] - y)) <= PIXEL_TOLERANCE * per_px]
+            if near:
+                near[0][3].append(lab)
+            else:
+                marks.append((x, y, c, [lab]))
+    for x, y, c, labs in marks:
+        colour = c if len(labs) == 1 else "black"
+        plots.append(f"'+' using ({x!r}):({y!r}) with points pt 7 ps 2 lc rgb '{colour}' "
+                     f"title {gq('fault onset (' + ', '.join(labs) + ')')}")
     plots.append(f"{gq(first)} every ::0::0 using 'x_m':'y_m' with points pt 5 ps 2 lc rgb 'black' title 'start'")
     gnuplot(f"set title {gq(title)}\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\n"
             f"set xrange [{x0!r}:{x1!r}]\nset yrange [{y0!r}:{y1!r}]\n"
@@ -218,60 +266,111 @@ def error_panels(run_dirs, titles, out_base, title):
     n = len(run_dirs)
     s = f"set multiplot layout 1,{n} title {gq(title)}\n"
     cols = ["e_x_m", "e_y_m", "e_psi_rad", "e_pos_m"]
+    s += key_below(len(cols) + max(bool(onsets_of(r)) for r in run_dirs))
     for r, t in zip(run_dirs, titles):
         f = gq(series(r).against_time(cols, onset_of(r)))
-        s += "unset arrow\nunset label\n" + onset_line(onset_of(r))
-        s += (f"set title {gq(t)}\nset xlabel 't [s]'\nset ylabel 'error [m], heading [rad]'\n"
+        arrows, key = onset_marks(onsets_of(r))
+        s += "unset arrow\nunset label\n" + arrows
+        s += (f"set title {gq(t)}\n{XLABEL_T}set ylabel 'error [m], heading [rad]'\n"
               f"plot {f} using 't_s':'e_x_m' with lines title 'x_e [m]', "
               f"'' using 't_s':'e_y_m' with lines title 'y_e [m]', "
               f"'' using 't_s':'e_psi_rad' with lines title 'psi_e [rad]', "
-              f"'' using 't_s':'e_pos_m' with lines lw 2 title 'P_e [m]'\n")
+              f"'' using 't_s':'e_pos_m' with lines lw 2 title 'P_e [m]'" + (f", {key}" if key else "") + "\n")
     gnuplot(s + "unset multiplot", out_base)
+
+
+def delivered_differs(run_dir, i, w):
+    q, om = series(run_dir).values(f"qdot_{i}_{w}_rad_s"), series(run_dir).values(f"omega_{i}_{w}_rad_s")
+    return any(abs(a - b) > DELIVERED_DIFFERS_rad_s for a, b in zip(q, om))
+
+
+def wheel_range(run_dirs):
+    """One y-range for every wheel panel of a figure: all commanded and delivered speeds, padded by 5 %."""
+    vals = [v for r in run_dirs for i, w in enumerate(WHEELS, 1)
+            for c in (f"qdot_{i}_{w}_rad_s", f"omega_{i}_{w}_rad_s") for v in series(r).values(c)]
+    lo, hi = min(vals), max(vals)
+    pad = 0.05 * (hi - lo) if hi > lo else max(1.0, abs(hi)) * 0.1
+    return lo - pad, hi + pad
 
 
 def wheel_panels(run_dirs, titles, out_base, title):
-    """Commanded speeds of all four wheels, the faulty ones and the onset marked."""
+    """Commanded speeds of all four wheels, and the delivered ones where they differ (a dead wheel's 0), the faulty
+    wheels and the onset marked; the panels share one y-scale."""
     n = len(run_dirs)
-    s = f"set multiplot layout 1,{n} title {gq(title)}\n"
-    cols = [f"qdot_{i}_{w}_rad_s" for i, w in enumerate(WHEELS, 1)]
+    lo, hi = wheel_range(run_dirs)
+    entries = max(sum(1 + delivered_differs(r, i, w) for i, w in enumerate(WHEELS, 1)) + bool(onsets_of(r))
+                  for r in run_dirs)
+    s = f"set multiplot layout 1,{n} title {gq(title)}\n{key_below(entries)}set yrange [{lo!r}:{hi!r}]\n"
     for r, t in zip(run_dirs, titles):
         health = final_health(r)
+        cols = [c for i, w in enumerate(WHEELS, 1) for c in (f"qdot_{i}_{w}_rad_s", f"omega_{i}_{w}_rad_s")]
         f = gq(series(r).against_time(cols, onset_of(r)))
-        s += "unset arrow\nunset label\n" + onset_line(onset_of(r))
-        s += f"set title {gq(t)}\nset xlabel 't [s]'\nset ylabel 'commanded wheel speed [rad/s]'\nplot "
+        arrows, key = onset_marks(onsets_of(r))
+        s += "unset arrow\nunset label\n" + arrows
+        s += f"set title {gq(t)}\n{XLABEL_T}set ylabel 'wheel speed [rad/s]'\nplot "
         curves = []
         for i, w in enumerate(WHEELS, 1):
             style = "lw 3 dt 3" if health[w] < 1 else "lw 1.5"
-            label = w.replace("_", " ")
-            curves.append(f"{f} using 't_s':'qdot_{i}_{w}_rad_s' with lines {style} title {gq(f'{i} {label}{health_tag(health[w])}')}")
-        s += ", \\\n  ".join(curves) + "\n"
+            label = f"{i} {w.replace('_', ' ')}{health_tag(health[w])}"
+            c = f"lc {i}"  # gnuplot's colour of line type i: a wheel's two lines share it
+            if delivered_differs(r, i, w):
+                curves.append(f"{f} using 't_s':'qdot_{i}_{w}_rad_s' with lines {style} {c} title {gq(label + ' commanded')}")
+                curves.append(f"{f} using 't_s':'omega_{i}_{w}_rad_s' with lines lw 1 {c} title {gq(label + ' delivered')}")
+            else:
+                curves.append(f"{f} using 't_s':'qdot_{i}_{w}_rad_s' with lines {style} {c} title {gq(label)}")
+        s += ", \\\n  ".join(curves + ([key] if key else [])) + "\n"
     gnuplot(s + "unset multiplot", out_base)
+
+
+def overlay_onsets(runs, labels):
+    """The runs' health changes, each time once: (set-commands, plot-clause or None); the legend names the runs
+    a time belongs to unless it is every run's."""
+    at = {}
+    for r, lab in zip(runs, labels):
+        for t in onsets_of(r):
+            at.setdefault(t, []).append(lab)
+    if not at:
+        return "", None
+    s = "".join(f"set arrow from {t!r}, graph 0 to {t!r}, graph 1 nohead {ONSET_STYLE}\n" for t in sorted(at))
+    parts = [fmt_t(t) + ("" if len(at[t]) == len(runs) else " (" + ", ".join(at[t]) + ")") for t in sorted(at)]
+    name = ("fault onset " if len(at) == 1 else "health changes ") + ", ".join(parts)
+    return s, f"NaN with lines {ONSET_STYLE} title {gq(name)}"
 
 
 def overlay_errors(runs, labels, out_base):
     """Position error and heading error of several runs, overlaid."""
-    s = "set multiplot layout 2,1 title 'Tracking errors'\n"
+    arrows, key = overlay_onsets(runs, labels)
+    s = "set multiplot layout 2,1 title 'Tracking errors'\nset key outside right\n" + arrows
     for col, ylabel in (("e_pos_m", "position error P_e [m]"), ("e_psi_rad", "heading error psi_e [rad]")):
         plots = []
         for i, (r, lab) in enumerate(zip(runs, labels)):
             f = gq(series(r).against_time([col], onset_of(r)))
             plots.append(f"{f} using 't_s':'{col}' with lines lc rgb '{COLORS[i % len(COLORS)]}' title {gq(lab)}")
-        s += f"set xlabel 't [s]'\nset ylabel {gq(ylabel)}\nplot " + ", ".join(plots) + "\n"
+        s += f"{XLABEL_T}set ylabel {gq(ylabel)}\nplot " + ", ".join(plots + ([key] if key else [])) + "\n"
     gnuplot(s + "unset multiplot", out_base)
 
 
 def overlay_wheels(runs, labels, out_base):
-    """Commanded speed of each wheel, one panel per wheel, several runs overlaid."""
-    s = "set multiplot layout 2,2 title 'Commanded wheel speeds'\nset key font ',10'\n"
+    """Commanded speed of each wheel, and the delivered one where it differs, one panel per wheel, several runs
+    overlaid; the four panels share one y-scale."""
+    lo, hi = wheel_range(runs)
+    arrows, key = overlay_onsets(runs, labels)
+    entries = max(sum(1 + delivered_differs(r, i, w) for r in runs) for i, w in enumerate(WHEELS, 1)) + (key is not None)
+    s = f"set multiplot layout 2,2 title 'Wheel speeds'\n{key_below(entries)}set yrange [{lo!r}:{hi!r}]\n" + arrows
     for i, w in enumerate(WHEELS, 1):
-        col = f"qdot_{i}_{w}_rad_s"
+        col, dcol = f"qdot_{i}_{w}_rad_s", f"omega_{i}_{w}_rad_s"
         plots = []
         for j, (r, lab) in enumerate(zip(runs, labels)):
-            f = gq(series(r).against_time([col], onset_of(r)))
-            plots.append(f"{f} using 't_s':'{col}' with lines lc rgb '{COLORS[j % len(COLORS)]}' "
-                         f"title {gq(lab + health_tag(final_health(r)[w]))}")
-        s += (f"set title {gq(f'wheel {i} ({w})')}\nset xlabel 't [s]'\nset ylabel '[rad/s]'\nplot "
-              + ", ".join(plots) + "\n")
+            f = gq(series(r).against_time([col, dcol], onset_of(r)))
+            c = f"lc rgb '{COLORS[j % len(COLORS)]}'"
+            name = lab + health_tag(final_health(r)[w])
+            if delivered_differs(r, i, w):
+                plots.append(f"{f} using 't_s':'{col}' with lines dt 2 {c} title {gq(name + ' commanded')}")
+                plots.append(f"{f} using 't_s':'{dcol}' with lines {c} title {gq(name + ' delivered')}")
+            else:
+                plots.append(f"{f} using 't_s':'{col}' with lines {c} title {gq(name)}")
+        s += (f"set title {gq(f'wheel {i} ({w})')}\n{XLABEL_T}set ylabel '[rad/s]'\nplot "
+              + ", ".join(plots + ([key] if key else [])) + "\n")
     gnuplot(s + "unset multiplot", out_base)
 
 
@@ -280,13 +379,15 @@ def pair_panels(sweep_dir, cfg, out_base, title):
     with open(os.path.join(sweep_dir, "runs.jsonl")) as f:
         runs = [r for r in map(json.loads, f) if r["configuration"] == cfg and r.get("active_pair")]
     by_pair = {r["active_pair"]: case_dir(sweep_dir, r["case"]) for r in runs}
-    s = f"set multiplot layout 2,3 title {gq(title)}\nset key font ',10'\n"
+    s = f"set multiplot layout 2,3 title {gq(title)}\n" + key_below(2 + any(onsets_of(by_pair[p]) for p in PAIRS))
     for p in PAIRS:
         d = by_pair[p]
         f = gq(series(d).against_time(["e_x_m", "e_y_m"], onset_of(d)))
-        s += "unset arrow\nunset label\n" + onset_line(onset_of(d) if onset_of(d) else None)
-        s += (f"set title {gq(PAIR_TITLE[p])}\nset xlabel 't [s]'\nset ylabel 'error [m]'\n"
-              f"plot {f} using 't_s':'e_x_m' with lines title 'x_e', '' using 't_s':'e_y_m' with lines title 'y_e'\n")
+        arrows, key = onset_marks(onsets_of(d))
+        s += "unset arrow\nunset label\n" + arrows
+        s += (f"set title {gq(PAIR_TITLE[p])}\n{XLABEL_T}set ylabel 'error [m]'\n"
+              f"plot {f} using 't_s':'e_x_m' with lines title 'x_e', '' using 't_s':'e_y_m' with lines title 'y_e'"
+              + (f", {key}" if key else "") + "\n")
     gnuplot(s + "unset multiplot", out_base)
 
 

@@ -39,6 +39,54 @@ bash "$src/scripts/plot-figures.sh" "$work/sq1"
 grep -q '(health 0.3)' "$work/sq1/figures/wheel_speeds.svg" || { echo "FAIL: wheel 3 at 30 % is not labelled (health 0.3)"; fail=1; }
 grep -q '(failed)' "$work/sq1/figures/wheel_speeds.svg" && { echo "FAIL: a 30 % wheel is labelled (failed)"; fail=1; }
 grep -q '>square_waypoints<' "$work/sq1/figures/errors.svg" || { echo "FAIL: an underscore was not drawn as written"; fail=1; }
+# Legends, onsets, targets, delivered speeds and scales (docs/report.md, "Figures").
+"$bin" run "$src/scenarios/examples/circle_one_fault_weighted.yaml" -q --timeseries --set simulation.dt=0.01 --out "$work/wpinv"
+bash "$src/scripts/plot-figures.sh" "$work/run" "$work/wpinv" --out "$work/pair"
+bash "$src/scripts/plot-figures.sh" "$work/wpinv"
+"$bin" run "$src/scenarios/examples/setpoint_two_faults_los.yaml" -q --timeseries --set simulation.dt=0.01 --out "$work/sp"
+bash "$src/scripts/plot-figures.sh" "$work/sp"
+/usr/bin/python3 - "$work" "$src" <<'PY' || fail=1
+import re, sys
+work, src = sys.argv[1], sys.argv[2]
+read = lambda p: open(p, encoding="utf-8").read()
+titles = lambda svg: re.findall(r"<title>([^<]*)</title>|<text>([^<]*)</text>", svg)
+fails = []
+def check(ok, what):
+    print(("ok" if ok else "FAIL") + ": " + what)
+    ok or fails.append(what)
+# Two runs that agree until the fault: their onsets fall on one point, drawn once with both names.
+path = read(f"{work}/pair/path.svg")
+check(path.count("fault onset (circle_one_fault_pinv, circle_one_fault_weighted)") == 1 and path.count("fault onset (") == 1,
+      "coinciding onsets on the path are one marker naming both runs")
+errs = read(f"{work}/pair/errors.svg")
+check(errs.count("fault onset 20 s") == 2 and "fault onset 20 s (" not in errs,
+      "the error panels' onset, the same time in both runs, is one legend entry per panel, unlabelled by run")
+# pinv commands the dead wheel: its delivered speed (0) is drawn beside the command; weighted_pinv delivers what
+# it commands.
+check("1 front left (failed) commanded" in read(f"{work}/run/figures/wheel_speeds.svg")
+      and "1 front left (failed) delivered" in read(f"{work}/run/figures/wheel_speeds.svg"),
+      "a dead wheel's delivered speed is drawn beside its command")
+check("delivered" not in read(f"{work}/wpinv/figures/wheel_speeds.svg"), "a wheel that delivers its command has one line")
+check("target (set point)" in read(f"{work}/sp/figures/path.svg"), "a set point is marked as the target")
+check("fault onset" not in read(f"{work}/sp/figures/errors.svg"), "a run whose faults start at t = 0 has no onset marker")
+# The wheel panels share one y-scale: the y tick labels of the two panels are the same, at the same heights.
+def y_ticks(svg):
+    by_x = {}
+    for x, y, t in re.findall(r'translate\(([\d.]+),([\d.]+)\)"[^>]*text-anchor="end">\s*<text>(-?[\d.]+)</text>', svg):
+        by_x.setdefault(round(float(x)), []).append((y, t))
+    return list(by_x.values())
+for f in (f"{src}/results/paper/figures/wheel_speeds_one_fault.svg", f"{work}/pair/wheel_speeds.svg"):
+    panels = y_ticks(read(f))
+    check(len(panels) >= 2 and all(p == panels[0] for p in panels) and len(panels[0]) >= 4,
+          f"{f.rsplit('/', 2)[-2]}/{f.rsplit('/', 1)[-1]}: the wheel panels ({len(panels)} columns of them) share one y-scale")
+# Legends below the panels: no key entry lies inside a plot area (its y below every panel's bottom axis).
+svg = read(f"{src}/results/paper/figures/errors_one_fault.svg")
+key_y = [float(y) for y, t in re.findall(r'translate\([\d.]+,([\d.]+)\)"[^>]*text-anchor="end">\s*<text>([^<]*[a-z][^<]*)</text>', svg)
+         if t.startswith(("x_e", "y_e", "psi_e", "P_e", "fault onset"))]
+ticks = [float(y) for p in y_ticks(svg) for y, _ in p]
+check(key_y and min(key_y) > max(ticks) + 20, "the error panels' legends sit below the plots")
+sys.exit(1 if fails else 0)
+PY
 # A straight path keeps a readable y axis, and a 30,000-row series is cut to at most 4 rows per pixel column.
 python3 - "$src" "$work/sq1" <<'PY' || fail=1
 import os, sys
