@@ -12,6 +12,15 @@ option(FTCSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FTCSIM_BUILD_BENCH "Build the Google Benchmark benchmarks" ON)
 option(FTCSIM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FTCSIM_WERROR "Treat compiler warnings as errors (scripts/test.sh, and so CI, turns it on for the Release build)" OFF)
+option(FTCSIM_UNITY "Compile the I/O layer, the CLI and the tests as unity batches (docs/performance.md, \"Build time\")" ON)
+set(FTCSIM_UNITY_BATCH 4 CACHE STRING "Sources per unity batch")
+# Their sources parse and instantiate the same large headers (nlohmann/json, CLI11, Catch2, Eigen); in batches that
+# work is done once per batch. The core is left as it is: its machine code, which the benchmarks time, stays the same.
+function(ftcsim_unity target)
+  if(FTCSIM_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${FTCSIM_UNITY_BATCH})
+  endif()
+endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -97,11 +106,13 @@ add_dependencies(ftcsim_io ftcsim_version_info)
 target_link_libraries(ftcsim_io PUBLIC ftcsim::core fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
                       PRIVATE Threads::Threads OpenSSL::Crypto ftcsim_warnings)
 add_library(ftcsim::io ALIAS ftcsim_io)
+ftcsim_unity(ftcsim_io)
 
 # Layer 3: the thin CLI.
 add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_validate.cpp src/cli/cmd_sweep.cpp
                       src/cli/cmd_merge.cpp)
 target_link_libraries(ftcsim PRIVATE ftcsim::io CLI11::CLI11 ftcsim_warnings)
+ftcsim_unity(ftcsim)
 
 # Installed: the CLI, and the core with its headers and a package config, so that another CMake project can
 # find_package(ftcsim) and link ftcsim::core (docs/model.md, "Using the core from another project").
@@ -116,8 +127,14 @@ install(FILES ${PROJECT_BINARY_DIR}/ftcsimConfig.cmake ${PROJECT_BINARY_DIR}/ftc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftcsim)
 
 if(FTCSIM_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+  # Catch2 comes with scripts/install-deps.sh --test; the tool builds without it (scripts/main.sh).
+  find_package(Catch2 2 QUIET)
+  if(Catch2_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "Catch2 2 not found: the tests are skipped (scripts/install-deps.sh --test installs it)")
+  endif()
 endif()
 if(FTCSIM_BUILD_BENCH)
   find_package(benchmark QUIET)

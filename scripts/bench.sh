@@ -11,7 +11,7 @@ if ((${#need[@]})); then
   SUDO=""; [[ $(id -u) -eq 0 ]] || SUDO=sudo
   $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${need[@]}" >/dev/null
 fi
-scripts/install-deps.sh
+scripts/install-deps.sh --bench
 scripts/build.sh -DFTCSIM_BUILD_BENCH=ON >/dev/null
 bin=build/ftcsim
 tmp=$(mktemp -d)

@@ -1,20 +1,26 @@
 #!/usr/bin/env bash
-# Installs ftcsim's build dependencies from Debian 12 packages; with --report also what the report draws with
-# (python3-plotly, python3-matplotlib; scripts/report.sh asks for them); with --test all that and what only the
-# tests use (a local Slurm cluster: slurmctld, slurmd, slurm-client, munge; Chromium, which opens the report
-# headless; numpy and scipy for the independent implementation of the dynamic plant, tests/reference).
+# Installs what ftcsim's tool and its main job need from Debian 12 packages; with --report also what the report
+# draws with (python3-plotly, python3-matplotlib; scripts/report.sh asks for them); with --bench Google Benchmark
+# (scripts/bench.sh); with --test all that and what
+# only the tests and benchmarks use (Catch2, Google Benchmark, pytest; a local Slurm cluster: slurmctld, slurmd,
+# slurm-client, munge; Chromium, which opens the report headless; numpy and scipy for the independent
+# implementation of the dynamic plant, tests/reference).
 # Idempotent; needs root (or sudo).
 set -euo pipefail
 report=(python3-plotly python3-matplotlib)
-extra=()
-[[ ${1:-} == --report ]] && extra=("${report[@]}")
-[[ ${1:-} == --test ]] && extra=("${report[@]}" slurmctld slurmd slurm-client munge chromium python3-numpy python3-scipy)
+case ${1:-} in
+  "") extra=() ;;
+  --report) extra=("${report[@]}") ;;
+  --bench) extra=(libbenchmark-dev) ;;
+  --test) extra=("${report[@]}" catch2 libbenchmark-dev python3-pytest
+                 slurmctld slurmd slurm-client munge chromium python3-numpy python3-scipy) ;;
+  *) echo "install-deps: unknown option $1 (expected --report, --bench or --test)" >&2; exit 2 ;;
+esac
 packages=(
   build-essential cmake git
-  libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev catch2 libssl-dev
-  libbenchmark-dev
+  libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libssl-dev
   parallel
-  python3 python3-pytest
+  python3
   gnuplot-nox
   "${extra[@]}"
 )

@@ -10,7 +10,7 @@ scripts/install-deps.sh --test
 part "install"
 scripts/build.sh -DFTCSIM_WERROR=ON
 part "Release build"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+ctest --test-dir build --output-on-failure --no-tests=error -j"$(nproc)"
 part "tests (Release)"
 # Warnings are errors in the Release build only: under -fsanitize GCC 12 reports -Wmaybe-uninitialized inside
 # libstdc++ (std::function in std::regex), a false positive of the instrumented code.
@@ -18,5 +18,5 @@ cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_WERROR=OFF -DFTCSIM_BUILD
 cmake --build build-asan -j"$(nproc)"
 part "ASan+UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+  ctest --test-dir build-asan --output-on-failure --no-tests=error -j"$(nproc)"
 part "tests (ASan+UBSan)"

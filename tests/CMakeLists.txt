@@ -1,4 +1,3 @@
-find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_executable(ftcsim_tests

@@ -27,8 +27,6 @@ namespace ftcsim::io::detail {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-std::string errno_text() { return std::strerror(errno); }
-
 // Temporaries of an atomic write that a killed process left behind (.NAME.tmp.XXXXXX) in a sweep's staging
 // directory, which only ftcsim writes; the lock says no ftcsim process is writing there now.
 namespace {

@@ -45,7 +45,6 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
 inline constexpr const char* kPartialDir = ".sweep-partial";
 // Deepest nesting accepted in sweep.json and runs.jsonl: ftcsim writes 4 levels.
 inline constexpr int kMaxJsonDepth = 32;
-std::string errno_text();
 // The entries of a sweep directory in the order a publish moves them in: sweep.json, which marks the directory
 // complete, last.
 inline const std::vector<std::string> kSweepPublished{"runs.csv", "runs.jsonl", "groups.csv", "cases", "sweep.json"};

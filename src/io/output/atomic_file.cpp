@@ -104,9 +104,9 @@ extern "C" void on_signal(int sig) {
   std::raise(sig);
 }
 
-std::string errno_text() { return std::strerror(errno); }
-
 }  // namespace
+
+std::string errno_text() { return std::strerror(errno); }
 
 AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
   namespace fs = std::filesystem;

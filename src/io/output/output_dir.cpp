@@ -38,8 +38,6 @@ const std::vector<std::string>& own_names(OutputKind k) {
 
 namespace {
 
-std::string errno_text() { return std::strerror(errno); }
-
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
 // Present as anything, a dangling symlink included.

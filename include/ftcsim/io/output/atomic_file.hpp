@@ -50,4 +50,7 @@ class SignalCleanup {
 // SIGINT/SIGTERM remove every live temporary and SignalCleanup path, then end the process as the signal would.
 void install_signal_cleanup();
 
+// strerror(errno), for the messages of failed system calls.
+std::string errno_text();
+
 }  // namespace ftcsim::io
