@@ -253,7 +253,7 @@ def path_figure(runs, labels, out_base, title):
                 marks.append((x, y, c, [lab]))
     for x, y, c, labs in marks:
         colour = c if len(labs) == 1 else "black"
-        plots.append(f"'+' using ({x!r}):({y!r}) with points pt 7 ps 2 lc rgb '{colour}' "
+        plots.append(f"'+' every ::0::0 using ({x!r}):({y!r}) with points pt 7 ps 2 lc rgb '{colour}' "
                      f"title {gq('fault onset (' + ', '.join(labs) + ')')}")
     plots.append(f"{gq(first)} every ::0::0 using 'x_m':'y_m' with points pt 5 ps 2 lc rgb 'black' title 'start'")
     gnuplot(f"set title {gq(title)}\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\n"

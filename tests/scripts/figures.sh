@@ -58,6 +58,8 @@ def check(ok, what):
 path = read(f"{work}/pair/path.svg")
 check(path.count("fault onset (circle_one_fault_pinv, circle_one_fault_weighted)") == 1 and path.count("fault onset (") == 1,
       "coinciding onsets on the path are one marker naming both runs")
+# Drawn once: the onset's point type (pt 7, gnuplot's gpPt6) appears in the legend and once on the path.
+check(path.count("xlink:href='#gpPt6'") == 2, f"and that marker is drawn once ({path.count(chr(39) + '#gpPt6' + chr(39))} uses of it)")
 errs = read(f"{work}/pair/errors.svg")
 check(errs.count("fault onset 20 s") == 2 and "fault onset 20 s (" not in errs,
       "the error panels' onset, the same time in both runs, is one legend entry per panel, unlabelled by run")
