@@ -13,6 +13,8 @@ import tempfile
 
 WHEELS = ["front_left", "rear_left", "rear_right", "front_right"]  # wheel numbers 1..4
 PAIRS = ["front", "rear", "left", "right", "primary_diagonal", "secondary_diagonal"]
+# Figures and reports draw a wheel's delivered speed beside its command when the two differ by more than this.
+DELIVERED_DIFFERS_rad_s = 1e-9
 END = "<!-- END GENERATED -->"
 
 

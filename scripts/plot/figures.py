@@ -23,13 +23,12 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from ftcsim_out import PAIRS, WHEELS, case_dir  # noqa: E402
+from ftcsim_out import DELIVERED_DIFFERS_rad_s, PAIRS, WHEELS, case_dir  # noqa: E402
 
 PAIR_TITLE = {p: f"both {p.replace('_', ' ')} wheels active" for p in PAIRS}
 PLOT_WIDTH_PX = 1200  # the plot area of a 1400-px figure, the finest it can show
 PIXEL_TOLERANCE = 1.0  # [px] the largest distance between the decimated and the full line
 MIN_PATH_SPAN = 0.25  # an axis of a path figure spans at least this fraction of the other (and 0.1 m)
-DELIVERED_DIFFERS_rad_s = 1e-9  # a wheel's delivered speed is drawn beside its command when they differ by more
 ONSET_STYLE = "dt 2 lw 1.5 lc rgb 'gray30'"
 COLORS = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
 
@@ -63,16 +62,15 @@ def gnuplot(script, out_base):
                 os.unlink(tmp_out)
 
 
-def onset_of(run_dir):
-    with open(os.path.join(run_dir, "summary.json")) as f:
-        s = json.load(f)
-    return s["phases"][1]["t_begin_s"] if len(s["phases"]) > 1 else None
-
-
 def onsets_of(run_dir):
     """Every health change of a run: its phases' start times after the first."""
     with open(os.path.join(run_dir, "summary.json")) as f:
         return [p["t_begin_s"] for p in json.load(f)["phases"][1:]]
+
+
+def onset_of(run_dir):
+    """The first health change, or None."""
+    return next(iter(onsets_of(run_dir)), None)
 
 
 def fmt_t(t):
@@ -91,14 +89,16 @@ def key_below(entries):
             f"set bmargin {3.5 + 1.2 * rows:.1f}\n")
 
 
-def onset_marks(times):
+def onset_marks(times, runs_of=None, runs=0):
     """Vertical lines at the health changes, each time once, and one legend entry naming them (plotted as NaN, so
-    that the label sits in the legend and not over the data). Returns (set-commands, plot-clause or None)."""
+    that the label sits in the legend and not over the data). runs_of[t], for overlays: the runs a time belongs to,
+    named unless it is every one of the `runs`. Returns (set-commands, plot-clause or None)."""
     times = sorted(set(times))
     if not times:
         return "", None
     s = "".join(f"set arrow from {t!r}, graph 0 to {t!r}, graph 1 nohead {ONSET_STYLE}\n" for t in times)
-    name = ("fault onset " if len(times) == 1 else "health changes ") + ", ".join(fmt_t(t) for t in times)
+    whose = lambda t: "" if not runs_of or len(runs_of[t]) == runs else " (" + ", ".join(runs_of[t]) + ")"
+    name = ("fault onset " if len(times) == 1 else "health changes ") + ", ".join(fmt_t(t) + whose(t) for t in times)
     return s, f"NaN with lines {ONSET_STYLE} title {gq(name)}"
 
 
@@ -329,12 +329,7 @@ def overlay_onsets(runs, labels):
     for r, lab in zip(runs, labels):
         for t in onsets_of(r):
             at.setdefault(t, []).append(lab)
-    if not at:
-        return "", None
-    s = "".join(f"set arrow from {t!r}, graph 0 to {t!r}, graph 1 nohead {ONSET_STYLE}\n" for t in sorted(at))
-    parts = [fmt_t(t) + ("" if len(at[t]) == len(runs) else " (" + ", ".join(at[t]) + ")") for t in sorted(at)]
-    name = ("fault onset " if len(at) == 1 else "health changes ") + ", ".join(parts)
-    return s, f"NaN with lines {ONSET_STYLE} title {gq(name)}"
+    return onset_marks(list(at), at, len(runs))
 
 
 def overlay_errors(runs, labels, out_base):

@@ -21,8 +21,7 @@
   }
   function fmt(v, digits) {
     if (v === null || !isFinite(v)) return '–';
-    var s = Number(v).toPrecision(digits);
-    return String(Number(s)) === 'NaN' ? s : String(Number(s));
+    return String(Number(Number(v).toPrecision(digits)));
   }
   function esc(s) {
     return String(s).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');

@@ -31,7 +31,8 @@ try:
 except ImportError as e:
     sys.exit(f"error: the report draws with python3-plotly and python3-matplotlib ({e}); scripts/install-deps.sh "
              "installs them")
-from ftcsim_out import MARKER, WHEELS, OutputDir, OutputDirError, case_dir, write_text  # noqa: E402
+from ftcsim_out import (DELIVERED_DIFFERS_rad_s, MARKER, WHEELS, OutputDir, OutputDirError, case_dir,  # noqa: E402
+                        write_text)
 
 # The figure of merit the report sorts and maps by: the pose error, which counts the heading (docs/model.md, "Metrics").
 METRIC = "rms_pose_m"
@@ -40,7 +41,6 @@ TIMESERIES_ROWS = 20000  # per-case figures re-run a case with --every so that i
 WORST_BARS = 15
 SHORT = {"configuration": "config", "robot.max_wheel_speed": "max_wheel_speed"}  # label names of describing columns
 MAX_MAPS = 12  # heat maps drawn at most; more combinations are pooled
-DELIVERED_DIFFERS_rad_s = 1e-9  # a wheel's delivered speed is drawn apart from the commanded one beyond this
 
 
 class ReportError(Exception):
