@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates results/two_fault/ (docs/two-fault-control.md): line of sight vs guidance: unicycle on every
 # configuration x failed pair, for a set-point, the circle of Table 4 and a set-point at 10 rad/s wheel limits
-# (scenarios/sweeps/two_fault_*.yaml); the line-of-sight axis comparison against the paper's Tables 3-4; the
+# and on 12 smaller circles (scenarios/sweeps/two_fault_*.yaml); the line-of-sight axis comparison against the paper's Tables 3-4; the
 # figures; and the generated blocks of README.md and docs/two-fault-control.md. Fails unless the promised numbers
 # hold. Byte-identical on every run.
 # Usage: scripts/two-fault.sh [OUT_DIR]   (default results/two_fault; FTCSIM_NO_FIGURES=1 skips the figures)
@@ -15,6 +15,7 @@ trap 'rm -rf "$runs"' EXIT
 for task in setpoint circle saturation; do
   "$bin" sweep "scenarios/sweeps/two_fault_$task.yaml" -q --per-run --timeseries --out "$runs/$task"
 done
+"$bin" sweep scenarios/sweeps/two_fault_small_circles.yaml -q --out "$runs/small_circles"   # runs.csv is enough
 python3 scripts/two_fault/report.py los-axis "$bin" "$runs"
 mkdir -p "$out"
 python3 scripts/two_fault/report.py tables "$runs" "$out"

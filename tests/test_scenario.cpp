@@ -223,7 +223,7 @@ TEST_CASE("settings that cannot act are refused or warned about, at their key") 
 TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and read back unchanged") {
   const std::string yaml = kCircle.substr(0, kCircle.find("trajectory:")) +
                            "  guidance: unicycle\n"
-                           "  unicycle: {k_x: 1.5, k_y: 16, k_theta: 8, polar_gamma: 0.4, polar_k: 3, polar_h: 0.5, "
+                           "  unicycle: {k_x: 1.5, k_y: 16, k_theta: 8, k_psi: 3.5, polar_gamma: 0.4, polar_k: 3, polar_h: 0.5, "
                            "capture_radius: 0.004}\n" +
                            kCircle.substr(kCircle.find("trajectory:"));
   const std::string with_double = [&] {
@@ -237,6 +237,7 @@ TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and
   CHECK(g.k_x_1_s == 1.5);
   CHECK(g.k_y_1_m2 == 16);
   CHECK(g.k_theta_1_m == 8);
+  CHECK(g.k_psi_1_s == 3.5);
   CHECK(g.polar_gamma_1_s == 0.4);
   CHECK(g.polar_k_1_s == 3);
   CHECK(g.polar_h == 0.5);
@@ -246,6 +247,7 @@ TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and
   const PreparedRun b = load(a.resolved_yaml);
   CHECK(b.resolved_yaml == a.resolved_yaml);
   CHECK(b.model.unicycle.capture_radius_m == 0.004);
+  CHECK(b.model.unicycle.k_psi_1_s == 3.5);
   CHECK(simulate(b.model).metrics.rms == simulate(a.model).metrics.rms);
 
   const PreparedRun c = load(kCircle.substr(0, kCircle.find("trajectory:")) + "  los_axis: forward\n" +
@@ -255,6 +257,29 @@ TEST_CASE("guidance unicycle and its gains, and los_axis, are read, resolved and
   CHECK(c.resolved_yaml.find("los_axis: forward") != std::string::npos);
   // The default resolves explicitly too.
   CHECK(load(kCircle).resolved_yaml.find("los_axis: body_x") != std::string::npos);
+}
+
+TEST_CASE("k_psi dt of 1 or more is warned about at the key, on moving references only") {
+  // At dt 0.1 s: k_psi 5 (the default) gives 0.5, 10 gives 1 (overshoot), 20 gives 2 (the error grows).
+  const auto warnings = [](const std::string& unicycle, const std::string& trajectory) {
+    return load("robot: {configuration: 2}\n"
+                "faults: [{wheel: 1, health: 0, onset: 20}, {wheel: 3, health: 0, onset: 20}]\n"
+                "controller: {gain: 2.0, guidance: unicycle" + unicycle + "}\n"
+                "trajectory: " + trajectory + "\n"
+                "simulation: {dt: 0.1, duration: 30}\n")
+        .warnings;
+  };
+  const std::string circle = "{type: circle, radius: 2.0, speed: 0.2}";
+  CHECK(warnings("", circle).empty());
+  const auto over = warnings(", unicycle: {k_psi: 10}", circle);
+  REQUIRE(over.size() == 1);
+  CHECK_THAT(over[0], Catch::Contains("controller.unicycle.k_psi: k_psi dt = 1:") && Catch::Contains("overshoots") &&
+                          Catch::Contains("use dt < 0.1 s"));
+  const auto unstable = warnings(", unicycle: {k_psi: 20}", circle);
+  REQUIRE(unstable.size() == 1);
+  CHECK_THAT(unstable[0], Catch::Contains("k_psi dt = 2:") && Catch::Contains("makes the heading error grow") && Catch::Contains("dt < 0.1 s"));
+  // A set-point never runs the alignment phase (the polar law reaches it): no warning.
+  CHECK(warnings(", unicycle: {k_psi: 20}", "{type: setpoint, target: [1, 1, 0]}").empty());
 }
 
 TEST_CASE("wheels by short name in any case, a health in per cent, and sizes typed in the wrong unit") {

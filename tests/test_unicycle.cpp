@@ -13,7 +13,7 @@ namespace {
 
 struct Recorder {
   static constexpr bool kWantsSamples = true;
-  std::vector<double> t, r_c, e_pos;
+  std::vector<double> t, r_c, e_pos, psi, psi_c;
   std::vector<Vec3> xi_c;
   std::vector<Vec4> qdot;
   std::vector<bool> uni;
@@ -21,6 +21,8 @@ struct Recorder {
     t.push_back(s.t_s);
     r_c.push_back(s.xi_c(2));
     e_pos.push_back(s.e_pos_m);
+    psi.push_back(s.eta(2));
+    psi_c.push_back(s.psi_c_rad);
     xi_c.push_back(s.xi_c);
     qdot.push_back(s.qdot);
     uni.push_back(s.unicycle);
@@ -37,6 +39,12 @@ struct Recorder {
       }
     }
     return n;
+  }
+  double peak_from(double t0) const {
+    double m = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= t0 - 1e-9) m = std::max(m, e_pos[k]);
+    return m;
   }
   double rms_from(double t0) const {
     double s = 0;
@@ -177,6 +185,62 @@ TEST_CASE("circle: the unicycle law beats LOS after the onset in all 24 cases, a
       CHECK(uni.sign_changes(25.0) * 10 <= los.sign_changes(25.0));
     }
   CHECK(half >= 22);
+}
+
+// The Table 4 base on a circle of radius r at speed v, centred so that the start is where the base's is
+// relative to the circle (0.09 m outside, 0.12 m behind).
+Scenario small_circle_case(int configuration, std::pair<int, int> pair, Guidance g, double r_m, double v_m_s) {
+  Scenario s = circle_case(configuration, pair, g);
+  Circle& c = std::get<Circle>(s.trajectory);
+  c.center_m = Vec2(c.radius_m - r_m, 0.0);
+  c.radius_m = r_m;
+  c.speed_m_s = v_m_s;
+  return s;
+}
+
+TEST_CASE("circles of radius 1-3 m at 0.1-0.3 m/s: unicycle's whole-run RMS below LOS's for every configuration "
+          "and pair") {
+  const double radii_m[] = {1.0, 1.5, 2.0, 3.0}, speeds_m_s[] = {0.1, 0.2, 0.3};
+  for (const double dt : {0.1, 0.001})
+    for (int cfg = 1; cfg <= 4; ++cfg)
+      for (auto pair : kPairs) {
+        const bool axle_at_centre = cfg <= 2 && (pair == std::pair{1, 3} || pair == std::pair{2, 4});
+        if (dt < 0.1 && !axle_at_centre) continue;  // the centre law has no alignment to do; dt 0.1 covers it
+        for (const double r : radii_m)
+          for (const double v : speeds_m_s) {
+            INFO("dt " << dt << " s, configuration " << cfg << ", failed wheels " << pair.first << " and "
+                       << pair.second << ", radius " << r << " m, speed " << v << " m/s");
+            Scenario los = small_circle_case(cfg, pair, Guidance::automatic, r, v);
+            Scenario uni = small_circle_case(cfg, pair, Guidance::unicycle, r, v);
+            los.simulation.dt_s = uni.simulation.dt_s = dt;
+            const RunResult a = simulate(make_model(los)), b = simulate(make_model(uni));
+            REQUIRE(b.status == RunStatus::ok);
+            CHECK(b.metrics.rms(3) < a.metrics.rms(3));  // rms(3): position [m]
+          }
+      }
+}
+
+TEST_CASE("the alignment phase: the transient is about v_r e0 / k_psi, a fraction of Kanayama's alone") {
+  // Configuration 2, front-left and rear-right dead (the axle at the centre), r = 3 m at 0.1 m/s, dt 1 ms: at the
+  // onset the forward axis is e0 = 1.45 rad off the reference direction, and Kanayama's turn rate is v_r k_theta.
+  Scenario s = small_circle_case(2, {1, 3}, Guidance::unicycle, 3.0, 0.1);
+  s.simulation.dt_s = 0.001;
+  Recorder fast, kanayama;
+  REQUIRE(simulate(make_model(s), fast).status == RunStatus::ok);
+  s.controller.unicycle.emplace().k_psi_1_s = 0.0;
+  REQUIRE(simulate(make_model(s), kanayama).status == RunStatus::ok);
+  std::size_t k0 = 0;
+  while (!fast.uni[k0]) ++k0;
+  const double e0 = std::abs(wrap_angle(fast.psi_c[k0] - fast.psi[k0]));
+  CHECK(e0 > 1.3);  // the case is a hard one
+  const double bound_m = 0.1 * e0 / UnicycleGains{}.k_psi_1_s;  // |w| times the integral of sin e_h
+  CHECK(fast.peak_from(20.0) <= fast.e_pos[k0] + bound_m);
+  CHECK(kanayama.peak_from(20.0) >= 3 * fast.peak_from(20.0));
+  CHECK(fast.rms_from(20.0) <= 0.25 * kanayama.rms_from(20.0));
+  // Both settle to the same tracking: the alignment phase hands over to the same Kanayama law.
+  CHECK(fast.rms_from(60.0) < 1e-4);
+  CHECK(kanayama.rms_from(60.0) < 1e-3);
+  CHECK(fast.sign_changes(25.0) == 0);
 }
 
 TEST_CASE("identical models give identical runs: configurations 1 and 3 with wheels 2 and 3 failed") {

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Two failed wheels: line of sight versus the unicycle law (docs/two-fault-control.md). Standard library only.
 
-  report.py tables RUNS_DIR OUT_DIR   setpoint.csv, circle.csv, saturation.csv, symmetry.csv, los_axis.csv,
-                                      summary.md and cases.md from RUNS_DIR/{setpoint,circle,saturation} (the shipped sweeps,
-                                      run with --per-run --timeseries) and RUNS_DIR/los_axis/ (see los-axis)
+  report.py tables RUNS_DIR OUT_DIR   setpoint.csv, circle.csv, saturation.csv, small_circles.csv, symmetry.csv,
+                                      los_axis.csv, summary.md and cases.md from RUNS_DIR/{setpoint,circle,saturation}
+                                      (the shipped sweeps, run with --per-run --timeseries), RUNS_DIR/small_circles
+                                      (runs.csv only) and RUNS_DIR/los_axis/ (see los-axis)
   report.py los-axis FTCSIM RUNS_DIR  run the Table 3-4 sweeps, the paper's assumption searches and the
                                       widened ones (scenarios/paper/search/los_axis_table*.yaml) with both LOS
                                       axes into RUNS_DIR/los_axis/
@@ -44,6 +45,7 @@ CIRCLE_HALF_RATIO = 0.5
 CHATTER_RATIO_MAX = 0.1            # unicycle sign changes per second <= this x LOS's
 SYMMETRY_REL_MAX = 1e-9            # unicycle RMS spread within a group of identical models
 CONVERGED_M = 0.02                 # converged: the error stays below this from then on
+SMALL_CIRCLES = 12                 # radius 1-3 m x speed 0.1-0.3 m/s; unicycle's whole-run RMS below LOS's on each
 
 
 def load_runs(sweep_dir):
@@ -172,6 +174,21 @@ def circle_table(sweep_dir, out_path):
     write_csv(out_path, rows, header=header)
 
 
+def small_circles_table(sweep_dir, out_path):
+    """Whole-run RMS position error of both laws on every small circle (scenarios/sweeps/two_fault_small_circles.yaml)."""
+    by = {}
+    for r in load_runs(sweep_dir):
+        m = re.search(r"radius: ([0-9.]+), speed: ([0-9.]+)", r["trajectory"])
+        key = (r["configuration"], r["active_pair"], float(m.group(1)), float(m.group(2)))
+        by.setdefault(key, {})[LAWS[r["controller.guidance"]]] = r
+    rows = []
+    for (cfg, pair, radius, speed), d in sorted(by.items(), key=lambda kv: (kv[0][0], PAIRS.index(kv[0][1]), kv[0][2:])):
+        los, uni = d["los"]["metrics"]["rms"]["pos"], d["unicycle"]["metrics"]["rms"]["pos"]
+        rows.append([cfg, pair, shortest(radius), shortest(speed), shortest(los), shortest(uni), shortest(uni / los)])
+    write_csv(out_path, rows, header=["configuration", "active_pair", "radius_m", "speed_m_s", "los_rms_pos_m",
+                                      "unicycle_rms_pos_m", "rms_ratio_unicycle_to_los"])
+
+
 def symmetry_table(runs_dir, out_path):
     """Cases with the same constraint c are the same model under the unicycle law: their RMS must agree."""
     rows = []
@@ -288,6 +305,7 @@ def summary_md(out_dir):
     sp = read_rows(os.path.join(out_dir, "setpoint.csv"))
     ci = read_rows(os.path.join(out_dir, "circle.csv"))
     sa = read_rows(os.path.join(out_dir, "saturation.csv"))
+    sm = read_rows(os.path.join(out_dir, "small_circles.csv"))
     sy = read_rows(os.path.join(out_dir, "symmetry.csv"))
     la = read_rows(os.path.join(out_dir, "los_axis.csv"))
     L = []
@@ -318,6 +336,13 @@ def summary_md(out_dir):
              f"{f3(statistics.median(conv))} s); final error <= {f3(max(sat_fin))} m; peak commanded wheel speed "
              f"{f3(max(float(r['unicycle_peak_wheel_speed_rad_s']) for r in sa))} rad/s. LOS converges in "
              f"{sum(1 for r in sa if r['los_converged_at_s'])}/24.")
+    small = [float(r["rms_ratio_unicycle_to_los"]) for r in sm]
+    worst = max(sm, key=lambda r: float(r["rms_ratio_unicycle_to_los"]))
+    L.append(f"- **Small circles** (radius 1-3 m at 0.1-0.3 m/s, {len(sm) // 24} circles x 24 cases, the Table 4 "
+             f"start relative to each): whole-run RMS position error below LOS's in {sum(x < 1 for x in small)}/"
+             f"{len(sm)}; ratio {f3(min(small))}-{f3(max(small))} (median {f3(statistics.median(small))}), the worst "
+             f"configuration {worst['configuration']}, {worst['active_pair'].replace('_', ' ')} active, "
+             f"r = {worst['radius_m']} m at {worst['speed_m_s']} m/s.")
     uni_sp = [float(r["unicycle_rms_rel_spread"]) for r in sy]
     los_sp = [float(r["los_rms_rel_spread"]) for r in sy]
     L.append(f"- **Identical models** (same constraint c, {len(sy)} groups): RMS spread up to {max(uni_sp):.1e} "
@@ -329,7 +354,7 @@ def summary_md(out_dir):
     for r in sp:
         modes[r["axle_mode"]] = modes.get(r["axle_mode"], 0) + 1
     law = {"centre_lookahead": "centre driven straight at the reference (feedback linearisation)",
-           "axle_at_centre": "Kanayama (moving reference), Aicardi polar law (set-point)",
+           "axle_at_centre": "alignment phase then Kanayama (moving reference), Aicardi polar law (set-point)",
            "translation_only": "translation of eq. (12), r = 0"}
     for m, n in sorted(modes.items()):
         L.append(f"| {m} | {n} | {law.get(m, '')} |")
@@ -387,6 +412,7 @@ def tables(runs_dir, out_dir):
     setpoint_table(os.path.join(runs_dir, "setpoint"), os.path.join(out_dir, "setpoint.csv"))
     circle_table(os.path.join(runs_dir, "circle"), os.path.join(out_dir, "circle.csv"))
     setpoint_table(os.path.join(runs_dir, "saturation"), os.path.join(out_dir, "saturation.csv"), limit=True)
+    small_circles_table(os.path.join(runs_dir, "small_circles"), os.path.join(out_dir, "small_circles.csv"))
     symmetry_table(runs_dir, os.path.join(out_dir, "symmetry.csv"))
     los_axis_table(runs_dir, os.path.join(out_dir, "los_axis.csv"))
     for name, text in (("summary.md", summary_md(out_dir)), ("cases.md", cases_md(out_dir))):
@@ -401,10 +427,17 @@ def check(out_dir):
     sp = read_rows(os.path.join(out_dir, "setpoint.csv"))
     ci = read_rows(os.path.join(out_dir, "circle.csv"))
     sa = read_rows(os.path.join(out_dir, "saturation.csv"))
+    sm = read_rows(os.path.join(out_dir, "small_circles.csv"))
     sy = read_rows(os.path.join(out_dir, "symmetry.csv"))
     for name, rows in (("setpoint", sp), ("circle", ci), ("saturation", sa)):
         if len(rows) != 24:
             problems.append(f"{name}: {len(rows)} cases, want 24")
+    if len(sm) != SMALL_CIRCLES * 24:
+        problems.append(f"small circles: {len(sm)} cases, want {SMALL_CIRCLES * 24}")
+    for r in sm:
+        if not float(r["rms_ratio_unicycle_to_los"]) < 1:
+            problems.append(f"small circle configuration {r['configuration']}, {r['active_pair']} active, r = "
+                            f"{r['radius_m']} m at {r['speed_m_s']} m/s: whole-run RMS ratio {r['rms_ratio_unicycle_to_los']}")
     for r in sp + sa:
         case = f"configuration {r['configuration']}, {r['active_pair']} active"
         if not float(r["unicycle_final_error_m"]) < SETPOINT_FINAL_MAX_M:

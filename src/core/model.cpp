@@ -146,6 +146,7 @@ void validate_guidance(const ControllerSpec& c) {
   require_positive(FieldId::controller_unicycle_k_x, g.k_x_1_s);
   require_positive(FieldId::controller_unicycle_k_y, g.k_y_1_m2);
   require_positive(FieldId::controller_unicycle_k_theta, g.k_theta_1_m);
+  require_nonnegative(FieldId::controller_unicycle_k_psi, g.k_psi_1_s);
   require_positive(FieldId::controller_unicycle_polar_gamma, g.polar_gamma_1_s);
   require_positive(FieldId::controller_unicycle_polar_k, g.polar_k_1_s);
   require_nonnegative(FieldId::controller_unicycle_polar_h, g.polar_h);
@@ -873,6 +874,23 @@ Phase make_phase(const Model& model, const Vec4& lambda, const Vec4& Hhat) {
   return ph;
 }
 
+// The alignment phase (moving references only) holds its yaw rate over the step: warn where k_psi dt makes
+// its heading error overshoot or grow.
+void warn_alignment_gain(Model& model) {
+  if (model.guidance != Guidance::unicycle || model.reference_stands_still) return;
+  const double x = model.unicycle.k_psi_1_s * model.dt_s;  // the alignment phase's heading factor is 1 - x
+  const std::string what = "k_psi dt = " + format_significant(x, 4) + ": the alignment phase's held yaw rate ";
+  const auto below = [&](double limit) { return format_significant(limit / model.unicycle.k_psi_1_s, 4); };
+  if (x >= limits::kAlignUnstableGainDt)
+    model.warnings.push_back({FieldId::controller_unicycle_k_psi,
+                              what + "makes the heading error grow (at k_psi dt >= 2); use dt < " +
+                                  below(limits::kAlignUnstableGainDt) + " s or a smaller k_psi"});
+  else if (x >= limits::kAlignOscillatesGainDt)
+    model.warnings.push_back({FieldId::controller_unicycle_k_psi,
+                              what + "overshoots, so the heading error changes sign every step (at k_psi dt >= 1); "
+                                     "use dt < " + below(limits::kAlignOscillatesGainDt) + " s or a smaller k_psi"});
+}
+
 Model make_model(const Scenario& s) {
   Model model;
   build_geometry(s, model);
@@ -882,6 +900,7 @@ Model make_model(const Scenario& s) {
   build_plant(s, model);
   build_reference(s, model);
   build_health(s, model);
+  warn_alignment_gain(model);
   build_fault_events(s, model);
   build_phases(s, model);
   return model;

@@ -10,6 +10,10 @@
 # residual: the estimated-health examples moved; fault_profiles (65536 counts, a one-sample window) kept its time
 # series byte for byte, and its summary changed only by the window's two keys, the count written as an integer
 # and the resolved scenario's hash.
+# Recorded again by the release that gave guidance: unicycle its alignment phase (controller.unicycle.k_psi): of the
+# four scenarios under that guidance, the circle example and unicycle_lookahead_unused moved (RMS position error
+# 0.01111 -> 0.01002 m and 0.00891 -> 0.00188 m); the set-point example and unicycle_never_engages kept their time
+# series byte for byte, and their summaries changed only by the resolved scenario's hash (its new k_psi line).
 # Usage: regression.sh BIN SRC [--record]   (--record rewrites the file from BIN; only for a release that is
 # meant to move a result, and the commit says why)
 set -uo pipefail

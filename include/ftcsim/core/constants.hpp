@@ -149,6 +149,14 @@ inline constexpr double kPoseSeriesBelow_rad = 0.25;
 inline constexpr double kSameConstraintTol = 1e-9;
 // Below this reference speed the reference direction is held, and its rate counts as 0 [m/s].
 inline constexpr double kUnicycleMinRefSpeed_m_s = 1e-9;
+// The alignment phase on engaging a moving reference ends (Kanayama takes over) once both the forward axis and
+// the reference direction are within asin(0.05) = 2.9 deg of eq. (12)'s velocity: the turn is done and the
+// position error is small beside the reference speed (|Kp e| < 0.05 v_r across it) [-].
+inline constexpr double kAlignedSin = 0.05;
+// The held yaw rate of the alignment phase turns the heading error e by -k_psi dt sin(e) per step, whatever the
+// integrator: it overshoots (changes sign every step) from k_psi dt = 1 and diverges from 2 [-].
+inline constexpr double kAlignOscillatesGainDt = 1.0;
+inline constexpr double kAlignUnstableGainDt = 2.0;
 
 // --- sensors and fault detection (docs/fdi.md) ---
 // sigma_enc of a sensors section that does not give one [rad/s].

@@ -42,6 +42,7 @@ enum class FieldId : std::uint8_t {
   controller_unicycle_k_x,
   controller_unicycle_k_y,
   controller_unicycle_k_theta,
+  controller_unicycle_k_psi,
   controller_unicycle_polar_gamma,
   controller_unicycle_polar_k,
   controller_unicycle_polar_h,

@@ -2,7 +2,8 @@
 // c . xi = 0 exactly, from the virtual axle of the known health (docs/two-fault-control.md).
 //   - centre_lookahead: the centre is a look-ahead point of the virtual unicycle; its velocity is steered straight
 //     at the reference (feedback linearisation), the yaw rate follows from the constraint;
-//   - axle_at_centre: a Kanayama law tracks moving references, an Aicardi-style polar law reaches set-points;
+//   - axle_at_centre: moving references: an alignment phase on engagement turns the forward axis toward eq. (12)'s
+//     velocity, then a Kanayama law tracks; an Aicardi-style polar law reaches set-points;
 //   - translation_only: eq. (12)'s translation with r = 0.
 #pragma once
 #include <cmath>
@@ -21,6 +22,7 @@ struct UnicycleGains {
   double k_x_1_s{1.0};          // Kanayama along-track gain [1/s]
   double k_y_1_m2{25.0};        // Kanayama cross-track gain [1/m^2]
   double k_theta_1_m{10.0};     // Kanayama heading gain [1/m]
+  double k_psi_1_s{5.0};        // alignment phase: turn rate per unit sine of the heading error [1/s]; 0: none
   double polar_gamma_1_s{0.5};  // Aicardi gamma: speed per metre of distance [1/s]
   double polar_k_1_s{2.0};      // Aicardi k: yaw rate per radian of bearing [1/s]
   double polar_h{1.0};          // Aicardi h: weight of the approach-direction error [-]
@@ -33,6 +35,7 @@ struct UnicycleState {
   Vec3 c{Vec3::Zero()};      // constraint the law engaged with; a new one re-engages
   double sign{1.0};          // forward axis = sign * axle.f, chosen on engagement
   bool captured{false};      // set-point reached (released beyond kCaptureReleaseFactor * capture radius)
+  bool aligning{false};      // moving reference, axle at the centre: the alignment phase after engagement
   double theta_r_rad{0.0};   // last reference direction of motion, held while the reference stands still
   double phi_f_rad{0.0};     // body angle of the chosen forward axis, sign * axle.f
   std::int64_t engagements{0};
@@ -123,6 +126,7 @@ inline UnicycleCommand unicycle_command(const UnicyclePlatform& pf, const Traj& 
       st.sign = moving && std::cos(want - theta0) < 0 ? -1.0 : 1.0;
       st.flips += st.sign < 0;
       st.phi_f_rad = std::atan2(st.sign * ax.f.y(), st.sign * ax.f.x());
+      st.aligning = !stands_still && g.k_psi_1_s > 0;
     }
     const Vec2 fv = st.sign * ax.f;
     const double phi_f = st.phi_f_rad;
@@ -151,9 +155,24 @@ inline UnicycleCommand unicycle_command(const UnicyclePlatform& pf, const Traj& 
       const Vec2 ur = v_r > limits::kUnicycleMinRefSpeed_m_s ? Vec2(vr / v_r)
                                                              : Vec2(std::cos(st.theta_r_rad), std::sin(st.theta_r_rad));
       const double cos_eth = ct * ur.x() + stt * ur.y(), sin_eth = ct * ur.y() - stt * ur.x();
-      v = v_r * cos_eth + g.k_x_1_s * e_x;
-      omega = omega_r + v_r * (g.k_y_1_m2 * e_y + g.k_theta_1_m * sin_eth);
-      out.psi_c_rad = st.theta_r_rad - phi_f;
+      if (st.aligning) {
+        // Turn the forward axis toward eq. (12)'s velocity w at a rate that does not scale with v_r, driving
+        // along the axis at w's component on it (docs/two-fault-control.md, "The alignment phase").
+        const Vec2 w = vr + Kp.head<2>().cwiseProduct(d);
+        const double w_norm = w.norm();
+        const Vec2 uw = w_norm > limits::kUnicycleMinRefSpeed_m_s ? Vec2(w / w_norm) : ur;
+        const double sin_e = ct * uw.y() - stt * uw.x();
+        v = w_norm * (ct * uw.x() + stt * uw.y());
+        omega = omega_r + g.k_psi_1_s * sin_e;
+        out.psi_c_rad = std::atan2(uw.y(), uw.x()) - phi_f;
+        const double w_off_ref = uw.x() * ur.y() - uw.y() * ur.x();  // sine of the angle from w to the reference
+        if (std::abs(sin_e) < limits::kAlignedSin && std::abs(w_off_ref) < limits::kAlignedSin && uw.dot(ur) > 0)
+          st.aligning = false;  // from the next sample on
+      } else {
+        v = v_r * cos_eth + g.k_x_1_s * e_x;
+        omega = omega_r + v_r * (g.k_y_1_m2 * e_y + g.k_theta_1_m * sin_eth);
+        out.psi_c_rad = st.theta_r_rad - phi_f;
+      }
     }
     // Centre velocity = v f + omega k x (O - P), O - P = -P (body frame).
     out.xi_c << v * fv.x() + omega * ax.P_m.y(), v * fv.y() - omega * ax.P_m.x(), omega;

@@ -48,6 +48,7 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(FieldId::count_)
     "controller.unicycle.k_x",
     "controller.unicycle.k_y",
     "controller.unicycle.k_theta",
+    "controller.unicycle.k_psi",
     "controller.unicycle.polar_gamma",
     "controller.unicycle.polar_k",
     "controller.unicycle.polar_h",

@@ -566,11 +566,12 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
     if (f.has("unicycle")) {
       Fields u(doc, f.get("unicycle"), f.key("unicycle"),
-               {"k_x", "k_y", "k_theta", "polar_gamma", "polar_k", "polar_h", "capture_radius"});
+               {"k_x", "k_y", "k_theta", "k_psi", "polar_gamma", "polar_k", "polar_h", "capture_radius"});
       UnicycleGains& g = c.unicycle.emplace();
       g.k_x_1_s = u.number("k_x", g.k_x_1_s);
       g.k_y_1_m2 = u.number("k_y", g.k_y_1_m2);
       g.k_theta_1_m = u.number("k_theta", g.k_theta_1_m);
+      g.k_psi_1_s = u.number("k_psi", g.k_psi_1_s);
       g.polar_gamma_1_s = u.number("polar_gamma", g.polar_gamma_1_s);
       g.polar_k_1_s = u.number("polar_k", g.polar_k_1_s);
       g.polar_h = u.number("polar_h", g.polar_h);

@@ -94,6 +94,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
     line("    k_x: " + num(g.k_x_1_s) + "  # [1/s]");
     line("    k_y: " + num(g.k_y_1_m2) + "  # [1/m^2]");
     line("    k_theta: " + num(g.k_theta_1_m) + "  # [1/m]");
+    line("    k_psi: " + num(g.k_psi_1_s) + "  # [1/s]");
     line("    polar_gamma: " + num(g.polar_gamma_1_s) + "  # [1/s]");
     line("    polar_k: " + num(g.polar_k_1_s) + "  # [1/s]");
     line("    polar_h: " + num(g.polar_h) + "  # [-]");
