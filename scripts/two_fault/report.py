@@ -178,7 +178,10 @@ def small_circles_table(sweep_dir, out_path):
     """Whole-run RMS position error of both laws on every small circle (scenarios/sweeps/two_fault_small_circles.yaml)."""
     by = {}
     for r in load_runs(sweep_dir):
-        m = re.search(r"radius: ([0-9.]+), speed: ([0-9.]+)", r["trajectory"])
+        m = re.search(r"radius: ([0-9.]+), speed: ([0-9.]+)", r.get("trajectory") or "")
+        if not m:
+            sys.exit(f"error: {sweep_dir}: case {r['case']}: expected a trajectory axis value with 'radius: R, speed: V', "
+                     f"got {r.get('trajectory')!r}")
         key = (r["configuration"], r["active_pair"], float(m.group(1)), float(m.group(2)))
         by.setdefault(key, {})[LAWS[r["controller.guidance"]]] = r
     rows = []
