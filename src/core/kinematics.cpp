@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <Eigen/SVD>
+
 #include "ftcsim/core/error.hpp"
 
 namespace ftcsim {
@@ -29,6 +31,27 @@ Vec2 wheel_position(const Geometry& g, int i) {
   static constexpr double sy[kWheels] = {+1, +1, -1, -1};
   return {sx[i] * g.L_m, sy[i] * g.d_m};
 }
+
+template <int R, int C>
+Eigen::Matrix<double, C, R> pinv(const Eigen::Matrix<double, R, C>& m, int* rank) {
+  Eigen::JacobiSVD<Eigen::Matrix<double, R, C>> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  const double tol = limits::kRankRelTol * (sv.size() > 0 ? sv(0) : 0.0);
+  Eigen::Matrix<double, C, R> out = Eigen::Matrix<double, C, R>::Zero();
+  int r = 0;
+  for (int i = 0; i < sv.size(); ++i) {
+    if (sv(i) > tol && sv(i) > 0.0) {
+      out.noalias() += svd.matrixV().col(i) * (1.0 / sv(i)) * svd.matrixU().col(i).transpose();
+      ++r;
+    }
+  }
+  if (rank) *rank = r;
+  return out;
+}
+
+template Mat34 pinv<4, 3>(const Mat43&, int*);
+template Mat43 pinv<3, 4>(const Mat34&, int*);
+template Mat3 pinv<3, 3>(const Mat3&, int*);
 
 Mat43 inverse_kinematics_W(const Geometry& g) {
   Mat43 W;

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <optional>
 
-#include <Eigen/SVD>
+#include <Eigen/Core>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/field.hpp"
@@ -69,22 +69,10 @@ inline Mat3 J(double psi_rad) {
 }
 
 // Moore-Penrose pseudo-inverse by SVD; singular values <= kRankRelTol * sigma_max count as zero.
+// Defined in kinematics.cpp for the sizes the model uses (3x4, 4x3, 3x3): instantiating JacobiSVD in every
+// translation unit that includes this header cost about 7 s of compile time each.
 template <int R, int C>
-Eigen::Matrix<double, C, R> pinv(const Eigen::Matrix<double, R, C>& m, int* rank = nullptr) {
-  Eigen::JacobiSVD<Eigen::Matrix<double, R, C>> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& sv = svd.singularValues();
-  const double tol = limits::kRankRelTol * (sv.size() > 0 ? sv(0) : 0.0);
-  Eigen::Matrix<double, C, R> out = Eigen::Matrix<double, C, R>::Zero();
-  int r = 0;
-  for (int i = 0; i < sv.size(); ++i) {
-    if (sv(i) > tol && sv(i) > 0.0) {
-      out.noalias() += svd.matrixV().col(i) * (1.0 / sv(i)) * svd.matrixU().col(i).transpose();
-      ++r;
-    }
-  }
-  if (rank) *rank = r;
-  return out;
-}
+Eigen::Matrix<double, C, R> pinv(const Eigen::Matrix<double, R, C>& m, int* rank = nullptr);
 
 template <int R, int C>
 int matrix_rank(const Eigen::Matrix<double, R, C>& m) {
