@@ -114,6 +114,52 @@ add_executable(ftcsim src/cli/main.cpp src/cli/cmd_run.cpp src/cli/cmd_validate.
 target_link_libraries(ftcsim PRIVATE ftcsim::io CLI11::CLI11 ftcsim_warnings)
 ftcsim_unity(ftcsim)
 
+# Layer 3, beside the CLI: the thin Python module (docs/python.md), for Debian's /usr/bin/python3. Not in the
+# sanitizer build: an instrumented extension cannot be loaded into an uninstrumented interpreter.
+option(FTCSIM_PYTHON "Build the Python module when pybind11, Python 3 and numpy are found" ON)
+if(FTCSIM_PYTHON AND NOT FTCSIM_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND)
+    execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE ftcsim_numpy_missing
+                    OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(pybind11_FOUND AND NOT ftcsim_numpy_missing)
+    # The module is a shared object: the static libraries it links must be position-independent.
+    # -fno-semantic-interposition: calls between their functions stay direct, as without -fPIC.
+    set_target_properties(ftcsim_core ftcsim_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(ftcsim_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+    target_compile_options(ftcsim_io PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+    pybind11_add_module(ftcsim_python NO_EXTRAS src/python/module.cpp)  # NO_EXTRAS: no LTO, whose link is minutes
+    set_target_properties(ftcsim_python PROPERTIES OUTPUT_NAME _ftcsim
+                          LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/ftcsim)
+    target_link_libraries(ftcsim_python PRIVATE ftcsim::io ftcsim_warnings)
+    # The package's Python files beside the extension, copied again whenever one changes.
+    file(GLOB ftcsim_python_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/python/ftcsim/*.py)
+    set(ftcsim_python_copies)
+    foreach(src ${ftcsim_python_sources})
+      get_filename_component(name ${src} NAME)
+      set(dst ${PROJECT_BINARY_DIR}/python/ftcsim/${name})
+      add_custom_command(OUTPUT ${dst} COMMAND ${CMAKE_COMMAND} -E copy ${src} ${dst} DEPENDS ${src})
+      list(APPEND ftcsim_python_copies ${dst})
+    endforeach()
+    add_custom_target(ftcsim_python_package ALL DEPENDS ${ftcsim_python_copies})
+    add_dependencies(ftcsim_python ftcsim_python_package)
+    # `cmake --install build --component python`: where Debian's python3 looks under the prefix (/usr/local).
+    set(FTCSIM_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+        CACHE STRING "Where the ftcsim package installs, relative to CMAKE_INSTALL_PREFIX")
+    install(TARGETS ftcsim_python LIBRARY DESTINATION ${FTCSIM_PYTHON_INSTALL_DIR}/ftcsim COMPONENT python)
+    install(FILES ${ftcsim_python_sources} DESTINATION ${FTCSIM_PYTHON_INSTALL_DIR}/ftcsim COMPONENT python)
+    set(FTCSIM_PYTHON_BUILT ON)
+    message(STATUS "Python module: ${PROJECT_BINARY_DIR}/python/ftcsim (PYTHONPATH=${PROJECT_BINARY_DIR}/python)")
+  else()
+    message(STATUS "pybind11 2.10 or numpy not found: the Python module is skipped (scripts/install-deps.sh --python)")
+  endif()
+endif()
+
 # Installed: the CLI, and the core with its headers and a package config, so that another CMake project can
 # find_package(ftcsim) and link ftcsim::core (docs/model.md, "Using the core from another project").
 install(TARGETS ftcsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

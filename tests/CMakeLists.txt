@@ -100,8 +100,16 @@ set_tests_properties(installed_core_links_from_another_project PROPERTIES TIMEOU
 
 # The output scripts' shared module and paper.py's cell classification (tests/python, Debian python3-pytest).
 add_test(NAME python_scripts_shared_module_and_paper_classification
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+          --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/module)
 set_tests_properties(python_scripts_shared_module_and_paper_classification PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S})
+# The Python module (docs/python.md) against the CLI: the same error messages, summaries and time series.
+if(FTCSIM_PYTHON_BUILT)
+  add_test(NAME python_module_equals_the_cli
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/module)
+  set_tests_properties(python_module_equals_the_cli PROPERTIES TIMEOUT ${FTCSIM_SCRIPT_TEST_TIMEOUT_S}
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FTCSIM_BIN=$<TARGET_FILE:ftcsim>;FTCSIM_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endif()
 
 # The dynamic plant against an independent implementation of its equations (scipy's stiff solver; Debian
 # python3-scipy, python3-numpy): five manoeuvres and a second fault within 1e-3 of the path (docs/dynamics.md).

@@ -44,6 +44,17 @@ while IFS= read -r f; do
     grep -E "(^\"|[^a-z_])($sections)(\.|:| section)" | head -1)
   [[ -z $hit ]] || bad "${f#"$src"/}" "core names a scenario key: $hit"
 done < <(find "$src/include/ftcsim/core" "$src/src/core" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
+# The Python module sits beside the CLI: neither includes the other, and the core and io include neither.
+while IFS= read -r f; do
+  if grep -nE '^[[:space:]]*#[[:space:]]*include[[:space:]]*["<](\.\./)*(cli/|CLI/CLI|commands\.hpp)' "$f"; then
+    bad "${f#"$src"/}" "the Python module includes no CLI"
+  fi
+done < <(find "$src/src/python" -type f -name '*.cpp' | sort)
+while IFS= read -r f; do
+  if grep -nE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<pybind11/' "$f"; then
+    bad "${f#"$src"/}" "only src/python includes pybind11"
+  fi
+done < <(find "$src/include" "$src/src/core" "$src/src/io" "$src/src/cli" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
 n=$(find "$src/include/ftcsim/core" "$src/src/core" -type f | wc -l)
 [[ $n -gt 10 ]] || bad "$src" "found only $n core files: wrong source dir?"
 echo "layers: $n core files checked, $fail problem(s)"

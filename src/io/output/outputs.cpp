@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -671,41 +673,41 @@ inline char* put(char* p, char* end, double v) {
 }
 }  // namespace
 
-TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every)
-    : f_(f), sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated),
-      dynamic_(model.stages.dynamic_plant), current_(model.stages.current_sensor), model_(&model), every_(every),
+TimeseriesColumns::TimeseriesColumns(const Model& model)
+    : sensors_(model.sensors.present), fdi_(model.health_mode == HealthMode::estimated),
+      dynamic_(model.stages.dynamic_plant), current_(model.stages.current_sensor), model_(&model),
       last_k_(model.steps) {
-  fmt::format_to(std::back_inserter(buf_),
-                 "t_s,x_m,y_m,psi_rad,x_d_m,y_d_m,psi_d_rad,e_x_m,e_y_m,e_psi_rad,e_pos_m,e_pose_m,psi_c_rad");
-  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",qdot_{}_{}_rad_s", w + 1, kWheelNames[w]);
-  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_{}_{}", w + 1, kWheelNames[w]);
-  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_{}_{}_rad_s", w + 1, kWheelNames[w]);
-  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",health_known_{}_{}", w + 1, kWheelNames[w]);
-  for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",saturated_{}_{}", w + 1, kWheelNames[w]);
-  fmt::format_to(std::back_inserter(buf_), ",xi_c_u_m_s,xi_c_v_m_s,xi_c_r_rad_s,line_of_sight,unicycle");
+  for (const char* n : {"t_s", "x_m", "y_m", "psi_rad", "x_d_m", "y_d_m", "psi_d_rad", "e_x_m", "e_y_m",
+                        "e_psi_rad", "e_pos_m", "e_pose_m", "psi_c_rad"})
+    names_.emplace_back(n);
+  auto per_wheel = [this](const char* stem, const char* unit) {
+    for (int w = 0; w < 4; ++w) names_.push_back(fmt::format("{}_{}_{}{}", stem, w + 1, kWheelNames[w], unit));
+  };
+  per_wheel("qdot", "_rad_s");
+  per_wheel("health", "");
+  per_wheel("omega", "_rad_s");
+  per_wheel("health_known", "");
+  per_wheel("saturated", "");
+  for (const char* n : {"xi_c_u_m_s", "xi_c_v_m_s", "xi_c_r_rad_s", "line_of_sight", "unicycle"}) names_.emplace_back(n);
   if (sensors_) {
-    fmt::format_to(std::back_inserter(buf_), ",x_meas_m,y_meas_m,psi_meas_rad");
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",omega_meas_{}_{}_rad_s", w + 1, kWheelNames[w]);
+    for (const char* n : {"x_meas_m", "y_meas_m", "psi_meas_rad"}) names_.emplace_back(n);
+    per_wheel("omega_meas", "_rad_s");
   }
   if (fdi_) {
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",lambda_hat_{}_{}", w + 1, kWheelNames[w]);
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",cusum_{}_{}", w + 1, kWheelNames[w]);
+    per_wheel("lambda_hat", "");
+    per_wheel("cusum", "");
   }
   if (dynamic_) {
-    fmt::format_to(std::back_inserter(buf_), ",u_m_s,v_m_s,r_rad_s");
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",wheel_speed_{}_{}_rad_s", w + 1, kWheelNames[w]);
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",slip_{}_{}_m_s", w + 1, kWheelNames[w]);
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",torque_{}_{}_Nm", w + 1, kWheelNames[w]);
+    for (const char* n : {"u_m_s", "v_m_s", "r_rad_s"}) names_.emplace_back(n);
+    per_wheel("wheel_speed", "_rad_s");
+    per_wheel("slip", "_m_s");
+    per_wheel("torque", "_Nm");
   }
-  if (current_)
-    for (int w = 0; w < 4; ++w) fmt::format_to(std::back_inserter(buf_), ",current_meas_{}_{}_Nm", w + 1, kWheelNames[w]);
-  buf_.push_back('\n');
+  if (current_) per_wheel("current_meas", "_Nm");
+  if (names_.size() > kMaxColumns) throw std::logic_error("TimeseriesColumns: more columns than kMaxColumns");
 }
 
-TimeseriesWriter::~TimeseriesWriter() = default;
-
-void TimeseriesWriter::sample(const Sample& s) {
-  if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
+void TimeseriesColumns::row(const Sample& s, double* out) const {
   const double v[] = {s.t_s,           s.eta(0),        s.eta(1),        s.eta(2),        s.eta_d(0),
                              s.eta_d(1),      s.eta_d(2),      s.e(0),          s.e(1),          s.e(2),
                              s.e_pos_m,       s.e_pose_m,      s.psi_c_rad,     s.qdot(0),   s.qdot(1),   s.qdot(2),
@@ -716,37 +718,14 @@ void TimeseriesWriter::sample(const Sample& s) {
                              static_cast<double>((s.saturated >> 2) & 1u), static_cast<double>((s.saturated >> 3) & 1u),
                              s.xi_c(0),       s.xi_c(1),       s.xi_c(2),       s.line_of_sight ? 1.0 : 0.0,
                              s.unicycle ? 1.0 : 0.0};
-  constexpr std::size_t kValues = sizeof(v) / sizeof(v[0]);
-  constexpr std::size_t kExtraMax = 7 + 8 + 15 + 4;             // sensors, fdi, the dynamic plant, its currents
-  constexpr std::size_t kRowMax = (kValues + kExtraMax) * 25;  // at most 24 characters per value, and a separator
-  const std::size_t used = buf_.size();
-  buf_.resize(used + kRowMax);
-  char* const begin = buf_.data() + used;
-  char* const end = begin + kRowMax;
-  char* p = begin;
-  for (std::size_t i = 0; i < kValues; ++i) {
-    p = put(p, end, v[i]);
-    *p++ = ',';
-  }
+  double* p = std::copy(std::begin(v), std::end(v), out);
   if (sensors_) {
-    for (int i = 0; i < 3; ++i) {
-      p = put(p, end, (*s.eta_meas)(i));
-      *p++ = ',';
-    }
-    for (int w = 0; w < 4; ++w) {
-      p = put(p, end, (*s.omega_meas)(w));
-      *p++ = ',';
-    }
+    for (int i = 0; i < 3; ++i) *p++ = (*s.eta_meas)(i);
+    for (int w = 0; w < 4; ++w) *p++ = (*s.omega_meas)(w);
   }
   if (fdi_) {
-    for (int w = 0; w < 4; ++w) {
-      p = put(p, end, s.fdi->wheel[static_cast<std::size_t>(w)].lambda_hat);
-      *p++ = ',';
-    }
-    for (int w = 0; w < 4; ++w) {
-      p = put(p, end, s.fdi->cusum(w));
-      *p++ = ',';
-    }
+    for (int w = 0; w < 4; ++w) *p++ = s.fdi->wheel[static_cast<std::size_t>(w)].lambda_hat;
+    for (int w = 0; w < 4; ++w) *p++ = s.fdi->cusum(w);
   }
   if (dynamic_) {
     const DynamicState& x = *s.dyn;
@@ -754,16 +733,40 @@ void TimeseriesWriter::sample(const Sample& s) {
     const double d[] = {x.nu(0),  x.nu(1),  x.nu(2),  x.omega(0), x.omega(1), x.omega(2), x.omega(3), c.sigma(0),
                         c.sigma(1), c.sigma(2), c.sigma(3), s.dyn_step->tau_start(0), s.dyn_step->tau_start(1),
                         s.dyn_step->tau_start(2), s.dyn_step->tau_start(3)};
-    for (const double x_i : d) {
-      p = put(p, end, x_i);
-      *p++ = ',';
-    }
+    p = std::copy(std::begin(d), std::end(d), p);
   }
   if (current_)
-    for (int w = 0; w < 4; ++w) {  // no step, no current from the last sample
-      p = put(p, end, s.k == last_k_ ? std::numeric_limits<double>::quiet_NaN() : (*s.tau_meas)(w));
-      *p++ = ',';
-    }
+    for (int w = 0; w < 4; ++w)  // no step, no current from the last sample
+      *p++ = s.k == last_k_ ? std::numeric_limits<double>::quiet_NaN() : (*s.tau_meas)(w);
+}
+
+TimeseriesWriter::TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every)
+    : f_(f), columns_(model), every_(every), last_k_(model.steps) {
+  const auto& names = columns_.names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) buf_.push_back(',');
+    buf_.append(names[i]);
+  }
+  buf_.push_back('\n');
+}
+
+TimeseriesWriter::~TimeseriesWriter() = default;
+
+void TimeseriesWriter::sample(const Sample& s) {
+  if (every_ > 1 && s.k % every_ != 0 && s.k != last_k_) return;
+  double v[TimeseriesColumns::kMaxColumns];
+  columns_.row(s, v);
+  const std::size_t n = columns_.size();
+  constexpr std::size_t kRowMax = TimeseriesColumns::kMaxColumns * 25;  // at most 24 characters a value, and a separator
+  const std::size_t used = buf_.size();
+  buf_.resize(used + kRowMax);
+  char* const begin = buf_.data() + used;
+  char* const end = begin + kRowMax;
+  char* p = begin;
+  for (std::size_t i = 0; i < n; ++i) {
+    p = put(p, end, v[i]);
+    *p++ = ',';
+  }
   p[-1] = '\n';
   buf_.resize(used + static_cast<std::size_t>(p - begin));
   if (buf_.size() > limits::kOutputBufferBytes) flush();

@@ -75,12 +75,29 @@ std::string summary_table(const RunReport& r);  // aligned text for a terminal
 // RFC 4180 field quoting.
 std::string csv_field(const std::string& s);
 
+// The time series' columns, as timeseries.csv and the Python module's run(timeseries=True) hold them. They depend
+// on the model: sensors add the measured pose and wheel speeds, health estimated adds lambda_hat and the CUSUM
+// statistics, the dynamic plant its state, slips and torques.
+class TimeseriesColumns {
+ public:
+  static constexpr std::size_t kMaxColumns = 38 + 7 + 8 + 15 + 4;  // base, sensors, fdi, dynamic plant, currents
+  explicit TimeseriesColumns(const Model& model);
+  const std::vector<std::string>& names() const { return names_; }
+  std::size_t size() const { return names_.size(); }
+  // Writes the sample's values, in names() order, to out[0 .. size()).
+  void row(const Sample& s, double* out) const;
+
+ private:
+  std::vector<std::string> names_;
+  bool sensors_{false}, fdi_{false}, dynamic_{false}, current_{false};
+  const Model* model_{nullptr};
+  std::int64_t last_k_{0};
+};
+
 // Streams every sample to a CSV file without holding the series in memory.
 class TimeseriesWriter {
  public:
   static constexpr bool kWantsSamples = true;
-  // The columns depend on the model: sensors add the measured pose and wheel speeds, health estimated adds
-  // lambda_hat and the CUSUM statistics.
   // every: write samples k = 0, every, 2 every, ... and always the last one (k = N).
   TimeseriesWriter(std::FILE* f, const Model& model, std::int64_t every = 1);
   ~TimeseriesWriter();
@@ -89,8 +106,7 @@ class TimeseriesWriter {
 
  private:
   std::FILE* f_;
-  bool sensors_{false}, fdi_{false}, dynamic_{false}, current_{false};
-  const Model* model_{nullptr};
+  TimeseriesColumns columns_;
   std::int64_t every_{1}, last_k_{0};
   fmt::memory_buffer buf_;
   bool failed_{false};
