@@ -3,11 +3,22 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/io/batch/sweep.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/output/run.hpp"
@@ -81,6 +92,88 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every) 
   return py::make_tuple(summary, rec->columns.names(), cols);
 }
 
+// A sweep on its own thread and `jobs` workers, so that the interpreter's main thread can wait in short slices
+// and take Ctrl-C: cancel() makes the next outcome stop the sweep, and the cases in flight finish first.
+class SweepJob {
+ public:
+  SweepJob(ftcsim::io::Sweep sweep, unsigned jobs) : sweep_(std::move(sweep)) {
+    ftcsim::io::SweepOptions opt;
+    opt.jobs = jobs ? jobs : std::max(1u, std::thread::hardware_concurrency());
+    thread_ = std::thread([this, opt] {
+      try {
+        ftcsim::io::run_cases(sweep_, opt, 0, [this](ftcsim::io::CaseOutcome&& o) {
+          if (cancel_) throw Cancelled{};
+          outcomes_.push_back(std::move(o));
+        });
+      } catch (const Cancelled&) {
+        cancelled_ = true;
+      } catch (...) {
+        error_ = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu_);
+      done_ = true;
+      cv_.notify_all();
+    });
+  }
+  ~SweepJob() {  // the worker never takes the interpreter lock: joining under it cannot deadlock
+    cancel_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  // Waits up to timeout_s (< 0: until done) with the interpreter lock released; true when the sweep is over.
+  bool wait(double timeout_s) {
+    py::gil_scoped_release release;
+    std::unique_lock<std::mutex> lock(mu_);
+    if (timeout_s < 0)
+      cv_.wait(lock, [this] { return done_; });
+    else
+      cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return done_; });
+    return done_;
+  }
+  void cancel() { cancel_ = true; }
+  // (runs.csv's text, groups.csv's text or None): what `ftcsim sweep --out DIR` writes there.
+  py::tuple result() {
+    wait(-1);
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(error_);
+    if (cancelled_) throw std::runtime_error("the sweep was cancelled");
+    std::string runs = ftcsim::io::runs_csv(sweep_, outcomes_);
+    std::string groups;
+    bool grouped = false;
+    {
+      py::gil_scoped_release release;
+      // groups.csv is computed from a runs.csv file, as the CLI's is (bounded memory for large sweeps).
+      std::string tmp = (std::filesystem::temp_directory_path() / "ftcsim-runs-XXXXXX").string();
+      const int fd = mkstemp(tmp.data());
+      if (fd < 0) throw ftcsim::io::OutputError("cannot create a temporary file in " + tmp);
+      std::FILE* f = fdopen(fd, "w");
+      const bool written = f && std::fwrite(runs.data(), 1, runs.size(), f) == runs.size();
+      const bool closed = f ? std::fclose(f) == 0 : close(fd) == 0;
+      try {
+        if (!written || !closed) throw ftcsim::io::OutputError("cannot write the temporary file " + tmp);
+        grouped = ftcsim::io::write_groups_csv(tmp, [&groups](std::string_view line) { groups.append(line); });
+      } catch (...) {
+        std::remove(tmp.c_str());
+        throw;
+      }
+      std::remove(tmp.c_str());
+    }
+    return py::make_tuple(runs, grouped ? py::object(py::str(groups)) : py::object(py::none()));
+  }
+  std::vector<std::string> warnings() const { return sweep_.warnings; }
+  std::size_t cases() const { return sweep_.case_count; }
+
+ private:
+  struct Cancelled {};
+  ftcsim::io::Sweep sweep_;
+  std::thread thread_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_{false}, cancelled_{false};
+  std::atomic<bool> cancel_{false};
+  std::exception_ptr error_;
+  std::vector<ftcsim::io::CaseOutcome> outcomes_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_ftcsim, m) {
@@ -118,4 +211,19 @@ PYBIND11_MODULE(_ftcsim, m) {
     return load(ftcsim::io::Document::load_text(text, source), sets);
   });
   m.def("run", &run, py::arg("prepared"), py::arg("timeseries"), py::arg("every"));
+
+  py::class_<SweepJob>(m, "SweepJob")
+      .def("wait", &SweepJob::wait)
+      .def("cancel", &SweepJob::cancel)
+      .def("result", &SweepJob::result)
+      .def_property_readonly("warnings", &SweepJob::warnings)
+      .def_property_readonly("cases", &SweepJob::cases);
+  m.def("sweep_file", [](const std::string& path, const std::vector<std::string>& sets, unsigned jobs) {
+    return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets), jobs);
+  });
+  m.def("sweep_text",
+        [](const std::string& text, const std::string& source, const std::vector<std::string>& sets, unsigned jobs) {
+          return std::make_unique<SweepJob>(
+              ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets), jobs);
+        });
 }

@@ -241,4 +241,10 @@ Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) 
   return sw;
 }
 
+Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets) {
+  Sweep sw = read_sweep(doc, path, sets);
+  detail::plan_sweep(sw);
+  return sw;
+}
+
 }  // namespace ftcsim::io

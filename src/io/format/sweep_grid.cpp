@@ -289,7 +289,10 @@ SweepCase Sweep::case_at(std::size_t i) const {
 }
 
 Sweep read_sweep(const std::string& path, const std::vector<std::string>& sets) {
-  const Document doc = Document::load_file(path);
+  return read_sweep(Document::load_file(path), path, sets);
+}
+
+Sweep read_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets) {
   Sweep sw;
   sw.file = path;
   sw.sha256 = sha256_hex(doc.text());

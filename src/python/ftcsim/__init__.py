@@ -3,13 +3,18 @@
 The API and its contract are in docs/python.md. Everything is computed by the same C++ code as `ftcsim run`:
 `run(load(path)).summary` equals the summary.json that `ftcsim run path --out DIR` writes.
 """
+import csv
+import io
 import json
 import os
 import re
 
+import numpy as np
+
 from . import _ftcsim
 
-__all__ = ["ScenarioError", "DivergedError", "Scenario", "Result", "load", "run", "__version__"]
+__all__ = ["ScenarioError", "DivergedError", "Scenario", "Result", "SweepResult", "load", "run", "sweep",
+           "__version__"]
 __version__ = _ftcsim.version
 
 
@@ -96,23 +101,26 @@ def _set_lines(set):
     return [f"{k}={v if isinstance(v, str) else json.dumps(v)}" for k, v in set.items()]
 
 
+def _source(what, value):
+    """(source name, path or None, text or None) of a path or a dict, as load() and sweep() take them."""
+    if isinstance(value, dict):
+        try:
+            text = json.dumps(value, allow_nan=False, indent=1)  # JSON is YAML; one key a line
+        except (TypeError, ValueError) as e:
+            raise ScenarioError(f"<dict>: the {what} is not plain data: {e}") from None
+        return "<dict>", None, text
+    if isinstance(value, (str, os.PathLike)):
+        path = os.fspath(value)
+        return ("<stdin>" if path == "-" else path), path, None
+    raise TypeError(f"expected a path or a dict, got {type(value).__name__}")
+
+
 def load(scenario, set=None):
     """Reads and checks a scenario: a path (str or os.PathLike; "-" is standard input) or a dict with the file's
     structure. set: overrides as the CLI's --set, {"controller.gain": 2}. Raises ScenarioError."""
     sets = _set_lines(set)
-    if isinstance(scenario, dict):
-        source = "<dict>"
-        try:
-            text = json.dumps(scenario, allow_nan=False, indent=1)  # JSON is YAML; one key a line
-        except (TypeError, ValueError) as e:
-            raise ScenarioError(f"{source}: the scenario is not plain data: {e}") from None
-        call = lambda: _ftcsim.load_text(text, source, sets)
-    elif isinstance(scenario, (str, os.PathLike)):
-        source = os.fspath(scenario)
-        source = "<stdin>" if source == "-" else source
-        call = lambda: _ftcsim.load_file(os.fspath(scenario), sets)
-    else:
-        raise TypeError(f"load: expected a path or a dict, got {type(scenario).__name__}")
+    source, path, text = _source("scenario", scenario)
+    call = (lambda: _ftcsim.load_file(path, sets)) if text is None else (lambda: _ftcsim.load_text(text, source, sets))
     try:
         return Scenario(call())
     except ScenarioError as e:
@@ -129,3 +137,79 @@ def run(scenario, timeseries=False, every=1):
         raise ValueError(f"every: expected an integer >= 1, got {every!r}")
     text, names, columns = _ftcsim.run(scenario._p, bool(timeseries), every)
     return Result(json.loads(text), names, columns)
+
+
+def _column(values):
+    """A runs.csv column as numpy: int64 when every field is an integer, float64 when every field is a number or
+    empty (NaN) and one at least is a number, else str."""
+    if all(v == "" for v in values):
+        return np.array(values, dtype=str)
+    if values and all(re.fullmatch(r"-?[0-9]+", v) for v in values):
+        try:
+            return np.array([int(v) for v in values], dtype=np.int64)
+        except OverflowError:
+            pass
+    try:
+        return np.array([float(v) if v != "" else np.nan for v in values], dtype=np.float64)
+    except ValueError:
+        return np.array(values, dtype=str)
+
+
+def _table(text):
+    rows = list(csv.reader(io.StringIO(text, newline="")))
+    header, body = rows[0], rows[1:]
+    return {name: _column([r[i] for r in body]) for i, name in enumerate(header)}
+
+
+class SweepResult:
+    """What a sweep gives: runs, runs.csv as a dict from column name to numpy array (the same rows and columns;
+    int64 where every field is an integer, float64 where every field is a number or empty (as NaN) and one at
+    least is a number, else str);
+    groups, groups.csv alike when the sweep varies simulation.seed, else None; runs_csv and groups_csv, the files'
+    exact text; warnings, the sweep's own warning lines."""
+
+    def __init__(self, runs_csv, groups_csv, warnings):
+        self.runs_csv, self.groups_csv, self.warnings = runs_csv, groups_csv, warnings
+        self.runs = _table(runs_csv)
+        self.groups = None if groups_csv is None else _table(groups_csv)
+
+    def to_pandas(self, table="runs"):
+        """runs (or groups) as a pandas DataFrame, read from the CSV text as pandas reads runs.csv."""
+        import pandas  # only here: pandas is optional
+
+        text = {"runs": self.runs_csv, "groups": self.groups_csv}[table]
+        if text is None:
+            raise ValueError("to_pandas: this sweep has no groups (it does not vary simulation.seed)")
+        return pandas.read_csv(io.StringIO(text))
+
+    def __len__(self):
+        return len(next(iter(self.runs.values()))) if self.runs else 0
+
+    def __repr__(self):
+        return f"<ftcsim.SweepResult: {len(self)} cases, {len(self.runs)} columns>"
+
+
+def sweep(sweep_file, set=None, jobs=None):
+    """Runs every case of a sweep (a path or a dict with the sweep file's structure; docs/sweep-format.md) on
+    `jobs` C++ threads (default: all cores) with the interpreter lock released, and returns a SweepResult equal
+    to what `ftcsim sweep --out DIR` writes into runs.csv and groups.csv. Ctrl-C stops it: the cases in flight
+    finish, nothing is returned, and KeyboardInterrupt propagates."""
+    sets = _set_lines(set)
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise ValueError(f"jobs: expected an integer >= 1 or None, got {jobs!r}")
+    source, path, text = _source("sweep", sweep_file)
+    try:
+        job = (_ftcsim.sweep_file(path, sets, jobs or 0) if text is None
+               else _ftcsim.sweep_text(text, source, sets, jobs or 0))
+    except ScenarioError as e:
+        e._locate(source)
+        raise
+    try:
+        while not job.wait(0.1):  # short waits: Python handles SIGINT between them
+            pass
+    except KeyboardInterrupt:
+        job.cancel()
+        job.wait(-1)
+        raise
+    runs_csv, groups_csv = job.result()
+    return SweepResult(runs_csv, groups_csv, list(job.warnings))

@@ -183,3 +183,87 @@ def test_the_installed_package_imports_and_runs(tmp_path):
     assert r.returncode == 0, r.stderr
     where, metrics = json.loads(r.stdout)
     assert where.startswith(site[0]) and metrics == ftcsim.run(CIRCLE).metrics
+
+
+SWEEPS = os.path.join(ROOT, "scenarios", "sweeps")
+
+
+def cli_sweep(tmp_path, path, *args):
+    out = tmp_path / "sweep"
+    r = cli("sweep", path, "-q", "--jobs", "2", "--out", str(out), *args)
+    assert r.returncode == 0, r.stderr
+    groups = out / "groups.csv"
+    return (out / "runs.csv").read_text(), groups.read_text() if groups.exists() else None
+
+
+def check_columns(table, text):
+    """Every column of `table` against the CSV text, parsed here on its own: numbers as numbers, the rest as text."""
+    rows = list(csv.reader(text.splitlines()))
+    assert list(table) == rows[0]
+    for i, name in enumerate(rows[0]):
+        col, want = table[name], [r[i] for r in rows[1:]]
+        assert len(col) == len(want), name
+        if col.dtype.kind in "if":
+            got = [float(v) for v in col]
+            assert all((w == "" and math.isnan(g)) or float(w) == g for g, w in zip(got, want)), name
+        else:
+            assert list(col) == want, name
+
+
+def test_a_sweep_equals_the_clis_runs_csv(tmp_path):
+    path = os.path.join(SWEEPS, "one_fault_all_wheels.yaml")
+    runs, groups = cli_sweep(tmp_path, path)
+    got = ftcsim.sweep(path, jobs=2)
+    assert got.runs_csv == runs and got.groups is None and groups is None
+    assert len(got) == 88
+    check_columns(got.runs, runs)
+    assert got.runs["case"].dtype == np.int64 and got.runs["rms_pos_m"].dtype == np.float64
+    assert got.runs["status"].dtype.kind == "U" and set(got.runs["status"]) == {"ok"}
+
+
+def test_a_seeded_dict_sweep_has_the_clis_groups(tmp_path):
+    sweep = {"base": os.path.join(ROOT, "scenarios", "examples", "circle_one_fault_estimated.yaml"),
+             "grid": {"controller.gain": [1, 2], "seed": {"count": 3, "first": 5}}}
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(sweep))
+    runs, groups = cli_sweep(tmp_path, str(path), "--set", "simulation.duration=30")
+    got = ftcsim.sweep(sweep, set={"simulation.duration": 30}, jobs=1)
+    assert got.runs_csv == runs and got.groups_csv == groups
+    check_columns(got.runs, runs)
+    check_columns(got.groups, groups)
+    assert len(got) == 6 and len(got.groups["controller.gain"]) == 2
+
+
+def test_a_bad_sweep_raises_the_clis_message(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("base: %s\ngrid:\n  controller.gian: [1, 2]\n" % CIRCLE)
+    want = cli_error("sweep", str(path), "--dry-run")
+    with pytest.raises(ftcsim.ScenarioError) as e:
+        ftcsim.sweep(str(path))
+    assert str(e.value) == want and e.value.line == 3 and e.value.file == str(path)
+    for bad in (0, -2, 1.0, True):
+        with pytest.raises(ValueError):
+            ftcsim.sweep(str(path), jobs=bad)
+
+
+def test_ctrl_c_stops_a_sweep(tmp_path):
+    code = ("import ftcsim, sys\n"
+            "print('started', flush=True)\n"
+            "ftcsim.sweep({'base': %r, 'grid': {'controller.gain': [1 + i / 1000 for i in range(1000)]}},\n"
+            "             set={'simulation.duration': 600}, jobs=2)\n"
+            "print('finished', flush=True)\n" % os.path.join(ROOT, "scenarios", "examples", "circle_one_fault_estimated.yaml"))
+    import signal
+    import time
+
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(ftcsim.__file__))))
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         cwd=str(tmp_path), env=env)
+    assert p.stdout.readline() == "started\n"
+    time.sleep(2.0)
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    stopped_in = time.monotonic() - t0
+    assert p.returncode != 0 and "KeyboardInterrupt" in err and "finished" not in out, err
+    assert stopped_in < 20, stopped_in  # 1000 cases of 600 s take minutes; the cases in flight take about a second
+    assert os.listdir(tmp_path) == []

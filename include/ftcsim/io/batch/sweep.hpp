@@ -20,6 +20,7 @@ namespace ftcsim::io {
 
 // Reads and checks the sweep file, sizes the grid and reads every axis value once (the planner). Throws InputError.
 Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets);
+Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets);
 
 struct CaseOutcome {
   std::size_t index{0};

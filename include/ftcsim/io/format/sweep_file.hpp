@@ -11,6 +11,8 @@
 
 namespace ftcsim::io {
 
+class Document;  // format/yaml_tree.hpp
+
 namespace detail {
 struct CasePlanner;  // the base and axis values, read once (src/io/batch/sweep_planner.cpp)
 }
@@ -76,6 +78,8 @@ struct Sweep {
 // Reads and checks the sweep file and sizes the grid, without planning its cases (batch/sweep.hpp's
 // load_sweep does both). Throws InputError.
 Sweep read_sweep(const std::string& path, const std::vector<std::string>& sets);
+// The same for a document already read (the Python module's dicts); `path` names it and locates a relative base.
+Sweep read_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets);
 
 struct Shard {
   std::size_t index{1};  // 1-based
