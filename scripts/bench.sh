@@ -174,3 +174,10 @@ rm -rf "$tmp/s1M"
 read -r wall rss <"$tmp/1Ms"
 echo "1,000,000-case seeded sweep, 1,000 groups x 1,000 seeds, with groups.csv (bench/sweep_1M_seeded.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"
 rm -rf "$tmp/s1Ms"
+if [[ -d build/python/ftcsim ]]; then
+  echo
+  echo "## The Python module (bench/python_bench.py, medians of 7 interleaved repetitions)"
+  PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py "$bin"
+else
+  echo "(the Python module is not built: scripts/install-deps.sh --python, then scripts/build.sh)"
+fi

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,8 +19,11 @@
 #include <unistd.h>
 
 #include "ftcsim/core/error.hpp"
+#include "ftcsim/core/plugin.hpp"
+#include "ftcsim/core/simulate.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
 #include "ftcsim/io/format/error.hpp"
+#include "ftcsim/io/format/fields.hpp"
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/output/run.hpp"
 #include "ftcsim/io/output/version.hpp"
@@ -31,7 +35,7 @@ namespace {
 using ftcsim::io::PreparedRun;
 
 // Set by the Python package: the classes raised for bad input and for a run that diverged.
-py::object g_scenario_error, g_diverged_error;
+py::object g_scenario_error, g_diverged_error, g_stage_error;
 
 // Holds the samples k = 0, every, 2 every, ... and the last, row after row, as timeseries.csv does.
 struct Recorder {
@@ -50,29 +54,135 @@ struct Recorder {
   std::vector<double> data;
 };
 
+class PyAllocator;
+struct AllocatorInput {
+  PyAllocator* p;
+};
+
+// A Python callable as the allocator (core/plugin.hpp). It receives one AllocatorInput, whose arrays are views of
+// this object's buffers, rewritten before every call: no Python object is made per step but the return value.
+class PyAllocator final : public ftcsim::AllocatorPlugin {
+ public:
+  explicit PyAllocator(py::function fn) : fn_(std::move(fn)) {
+    auto view = [this](double* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides) {
+      py::array a(py::dtype::of<double>(), std::move(shape), std::move(strides), data, owner_);
+      py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+      return a;
+    };
+    constexpr py::ssize_t d = sizeof(double);
+    xi_c_ = view(xi_c_buf_, {3}, {d});
+    BH_ = view(BH_buf_, {3, 4}, {4 * d, d});
+    Hhat_ = view(Hhat_buf_, {4}, {d});
+    qdot_max_ = view(qdot_max_buf_, {4}, {d});
+    eta_ = view(eta_buf_, {3}, {d});
+  }
+  ftcsim::Vec4 allocate(const ftcsim::AllocatorCall& call) override {
+    py::gil_scoped_acquire gil;
+    for (int i = 0; i < 3; ++i) xi_c_buf_[i] = call.xi_c(i), eta_buf_[i] = call.eta(i);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) BH_buf_[4 * i + j] = call.BH(i, j);
+    for (int j = 0; j < 4; ++j) Hhat_buf_[j] = call.Hhat(j), qdot_max_buf_[j] = call.qdot_max_rad_s(j);
+    if (!input_) input_ = py::cast(AllocatorInput{this});
+    call_ = &call;
+    k_ = call.k;
+    t_s_ = call.t_s;
+    py::object out;
+    try {
+      out = fn_(input_);
+    } catch (py::error_already_set& e) {
+      call_ = nullptr;
+      // One line, as every error: the type and the message; the traceback stays on the chained exception.
+      std::string what = py::str(e.type().attr("__name__"));
+      const std::string text = py::str(e.value());
+      if (!text.empty()) what += ": " + text;
+      pending_ = std::make_unique<py::error_already_set>(std::move(e));
+      throw ftcsim::StageError("allocator", call.k, call.t_s, "the callable raised " + what);
+    }
+    call_ = nullptr;
+    using Array = py::array_t<double, py::array::forcecast>;
+    std::optional<Array> a;  // the numbers, when `out` is an array or a list or tuple of numbers
+    if (py::isinstance<py::array>(out) || py::isinstance<py::list>(out) || py::isinstance<py::tuple>(out)) {
+      Array converted = Array::ensure(out);
+      if (converted)
+        a = std::move(converted);
+      else
+        PyErr_Clear();  // not numbers: reported below with its type
+    }
+    if (!a || a->ndim() != 1 || a->shape(0) != 4) {
+      std::string shape = "a " + std::string(py::str(py::type::of(out).attr("__name__")));
+      if (a) {
+        shape = "shape (";
+        for (py::ssize_t i = 0; i < a->ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a->shape(i));
+        shape += a->ndim() == 1 ? ",)" : ")";
+      }
+      throw ftcsim::StageError("allocator", call.k, call.t_s,
+                               "the callable returned " + shape + " (expected 4 wheel speeds [rad/s], shape (4,))");
+    }
+    auto v = a->unchecked<1>();
+    return {v(0), v(1), v(2), v(3)};
+  }
+  // The Python exception behind the last StageError, if one was; taken once.
+  std::unique_ptr<py::error_already_set> take_pending() { return std::move(pending_); }
+  py::object input_;  // the AllocatorInput handed to every call, made at the first
+  py::array xi_c_, BH_, Hhat_, qdot_max_, eta_;
+  const ftcsim::AllocatorCall* call_{nullptr};
+  std::int64_t k_{0};
+  double t_s_{0.0};
+
+ private:
+  py::function fn_;
+  py::none owner_;  // the buffers are this object's: the views keep nothing alive
+  double xi_c_buf_[3]{}, BH_buf_[12]{}, Hhat_buf_[4]{}, qdot_max_buf_[4]{}, eta_buf_[3]{};
+  std::unique_ptr<py::error_already_set> pending_;
+};
+
 std::shared_ptr<PreparedRun> load(ftcsim::io::Document doc, const std::vector<std::string>& sets) {
   for (const auto& s : sets) doc.apply_set(s);
   return std::make_shared<PreparedRun>(ftcsim::io::prepare(doc, doc.root()));
 }
 
 // (summary.json's text, column names, a columns x samples array) or, without the time series, (text, None, None).
-py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every) {
+py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, PyAllocator* allocator) {
   if (every < 1) throw py::value_error("every: must be >= 1 (got " + std::to_string(every) + ")");
   ftcsim::io::RunReport rep;
   rep.scenario_name = prepared.scenario.name;
   rep.scenario_file = prepared.file;
   rep.scenario_sha256 = prepared.sha256;
   rep.scenario = &prepared.scenario;
-  rep.model = &prepared.model;
+  std::optional<ftcsim::Model> plugged;
+  if (allocator) {
+    try {
+      plugged.emplace(ftcsim::use_plugins(prepared.model, allocator));
+    } catch (const ftcsim::ScenarioError& e) {  // located at the file: the key may not be in it
+      throw ftcsim::io::InputError(prepared.file + ": " +
+                                   ftcsim::io::problem_message(ftcsim::io::field_key(e.field()), e.problem(), e.got(),
+                                                               e.expected()));
+    }
+  }
+  const ftcsim::Model& model = plugged ? *plugged : prepared.model;
+  rep.model = &model;
   std::unique_ptr<Recorder> rec;
-  {
+  try {
     py::gil_scoped_release release;
     if (timeseries) {
-      rec = std::make_unique<Recorder>(prepared.model, every);
-      rep.result = ftcsim::simulate(prepared.model, *rec);
+      rec = std::make_unique<Recorder>(model, every);
+      rep.result = ftcsim::simulate(model, *rec);
     } else {
-      rep.result = ftcsim::simulate(prepared.model);
+      rep.result = ftcsim::simulate(model);
     }
+  } catch (const ftcsim::StageError& e) {
+    std::unique_ptr<py::error_already_set> cause = allocator ? allocator->take_pending() : nullptr;
+    py::object err = g_stage_error(prepared.file + ": " + e.what(), e.stage(), e.k(), e.t_s());
+    if (cause) {
+      cause->restore();
+      py::object type, value, trace;
+      PyErr_Fetch(&type.ptr(), &value.ptr(), &trace.ptr());
+      PyErr_NormalizeException(&type.ptr(), &value.ptr(), &trace.ptr());
+      if (trace) PyException_SetTraceback(value.ptr(), trace.ptr());
+      PyException_SetCause(err.ptr(), value.release().ptr());
+    }
+    PyErr_SetObject(g_stage_error.ptr(), err.ptr());
+    throw py::error_already_set();
   }
   if (rep.result.status != ftcsim::RunStatus::ok) {
     PyErr_SetObject(g_diverged_error.ptr(),
@@ -180,9 +290,10 @@ PYBIND11_MODULE(_ftcsim, m) {
   m.doc() = "ftcsim's C++ core and I/O layer; use the ftcsim package (docs/python.md)";
   m.attr("version") = ftcsim::version();
   m.attr("commit") = ftcsim::git_commit();
-  m.def("_set_error_classes", [](py::object scenario_error, py::object diverged_error) {
+  m.def("_set_error_classes", [](py::object scenario_error, py::object diverged_error, py::object stage_error) {
     g_scenario_error = std::move(scenario_error);
     g_diverged_error = std::move(diverged_error);
+    g_stage_error = std::move(stage_error);
   });
   // The CLI's one-line message, exactly; the package parses file, line, column and key from it.
   py::register_exception_translator([](std::exception_ptr p) {
@@ -210,7 +321,26 @@ PYBIND11_MODULE(_ftcsim, m) {
   m.def("load_text", [](const std::string& text, const std::string& source, const std::vector<std::string>& sets) {
     return load(ftcsim::io::Document::load_text(text, source), sets);
   });
-  m.def("run", &run, py::arg("prepared"), py::arg("timeseries"), py::arg("every"));
+  m.def("run", &run, py::arg("prepared"), py::arg("timeseries"), py::arg("every"), py::arg("allocator").none(true));
+
+  py::class_<PyAllocator>(m, "PyAllocator").def(py::init<py::function>());
+  // What an allocator plug-in receives (docs/python.md, "Plug-in stages"); its arrays are read-only views,
+  // rewritten before each call.
+  py::class_<AllocatorInput>(m, "AllocatorInput")
+      .def_property_readonly("k", [](const AllocatorInput& in) { return in.p->k_; })
+      .def_property_readonly("t_s", [](const AllocatorInput& in) { return in.p->t_s_; })
+      .def_property_readonly("xi_c", [](const AllocatorInput& in) { return in.p->xi_c_; })
+      .def_property_readonly("BH", [](const AllocatorInput& in) { return in.p->BH_; })
+      .def_property_readonly("Hhat", [](const AllocatorInput& in) { return in.p->Hhat_; })
+      .def_property_readonly("qdot_max", [](const AllocatorInput& in) { return in.p->qdot_max_; })
+      .def_property_readonly("eta", [](const AllocatorInput& in) { return in.p->eta_; })
+      .def("builtin", [](const AllocatorInput& in) {
+        if (!in.p->call_) throw py::value_error("builtin(): only during the allocator's call");
+        const ftcsim::Vec4 q = in.p->call_->builtin();
+        py::array_t<double> out(4);
+        for (int i = 0; i < 4; ++i) out.mutable_at(i) = q(i);
+        return out;
+      });
 
   py::class_<SweepJob>(m, "SweepJob")
       .def("wait", &SweepJob::wait)

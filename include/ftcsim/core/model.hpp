@@ -9,6 +9,7 @@
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/allocation/allocator.hpp"
 #include "ftcsim/core/kinematics.hpp"
+#include "ftcsim/core/plugin.hpp"
 #include "ftcsim/core/metrics.hpp"
 #include "ftcsim/core/scenario.hpp"
 #include "ftcsim/core/underactuated.hpp"
@@ -115,7 +116,15 @@ struct Model {
   LosAxis los_axis{LosAxis::body_x};
   double half_diagonal_m{0.0};  // sqrt(L^2 + d^2)
   std::vector<Warning> warnings;
+  // A user's allocator in place of the built-in one (plugin.hpp), not owned; set on a copy by the caller that
+  // runs it, with use_plugins(). The model is then run by one thread at a time.
+  AllocatorPlugin* allocator_plugin{nullptr};
 };
+
+// Puts a plug-in allocator into a copy of a model: the loop's general variant then runs (the plug-in is called
+// every step), so the paper's linear-map fast path does not. Throws ScenarioError where a plug-in cannot run:
+// a continuous hold with RK4 evaluates the law inside the step, which a once-a-step stage cannot follow.
+Model use_plugins(Model model, AllocatorPlugin* allocator);
 
 // Wheel w at sample k: the true state, or (known) the state the controller knows with health true or delayed.
 WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known);

@@ -16,6 +16,7 @@
 #include "ftcsim/core/metrics.hpp"
 #include "ftcsim/core/model.hpp"
 #include "ftcsim/core/plant.hpp"
+#include "ftcsim/core/plugin.hpp"
 #include "ftcsim/core/reference.hpp"
 #include "ftcsim/core/sensors.hpp"
 #include "ftcsim/core/state.hpp"
@@ -206,6 +207,17 @@ inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& ome
   }
 }
 
+// A plug-in allocator's answer, checked (plugin.hpp); out of line: the loop without one stays as it was.
+Vec4 plugged_allocate(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
+                      const Pose& eta_c, AllocatorState& st);
+
+inline Vec4 allocate_stage(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
+                           const Pose& eta_c, AllocatorState& st) {
+  if (model.allocator_plugin) [[unlikely]]
+    return plugged_allocate(model, rc, xi_c, k, t, eta_c, st);
+  return allocate(rc.alloc, xi_c, st);
+}
+
 inline bool fail(State& st, std::int64_t k) {
   st.status = RunStatus::diverged;
   st.fail_step = k;
@@ -315,7 +327,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
   } else if (model.stages.dynamic_plant) {
     // The dynamic plant: the command (clipped at the speed limit the allocator knows) drives the PI loops, and the
     // body and wheels integrate to t_{k+1} here; the integrator stage below takes the pose it reached.
-    qdot = allocate(rc.alloc, xi_c, st.alloc);
+    qdot = detail::allocate_stage(model, rc, xi_c, k, t, eta_c, st.alloc);
     Vec4 omega_c = qdot;
     if (model.actuators.speed_limited)
       for (int w = 0; w < kWheels; ++w) {
@@ -343,7 +355,7 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     if (model.stages.health_per_sample) [[unlikely]]
       detail::sense_and_detect(model, k, omega, lambda, st, &dyn_step);
   } else {
-    qdot = allocate(rc.alloc, xi_c, st.alloc);
+    qdot = detail::allocate_stage(model, rc, xi_c, k, t, eta_c, st.alloc);
     omega = actuate(model.actuators, dt, qdot, lambda, st.m, flags);
     if (stuck != 0) [[unlikely]]
       for (int w = 0; w < kWheels; ++w)

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _ftcsim
 
-__all__ = ["ScenarioError", "DivergedError", "Scenario", "Result", "SweepResult", "load", "run", "sweep",
+__all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "Scenario", "Result", "SweepResult", "load", "run", "sweep",
            "__version__"]
 __version__ = _ftcsim.version
 
@@ -48,7 +48,18 @@ class DivergedError(RuntimeError):
         self.step, self.time_s = step, time_s
 
 
-_ftcsim._set_error_classes(ScenarioError, DivergedError)
+class StageError(RuntimeError):
+    """A plug-in stage raised, or returned something unusable (a wrong shape, NaN): the run stopped. str(e) names
+    the stage, the step and the time; stage, step and time_s carry them, and __cause__ is the callable's own
+    exception when it raised one. As with any failed run, there is no result."""
+
+    def __init__(self, message, stage, step, time_s):
+        super().__init__(message)
+        self.stage, self.step, self.time_s = stage, step, time_s
+
+
+_ftcsim._set_error_classes(ScenarioError, DivergedError, StageError)
+AllocatorInput = _ftcsim.AllocatorInput
 
 
 class Scenario:
@@ -128,15 +139,29 @@ def load(scenario, set=None):
         raise
 
 
-def run(scenario, timeseries=False, every=1):
+def run(scenario, timeseries=False, every=1, allocator=None):
     """Runs a scenario (a Scenario, or anything load() takes) and returns a Result. every: with timeseries, keep
-    samples 0, every, 2 every, ... and the last, as the CLI's --every. The GIL is released while it runs."""
+    samples 0, every, 2 every, ... and the last, as the CLI's --every. The GIL is released while it runs.
+
+    allocator: a callable f(inp) -> 4 wheel speeds [rad/s] called at every step in place of the built-in
+    allocator, with an AllocatorInput (docs/python.md, "Plug-in stages"). Raises StageError when it raises or
+    returns a wrong shape or a non-finite speed."""
     if not isinstance(scenario, Scenario):
         scenario = load(scenario)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ValueError(f"every: expected an integer >= 1, got {every!r}")
-    text, names, columns = _ftcsim.run(scenario._p, bool(timeseries), every)
-    return Result(json.loads(text), names, columns)
+    if allocator is not None and not callable(allocator):
+        raise TypeError(f"allocator: expected a callable, got {type(allocator).__name__}")
+    plug = None if allocator is None else _ftcsim.PyAllocator(allocator)
+    try:
+        text, names, columns = _ftcsim.run(scenario._p, bool(timeseries), every, plug)
+    except ScenarioError as e:  # a scenario the plug-in cannot run in
+        e._locate(scenario.file)
+        raise
+    summary = json.loads(text)
+    if plug is not None:
+        summary["plug_ins"] = {"allocator": getattr(allocator, "__qualname__", type(allocator).__name__)}
+    return Result(summary, names, columns)
 
 
 def _column(values):

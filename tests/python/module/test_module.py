@@ -5,6 +5,7 @@ import glob
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -267,3 +268,134 @@ def test_ctrl_c_stops_a_sweep(tmp_path):
     assert p.returncode != 0 and "KeyboardInterrupt" in err and "finished" not in out, err
     assert stopped_in < 20, stopped_in  # 1000 cases of 600 s take minutes; the cases in flight take about a second
     assert os.listdir(tmp_path) == []
+
+
+LIMITS = os.path.join(ROOT, "scenarios", "examples", "circle_one_fault_limits.yaml")
+
+
+def numbers(tree, path=""):
+    """Every number in a JSON tree, by its path."""
+    if isinstance(tree, dict):
+        for k, v in tree.items():
+            yield from numbers(v, f"{path}.{k}")
+    elif isinstance(tree, list):
+        for i, v in enumerate(tree):
+            yield from numbers(v, f"{path}.{i}")
+    elif isinstance(tree, (int, float)) and not isinstance(tree, bool):
+        yield path, float(tree)
+
+
+def assert_close(got, want, rel, zero=1e-15):
+    """Equal to `rel` relative; a value that is rounding noise around zero (a final heading error of 1e-17 rad)
+    to `zero` absolute."""
+    a, b = dict(numbers(got)), dict(numbers(want))
+    assert a.keys() == b.keys()
+    for k in a:
+        d = abs(a[k] - b[k])
+        assert a[k] == b[k] or d <= rel * max(abs(a[k]), abs(b[k])) or d <= zero, (k, a[k], b[k])
+
+
+@pytest.mark.parametrize("method", ["pinv", "weighted_pinv", "cgi", "wls", "direct", "column_removal"])
+def test_the_builtin_through_the_plug_in_path_equals_the_builtin(method):
+    s = ftcsim.load(LIMITS, set={"controller.allocation": method})
+    want = ftcsim.run(s).summary
+    got = ftcsim.run(s, allocator=lambda inp: inp.builtin()).summary
+    assert got.pop("plug_ins") == {"allocator": "test_the_builtin_through_the_plug_in_path_equals_the_builtin.<locals>.<lambda>"}
+    assert_close(got, want, 1e-12)
+
+
+def test_the_builtin_without_limits_through_the_plug_in_path():
+    # Without limits the built-in runs the linear-map fast path (xi = B H A xi_c per phase); the plug-in runs the
+    # general loop (qdot, then the wheels, then B): the same numbers to rounding.
+    want = ftcsim.run(CIRCLE).summary
+    got = ftcsim.run(CIRCLE, allocator=lambda inp: inp.builtin()).summary
+    del got["plug_ins"]
+    assert_close(got, want, 1e-12)
+
+
+def test_a_numpy_pseudo_inverse_equals_weighted_pinv():
+    # eq. (11) written independently: (B Hhat)^+ xi_c with LAPACK's SVD instead of Eigen's
+    want = ftcsim.run(CIRCLE).summary
+    got = ftcsim.run(CIRCLE, allocator=lambda inp: np.linalg.pinv(inp.BH) @ inp.xi_c).summary
+    del got["plug_ins"]
+    assert_close(got["metrics"], want["metrics"], 1e-9)
+
+
+def test_the_plug_in_sees_what_the_builtin_receives():
+    s = ftcsim.load(LIMITS)
+    seen = []
+
+    def record(inp):
+        seen.append((inp.k, inp.t_s, inp.xi_c.copy(), inp.BH.copy(), inp.Hhat.copy(), inp.qdot_max.copy(),
+                     inp.eta.copy()))
+        assert not inp.BH.flags["WRITEABLE"]
+        return inp.builtin()
+
+    r = ftcsim.run(s, timeseries=True, allocator=record)
+    ts = r.timeseries
+    assert [k for k, *_ in seen] == list(range(s.steps + 1))
+    dead = s.resolved_yaml.count("wheel: ")  # one fault
+    assert dead == 1
+    for k in (0, 19999, 20000, 40000, s.steps):
+        k_, t, xi_c, BH, Hhat, qmax, eta = seen[k]
+        assert t == ts["t_s"][k] and list(xi_c) == [ts["xi_c_u_m_s"][k], ts["xi_c_v_m_s"][k], ts["xi_c_r_rad_s"][k]]
+        assert list(eta) == [ts["x_m"][k], ts["y_m"][k], ts["psi_rad"][k]]  # no pose sensor: the true pose
+        known = [ts[f"health_known_{w + 1}_{n}"][k] for w, n in enumerate(["front_left", "rear_left", "rear_right", "front_right"])]
+        assert list(Hhat) == known
+        for w in range(4):
+            if known[w] == 0:
+                assert not BH[:, w].any() and qmax[w] == 0  # a wheel known dead: no effect, no speed
+            else:
+                assert BH[:, w].any() and qmax[w] == 10.0  # the example's 10 rad/s limit
+    assert seen[0][4].tolist() == [1, 1, 1, 1] and seen[-1][4].tolist().count(0.0) == 1
+
+
+def test_a_plug_in_that_raises_or_returns_garbage_stops_the_run():
+    s = ftcsim.load(LIMITS)
+
+    def raises(inp):
+        if inp.k == 1234:
+            raise ZeroDivisionError("boom")
+        return inp.builtin()
+
+    with pytest.raises(ftcsim.StageError) as e:
+        ftcsim.run(s, timeseries=True, allocator=raises)
+    assert str(e.value) == (LIMITS + ": the allocator plug-in stopped the run at step 1234 (t = 1.234 s): the callable "
+                            "raised ZeroDivisionError: boom")
+    assert (e.value.stage, e.value.step, e.value.time_s) == ("allocator", 1234, 1.234)
+    assert isinstance(e.value.__cause__, ZeroDivisionError) and e.value.__cause__.__traceback__ is not None
+    for fn, what in [(lambda inp: np.zeros(3), "returned shape (3,)"), (lambda inp: np.zeros((4, 1)), "returned shape (4, 1)"),
+                     (lambda inp: "abcd", "returned a str"), (lambda inp: None, "returned a NoneType"),
+                     (lambda inp: [0, 0, math.nan, 0], "wheel 3 speed is nan"),
+                     (lambda inp: np.full(4, -np.inf), "wheel 1 speed is -inf")]:
+        with pytest.raises(ftcsim.StageError, match="at step 0 \\(t = 0 s\\): .*" + re.escape(what)):
+            ftcsim.run(s, allocator=fn)
+    with pytest.raises(TypeError):
+        ftcsim.run(s, allocator=42)
+
+
+def test_a_plug_in_cannot_follow_rk4_with_a_continuous_hold():
+    path = os.path.join(ROOT, "scenarios", "examples", "figure_eight_rk4.yaml")
+    with pytest.raises(ftcsim.ScenarioError, match="controller.hold: a plug-in stage is called once a step"):
+        ftcsim.run(path, allocator=lambda inp: inp.builtin())
+    got = ftcsim.run(ftcsim.load(path, set={"controller.hold": "zero_order"}), allocator=lambda inp: inp.builtin())
+    want = ftcsim.run(ftcsim.load(path, set={"controller.hold": "zero_order"}))
+    assert_close(got.metrics, want.metrics, 1e-12)
+
+
+def run_example(tmp_path, name, *args):
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(ftcsim.__file__))))
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "python", name), *args], capture_output=True,
+                       text=True, cwd=ROOT, env=env)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def test_the_python_examples_run(tmp_path):
+    out = run_example(tmp_path, "qp_allocator.py", "--quick")
+    rms = [float(re.search(r"rms pos ([0-9.]+) m", line).group(1)) for line in out.splitlines()]
+    # both solve the box-constrained least squares of the twist: the same tracking to a few per cent
+    assert len(rms) == 2 and abs(rms[1] - rms[0]) <= 0.05 * rms[0]
+    png = tmp_path / "e.png"
+    assert run_example(tmp_path, "plot_error.py", str(png)) == f"wrote {png}\n"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

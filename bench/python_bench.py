@@ -1,0 +1,59 @@
+"""The Python module's speed (docs/python.md, "Speed"): ftcsim.run against the CLI binary on one 1e6-step
+scenario, and the step rate with a Python allocator in the loop. One run, medians of 7 interleaved repetitions.
+Usage: PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py build/ftcsim"""
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+import ftcsim
+
+BIN = sys.argv[1]
+SCENARIO = "scenarios/examples/circle_one_fault_limits.yaml"  # wls under 10 rad/s limits: the general loop
+SETS = {"simulation.duration": 1000}                          # 1e6 steps of 1 ms
+REPS = 7
+
+
+def timed(fn):
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
+
+
+def median_pair(a, b):
+    ta, tb = [], []
+    for _ in range(REPS):
+        ta.append(timed(a))
+        tb.append(timed(b))
+    return statistics.median(ta), statistics.median(tb)
+
+
+cli_args = [BIN, "run", SCENARIO, "-q"] + [f"--set={k}={v}" for k, v in SETS.items()]
+cli = lambda: subprocess.run(cli_args, check=True)
+py = lambda: ftcsim.run(ftcsim.load(SCENARIO, set=SETS))  # load included, as the CLI reads its file
+t_cli, t_py = median_pair(cli, py)
+steps = ftcsim.load(SCENARIO, set=SETS).steps
+print(f"1e6-step run ({SCENARIO}, {steps} steps): CLI process {t_cli:.3f} s, ftcsim.run {t_py:.3f} s: "
+      f"ftcsim.run / CLI {t_py / t_cli:.3f} (target <= 1.05)")
+
+short = ftcsim.load(SCENARIO, set={"simulation.duration": 100})  # 1e5 steps
+A = {}
+
+
+def cached_pinv(inp):
+    """eq. (11) in numpy, (B Hhat)^+ computed once per known health: the cheapest useful Python allocator."""
+    key = inp.Hhat.tobytes()
+    if key not in A:
+        A[key] = np.linalg.pinv(inp.BH)
+    return A[key] @ inp.xi_c
+
+
+builtin = lambda: ftcsim.run(short)
+for name, fn in [("inp.builtin() (the built-in wls through the plug-in path)", lambda inp: inp.builtin()),
+                 ("a numpy pinv cached per health, A @ xi_c", cached_pinv),
+                 ("a constant [0, 0, 0, 0]", lambda inp: (0.0, 0.0, 0.0, 0.0))]:
+    t_b, t_p = median_pair(builtin, lambda: ftcsim.run(short, allocator=fn))
+    print(f"Python allocator, {name}: {short.steps / t_p / 1e6:.2f} M steps/s (target >= 0.5); built-in "
+          f"{short.steps / t_b / 1e6:.2f} M steps/s")
