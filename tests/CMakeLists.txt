@@ -48,6 +48,9 @@ add_test(NAME allocation_limits_never_exceeded_and_tables_match
 add_test(NAME two_fault_numbers_hold_and_tables_match
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/two_fault.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
 
+add_test(NAME benchmark_tables_match_committed_results
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/benchmark.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME every_example_runs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/examples.sh $<TARGET_FILE:ftcsim> ${PROJECT_SOURCE_DIR})
 
@@ -86,6 +89,7 @@ add_test(NAME core_includes_no_io_or_cli
 
 set_tests_properties(sweep_shard_scripts paper_tables_match_committed_results
   allocation_limits_never_exceeded_and_tables_match two_fault_numbers_hold_and_tables_match every_example_runs
+  benchmark_tables_match_committed_results
   bad_and_good_input_files interrupt_leaves_no_partial_file figures_are_valid_png_and_svg
   fdi_numbers_hold_with_20_seeds core_includes_no_io_or_cli slurm_array_job_and_merge_on_a_local_cluster
   report_renders_in_headless_chromium

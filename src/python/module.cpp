@@ -54,43 +54,56 @@ struct Recorder {
   std::vector<double> data;
 };
 
-class PyAllocator;
-struct AllocatorInput {
-  PyAllocator* p;
-};
-
-// A Python callable as the allocator (core/plugin.hpp). It receives one AllocatorInput, whose arrays are views of
-// this object's buffers, rewritten before every call: no Python object is made per step but the return value.
-class PyAllocator final : public ftcsim::AllocatorPlugin {
- public:
-  explicit PyAllocator(py::function fn) : fn_(std::move(fn)) {
-    auto view = [this](double* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides) {
-      py::array a(py::dtype::of<double>(), std::move(shape), std::move(strides), data, owner_);
+// What the allocator's callable reads: read-only numpy arrays that own their memory (a caller may keep one past
+// the run), rewritten before every call, and the call in progress (for builtin()). Shared by the plug-in and
+// the AllocatorInput handed to the callable.
+struct InputState {
+  InputState() {
+    auto make = [](std::vector<py::ssize_t> shape, double*& data) {
+      py::array_t<double> a(shape);
+      data = a.mutable_data();
       py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
       return a;
     };
-    constexpr py::ssize_t d = sizeof(double);
-    xi_c_ = view(xi_c_buf_, {3}, {d});
-    BH_ = view(BH_buf_, {3, 4}, {4 * d, d});
-    Hhat_ = view(Hhat_buf_, {4}, {d});
-    qdot_max_ = view(qdot_max_buf_, {4}, {d});
-    eta_ = view(eta_buf_, {3}, {d});
+    xi_c = make({3}, xi_c_data);
+    BH = make({3, 4}, BH_data);
+    Hhat = make({4}, Hhat_data);
+    qdot_max = make({4}, qdot_max_data);
+    eta = make({3}, eta_data);
+  }
+  py::array xi_c, BH, Hhat, qdot_max, eta;
+  double *xi_c_data, *BH_data, *Hhat_data, *qdot_max_data, *eta_data;  // C-contiguous, BH row-major
+  std::int64_t k{0};
+  double t_s{0.0};
+  const ftcsim::AllocatorCall* call{nullptr};  // during the callable's call only
+};
+
+struct AllocatorInput {
+  std::shared_ptr<InputState> in;
+};
+
+// A Python callable as the allocator (core/plugin.hpp): one AllocatorInput for every call, no Python object made
+// per step but the callable's return value.
+class PyAllocator final : public ftcsim::AllocatorPlugin {
+ public:
+  explicit PyAllocator(py::function fn) : fn_(std::move(fn)), in_(std::make_shared<InputState>()) {
+    input_ = py::cast(AllocatorInput{in_});
   }
   ftcsim::Vec4 allocate(const ftcsim::AllocatorCall& call) override {
     py::gil_scoped_acquire gil;
-    for (int i = 0; i < 3; ++i) xi_c_buf_[i] = call.xi_c(i), eta_buf_[i] = call.eta(i);
+    InputState& in = *in_;
+    for (int i = 0; i < 3; ++i) in.xi_c_data[i] = call.xi_c(i), in.eta_data[i] = call.eta(i);
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 4; ++j) BH_buf_[4 * i + j] = call.BH(i, j);
-    for (int j = 0; j < 4; ++j) Hhat_buf_[j] = call.Hhat(j), qdot_max_buf_[j] = call.qdot_max_rad_s(j);
-    if (!input_) input_ = py::cast(AllocatorInput{this});
-    call_ = &call;
-    k_ = call.k;
-    t_s_ = call.t_s;
+      for (int j = 0; j < 4; ++j) in.BH_data[4 * i + j] = call.BH(i, j);
+    for (int j = 0; j < 4; ++j) in.Hhat_data[j] = call.Hhat(j), in.qdot_max_data[j] = call.qdot_max_rad_s(j);
+    in.k = call.k;
+    in.t_s = call.t_s;
+    in.call = &call;
     py::object out;
     try {
       out = fn_(input_);
     } catch (py::error_already_set& e) {
-      call_ = nullptr;
+      in.call = nullptr;
       // One line, as every error: the type and the message; the traceback stays on the chained exception.
       std::string what = py::str(e.type().attr("__name__"));
       const std::string text = py::str(e.value());
@@ -98,7 +111,7 @@ class PyAllocator final : public ftcsim::AllocatorPlugin {
       pending_ = std::make_unique<py::error_already_set>(std::move(e));
       throw ftcsim::StageError("allocator", call.k, call.t_s, "the callable raised " + what);
     }
-    call_ = nullptr;
+    in.call = nullptr;
     using Array = py::array_t<double, py::array::forcecast>;
     std::optional<Array> a;  // the numbers, when `out` is an array or a list or tuple of numbers
     if (py::isinstance<py::array>(out) || py::isinstance<py::list>(out) || py::isinstance<py::tuple>(out)) {
@@ -123,16 +136,11 @@ class PyAllocator final : public ftcsim::AllocatorPlugin {
   }
   // The Python exception behind the last StageError, if one was; taken once.
   std::unique_ptr<py::error_already_set> take_pending() { return std::move(pending_); }
-  py::object input_;  // the AllocatorInput handed to every call, made at the first
-  py::array xi_c_, BH_, Hhat_, qdot_max_, eta_;
-  const ftcsim::AllocatorCall* call_{nullptr};
-  std::int64_t k_{0};
-  double t_s_{0.0};
 
  private:
   py::function fn_;
-  py::none owner_;  // the buffers are this object's: the views keep nothing alive
-  double xi_c_buf_[3]{}, BH_buf_[12]{}, Hhat_buf_[4]{}, qdot_max_buf_[4]{}, eta_buf_[3]{};
+  std::shared_ptr<InputState> in_;
+  py::object input_;
   std::unique_ptr<py::error_already_set> pending_;
 };
 
@@ -172,6 +180,10 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, 
     }
   } catch (const ftcsim::StageError& e) {
     std::unique_ptr<py::error_already_set> cause = allocator ? allocator->take_pending() : nullptr;
+    if (cause && cause->matches(PyExc_KeyboardInterrupt)) {  // Ctrl-C in the callable: stop, as Python does
+      cause->restore();
+      throw py::error_already_set();
+    }
     py::object err = g_stage_error(prepared.file + ": " + e.what(), e.stage(), e.k(), e.t_s());
     if (cause) {
       cause->restore();
@@ -290,6 +302,7 @@ PYBIND11_MODULE(_ftcsim, m) {
   m.doc() = "ftcsim's C++ core and I/O layer; use the ftcsim package (docs/python.md)";
   m.attr("version") = ftcsim::version();
   m.attr("commit") = ftcsim::git_commit();
+  m.attr("benchmark_dir") = FTCSIM_BENCHMARK_DIR;  // the source tree's scenarios/benchmark/
   m.def("_set_error_classes", [](py::object scenario_error, py::object diverged_error, py::object stage_error) {
     g_scenario_error = std::move(scenario_error);
     g_diverged_error = std::move(diverged_error);
@@ -327,16 +340,16 @@ PYBIND11_MODULE(_ftcsim, m) {
   // What an allocator plug-in receives (docs/python.md, "Plug-in stages"); its arrays are read-only views,
   // rewritten before each call.
   py::class_<AllocatorInput>(m, "AllocatorInput")
-      .def_property_readonly("k", [](const AllocatorInput& in) { return in.p->k_; })
-      .def_property_readonly("t_s", [](const AllocatorInput& in) { return in.p->t_s_; })
-      .def_property_readonly("xi_c", [](const AllocatorInput& in) { return in.p->xi_c_; })
-      .def_property_readonly("BH", [](const AllocatorInput& in) { return in.p->BH_; })
-      .def_property_readonly("Hhat", [](const AllocatorInput& in) { return in.p->Hhat_; })
-      .def_property_readonly("qdot_max", [](const AllocatorInput& in) { return in.p->qdot_max_; })
-      .def_property_readonly("eta", [](const AllocatorInput& in) { return in.p->eta_; })
-      .def("builtin", [](const AllocatorInput& in) {
-        if (!in.p->call_) throw py::value_error("builtin(): only during the allocator's call");
-        const ftcsim::Vec4 q = in.p->call_->builtin();
+      .def_property_readonly("k", [](const AllocatorInput& a) { return a.in->k; })
+      .def_property_readonly("t_s", [](const AllocatorInput& a) { return a.in->t_s; })
+      .def_property_readonly("xi_c", [](const AllocatorInput& a) { return a.in->xi_c; })
+      .def_property_readonly("BH", [](const AllocatorInput& a) { return a.in->BH; })
+      .def_property_readonly("Hhat", [](const AllocatorInput& a) { return a.in->Hhat; })
+      .def_property_readonly("qdot_max", [](const AllocatorInput& a) { return a.in->qdot_max; })
+      .def_property_readonly("eta", [](const AllocatorInput& a) { return a.in->eta; })
+      .def("builtin", [](const AllocatorInput& a) {
+        if (!a.in->call) throw py::value_error("builtin(): only during the allocator's call");
+        const ftcsim::Vec4 q = a.in->call->builtin();
         py::array_t<double> out(4);
         for (int i = 0; i < 4; ++i) out.mutable_at(i) = q(i);
         return out;

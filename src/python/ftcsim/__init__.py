@@ -13,7 +13,8 @@ import numpy as np
 
 from . import _ftcsim
 
-__all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "Scenario", "Result", "SweepResult", "load", "run", "sweep",
+__all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "Scenario", "Result", "SweepResult",
+           "BenchmarkResult", "load", "run", "sweep", "benchmark",
            "__version__"]
 __version__ = _ftcsim.version
 
@@ -238,3 +239,67 @@ def sweep(sweep_file, set=None, jobs=None):
         raise
     runs_csv, groups_csv = job.result()
     return SweepResult(runs_csv, groups_csv, list(job.warnings))
+
+
+BENCHMARK_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios", "benchmark")
+
+
+def _benchmark_dir():
+    """scenarios/benchmark/ of the source tree this package was built from, or of an installed copy."""
+    for d in (_ftcsim.benchmark_dir, BENCHMARK_DIR):
+        if d and os.path.isdir(d):
+            return d
+    raise FileNotFoundError("the benchmark scenarios (scenarios/benchmark/) are not found; pass scenarios=DIR")
+
+
+class BenchmarkResult:
+    """table: one row per scenario and method (docs/python.md, "The benchmark") as a dict of numpy columns, the
+    columns of results/benchmark/table.csv; scores: per method, its score, worst ratio and its scenario, and the
+    number of scenarios where it is the best (see benchmark_score.scores); rows: the table as a list of dicts."""
+
+    def __init__(self, rows, scores):
+        from . import benchmark_score as bs
+
+        self.rows, self.scores = rows, scores
+        self.table = {c: np.array([r[c] for r in rows]) for c in bs.NAMES}
+
+    def to_pandas(self):
+        import pandas
+
+        return pandas.DataFrame(self.rows)
+
+    def __repr__(self):
+        return "<ftcsim.BenchmarkResult: " + ", ".join(f"{m} {v['score']:.4g}" for m, v in self.scores.items()) + ">"
+
+
+def benchmark(allocator=None, name=None, methods=None, scenarios=None):
+    """Runs the fault-tolerance benchmark: every scenario of scenarios/benchmark/ (or of `scenarios`, a directory)
+    with each built-in allocation method in `methods` (default all), and with `allocator`, a plug-in as run()
+    takes, named `name` (default its __qualname__). Returns a BenchmarkResult; every ratio is to the best
+    built-in method of `methods` in that scenario."""
+    from . import benchmark_score as bs
+
+    methods = list(bs.METHODS if methods is None else methods)
+    suite = scenarios or _benchmark_dir()
+    files = sorted(f for f in os.listdir(suite) if f.endswith(".yaml"))
+    if not files:
+        raise FileNotFoundError(f"{suite}: no scenario (*.yaml)")
+    label = name or (None if allocator is None else getattr(allocator, "__qualname__", type(allocator).__name__))
+    if label is not None and label in methods:
+        raise ValueError(f"name: {label!r} is a built-in method's name; pass another name=")
+
+    def figures(n, m, fn):
+        try:
+            s = {} if m is None else {"controller.allocation": m}
+            summary = run(load(os.path.join(suite, n + ".yaml"), set=s), allocator=fn).summary
+        except DivergedError:
+            summary = None
+        return bs.figures(n, label if m is None else m, summary)
+
+    rows = []
+    for f in files:
+        n = f[:-5]
+        rows += [figures(n, m, None) for m in methods]
+        if allocator is not None:
+            rows.append(figures(n, None, allocator))
+    return BenchmarkResult(rows, bs.scores(rows, reference=methods))

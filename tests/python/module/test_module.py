@@ -399,3 +399,86 @@ def test_the_python_examples_run(tmp_path):
     png = tmp_path / "e.png"
     assert run_example(tmp_path, "plot_error.py", str(png)) == f"wrote {png}\n"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_benchmark_equals_the_clis_table_and_scores_a_plug_in():
+    with open(os.path.join(ROOT, "results", "benchmark", "table.csv"), newline="") as f:
+        want = list(csv.DictReader(f))
+    cache = {}
+
+    def numpy_pinv(inp):  # eq. (11) in numpy: the plug-in twin of weighted_pinv
+        key = inp.Hhat.tobytes()
+        if key not in cache:
+            cache[key] = np.linalg.pinv(inp.BH)
+        return cache[key] @ inp.xi_c
+
+    got = ftcsim.benchmark(allocator=numpy_pinv, name="numpy_pinv")
+    builtin = [r for r in got.rows if r["method"] != "numpy_pinv"]
+    assert len(builtin) == len(want) == 13 * 6
+    for g, w in zip(builtin, want):
+        for c, v in w.items():
+            where = (w["scenario"], w["method"], c)
+            if isinstance(g[c], str):
+                assert g[c] == v, where
+            elif v == "":
+                assert math.isnan(g[c]), where
+            else:
+                assert float(v) == g[c], where
+    mine = {r["scenario"]: r for r in got.rows if r["method"] == "numpy_pinv"}
+    twin = {r["scenario"]: r for r in got.rows if r["method"] == "weighted_pinv"}
+    assert len(mine) == 13
+    for s in mine:
+        # LAPACK's SVD and Eigen's differ in the last bits; line of sight on a side pair (the heading aims the
+        # one axis the pair can drive) amplifies that to about 3e-6, every other scenario stays below 1e-11
+        rel = 1e-5 if s == "06_side_pair" else 1e-10
+        assert abs(mine[s]["rms_pose_m"] - twin[s]["rms_pose_m"]) <= rel * twin[s]["rms_pose_m"], s
+    assert got.scores["numpy_pinv"]["score"] == pytest.approx(got.scores["weighted_pinv"]["score"], rel=1e-5)
+    assert got.table["rms_pose_m"].dtype == np.float64 and len(got.table["method"]) == 13 * 7
+    with pytest.raises(ValueError):
+        ftcsim.benchmark(allocator=numpy_pinv, name="wls")
+    assert ftcsim.benchmark(methods=["pinv"], scenarios=os.path.join(ROOT, "scenarios", "benchmark")).scores["pinv"] == \
+        {"score": 1.0, "worst": 1.0, "worst_scenario": "01_no_fault", "wins": 13, "scenarios": 13}
+
+
+def test_the_benchmark_score_formula():
+    from ftcsim import benchmark_score as bs
+
+    def row(s, m, pose, status="ok"):
+        return {"scenario": s, "method": m, "status": status, "rms_pose_m": pose}
+
+    rows = [row("s1", "a", 1.0), row("s1", "b", 2.0), row("s2", "a", 4.0), row("s2", "b", 1.0),
+            row("s1", "c", 0.5), row("s2", "c", 1.0, "diverged")]
+    got = bs.scores(rows, reference=["a", "b"])
+    # ratios to the best of a and b: a 1 and 4, b 2 and 1; the geometric means sqrt(4) and sqrt(2)
+    assert got["a"] == {"score": 2.0, "worst": 4.0, "worst_scenario": "s2", "wins": 1, "scenarios": 2}
+    assert got["b"]["score"] == pytest.approx(math.sqrt(2), rel=1e-15) and got["b"]["wins"] == 1
+    assert got["c"]["score"] == math.inf and got["c"]["wins"] == 1  # beats the references in s1, diverges in s2
+
+
+def test_what_a_plug_in_keeps_stays_valid_after_the_run():
+    kept = {}
+
+    def keep(inp):
+        kept["inp"], kept["BH"] = inp, inp.BH  # no copy: the arrays own their memory
+        return inp.builtin()
+
+    s = ftcsim.load(LIMITS)
+    ftcsim.run(s, allocator=keep)
+    import gc
+
+    gc.collect()
+    assert kept["inp"].k == s.steps and kept["BH"].shape == (3, 4) and not kept["BH"][:, 0].any()  # front_left dead
+    with pytest.raises(ValueError, match="only during the allocator's call"):
+        kept["inp"].builtin()
+    with pytest.raises(ValueError):
+        kept["BH"][0, 0] = 1.0  # read-only
+
+
+def test_ctrl_c_in_a_plug_in_stops_the_run_with_keyboard_interrupt():
+    def interrupted(inp):
+        if inp.k == 10:
+            raise KeyboardInterrupt
+        return inp.builtin()
+
+    with pytest.raises(KeyboardInterrupt):
+        ftcsim.run(LIMITS, allocator=interrupted)

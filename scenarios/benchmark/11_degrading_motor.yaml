@@ -1,0 +1,25 @@
+# A motor that degrades along a ramp (1 -> 0.3 over 10..14 s) and an intermittent cut-out on another wheel.
+name: benchmark_degrading_motor
+robot:
+  wheel_radius: 0.05        # a [m]
+  half_length: 0.30         # L [m]
+  half_width: 0.20          # d [m]
+  configuration: 4          # rollers: front_left, rear_left at +45 deg; rear_right, front_right at -45 deg
+faults:
+  - {wheel: rear_left, type: ramp, health: 0.3, onset: 10.0, duration: 4.0}   # [s]
+  - {wheel: front_right, type: intermittent, health: 0.0, onset: 20.0, period: 2.0, duty: 0.25}   # [s]
+controller:
+  allocation: weighted_pinv   # the benchmark sets each method in turn
+  gain: 2.0                 # Kp [1/s]
+trajectory:
+  type: circle
+  center: [0, 0]            # [m]
+  radius: 2.0               # [m]
+  speed: 0.2               # [m/s]
+  heading: fixed
+  heading_rad: 0.0
+initial_pose: [2.0, 0.0, 0.0]   # on the path: the error is the fault's [m, m, rad]
+simulation:
+  dt: 0.001                 # [s]
+  duration: 40.0            # [s]
+  integrator: euler
