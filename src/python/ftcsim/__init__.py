@@ -26,6 +26,7 @@ class ScenarioError(ValueError):
     "--set KEY=VALUE" for an override."""
 
     _located = re.compile(r"(.*?):(\d+):(\d+): (?:([^\s:]+): )?", re.S)
+    _unlocated_key = re.compile(r" ([a-z_]+(?:\.[a-z0-9_]+)+): ")
 
     def __init__(self, message):
         super().__init__(message)
@@ -38,6 +39,8 @@ class ScenarioError(ValueError):
             self.file, self.line, self.column, self.key = m.group(1), int(m.group(2)), int(m.group(3)), m.group(4)
         elif self.message.startswith(source + ":"):
             self.file = source
+            k = self._unlocated_key.match(self.message, len(source) + 1)  # "FILE: KEY: what", no line
+            self.key = k.group(1) if k else None
 
 
 class DivergedError(RuntimeError):

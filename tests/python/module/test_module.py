@@ -376,8 +376,9 @@ def test_a_plug_in_that_raises_or_returns_garbage_stops_the_run():
 
 def test_a_plug_in_cannot_follow_rk4_with_a_continuous_hold():
     path = os.path.join(ROOT, "scenarios", "examples", "figure_eight_rk4.yaml")
-    with pytest.raises(ftcsim.ScenarioError, match="controller.hold: a plug-in stage is called once a step"):
+    with pytest.raises(ftcsim.ScenarioError, match="controller.hold: a plug-in stage is called once a step") as e:
         ftcsim.run(path, allocator=lambda inp: inp.builtin())
+    assert (e.value.file, e.value.line, e.value.key) == (path, None, "controller.hold")
     got = ftcsim.run(ftcsim.load(path, set={"controller.hold": "zero_order"}), allocator=lambda inp: inp.builtin())
     want = ftcsim.run(ftcsim.load(path, set={"controller.hold": "zero_order"}))
     assert_close(got.metrics, want.metrics, 1e-12)
