@@ -236,9 +236,7 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
 namespace ftcsim::io {
 
 Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
-  Sweep sw = read_sweep(path, sets);
-  detail::plan_sweep(sw);
-  return sw;
+  return load_sweep(Document::load_file(path), path, sets);
 }
 
 Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets) {

@@ -46,6 +46,10 @@ def scores(rows, reference=METHODS):
     for r in rows:
         if r["method"] in reference and r["status"] == "ok":
             best[r["scenario"]] = min(best.get(r["scenario"], math.inf), r["rms_pose_m"])
+    missing = sorted({r["scenario"] for r in rows} - best.keys())
+    if missing:
+        raise ValueError(f"no reference method ({', '.join(reference)}) ran to the end in {', '.join(missing)}: "
+                         "the ratios there are undefined")
     out = {}
     for method in dict.fromkeys(r["method"] for r in rows):
         ratios = {}

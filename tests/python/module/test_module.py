@@ -454,6 +454,8 @@ def test_the_benchmark_score_formula():
     assert got["a"] == {"score": 2.0, "worst": 4.0, "worst_scenario": "s2", "wins": 1, "scenarios": 2}
     assert got["b"]["score"] == pytest.approx(math.sqrt(2), rel=1e-15) and got["b"]["wins"] == 1
     assert got["c"]["score"] == math.inf and got["c"]["wins"] == 1  # beats the references in s1, diverges in s2
+    with pytest.raises(ValueError, match="no reference method \\(a\\) ran to the end in s3"):
+        bs.scores(rows + [row("s3", "a", 1.0, "diverged")], reference=["a"])
 
 
 def test_what_a_plug_in_keeps_stays_valid_after_the_run():
