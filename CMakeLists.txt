@@ -57,6 +57,7 @@ add_library(ftcsim_core
   src/core/metrics.cpp
   src/core/simulate.cpp
   src/core/plugin.cpp
+  src/core/stepper.cpp
   src/core/dynamics.cpp
   src/core/fdi.cpp
   src/core/detection.cpp

@@ -6,8 +6,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <vector>
 
 #include "ftcsim/core/simulate.hpp"
+#include "ftcsim/core/stepper.hpp"
 
 using namespace ftcsim;
 
@@ -219,6 +222,32 @@ void BM_dynamic_plant(benchmark::State& st) {
   st.counters["newton_iterations_per_step"] = r.dynamics.newton_mean_iterations;
 }
 
+// The step-by-step interface (core/stepper.hpp): 1,024 lanes of Table 1's model stepped one sample per call with
+// commands given, the loop's general variant, every observation written; 512,000 case-steps per iteration, every
+// lane reset before each (64 lanes: the same work with the lanes' states in the L2 cache).
+void BM_stepper_lanes(benchmark::State& st) {
+  const Model model = make_model(table1());
+  const auto lanes = static_cast<std::size_t>(st.range(0));
+  const int calls = static_cast<int>(512000 / lanes);
+  Stepper sim(model, lanes);
+  std::vector<double> q(4 * lanes);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = 3.0 + 0.001 * static_cast<double>(i % 97);
+  // The observations as the Python module asks for them: every array.
+  std::vector<std::int64_t> k(lanes);
+  std::vector<double> t(lanes), eta(3 * lanes), eta_meas(3 * lanes), eta_d(3 * lanes), H(4 * lanes), Hhat(4 * lanes),
+      omega(4 * lanes), omega_meas(4 * lanes);
+  const auto done = std::make_unique<bool[]>(lanes), diverged = std::make_unique<bool[]>(lanes);
+  const ObservationArrays out{k.data(),     t.data(), eta.data(),   eta_meas.data(),   eta_d.data(), H.data(),
+                              Hhat.data(),  omega.data(), omega_meas.data(), done.get(), diverged.get()};
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < lanes; ++i) sim.reset(i, 0);
+    for (int c = 0; c < calls; ++c) sim.step(q.data(), &out);
+    benchmark::DoNotOptimize(eta.data());
+  }
+  st.counters["case_steps_per_s"] = benchmark::Counter(static_cast<double>(lanes * calls) * static_cast<double>(st.iterations()),
+                                                       benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -234,6 +263,7 @@ BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRea
 BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_stepper_lanes)->Arg(1024)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.
 bool same_metrics() {

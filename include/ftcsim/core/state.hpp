@@ -82,17 +82,17 @@ struct State {
   std::int64_t fail_step{-1};        // sample at which the run diverged, or -1
 };
 
-// The state at t = 0: the model's initial pose, motors at rest.
-inline State initial_state(const Model& model) {
+// The state at t = 0: the model's initial pose, motors at rest, the random streams of `seed` (docs/fdi.md).
+inline State initial_state(const Model& model, std::uint64_t seed) {
   State st;
   st.eta = model.eta0;
   st.los.held_rad = model.eta0(2);
   st.next_phase_k = model.phases.size() > 1 ? model.phases[1].k_begin : std::numeric_limits<std::int64_t>::max();
   if (model.stages.health_per_sample) {
-    for (int w = 0; w < kWheels; ++w) st.enc.rng[w] = Rng(model.seed, kStreamEncoder0 + static_cast<std::uint64_t>(w));
-    st.pose_rng = Rng(model.seed, kStreamPose);
+    for (int w = 0; w < kWheels; ++w) st.enc.rng[w] = Rng(seed, kStreamEncoder0 + static_cast<std::uint64_t>(w));
+    st.pose_rng = Rng(seed, kStreamPose);
     if (model.stages.current_sensor)
-      for (int w = 0; w < kWheels; ++w) st.current_rng[w] = Rng(model.seed, kStreamCurrent0 + static_cast<std::uint64_t>(w));
+      for (int w = 0; w < kWheels; ++w) st.current_rng[w] = Rng(seed, kStreamCurrent0 + static_cast<std::uint64_t>(w));
     st.log.active = model.health_mode == HealthMode::estimated;
     st.log.onset_speed_rad_s.assign(model.events.size(), std::numeric_limits<double>::quiet_NaN());
     st.log.estimate_at_check.assign(model.events.size(), std::numeric_limits<double>::quiet_NaN());
@@ -101,5 +101,8 @@ inline State initial_state(const Model& model) {
   }
   return st;
 }
+
+// ... with the scenario's seed (simulation.seed).
+inline State initial_state(const Model& model) { return initial_state(model, model.seed); }
 
 }  // namespace ftcsim
