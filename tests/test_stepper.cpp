@@ -272,5 +272,5 @@ TEST_CASE("stepper: a non-finite command moves no lane; a seed is refused where 
   drawn.simulation.seed = 3;
   Stepper d(make_model(drawn), 1);
   CHECK_NOTHROW(d.reset(0, 3));
-  CHECK_THROWS_AS(d.reset(0, 4), std::invalid_argument);
+  CHECK_THROWS_AS(d.reset(0, 4), ScenarioError);
 }

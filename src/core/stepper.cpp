@@ -6,6 +6,7 @@
 #include <string>
 #include <type_traits>
 
+#include "ftcsim/core/error.hpp"
 #include "ftcsim/core/number_text.hpp"
 
 namespace ftcsim {
@@ -75,9 +76,9 @@ Stepper::Stepper(const Model& model, std::size_t lanes)
 
 void Stepper::reset(std::size_t lane, std::uint64_t seed) {
   if (seed != model_.seed && draws_faults_)
-    throw std::invalid_argument("the scenario draws its faults from simulation.seed (" + std::to_string(model_.seed) +
-                                ") when it is loaded; to draw them from seed " + std::to_string(seed) +
-                                ", load it with simulation.seed set to it");
+    throw ScenarioError(FieldId::simulation_seed,
+                        "the random faults were drawn from the seed when the model was built; a reset cannot redraw them",
+                        std::to_string(seed), std::to_string(model_.seed) + ", or a model built with that seed");
   Lane& l = lanes_.at(lane);
   l.st = initial_state(model_, seed);
   l.omega.setZero();

@@ -53,8 +53,8 @@ class Stepper {
 
   std::size_t lanes() const { return lanes_.size(); }
   const Model& model() const { return model_; }
-  // Lane back to t = 0 with the random streams of `seed`. Throws std::invalid_argument when the model drew its
-  // faults from another seed (the draws are made when the model is built).
+  // Lane back to t = 0 with the random streams of `seed`. Throws ScenarioError (simulation_seed) when the model
+  // drew its faults from another seed: the draws are made when the model is built.
   void reset(std::size_t lane, std::uint64_t seed);
   // Every lane one step: qdot_rad_s holds lanes x 4 commanded wheel speeds, row-major. A lane that is done is
   // left as it is. On reaching k = N the lane also takes the final sample (metrics at t_N) with the same command.
