@@ -57,3 +57,35 @@ for name, fn in [("inp.builtin() (the built-in wls through the plug-in path)", l
     t_b, t_p = median_pair(builtin, lambda: ftcsim.run(short, allocator=fn))
     print(f"Python allocator, {name}: {short.steps / t_p / 1e6:.2f} M steps/s (target >= 0.5); built-in "
           f"{short.steps / t_b / 1e6:.2f} M steps/s")
+
+# The batched step: 1,024 lanes of Table 1's model (the circle, weighted_pinv, a complete fault at 20 s), one
+# sample per call with the wheel speeds given, every observation returned as new arrays; against one lane per
+# call (Simulator(s), the single-case form), and the scalar fast path's rate (ftcsim.run of the same scenario).
+TABLE1 = "scenarios/examples/circle_one_fault_weighted.yaml"
+table1 = ftcsim.load(TABLE1)
+LANES, CALLS = 1024, 500
+batch = ftcsim.Simulator(table1, batch=LANES)
+q = np.full((LANES, 4), 3.0) + 0.001 * np.arange(4 * LANES).reshape(LANES, 4) % 0.097
+
+
+def batched():
+    batch.reset()
+    for _ in range(CALLS):
+        batch.step(q)
+
+
+one = ftcsim.Simulator(table1)
+q1 = q[0].copy()
+
+
+def single():
+    one.reset()
+    for _ in range(20000):
+        one.step(q1)
+
+
+t_batch, t_one = median_pair(batched, single)
+t_run = statistics.median(timed(lambda: ftcsim.run(table1)) for _ in range(REPS))
+print(f"Simulator, batch of {LANES} lanes ({TABLE1}), {CALLS} calls: {LANES * CALLS / t_batch / 1e6:.2f} M case-steps/s "
+      f"(target >= 10); one case per call: {20000 / t_one / 1e6:.3f} M steps/s; ftcsim.run of the same scenario "
+      f"(the fast path): {table1.steps / t_run / 1e6:.2f} M steps/s")

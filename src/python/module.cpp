@@ -21,6 +21,7 @@
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/core/plugin.hpp"
 #include "ftcsim/core/simulate.hpp"
+#include "ftcsim/core/stepper.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/format/fields.hpp"
@@ -149,26 +150,42 @@ std::shared_ptr<PreparedRun> load(ftcsim::io::Document doc, const std::vector<st
   return std::make_shared<PreparedRun>(ftcsim::io::prepare(doc, doc.root()));
 }
 
-// (summary.json's text, column names, a columns x samples array) or, without the time series, (text, None, None).
-py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, PyAllocator* allocator) {
-  if (every < 1) throw py::value_error("every: must be >= 1 (got " + std::to_string(every) + ")");
+// A model the core refused for a plug-in or a reset, as the CLI's message located at the file (the key may not be
+// in it).
+[[noreturn]] void throw_at_file(const PreparedRun& prepared, const ftcsim::ScenarioError& e) {
+  throw ftcsim::io::InputError(prepared.file + ": " + ftcsim::io::problem_message(ftcsim::io::field_key(e.field()),
+                                                                                  e.problem(), e.got(), e.expected()));
+}
+
+ftcsim::io::RunReport report(const PreparedRun& prepared, const ftcsim::Model& model) {
   ftcsim::io::RunReport rep;
   rep.scenario_name = prepared.scenario.name;
   rep.scenario_file = prepared.file;
   rep.scenario_sha256 = prepared.sha256;
   rep.scenario = &prepared.scenario;
+  rep.model = &model;
+  return rep;
+}
+
+[[noreturn]] void throw_diverged(const PreparedRun& prepared, const ftcsim::RunResult& r) {
+  PyErr_SetObject(g_diverged_error.ptr(),
+                  g_diverged_error(prepared.file + ": " + ftcsim::io::diverged_message(r), r.fail_step, r.fail_time_s).ptr());
+  throw py::error_already_set();
+}
+
+// (summary.json's text, column names, a columns x samples array) or, without the time series, (text, None, None).
+py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, PyAllocator* allocator) {
+  if (every < 1) throw py::value_error("every: must be >= 1 (got " + std::to_string(every) + ")");
   std::optional<ftcsim::Model> plugged;
   if (allocator) {
     try {
       plugged.emplace(ftcsim::use_plugins(prepared.model, allocator));
-    } catch (const ftcsim::ScenarioError& e) {  // located at the file: the key may not be in it
-      throw ftcsim::io::InputError(prepared.file + ": " +
-                                   ftcsim::io::problem_message(ftcsim::io::field_key(e.field()), e.problem(), e.got(),
-                                                               e.expected()));
+    } catch (const ftcsim::ScenarioError& e) {
+      throw_at_file(prepared, e);
     }
   }
   const ftcsim::Model& model = plugged ? *plugged : prepared.model;
-  rep.model = &model;
+  ftcsim::io::RunReport rep = report(prepared, model);
   std::unique_ptr<Recorder> rec;
   try {
     py::gil_scoped_release release;
@@ -196,13 +213,7 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, 
     PyErr_SetObject(g_stage_error.ptr(), err.ptr());
     throw py::error_already_set();
   }
-  if (rep.result.status != ftcsim::RunStatus::ok) {
-    PyErr_SetObject(g_diverged_error.ptr(),
-                    g_diverged_error(prepared.file + ": " + ftcsim::io::diverged_message(rep.result),
-                                     rep.result.fail_step, rep.result.fail_time_s)
-                        .ptr());
-    throw py::error_already_set();
-  }
+  if (rep.result.status != ftcsim::RunStatus::ok) throw_diverged(prepared, rep.result);
   const std::string summary = ftcsim::io::summary_json(rep);
   if (!rec) return py::make_tuple(summary, py::none(), py::none());
   const auto m = static_cast<py::ssize_t>(rec->columns.size());
@@ -213,6 +224,89 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, 
     for (py::ssize_t j = 0; j < m; ++j) out(j, i) = rec->data[static_cast<std::size_t>(i * m + j)];
   return py::make_tuple(summary, rec->columns.names(), cols);
 }
+
+// The step-by-step interface over `lanes` lanes (core/stepper.hpp). Each call returns new arrays: an observation
+// kept by the caller is never rewritten.
+class Simulator {
+ public:
+  Simulator(std::shared_ptr<PreparedRun> prepared, std::size_t lanes) : prepared_(std::move(prepared)) {
+    if (lanes < 1) throw py::value_error("batch: expected an integer >= 1 (got " + std::to_string(lanes) + ")");
+    try {
+      stepper_ = std::make_unique<ftcsim::Stepper>(prepared_->model, lanes);
+    } catch (const ftcsim::ScenarioError& e) {
+      throw_at_file(*prepared_, e);
+    }
+  }
+  std::size_t lanes() const { return stepper_->lanes(); }
+  // seeds: one per lane.
+  py::dict reset(const std::vector<std::uint64_t>& seeds) {
+    if (seeds.size() != lanes())
+      throw py::value_error("seed: expected " + std::to_string(lanes()) + " seeds, got " + std::to_string(seeds.size()));
+    try {
+      for (std::size_t i = 0; i < seeds.size(); ++i) stepper_->reset(i, seeds[i]);
+    } catch (const ftcsim::ScenarioError& e) {
+      throw_at_file(*prepared_, e);
+    }
+    return observe();
+  }
+  py::dict step(const py::array_t<double, py::array::c_style | py::array::forcecast>& qdot) {
+    const auto n = static_cast<py::ssize_t>(lanes());
+    if (qdot.ndim() != 2 || qdot.shape(0) != n || qdot.shape(1) != 4)
+      throw py::value_error("wheel_speeds: expected shape (" + std::to_string(n) + ", 4) [rad/s], got " + shape(qdot));
+    Arrays a(n);
+    {
+      py::gil_scoped_release release;
+      stepper_->step(qdot.data(), &a.out);
+    }
+    return a.dict();
+  }
+  py::dict observe() const {
+    Arrays a(static_cast<py::ssize_t>(lanes()));
+    stepper_->observe(a.out);
+    return a.dict();
+  }
+  std::string summary(std::size_t lane) const {
+    if (lane >= lanes()) throw py::index_error("lane " + std::to_string(lane) + " of " + std::to_string(lanes()));
+    ftcsim::io::RunReport rep = report(*prepared_, stepper_->model());
+    rep.result = stepper_->result(lane);
+    if (!stepper_->done(lane)) {
+      const ftcsim::Observation o = stepper_->observe(lane);
+      throw py::value_error("summary: the run is not over (k = " + std::to_string(o.k) + " of N = " +
+                            std::to_string(stepper_->model().steps) + ")");
+    }
+    if (rep.result.status != ftcsim::RunStatus::ok) throw_diverged(*prepared_, rep.result);
+    return ftcsim::io::summary_json(rep);
+  }
+
+ private:
+  static std::string shape(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+  }
+  struct Arrays {
+    explicit Arrays(py::ssize_t n)
+        : k(n), t_s(n), eta({n, py::ssize_t{3}}), eta_meas({n, py::ssize_t{3}}), eta_d({n, py::ssize_t{3}}),
+          H({n, py::ssize_t{4}}), Hhat({n, py::ssize_t{4}}), omega({n, py::ssize_t{4}}), omega_meas({n, py::ssize_t{4}}),
+          done(n), diverged(n) {
+      out = {k.mutable_data(),     t_s.mutable_data(),        eta.mutable_data(),  eta_meas.mutable_data(),
+             eta_d.mutable_data(), H.mutable_data(),          Hhat.mutable_data(), omega.mutable_data(),
+             omega_meas.mutable_data(), done.mutable_data(), diverged.mutable_data()};
+    }
+    py::dict dict() const {
+      py::dict d;
+      d["k"] = k, d["t_s"] = t_s, d["eta"] = eta, d["eta_meas"] = eta_meas, d["eta_d"] = eta_d, d["H"] = H;
+      d["Hhat"] = Hhat, d["omega"] = omega, d["omega_meas"] = omega_meas, d["done"] = done, d["diverged"] = diverged;
+      return d;
+    }
+    py::array_t<std::int64_t> k;
+    py::array_t<double> t_s, eta, eta_meas, eta_d, H, Hhat, omega, omega_meas;
+    py::array_t<bool> done, diverged;
+    ftcsim::ObservationArrays out;
+  };
+  std::shared_ptr<PreparedRun> prepared_;
+  std::unique_ptr<ftcsim::Stepper> stepper_;
+};
 
 // A sweep on its own thread and `jobs` workers, so that the interpreter's main thread can wait in short slices
 // and take Ctrl-C: cancel() makes the next outcome stop the sweep, and the cases in flight finish first.
@@ -326,7 +420,8 @@ PYBIND11_MODULE(_ftcsim, m) {
       .def_readonly("warnings", &PreparedRun::warnings)
       .def_property_readonly("name", [](const PreparedRun& r) { return r.scenario.name; })
       .def_property_readonly("steps", [](const PreparedRun& r) { return r.model.steps; })
-      .def_property_readonly("dt_s", [](const PreparedRun& r) { return r.model.dt_s; });
+      .def_property_readonly("dt_s", [](const PreparedRun& r) { return r.model.dt_s; })
+      .def_property_readonly("seed", [](const PreparedRun& r) { return r.model.seed; });
 
   m.def("load_file", [](const std::string& path, const std::vector<std::string>& sets) {
     return load(ftcsim::io::Document::load_file(path), sets);
@@ -354,6 +449,14 @@ PYBIND11_MODULE(_ftcsim, m) {
         for (int i = 0; i < 4; ++i) out.mutable_at(i) = q(i);
         return out;
       });
+
+  py::class_<Simulator>(m, "Simulator")
+      .def(py::init<std::shared_ptr<PreparedRun>, std::size_t>())
+      .def_property_readonly("lanes", &Simulator::lanes)
+      .def("reset", &Simulator::reset)
+      .def("step", &Simulator::step)
+      .def("observe", &Simulator::observe)
+      .def("summary", &Simulator::summary);
 
   py::class_<SweepJob>(m, "SweepJob")
       .def("wait", &SweepJob::wait)

@@ -14,7 +14,7 @@ import numpy as np
 from . import _ftcsim
 
 __all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "Scenario", "Result", "SweepResult",
-           "BenchmarkResult", "load", "run", "sweep", "benchmark",
+           "BenchmarkResult", "Simulator", "Observation", "load", "run", "sweep", "benchmark",
            "__version__"]
 __version__ = _ftcsim.version
 
@@ -166,6 +166,110 @@ def run(scenario, timeseries=False, every=1, allocator=None):
     if plug is not None:
         summary["plug_ins"] = {"allocator": getattr(allocator, "__qualname__", type(allocator).__name__)}
     return Result(summary, names, columns)
+
+
+class Observation:
+    """What a Simulator gives after reset() and step(): sample k, before the wheel speeds of the step from t_k.
+    One case: ints, floats, bools and 1-D arrays; a batch: arrays with the lane first (docs/python.md,
+    "Simulator"). Each observation has arrays of its own: a later step does not rewrite them."""
+
+    __slots__ = ("k", "t_s", "eta", "eta_meas", "eta_d", "H", "Hhat", "omega", "omega_meas", "done", "diverged")
+
+    def __init__(self, arrays, single):
+        for name in self.__slots__:
+            v = arrays[name]
+            setattr(self, name, v[0] if single else v)
+        if single:
+            self.k, self.t_s, self.done, self.diverged = int(self.k), float(self.t_s), bool(self.done), bool(self.diverged)
+
+    def __repr__(self):
+        return f"<ftcsim.Observation k={self.k!r} t_s={self.t_s!r} done={self.done!r}>"
+
+
+def _seed(value, what="seed"):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) < 2 ** 64:
+        raise ValueError(f"{what}: expected an integer in [0, 2^64), got {value!r}")
+    return int(value)
+
+
+class Simulator:
+    """A scenario stepped one sample at a time with your wheel speeds in place of its controller and allocator:
+    the motors and limits, the plant, the sensors, the estimator and the metrics are the run's (docs/python.md,
+    "Simulator"). batch=None: one case; batch=N: N lanes of it stepped together in one call, the interpreter lock
+    released. A new Simulator is at k = 0, as after reset()."""
+
+    def __init__(self, scenario, batch=None, set=None):
+        if isinstance(scenario, Scenario):
+            if set is not None:
+                raise TypeError("set: give the overrides to load(), or pass a path or dict here")
+        else:
+            scenario = load(scenario, set=set)
+        if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int) or batch < 1):
+            raise ValueError(f"batch: expected None or an integer >= 1, got {batch!r}")
+        self.scenario, self.batch = scenario, batch
+        try:
+            self._sim = _ftcsim.Simulator(scenario._p, 1 if batch is None else batch)
+        except ScenarioError as e:  # a scenario that cannot take commands (RK4 with a continuous hold)
+            e._locate(scenario.file)
+            raise
+
+    steps = property(lambda self: self.scenario.steps, doc="number of steps N: the run is over at k = N")
+    dt_s = property(lambda self: self.scenario.dt_s, doc="the fixed step [s]")
+
+    def reset(self, seed=None):
+        """Back to t = 0 and returns the Observation. seed: the random streams (encoders, pose, currents) as
+        simulation.seed; None is the scenario's. A batch takes None (every lane the scenario's seed) or a
+        sequence of one seed per lane."""
+        n = 1 if self.batch is None else self.batch
+        if seed is None:
+            seeds = [self.scenario._p.seed] * n
+        elif self.batch is None:
+            seeds = [_seed(seed)]
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            raise TypeError(f"seed: a batch takes one seed per lane, a sequence of {n}; "
+                            f"for example range({int(seed)}, {int(seed)} + {n})")
+        else:
+            seeds = [_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
+        try:
+            return Observation(self._sim.reset(seeds), self.batch is None)
+        except ScenarioError as e:
+            e._locate(self.scenario.file)
+            raise
+
+    def step(self, wheel_speeds):
+        """Commands the wheel speeds qdot [rad/s] (wheel order 1..4; shape (4,), or (batch, 4)) over the step
+        from t_k to t_k+1, and returns the Observation at k + 1. Reaching k = N, the final sample is taken with
+        the same speeds and done is True. A lane that is done is not stepped again (a batch goes on with the
+        others; one case raises). Non-finite speeds raise ValueError and move nothing."""
+        q = np.asarray(wheel_speeds, dtype=np.float64)
+        if self.batch is None:
+            if q.shape != (4,):
+                raise ValueError(f"wheel_speeds: expected shape (4,) [rad/s], got {q.shape}")
+            if self._sim.observe()["done"][0]:
+                raise RuntimeError("step: the run is over; reset() starts it again")
+            q = q.reshape(1, 4)
+        return Observation(self._sim.step(q), self.batch is None)
+
+    def observe(self):
+        """The current Observation, without stepping."""
+        return Observation(self._sim.observe(), self.batch is None)
+
+    def summary(self, lane=None):
+        """The dict summary.json holds for this run (a batch: of lane `lane`), once it is over; "plug_ins" says
+        the wheel speeds came from Simulator.step. Raises DivergedError for a run that diverged."""
+        if self.batch is None:
+            if lane not in (None, 0):
+                raise ValueError("lane: one case has lane 0 only")
+            lane = 0
+        elif isinstance(lane, bool) or not isinstance(lane, (int, np.integer)):
+            raise TypeError(f"lane: a batch needs the lane, an integer in [0, {self.batch}), got {lane!r}")
+        summary = json.loads(self._sim.summary(int(lane)))
+        summary["plug_ins"] = {"allocator": "Simulator.step"}
+        return summary
+
+    def __repr__(self):
+        what = "one case" if self.batch is None else f"{self.batch} lanes"
+        return f"<ftcsim.Simulator {self.scenario.name!r}: {what}, {self.steps} steps of {self.dt_s} s>"
 
 
 def _column(values):
