@@ -150,7 +150,7 @@ Observation Stepper::observe(const Lane& l, const Traj& traj) const {
     Vec4 known;
     for (int w = 0; w < kWheels; ++w) {
       o.H(w) = wheel_health(model_, w, st.k, false).lambda;
-      known(w) = model_.stages.estimator ? st.fdi.Hhat(w) : wheel_health(model_, w, st.k, true).lambda;
+      known(w) = model_.stages.estimator ? estimated_health(model_, st)(w) : wheel_health(model_, w, st.k, true).lambda;
     }
     o.Hhat = reconfiguration_key(model_, known);
   } else {

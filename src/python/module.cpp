@@ -55,25 +55,32 @@ struct Recorder {
   std::vector<double> data;
 };
 
-// What the allocator's callable reads: read-only numpy arrays that own their memory (a caller may keep one past
-// the run), rewritten before every call, and the call in progress (for builtin()). Shared by the plug-in and
-// the AllocatorInput handed to the callable.
+// A read-only float64 array that owns its memory (a caller may keep it past the run), and its data to rewrite.
+py::array read_only(std::vector<py::ssize_t> shape, double*& data) {
+  py::array_t<double> a(shape);
+  data = a.mutable_data();
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+template <int N>
+void put(double* data, const Eigen::Matrix<double, N, 1>& v) {
+  for (int i = 0; i < N; ++i) data[i] = v(i);
+}
+
+void put(double* data, const ftcsim::Mat34& m) {  // row-major
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) data[4 * i + j] = m(i, j);
+}
+
+// What the allocator's callable reads: arrays rewritten before every call, and the call in progress (for
+// builtin()). Shared by the plug-in and the AllocatorInput handed to the callable.
 struct InputState {
-  InputState() {
-    auto make = [](std::vector<py::ssize_t> shape, double*& data) {
-      py::array_t<double> a(shape);
-      data = a.mutable_data();
-      py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-      return a;
-    };
-    xi_c = make({3}, xi_c_data);
-    BH = make({3, 4}, BH_data);
-    Hhat = make({4}, Hhat_data);
-    qdot_max = make({4}, qdot_max_data);
-    eta = make({3}, eta_data);
-  }
-  py::array xi_c, BH, Hhat, qdot_max, eta;
+  InputState()
+      : xi_c(read_only({3}, xi_c_data)), BH(read_only({3, 4}, BH_data)), Hhat(read_only({4}, Hhat_data)),
+        qdot_max(read_only({4}, qdot_max_data)), eta(read_only({3}, eta_data)) {}
   double *xi_c_data, *BH_data, *Hhat_data, *qdot_max_data, *eta_data;  // C-contiguous, BH row-major
+  py::array xi_c, BH, Hhat, qdot_max, eta;
   std::int64_t k{0};
   double t_s{0.0};
   const ftcsim::AllocatorCall* call{nullptr};  // during the callable's call only
@@ -83,36 +90,52 @@ struct AllocatorInput {
   std::shared_ptr<InputState> in;
 };
 
-// A Python callable as the allocator (core/plugin.hpp): one AllocatorInput for every call, no Python object made
-// per step but the callable's return value.
-class PyAllocator final : public ftcsim::AllocatorPlugin {
+// What the controller's callable reads.
+struct ControllerInput {
+  ControllerInput()
+      : eta(read_only({3}, eta_data)), eta_d(read_only({3}, eta_d_data)), eta_d_dot(read_only({3}, eta_d_dot_data)),
+        Hhat(read_only({4}, Hhat_data)), BH(read_only({3, 4}, BH_data)), xi_c_builtin(read_only({3}, xi_c_builtin_data)) {}
+  double *eta_data, *eta_d_data, *eta_d_dot_data, *Hhat_data, *BH_data, *xi_c_builtin_data;
+  py::array eta, eta_d, eta_d_dot, Hhat, BH, xi_c_builtin;
+  std::int64_t k{0};
+  double t_s{0.0}, psi_c{0.0};
+};
+
+// What the estimator's callable reads.
+struct EstimatorInput {
+  EstimatorInput()
+      : m(read_only({4}, m_data)), omega_meas(read_only({4}, omega_meas_data)), tau_meas(read_only({4}, tau_meas_data)),
+        B(read_only({3, 4}, B_data)), Hhat(read_only({4}, Hhat_data)), Hhat_builtin(read_only({4}, Hhat_builtin_data)),
+        lambda_hat_builtin(read_only({4}, lambda_hat_builtin_data)) {}
+  double *m_data, *omega_meas_data, *tau_meas_data, *B_data, *Hhat_data, *Hhat_builtin_data, *lambda_hat_builtin_data;
+  py::array m, omega_meas, tau_meas, B, Hhat, Hhat_builtin, lambda_hat_builtin;
+  std::int64_t k{0};
+  double t_s{0.0}, dt_s{0.0};
+};
+
+// A Python callable as a plug-in stage (core/plugin.hpp): one input object for every call, no Python object made
+// per step but the callable's return value. The Python exception behind a StageError is kept for its cause.
+class PyStage {
  public:
-  explicit PyAllocator(py::function fn) : fn_(std::move(fn)), in_(std::make_shared<InputState>()) {
-    input_ = py::cast(AllocatorInput{in_});
-  }
-  ftcsim::Vec4 allocate(const ftcsim::AllocatorCall& call) override {
-    py::gil_scoped_acquire gil;
-    InputState& in = *in_;
-    for (int i = 0; i < 3; ++i) in.xi_c_data[i] = call.xi_c(i), in.eta_data[i] = call.eta(i);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 4; ++j) in.BH_data[4 * i + j] = call.BH(i, j);
-    for (int j = 0; j < 4; ++j) in.Hhat_data[j] = call.Hhat(j), in.qdot_max_data[j] = call.qdot_max_rad_s(j);
-    in.k = call.k;
-    in.t_s = call.t_s;
-    in.call = &call;
+  PyStage(py::function fn, const char* stage) : fn_(std::move(fn)), stage_(stage) {}
+  // Taken once.
+  std::unique_ptr<py::error_already_set> take_pending() { return std::move(pending_); }
+
+ protected:
+  // fn(input) as N numbers; `expected` says what they are.
+  template <int N>
+  Eigen::Matrix<double, N, 1> call(const py::object& input, std::int64_t k, double t_s, const char* expected) {
     py::object out;
     try {
-      out = fn_(input_);
+      out = fn_(input);
     } catch (py::error_already_set& e) {
-      in.call = nullptr;
       // One line, as every error: the type and the message; the traceback stays on the chained exception.
       std::string what = py::str(e.type().attr("__name__"));
       const std::string text = py::str(e.value());
       if (!text.empty()) what += ": " + text;
       pending_ = std::make_unique<py::error_already_set>(std::move(e));
-      throw ftcsim::StageError("allocator", call.k, call.t_s, "the callable raised " + what);
+      throw ftcsim::StageError(stage_, k, t_s, "the callable raised " + what);
     }
-    in.call = nullptr;
     using Array = py::array_t<double, py::array::forcecast>;
     std::optional<Array> a;  // the numbers, when `out` is an array or a list or tuple of numbers
     if (py::isinstance<py::array>(out) || py::isinstance<py::list>(out) || py::isinstance<py::tuple>(out)) {
@@ -122,27 +145,104 @@ class PyAllocator final : public ftcsim::AllocatorPlugin {
       else
         PyErr_Clear();  // not numbers: reported below with its type
     }
-    if (!a || a->ndim() != 1 || a->shape(0) != 4) {
+    if (!a || a->ndim() != 1 || a->shape(0) != N) {
       std::string shape = "a " + std::string(py::str(py::type::of(out).attr("__name__")));
       if (a) {
         shape = "shape (";
         for (py::ssize_t i = 0; i < a->ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a->shape(i));
         shape += a->ndim() == 1 ? ",)" : ")";
       }
-      throw ftcsim::StageError("allocator", call.k, call.t_s,
-                               "the callable returned " + shape + " (expected 4 wheel speeds [rad/s], shape (4,))");
+      throw ftcsim::StageError(stage_, k, t_s, "the callable returned " + shape + " (expected " + expected + ")");
     }
     auto v = a->unchecked<1>();
-    return {v(0), v(1), v(2), v(3)};
+    Eigen::Matrix<double, N, 1> r;
+    for (int i = 0; i < N; ++i) r(i) = v(i);
+    return r;
   }
-  // The Python exception behind the last StageError, if one was; taken once.
-  std::unique_ptr<py::error_already_set> take_pending() { return std::move(pending_); }
 
  private:
   py::function fn_;
+  const char* stage_;
+  std::unique_ptr<py::error_already_set> pending_;
+};
+
+class PyAllocator final : public ftcsim::AllocatorPlugin, public PyStage {
+ public:
+  explicit PyAllocator(py::function fn) : PyStage(std::move(fn), "allocator"), in_(std::make_shared<InputState>()) {
+    input_ = py::cast(AllocatorInput{in_});
+  }
+  ftcsim::Vec4 allocate(const ftcsim::AllocatorCall& c) override {
+    py::gil_scoped_acquire gil;
+    InputState& in = *in_;
+    put<3>(in.xi_c_data, c.xi_c);
+    put<3>(in.eta_data, c.eta);
+    put(in.BH_data, c.BH);
+    put<4>(in.Hhat_data, c.Hhat);
+    put<4>(in.qdot_max_data, c.qdot_max_rad_s);
+    in.k = c.k;
+    in.t_s = c.t_s;
+    in.call = &c;
+    struct Clear {
+      InputState& in;
+      ~Clear() { in.call = nullptr; }
+    } clear{in};
+    return call<4>(input_, c.k, c.t_s, "4 wheel speeds [rad/s], shape (4,)");
+  }
+
+ private:
   std::shared_ptr<InputState> in_;
   py::object input_;
-  std::unique_ptr<py::error_already_set> pending_;
+};
+
+class PyController final : public ftcsim::ControllerPlugin, public PyStage {
+ public:
+  explicit PyController(py::function fn) : PyStage(std::move(fn), "controller"), in_(std::make_shared<ControllerInput>()) {
+    input_ = py::cast(in_);
+  }
+  ftcsim::Twist control(const ftcsim::ControllerCall& c) override {
+    py::gil_scoped_acquire gil;
+    ControllerInput& in = *in_;
+    put<3>(in.eta_data, c.eta);
+    put<3>(in.eta_d_data, c.eta_d);
+    put<3>(in.eta_d_dot_data, c.eta_d_dot);
+    put<4>(in.Hhat_data, c.Hhat);
+    put(in.BH_data, c.BH);
+    put<3>(in.xi_c_builtin_data, c.xi_c_builtin);
+    in.k = c.k;
+    in.t_s = c.t_s;
+    in.psi_c = c.psi_c_rad;
+    return ftcsim::Twist(call<3>(input_, c.k, c.t_s, "the twist [u m/s, v m/s, r rad/s], shape (3,)"));
+  }
+
+ private:
+  std::shared_ptr<ControllerInput> in_;
+  py::object input_;
+};
+
+class PyEstimator final : public ftcsim::EstimatorPlugin, public PyStage {
+ public:
+  explicit PyEstimator(py::function fn) : PyStage(std::move(fn), "estimator"), in_(std::make_shared<EstimatorInput>()) {
+    input_ = py::cast(in_);
+  }
+  ftcsim::Vec4 estimate(const ftcsim::EstimatorCall& c) override {
+    py::gil_scoped_acquire gil;
+    EstimatorInput& in = *in_;
+    put<4>(in.m_data, c.m);
+    put<4>(in.omega_meas_data, c.omega_meas);
+    put<4>(in.tau_meas_data, c.tau_meas);
+    put(in.B_data, c.B);
+    put<4>(in.Hhat_data, c.Hhat);
+    put<4>(in.Hhat_builtin_data, c.Hhat_builtin);
+    put<4>(in.lambda_hat_builtin_data, c.lambda_hat_builtin);
+    in.k = c.k;
+    in.t_s = c.t_s;
+    in.dt_s = c.dt_s;
+    return call<4>(input_, c.k, c.t_s, "4 known healths in 0..1, shape (4,)");
+  }
+
+ private:
+  std::shared_ptr<EstimatorInput> in_;
+  py::object input_;
 };
 
 std::shared_ptr<PreparedRun> load(ftcsim::io::Document doc, const std::vector<std::string>& sets) {
@@ -174,12 +274,13 @@ ftcsim::io::RunReport report(const PreparedRun& prepared, const ftcsim::Model& m
 }
 
 // (summary.json's text, column names, a columns x samples array) or, without the time series, (text, None, None).
-py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, PyAllocator* allocator) {
+py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, PyAllocator* allocator,
+              PyController* controller, PyEstimator* estimator) {
   if (every < 1) throw py::value_error("every: must be >= 1 (got " + std::to_string(every) + ")");
   std::optional<ftcsim::Model> plugged;
-  if (allocator) {
+  if (allocator || controller || estimator) {
     try {
-      plugged.emplace(ftcsim::use_plugins(prepared.model, allocator));
+      plugged.emplace(ftcsim::use_plugins(prepared.model, ftcsim::Plugins{allocator, controller, estimator}));
     } catch (const ftcsim::ScenarioError& e) {
       throw_at_file(prepared, e);
     }
@@ -196,7 +297,9 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, 
       rep.result = ftcsim::simulate(model);
     }
   } catch (const ftcsim::StageError& e) {
-    std::unique_ptr<py::error_already_set> cause = allocator ? allocator->take_pending() : nullptr;
+    std::unique_ptr<py::error_already_set> cause;
+    for (PyStage* stage : {static_cast<PyStage*>(allocator), static_cast<PyStage*>(controller), static_cast<PyStage*>(estimator)})
+      if (stage && !cause) cause = stage->take_pending();
     if (cause && cause->matches(PyExc_KeyboardInterrupt)) {  // Ctrl-C in the callable: stop, as Python does
       cause->restore();
       throw py::error_already_set();
@@ -429,9 +532,35 @@ PYBIND11_MODULE(_ftcsim, m) {
   m.def("load_text", [](const std::string& text, const std::string& source, const std::vector<std::string>& sets) {
     return load(ftcsim::io::Document::load_text(text, source), sets);
   });
-  m.def("run", &run, py::arg("prepared"), py::arg("timeseries"), py::arg("every"), py::arg("allocator").none(true));
+  m.def("run", &run, py::arg("prepared"), py::arg("timeseries"), py::arg("every"), py::arg("allocator").none(true),
+        py::arg("controller").none(true), py::arg("estimator").none(true));
 
   py::class_<PyAllocator>(m, "PyAllocator").def(py::init<py::function>());
+  py::class_<PyController>(m, "PyController").def(py::init<py::function>());
+  py::class_<PyEstimator>(m, "PyEstimator").def(py::init<py::function>());
+  // What a controller plug-in receives (docs/python.md, "Plug-in stages"): read-only arrays rewritten each call.
+  py::class_<ControllerInput, std::shared_ptr<ControllerInput>>(m, "ControllerInput")
+      .def_readonly("k", &ControllerInput::k)
+      .def_readonly("t_s", &ControllerInput::t_s)
+      .def_readonly("eta", &ControllerInput::eta)
+      .def_readonly("eta_d", &ControllerInput::eta_d)
+      .def_readonly("eta_d_dot", &ControllerInput::eta_d_dot)
+      .def_readonly("psi_c", &ControllerInput::psi_c)
+      .def_readonly("Hhat", &ControllerInput::Hhat)
+      .def_readonly("BH", &ControllerInput::BH)
+      .def_readonly("xi_c_builtin", &ControllerInput::xi_c_builtin);
+  // What an estimator plug-in receives.
+  py::class_<EstimatorInput, std::shared_ptr<EstimatorInput>>(m, "EstimatorInput")
+      .def_readonly("k", &EstimatorInput::k)
+      .def_readonly("t_s", &EstimatorInput::t_s)
+      .def_readonly("dt_s", &EstimatorInput::dt_s)
+      .def_readonly("m", &EstimatorInput::m)
+      .def_readonly("omega_meas", &EstimatorInput::omega_meas)
+      .def_readonly("tau_meas", &EstimatorInput::tau_meas)
+      .def_readonly("B", &EstimatorInput::B)
+      .def_readonly("Hhat", &EstimatorInput::Hhat)
+      .def_readonly("Hhat_builtin", &EstimatorInput::Hhat_builtin)
+      .def_readonly("lambda_hat_builtin", &EstimatorInput::lambda_hat_builtin);
   // What an allocator plug-in receives (docs/python.md, "Plug-in stages"); its arrays are read-only views,
   // rewritten before each call.
   py::class_<AllocatorInput>(m, "AllocatorInput")

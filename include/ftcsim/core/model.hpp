@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ftcsim/core/actuators.hpp"
@@ -116,15 +117,19 @@ struct Model {
   LosAxis los_axis{LosAxis::body_x};
   double half_diagonal_m{0.0};  // sqrt(L^2 + d^2)
   std::vector<Warning> warnings;
-  // A user's allocator in place of the built-in one (plugin.hpp), not owned; set on a copy by the caller that
-  // runs it, with use_plugins(). The model is then run by one thread at a time.
+  // A user's stages in place of the built-in ones (plugin.hpp), not owned; set on a copy by the caller that runs
+  // it, with use_plugins(). The model is then run by one thread at a time.
   AllocatorPlugin* allocator_plugin{nullptr};
+  ControllerPlugin* controller_plugin{nullptr};
+  EstimatorPlugin* estimator_plugin{nullptr};
 };
 
-// Puts a plug-in allocator into a copy of a model: the loop's general variant then runs (the plug-in is called
-// every step), so the paper's linear-map fast path does not. Throws ScenarioError where a plug-in cannot run:
-// a continuous hold with RK4 evaluates the law inside the step, which a once-a-step stage cannot follow.
-Model use_plugins(Model model, AllocatorPlugin* allocator);
+// Puts plug-in stages into a copy of a model: the loop's general variant then runs (a plug-in is called every
+// step), so the paper's linear-map fast path does not. Throws ScenarioError where a plug-in cannot run: a
+// continuous hold with RK4 evaluates the law inside the step, which a once-a-step stage cannot follow, and an
+// estimator needs the health estimated (controller.health: estimated).
+Model use_plugins(Model model, const Plugins& plugins);
+inline Model use_plugins(Model model, AllocatorPlugin* allocator) { return use_plugins(std::move(model), Plugins{allocator}); }
 
 // Wheel w at sample k: the true state, or (known) the state the controller knows with health true or delayed.
 WheelHealth wheel_health(const Model& model, int w, std::int64_t k, bool known);

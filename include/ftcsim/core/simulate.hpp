@@ -140,7 +140,7 @@ inline const Reconfiguration& health_per_sample(const Model& model, std::int64_t
       stuck |= 1u << w;
       stuck_speed(w) = h.stuck_speed_rad_s;
     }
-    Hhat(w) = model.stages.estimator ? st.fdi.Hhat(w) : wheel_health(model, w, k, true).lambda;
+    Hhat(w) = model.stages.estimator ? estimated_health(model, st)(w) : wheel_health(model, w, k, true).lambda;
   }
   if (Hhat != st.Hhat) {
     if (st.Hhat(0) >= 0) ++st.log.reconfigurations;
@@ -151,6 +151,14 @@ inline const Reconfiguration& health_per_sample(const Model& model, std::int64_t
   }
   return *st.Hhat_rc;
 }
+
+// Plug-in stages' answers, checked (plugin.hpp); out of line: the loop without them stays as it was.
+Vec4 plugged_allocate(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
+                      const Pose& eta_c, AllocatorState& st);
+Twist plugged_control(const Model& model, const Reconfiguration& rc, std::int64_t k, double t, const Pose& eta_c,
+                      const Reference& r, double psi_c, const Twist& xi_c_builtin);
+// The wheels whose known health fell (the plug-in's alarms); the new known health is in st.plugin_Hhat.
+unsigned plugged_estimate(const Model& model, std::int64_t k, State& st);
 
 // The encoders (and on the dynamic plant the motor currents), the detector, and the per-event records (all after
 // the step's actuation). dyn: what the dynamic plant did over the step (nullptr on the kinematic plant).
@@ -180,6 +188,8 @@ inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& ome
         st.window_n = 0;
       }
     }
+    if (model.estimator_plugin) [[unlikely]]  // after the built-in's update, which it sees
+      raised = plugged_estimate(model, k, st);
   }
   for (std::size_t i = 0; i < model.events.size(); ++i) {
     const FaultEvent& e = model.events[i];
@@ -206,10 +216,6 @@ inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& ome
     }
   }
 }
-
-// A plug-in allocator's answer, checked (plugin.hpp); out of line: the loop without one stays as it was.
-Vec4 plugged_allocate(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
-                      const Pose& eta_c, AllocatorState& st);
 
 inline Vec4 allocate_stage(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
                            const Pose& eta_c, AllocatorState& st) {
@@ -309,6 +315,8 @@ template <class Traj, Integrator kIntegrator, class V, class Observer>
     xi_c = control_law(model.Kp, r, h, eta_c, cc, sc);
     psi_c = h.psi_c_rad;
   }
+  if (!V::linear_map && model.controller_plugin) [[unlikely]]
+    xi_c = detail::plugged_control(model, rc, k, t, eta_c, r, psi_c, xi_c);
 
   // Allocator, actuators and plant.
   Vec4 qdot, omega;

@@ -70,6 +70,7 @@ struct State {
   Rng current_rng[kWheels];          // the motor-current sensors' streams (dynamic plant)
   Vec4 tau_meas{Vec4::Zero()};       // the last motor-current measurement, as torque [N m], 4 x 1
   FdiState fdi;                      // CUSUM and RLS per wheel, the Hhat they give
+  Vec4 plugin_Hhat{Vec4::Ones()};    // an estimator plug-in's known health [-] (it replaces fdi.Hhat), 4 x 1
   Vec4 window_m{Vec4::Zero()}, window_y{Vec4::Zero()};  // sums of m and omega_meas over the speed residual's window [rad/s]
   int window_n{0};                   // samples in those sums
   FdiLog log;                        // detections against the true events (bookkeeping, not seen by the controller)
@@ -81,6 +82,11 @@ struct State {
   RunStatus status{RunStatus::ok};
   std::int64_t fail_step{-1};        // sample at which the run diverged, or -1
 };
+
+// The known health the estimator gives: the built-in detector's, or a plug-in's.
+inline const Vec4& estimated_health(const Model& model, const State& st) {
+  return model.estimator_plugin ? st.plugin_Hhat : st.fdi.Hhat;
+}
 
 // The state at t = 0: the model's initial pose, motors at rest, the random streams of `seed` (docs/fdi.md).
 inline State initial_state(const Model& model, std::uint64_t seed) {

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _ftcsim
 
-__all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "Scenario", "Result", "SweepResult",
+__all__ = ["ScenarioError", "DivergedError", "StageError", "AllocatorInput", "ControllerInput", "EstimatorInput", "Scenario", "Result", "SweepResult",
            "BenchmarkResult", "Simulator", "Observation", "load", "run", "sweep", "benchmark",
            "__version__"]
 __version__ = _ftcsim.version
@@ -64,6 +64,8 @@ class StageError(RuntimeError):
 
 _ftcsim._set_error_classes(ScenarioError, DivergedError, StageError)
 AllocatorInput = _ftcsim.AllocatorInput
+ControllerInput = _ftcsim.ControllerInput
+EstimatorInput = _ftcsim.EstimatorInput
 
 
 class Scenario:
@@ -143,28 +145,39 @@ def load(scenario, set=None):
         raise
 
 
-def run(scenario, timeseries=False, every=1, allocator=None):
+def _name(fn):
+    return getattr(fn, "__qualname__", type(fn).__name__)
+
+
+def run(scenario, timeseries=False, every=1, allocator=None, controller=None, estimator=None):
     """Runs a scenario (a Scenario, or anything load() takes) and returns a Result. every: with timeseries, keep
     samples 0, every, 2 every, ... and the last, as the CLI's --every. The GIL is released while it runs.
 
-    allocator: a callable f(inp) -> 4 wheel speeds [rad/s] called at every step in place of the built-in
-    allocator, with an AllocatorInput (docs/python.md, "Plug-in stages"). Raises StageError when it raises or
-    returns a wrong shape or a non-finite speed."""
+    Plug-in stages (docs/python.md, "Plug-in stages"), each a callable f(inp) called at every step in place of
+    the built-in stage:
+    allocator(AllocatorInput) -> 4 wheel speeds [rad/s];
+    controller(ControllerInput) -> the twist command [u m/s, v m/s, r rad/s], body frame;
+    estimator(EstimatorInput) -> the known health of the 4 wheels, each in 0..1 (needs controller.health:
+    estimated). Raises StageError when one raises or returns a wrong shape or an unusable number."""
     if not isinstance(scenario, Scenario):
         scenario = load(scenario)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ValueError(f"every: expected an integer >= 1, got {every!r}")
-    if allocator is not None and not callable(allocator):
-        raise TypeError(f"allocator: expected a callable, got {type(allocator).__name__}")
-    plug = None if allocator is None else _ftcsim.PyAllocator(allocator)
+    stages = {"allocator": allocator, "controller": controller, "estimator": estimator}
+    for what, fn in stages.items():
+        if fn is not None and not callable(fn):
+            raise TypeError(f"{what}: expected a callable, got {type(fn).__name__}")
+    plugs = [None if fn is None else make(fn) for fn, make in
+             zip(stages.values(), (_ftcsim.PyAllocator, _ftcsim.PyController, _ftcsim.PyEstimator))]
     try:
-        text, names, columns = _ftcsim.run(scenario._p, bool(timeseries), every, plug)
+        text, names, columns = _ftcsim.run(scenario._p, bool(timeseries), every, *plugs)
     except ScenarioError as e:  # a scenario the plug-in cannot run in
         e._locate(scenario.file)
         raise
     summary = json.loads(text)
-    if plug is not None:
-        summary["plug_ins"] = {"allocator": getattr(allocator, "__qualname__", type(allocator).__name__)}
+    plugged = {what: _name(fn) for what, fn in stages.items() if fn is not None}
+    if plugged:
+        summary["plug_ins"] = plugged
     return Result(summary, names, columns)
 
 
@@ -391,7 +404,7 @@ def benchmark(allocator=None, name=None, methods=None, scenarios=None):
     files = sorted(f for f in os.listdir(suite) if f.endswith(".yaml"))
     if not files:
         raise FileNotFoundError(f"{suite}: no scenario (*.yaml)")
-    label = name or (None if allocator is None else getattr(allocator, "__qualname__", type(allocator).__name__))
+    label = name or (None if allocator is None else _name(allocator))
     if label is not None and label in methods:
         raise ValueError(f"name: {label!r} is a built-in method's name; pass another name=")
 

@@ -397,6 +397,17 @@ def test_the_python_examples_run(tmp_path):
     rms = [float(re.search(r"rms pos ([0-9.]+) m", line).group(1)) for line in out.splitlines()]
     # both solve the box-constrained least squares of the twist: the same tracking to a few per cent
     assert len(rms) == 2 and abs(rms[1] - rms[0]) <= 0.05 * rms[0]
+    # The windowed detector: the onset (20 s) is on a window boundary and the wheel dead, so every window after
+    # it estimates ~0 and the alarm comes K windows of W samples later: 3 x 100 x 1 ms = 0.300 s.
+    out = run_example(tmp_path, "custom_detector.py", "--quick")
+    lines = {}
+    for line in out.splitlines():
+        m = re.fullmatch(r"(.+?) +detection delay (.+?), false alarms (\d+), rms pose ([0-9.]+) m", line)
+        lines[m.group(1)] = m.groups()[1:]
+    builtin, mine = lines["CUSUM + RLS (built-in)"], lines["windowed ratio (Python)"]
+    assert mine[0] == "0.300 s" and mine[1] == "0" and builtin[1] == "0"
+    assert float(builtin[0].split()[0]) < 0.3  # the CUSUM is faster ...
+    assert float(builtin[2]) < float(mine[2]) <= 1.2 * float(builtin[2])  # ... and tracks a little better
     png = tmp_path / "e.png"
     assert run_example(tmp_path, "plot_error.py", str(png)) == f"wrote {png}\n"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
