@@ -341,12 +341,14 @@ class Simulator {
     }
   }
   std::size_t lanes() const { return stepper_->lanes(); }
-  // seeds: one per lane.
-  py::dict reset(const std::vector<std::uint64_t>& seeds) {
-    if (seeds.size() != lanes())
-      throw py::value_error("seed: expected " + std::to_string(lanes()) + " seeds, got " + std::to_string(seeds.size()));
+  // Lane which[i] with seeds[i]; every lane checked before any is reset.
+  py::dict reset(const std::vector<std::size_t>& which, const std::vector<std::uint64_t>& seeds) {
+    if (seeds.size() != which.size())
+      throw py::value_error("seed: expected " + std::to_string(which.size()) + " seeds, got " + std::to_string(seeds.size()));
+    for (std::size_t lane : which)
+      if (lane >= lanes()) throw py::index_error("lanes: lane " + std::to_string(lane) + " of " + std::to_string(lanes()));
     try {
-      for (std::size_t i = 0; i < seeds.size(); ++i) stepper_->reset(i, seeds[i]);
+      for (std::size_t i = 0; i < seeds.size(); ++i) stepper_->reset(which[i], seeds[i]);
     } catch (const ftcsim::ScenarioError& e) {
       throw_at_file(*prepared_, e);
     }

@@ -229,11 +229,15 @@ class Simulator:
     steps = property(lambda self: self.scenario.steps, doc="number of steps N: the run is over at k = N")
     dt_s = property(lambda self: self.scenario.dt_s, doc="the fixed step [s]")
 
-    def reset(self, seed=None):
+    def reset(self, seed=None, lanes=None):
         """Back to t = 0 and returns the Observation. seed: the random streams (encoders, pose, currents) as
         simulation.seed; None is the scenario's. A batch takes None (every lane the scenario's seed) or a
-        sequence of one seed per lane."""
-        n = 1 if self.batch is None else self.batch
+        sequence of one seed per lane; with lanes (a sequence of lane indices) only those lanes restart, with
+        one seed each (or None), and the others go on."""
+        if lanes is not None and self.batch is None:
+            raise ValueError("lanes: only a batch has lanes")
+        which = list(range(1 if self.batch is None else self.batch)) if lanes is None else [int(i) for i in lanes]
+        n = len(which)
         if seed is None:
             seeds = [self.scenario._p.seed] * n
         elif self.batch is None:
@@ -244,7 +248,7 @@ class Simulator:
         else:
             seeds = [_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
         try:
-            return Observation(self._sim.reset(seeds), self.batch is None)
+            return Observation(self._sim.reset(which, seeds), self.batch is None)
         except ScenarioError as e:
             e._locate(self.scenario.file)
             raise

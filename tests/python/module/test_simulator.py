@@ -110,10 +110,22 @@ def test_lanes_that_diverge_or_end_later_are_masked():
         sim.summary(1)
     with pytest.raises(ValueError, match="not over"):
         sim.summary(0)
+    o = sim.reset(lanes=[2])  # lane 2 starts again; 0 goes on, 1 stays diverged
+    assert o.k[2] == 0 and o.k[0] == stopped.k[0] + 1 and o.diverged[1]
+    lag = int(o.k[0])
     while not o.done[0]:
         o = sim.step(q)
-    assert o.k[0] == s.steps and o.k[2] == s.steps
-    assert sim.summary(0)["metrics"] == sim.summary(2)["metrics"]
+    assert o.k[0] == s.steps and o.k[2] == s.steps - lag and not o.done[2]
+    while not o.done[2]:
+        o = sim.step(q)
+    alone = ftcsim.Simulator(s)
+    while not alone.observe().done:
+        alone.step(np.zeros(4))
+    assert sim.summary(0)["metrics"] == sim.summary(2)["metrics"] == alone.summary()["metrics"]
+    with pytest.raises(IndexError):
+        sim.reset(lanes=[3])
+    with pytest.raises(ValueError, match="expected 2 seeds"):
+        sim.reset([1], lanes=[0, 2])
 
 
 def test_bad_input_moves_nothing():
