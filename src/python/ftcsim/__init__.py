@@ -396,11 +396,13 @@ class BenchmarkResult:
         return "<ftcsim.BenchmarkResult: " + ", ".join(f"{m} {v['score']:.4g}" for m, v in self.scores.items()) + ">"
 
 
-def benchmark(allocator=None, name=None, methods=None, scenarios=None):
+def benchmark(allocator=None, name=None, methods=None, scenarios=None, controller=None, estimator=None):
     """Runs the fault-tolerance benchmark: every scenario of scenarios/benchmark/ (or of `scenarios`, a directory)
-    with each built-in allocation method in `methods` (default all), and with `allocator`, a plug-in as run()
-    takes, named `name` (default its __qualname__). Returns a BenchmarkResult; every ratio is to the best
-    built-in method of `methods` in that scenario."""
+    with each built-in allocation method in `methods` (default all), and with your plug-ins as run() takes them
+    (allocator, controller, estimator; any together), named `name` (default the first one's __qualname__).
+    An estimator runs only in the scenarios that estimate the health (controller.health: estimated); its row
+    is left out of the others. Returns a BenchmarkResult; every ratio is to the best built-in method of
+    `methods` in that scenario."""
     from . import benchmark_score as bs
 
     methods = list(bs.METHODS if methods is None else methods)
@@ -408,14 +410,16 @@ def benchmark(allocator=None, name=None, methods=None, scenarios=None):
     files = sorted(f for f in os.listdir(suite) if f.endswith(".yaml"))
     if not files:
         raise FileNotFoundError(f"{suite}: no scenario (*.yaml)")
-    label = name or (None if allocator is None else _name(allocator))
+    plugs = {"allocator": allocator, "controller": controller, "estimator": estimator}
+    given = [fn for fn in plugs.values() if fn is not None]
+    label = name or (_name(given[0]) if given else None)
     if label is not None and label in methods:
         raise ValueError(f"name: {label!r} is a built-in method's name; pass another name=")
 
-    def figures(n, m, fn):
+    def figures(n, m, stages):
         try:
             s = {} if m is None else {"controller.allocation": m}
-            summary = run(load(os.path.join(suite, n + ".yaml"), set=s), allocator=fn).summary
+            summary = run(load(os.path.join(suite, n + ".yaml"), set=s), **stages).summary
         except DivergedError:
             summary = None
         return bs.figures(n, label if m is None else m, summary)
@@ -423,7 +427,11 @@ def benchmark(allocator=None, name=None, methods=None, scenarios=None):
     rows = []
     for f in files:
         n = f[:-5]
-        rows += [figures(n, m, None) for m in methods]
-        if allocator is not None:
-            rows.append(figures(n, None, allocator))
+        rows += [figures(n, m, {}) for m in methods]
+        if given:
+            try:
+                rows.append(figures(n, None, plugs))
+            except ScenarioError as e:
+                if not (estimator is not None and e.key == "controller.health"):
+                    raise
     return BenchmarkResult(rows, bs.scores(rows, reference=methods))

@@ -109,3 +109,17 @@ def test_stage_errors_name_the_stage_and_keep_the_cause():
     assert e.value.key == "controller.health" and "estimated" in str(e.value)
     with pytest.raises(TypeError, match="controller: expected a callable"):
         ftcsim.run(s, controller=3)
+
+
+def test_the_benchmark_scores_a_controller_everywhere_and_an_estimator_where_the_health_is_estimated():
+    r = ftcsim.benchmark(controller=lambda inp: inp.xi_c_builtin, name="law", methods=["weighted_pinv"])
+    assert r.scores["law"]["scenarios"] == 13
+    # The built-in law through the plug-in runs the general loop: the fast path's numbers to rounding (line of
+    # sight in the side pair amplifies it most).
+    assert r.scores["law"]["score"] == pytest.approx(1.0, abs=1e-6)
+    r = ftcsim.benchmark(estimator=lambda inp: inp.Hhat_builtin, name="detector", methods=["weighted_pinv"])
+    mine = [row for row in r.rows if row["method"] == "detector"]
+    assert [row["scenario"] for row in mine] == ["10_estimated_health"]
+    builtin = [row for row in r.rows if row["method"] == "weighted_pinv" and row["scenario"] == "10_estimated_health"][0]
+    assert mine[0]["rms_pose_m"] == builtin["rms_pose_m"]  # the same known health, so the same run
+    assert mine[0]["detection_delay_s"] >= builtin["detection_delay_s"]
