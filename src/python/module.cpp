@@ -329,7 +329,8 @@ py::tuple run(const PreparedRun& prepared, bool timeseries, std::int64_t every, 
 }
 
 // The step-by-step interface over `lanes` lanes (core/stepper.hpp). Each call returns new arrays: an observation
-// kept by the caller is never rewritten.
+// kept by the caller is never rewritten. step() runs without the interpreter lock, so a mutex keeps two threads
+// from stepping (or reading) one Simulator at once; it is never held while the interpreter lock is awaited.
 class Simulator {
  public:
   Simulator(std::shared_ptr<PreparedRun> prepared, std::size_t lanes) : prepared_(std::move(prepared)) {
@@ -348,6 +349,7 @@ class Simulator {
     for (std::size_t lane : which)
       if (lane >= lanes()) throw py::index_error("lanes: lane " + std::to_string(lane) + " of " + std::to_string(lanes()));
     try {
+      std::lock_guard<std::mutex> lock(mu_);
       for (std::size_t i = 0; i < seeds.size(); ++i) stepper_->reset(which[i], seeds[i]);
     } catch (const ftcsim::ScenarioError& e) {
       throw_at_file(*prepared_, e);
@@ -361,17 +363,23 @@ class Simulator {
     Arrays a(n);
     {
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);
       stepper_->step(qdot.data(), &a.out);
     }
     return a.dict();
   }
   py::dict observe() const {
     Arrays a(static_cast<py::ssize_t>(lanes()));
-    stepper_->observe(a.out);
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mu_);
+      stepper_->observe(a.out);
+    }
     return a.dict();
   }
   std::string summary(std::size_t lane) const {
     if (lane >= lanes()) throw py::index_error("lane " + std::to_string(lane) + " of " + std::to_string(lanes()));
+    std::lock_guard<std::mutex> lock(mu_);
     ftcsim::io::RunReport rep = report(*prepared_, stepper_->model());
     rep.result = stepper_->result(lane);
     if (!stepper_->done(lane)) {
@@ -411,6 +419,7 @@ class Simulator {
   };
   std::shared_ptr<PreparedRun> prepared_;
   std::unique_ptr<ftcsim::Stepper> stepper_;
+  mutable std::mutex mu_;
 };
 
 // A sweep on its own thread and `jobs` workers, so that the interpreter's main thread can wait in short slices
