@@ -27,7 +27,7 @@ build/bench/ftcsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates
 python3 - "$tmp/gb.json" "$tmp/rate" <<'PY'
 import json, sys
 b = {r["run_name"]: r for r in json.load(open(sys.argv[1]))["benchmarks"] if r.get("aggregate_name") == "median"}
-rate = {k.split("/")[0]: v["steps_per_s"] for k, v in b.items()}
+rate = {k.split("/")[0]: v["steps_per_s"] for k, v in b.items() if "steps_per_s" in v}
 f, h, r, n = (rate[k] for k in ("BM_ftcsim_euler", "BM_handwritten_euler", "BM_ftcsim_rk4", "BM_naive_pinv_every_step"))
 print(f"ftcsim Euler:                    {f / 1e6:7.2f} M steps/s")
 open(sys.argv[2], "w").write(f"{f}\n")
@@ -68,6 +68,11 @@ dyn = rate["BM_dynamic_plant"]
 it = b["BM_dynamic_plant/real_time"]["newton_iterations_per_step"]
 print(f"dynamic plant:                   {dyn / 1e6:7.2f} M steps/s (target >= 3); cost per step {f / dyn:.1f}x the "
       f"kinematic fast path; {it:.3f} Newton iterations per step")
+print()
+print("## Step by step (core/stepper.hpp: lanes of Table 1's model, the caller's wheel speeds, observations written; median of 9)")
+for lanes in (1024, 64):
+    s = b[f"BM_stepper_lanes/{lanes}/real_time"]["case_steps_per_s"]
+    print(f"{lanes:4d} lanes:                      {s / 1e6:7.2f} M case-steps/s; cost per case-step {f / s:.2f}x the fast path")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
