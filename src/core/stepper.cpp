@@ -30,9 +30,10 @@ struct LaneObserver {
 // them): the step asks for t_k, the observation for t_{k+1}. The same function of t, so the same bits.
 template <class Traj>
 struct SharedReference {
+  explicit SharedReference(const Traj& trajectory) : traj(trajectory) {}
   const Traj& traj;
   mutable double t[2]{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-  mutable Reference r[2];
+  mutable Reference r[2]{};
   mutable int next{0};
   Reference at(double time) const {
     if (time == t[0]) return r[0];
@@ -47,19 +48,19 @@ struct SharedReference {
 };
 
 void write(const Observation& o, std::size_t i, const ObservationArrays& out) {
-  auto put = [](double* a, std::size_t i, const auto& v) {
+  auto put = [i](double* a, const auto& v) {
     if (a)
       for (Eigen::Index j = 0; j < v.size(); ++j) a[i * static_cast<std::size_t>(v.size()) + static_cast<std::size_t>(j)] = v(j);
   };
   if (out.k) out.k[i] = o.k;
   if (out.t_s) out.t_s[i] = o.t_s;
-  put(out.eta, i, o.eta);
-  put(out.eta_meas, i, o.eta_meas);
-  put(out.eta_d, i, o.eta_d);
-  put(out.H, i, o.H);
-  put(out.Hhat, i, o.Hhat);
-  put(out.omega, i, o.omega);
-  put(out.omega_meas, i, o.omega_meas);
+  put(out.eta, o.eta);
+  put(out.eta_meas, o.eta_meas);
+  put(out.eta_d, o.eta_d);
+  put(out.H, o.H);
+  put(out.Hhat, o.Hhat);
+  put(out.omega, o.omega);
+  put(out.omega_meas, o.omega_meas);
   if (out.done) out.done[i] = o.done;
   if (out.diverged) out.diverged[i] = o.status == RunStatus::diverged;
 }
@@ -90,7 +91,7 @@ template <class Traj, Integrator kIntegrator>
 FTCSIM_FLATTEN void Stepper::step_lanes(const Traj& traj, std::size_t first, std::size_t count, const double* qdot_rad_s,
                                         const ObservationArrays* out) {
   using V = Variant<false, Hold::zero_order>;
-  const SharedReference<Traj> shared{traj};
+  const SharedReference<Traj> shared(traj);
   for (std::size_t i = 0; i < count; ++i) {
     Lane& l = lanes_[first + i];
     if (!l.done) {
@@ -173,7 +174,7 @@ Observation Stepper::observe(std::size_t lane) const {
 void Stepper::observe(const ObservationArrays& out) const {
   std::visit(
       [&](const auto& traj) {
-        const SharedReference<std::decay_t<decltype(traj)>> shared{traj};
+        const SharedReference<std::decay_t<decltype(traj)>> shared(traj);
         for (std::size_t i = 0; i < lanes_.size(); ++i) write(observe(lanes_[i], shared), i, out);
       },
       model_.trajectory);
