@@ -88,6 +88,15 @@ struct Trace {
   }
 };
 
+// simulate(model, trace) for these circles on the general loop: the one instantiation this file needs (the
+// dispatch over every trajectory and variant would compile the loop a dozen times).
+RunResult traced(const Model& model, Trace& trace) {
+  REQUIRE(!model.stages.linear_map);
+  REQUIRE(model.integrator == Integrator::euler);
+  return detail::run<Circle, Integrator::euler, Variant<false, Hold::zero_order>>(model, std::get<Circle>(model.trajectory),
+                                                                                   trace);
+}
+
 Vec4 probe_command(std::int64_t k, std::size_t lane) {
   const double t = 0.01 * static_cast<double>(k) + static_cast<double>(lane);
   return {6.0 * std::sin(t), 5.0 * std::cos(t), 4.0, -3.0 * std::sin(2.0 * t)};
@@ -113,7 +122,7 @@ TEST_CASE("stepper: a lane driven with a run's own commands retraces the run bit
     const Model model = make_model(s);
     Record rec;
     Trace trace;
-    const RunResult want = simulate(use_plugins(model, &rec), trace);
+    const RunResult want = traced(use_plugins(model, &rec), trace);
     REQUIRE(want.status == RunStatus::ok);
     REQUIRE(rec.qdot.size() == static_cast<std::size_t>(model.steps + 1));
 

@@ -98,10 +98,14 @@ FTCSIM_FLATTEN void Stepper::step_lanes(const Traj& traj, std::size_t first, std
       const Vec4 qdot = Eigen::Map<const Vec4>(qdot_rad_s + 4 * i);
       command_->qdot = &qdot;
       LaneObserver obs{l.omega, l.omega_meas, model_.steps};
-      // false before k = N: diverged; at k = N the final sample follows with the same command.
-      if (!ftcsim::step<SharedReference<Traj>, kIntegrator, V>(model_, shared, l.st, obs) || l.st.k == model_.steps) {
-        if (l.st.status == RunStatus::ok) ftcsim::step<SharedReference<Traj>, kIntegrator, V>(model_, shared, l.st, obs);
-        l.done = true;
+      // Reaching k = N, a second pass takes the final sample with the same command. One call site: step() is
+      // inlined once.
+      for (int pass = 0; pass < 2; ++pass) {
+        if (!ftcsim::step<SharedReference<Traj>, kIntegrator, V>(model_, shared, l.st, obs)) {
+          l.done = true;  // diverged, or the final sample was taken
+          break;
+        }
+        if (l.st.k < model_.steps) break;
       }
     }
     if (out) write(observe(l, shared), first + i, *out);

@@ -220,6 +220,7 @@ class Simulator:
         if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int) or batch < 1):
             raise ValueError(f"batch: expected None or an integer >= 1, got {batch!r}")
         self.scenario, self.batch = scenario, batch
+        self._done = False  # one case: the last observation's done
         try:
             self._sim = _ftcsim.Simulator(scenario._p, 1 if batch is None else batch)
         except ScenarioError as e:  # a scenario that cannot take commands (RK4 with a continuous hold)
@@ -248,7 +249,7 @@ class Simulator:
         else:
             seeds = [_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
         try:
-            return Observation(self._sim.reset(which, seeds), self.batch is None)
+            return self._observed(self._sim.reset(which, seeds))
         except ScenarioError as e:
             e._locate(self.scenario.file)
             raise
@@ -262,14 +263,20 @@ class Simulator:
         if self.batch is None:
             if q.shape != (4,):
                 raise ValueError(f"wheel_speeds: expected shape (4,) [rad/s], got {q.shape}")
-            if self._sim.observe()["done"][0]:
+            if self._done:
                 raise RuntimeError("step: the run is over; reset() starts it again")
             q = q.reshape(1, 4)
-        return Observation(self._sim.step(q), self.batch is None)
+        return self._observed(self._sim.step(q))
 
     def observe(self):
         """The current Observation, without stepping."""
-        return Observation(self._sim.observe(), self.batch is None)
+        return self._observed(self._sim.observe())
+
+    def _observed(self, arrays):
+        obs = Observation(arrays, self.batch is None)
+        if self.batch is None:
+            self._done = obs.done
+        return obs
 
     def summary(self, lane=None):
         """The dict summary.json holds for this run (a batch: of lane `lane`), once it is over; "plug_ins" says
