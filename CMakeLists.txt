@@ -58,6 +58,7 @@ add_library(ftcsim_core
   src/core/simulate.cpp
   src/core/plugin.cpp
   src/core/stepper.cpp
+  src/core/batch.cpp
   src/core/dynamics.cpp
   src/core/fdi.cpp
   src/core/detection.cpp
@@ -74,6 +75,23 @@ target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ftcsim_warnings>)
 set_target_properties(ftcsim_core PROPERTIES EXPORT_NAME core)
+# The batch kernel, compiled once per instruction set (docs/performance.md, "Batched simulation"): the x86-64
+# baseline, and AVX2 with FMA where the compiler targets x86-64; batch.cpp picks one at run time. Contraction off,
+# so that every lane computes what the scalar step computes, operation for operation.
+set(FTCSIM_BATCH_ISAS portable)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  list(APPEND FTCSIM_BATCH_ISAS avx2)
+  target_compile_definitions(ftcsim_core PRIVATE FTCSIM_BATCH_HAVE_AVX2)
+endif()
+foreach(isa IN LISTS FTCSIM_BATCH_ISAS)
+  add_library(ftcsim_batch_${isa} OBJECT src/core/batch_kernel.cpp)
+  target_compile_definitions(ftcsim_batch_${isa} PRIVATE FTCSIM_BATCH_ISA=${isa})
+  target_compile_options(ftcsim_batch_${isa} PRIVATE -ffp-contract=off $<$<STREQUAL:${isa},avx2>:-mavx2 -mfma>)
+  target_include_directories(ftcsim_batch_${isa} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(ftcsim_batch_${isa} PRIVATE ftcsim_warnings)
+  set_target_properties(ftcsim_batch_${isa} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(ftcsim_core PRIVATE $<TARGET_OBJECTS:ftcsim_batch_${isa}>)
+endforeach()
 add_library(ftcsim::core ALIAS ftcsim_core)
 
 # Layer 2: YAML in, CSV/JSON out.

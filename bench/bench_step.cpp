@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "ftcsim/core/batch.hpp"
 #include "ftcsim/core/simulate.hpp"
 #include "ftcsim/core/stepper.hpp"
 
@@ -248,6 +249,31 @@ void BM_stepper_lanes(benchmark::State& st) {
                                                        benchmark::Counter::kIsRate);
 }
 
+// Batched simulation (core/batch.hpp): 16 cases of Table 1's model, 1e6 steps each, wheel 1's health at 20 s
+// 0, 1/15, ..., 1 (so that no two lanes are the same), in packs of 4 lanes; the kernel's polynomial sin and cos
+// (Arg 0) or libm's (Arg 1, every lane bit for bit simulate()). Counted in case-steps, comparable with steps_per_s.
+void BM_batch_table1(benchmark::State& st) {
+  constexpr int kCases = 16;
+  std::vector<Model> models;
+  for (int i = 0; i < kCases; ++i) {
+    Scenario s = table1();
+    s.faults[0].health = static_cast<double>(i) / (kCases - 1);
+    models.push_back(make_model(s));
+  }
+  std::vector<const Model*> ptrs;
+  for (const Model& m : models) ptrs.push_back(&m);
+  std::vector<RunResult> out(ptrs.size());
+  const BatchOptions opt{BatchIsa::automatic, st.range(0) == 0 ? BatchSinCos::polynomial : BatchSinCos::libm};
+  for (auto _ : st) {
+    simulate_batch(ptrs, out, opt);
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetLabel(to_string(resolve_batch_isa(BatchIsa::automatic)));
+  st.counters["case_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(kCases) * static_cast<double>(models[0].steps) * static_cast<double>(st.iterations()),
+      benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -263,6 +289,7 @@ BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRea
 BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_batch_table1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_stepper_lanes)->Arg(1024)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.

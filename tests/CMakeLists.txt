@@ -26,7 +26,8 @@ add_executable(ftcsim_tests
   test_fdi_dynamic.cpp
   test_pose_error.cpp
   test_plugin.cpp
-  test_stepper.cpp)
+  test_stepper.cpp
+  test_batch.cpp)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim::io ftcsim::core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <fmt/format.h>
@@ -49,6 +51,19 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
                "Continue an interrupted sweep in --out DIR (same sweep, --set and --shard): finished cases are kept")
       ->needs(out)
       ->excludes(dry);
+  app.add_option("--batch", o.batch,
+                 "How cases of the fast path (fixed linear map per phase, Euler, no LOS) that share a trajectory and "
+                 "step are run: exact (default): stepped together in SIMD lanes, every row bit for bit as one at a "
+                 "time; fast: the same with a polynomial sin and cos, about 15 % faster, every figure within 1e-12 "
+                 "relative (recorded in sweep.json); off: one case at a time (docs/performance.md, \"Batched "
+                 "simulation\")")
+      ->type_name("MODE")
+      ->check(CLI::IsMember({"exact", "fast", "off"}));
+  app.add_option("--isa", o.isa,
+                 "Instruction set of the batched lanes: auto (default: AVX2 where the CPU has AVX2 and FMA), avx2, or "
+                 "portable (the x86-64 baseline); the rows are the same under each")
+      ->type_name("ISA")
+      ->check(CLI::IsMember({"auto", "avx2", "portable"}));
   app.add_flag("-q,--quiet", o.quiet, "No progress or closing line on stderr");
   app.add_option("--print-case", o.print_case,
                  "Print case N's resolved scenario (what --per-run writes as cases/NNNNNN/scenario.resolved.yaml; its "
@@ -82,6 +97,15 @@ Exit run_sweep(const SweepArgs& o) {
   }
   io::SweepOptions opt;
   opt.shard = shard;
+  opt.batch = o.batch != "off";
+  opt.batch_options.sincos = o.batch == "fast" ? BatchSinCos::polynomial : BatchSinCos::libm;
+  for (const auto& [name, isa] : kBatchIsaNames)
+    if (o.isa == name) opt.batch_options.isa = isa;
+  try {
+    resolve_batch_isa(opt.batch_options.isa);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(std::string("sweep: --isa ") + o.isa + ": " + e.what() + "; use --isa auto or portable");
+  }
   opt.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   if (o.per_run) opt.per_run_dir = o.out_dir;
   opt.timeseries = o.timeseries;

@@ -76,6 +76,8 @@ struct SweepArgs {
   bool resume{false};
   bool force{false};
   std::optional<std::size_t> print_case;  // print this case's resolved scenario and stop
+  std::string batch{"exact"};  // exact, fast or off (core/batch.hpp)
+  std::string isa{"auto"};     // auto, avx2 or portable
 };
 void setup_sweep(CLI::App& app, SweepArgs& o);
 Exit run_sweep(const SweepArgs& o);

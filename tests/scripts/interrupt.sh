@@ -48,7 +48,7 @@ t0=$(date +%s%N)
 "$bin" sweep "$sweep" -q --jobs 2 --set simulation.dt=0.001 --out "$work/ref" || { echo "FAIL: reference sweep"; exit 1; }
 probe_ms=$((($(date +%s%N) - t0) / 1000000))
 # The largest step, of those that divide the duration, at which it takes about 3 s or more.
-dt=$(python3 -c "print(next((d for d in ('0.001', '0.0005', '0.00025', '0.0002') if float(d) <= 1e-3 * $probe_ms / 3000), '0.0001'))")
+dt=$(python3 -c "print(next((d for d in ('0.001', '0.0005', '0.00025', '0.0002', '0.0001', '0.00005', '0.000025') if float(d) <= 1e-3 * $probe_ms / 3000), '0.00002'))")
 slow=(--set simulation.dt=$dt)
 echo "sweep at dt 0.001 took $probe_ms ms: the interrupted sweeps run at dt $dt"
 if [[ $dt != 0.001 ]]; then

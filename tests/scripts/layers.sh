@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The three layers stay apart: core (include/ftcsim/core, src/core) includes only itself, Eigen and the standard
-# library without its I/O headers; io includes no cli. Usage: layers.sh SOURCE_DIR
+# The three layers stay apart: core (include/ftcsim/core, src/core) includes only itself, Eigen, the compiler's
+# intrinsics and the standard library without its I/O headers; io includes no cli. Usage: layers.sh SOURCE_DIR
 set -uo pipefail
 src=$1
 fail=0
@@ -11,6 +11,7 @@ while IFS= read -r f; do
     case $inc in
       '"ftcsim/core/'*) ;;
       '<Eigen/'*) ;;
+      '<immintrin.h>') ;;  # the compiler's own intrinsics (the batch kernel), not a dependency
       '<iostream>' | '<fstream>' | '<cstdio>' | '<filesystem>' | '<sstream>' | '<thread>' | '<mutex>')
         bad "${f#"$src"/}" "core does no I/O and no threading: $inc" ;;
       '<'*'/'* | '<'*'.h>' | '<'*'.hpp>') bad "${f#"$src"/}" "core depends on Eigen only: $inc" ;;

@@ -233,4 +233,13 @@ inline constexpr int kMaxLineSearchHalvings = 30;
 // A wheel whose slip across the roller exceeds this counts as slipping in the metrics [m/s].
 inline constexpr double kSlippingSpeed_m_s = 0.05;
 
+// Batched simulation (batch.hpp). The kernel's sin and cos reduce by pi/2 with products exact below 2^20
+// multiples; beyond kBatchSinCosMax_rad (or not finite) a lane takes libm's. Within that range they are within
+// kBatchSinCosMaxUlp of libm (tests/test_batch.cpp measures it).
+inline constexpr double kBatchSinCosMax_rad = 1.0e5;
+inline constexpr double kBatchSinCosMaxUlp = 2.0;
+// Cases a sweep worker takes at a time and steps together where they can share packs: large enough to fill them,
+// small enough to keep the sweep's window of outcomes (kCaseWindowPerThread) and its memory as they were.
+inline constexpr std::size_t kBatchCases = 32;
+
 }  // namespace ftcsim::limits

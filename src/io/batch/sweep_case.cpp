@@ -191,7 +191,7 @@ std::vector<std::string> runs_columns(const Sweep& sw) {
   return cols;
 }
 
-nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard, bool per_run, bool timeseries) {
+nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard, bool per_run, bool timeseries, bool polynomial_sincos) {
   ordered_json files = ordered_json::array();
   for (const auto& [file, sha] : sw.files_read) files.push_back({{"file", file}, {"sha256", sha}});
   ordered_json j;
@@ -207,6 +207,8 @@ nlohmann::ordered_json sweep_inputs(const Sweep& sw, Shard shard, bool per_run, 
   j["shard"] = {{"index", shard.index}, {"count", shard.count}, {"cases", shard_size(sw.case_count, shard)}};
   j["outputs"] = {{"per_run", per_run}, {"timeseries", timeseries}};
   j["columns"] = runs_columns(sw);
+  // Rows within 1e-12 of the exact ones (core/batch.hpp): a different sweep for --resume and merge.
+  if (polynomial_sincos) j["batch"] = {{"sincos", to_string(BatchSinCos::polynomial)}};
   return j;
 }
 

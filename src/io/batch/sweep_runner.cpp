@@ -8,6 +8,7 @@
 #include <thread>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -31,43 +32,82 @@ namespace ftcsim::io {
 namespace fs = std::filesystem;
 using namespace detail;
 
+namespace {
+
+// Cases n0..n1-1 of the shard, their outcomes in outs: prepared one by one, the runs without a time series
+// stepped together (simulate_batch runs alone what cannot share a pack), then written one by one.
+void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::size_t n1, std::vector<CaseOutcome>& outs) {
+  struct Item {
+    SweepCase c;
+    Prepared p;
+    RunOutputs ro;
+    std::size_t slot{SIZE_MAX};  // index into the batch's results, or none
+  };
+  std::vector<Item> items;
+  items.reserve(n1 - n0);
+  std::size_t batched = 0;
+  for (std::size_t n = n0; n < n1; ++n) {
+    Item it{sw.case_at(shard_case(opt.shard, n)), {}, {}};
+    it.p = prepare_case(sw, it.c);
+    if (it.p.run) {
+      if (opt.per_run_dir) {
+        it.ro.out_dir = (fs::path(*opt.per_run_dir) / "cases" / fmt::format("{:06}", it.c.index)).string();
+        it.ro.timeseries = opt.timeseries;
+      }
+      if (!it.ro.timeseries) it.slot = batched++;
+    }
+    items.push_back(std::move(it));
+  }
+  std::vector<const Model*> models(batched);
+  for (const Item& it : items)
+    if (it.slot != SIZE_MAX) models[it.slot] = &it.p.run->model;
+  std::vector<RunResult> results(models.size());
+  if (opt.batch && models.size() > 1)
+    simulate_batch(models, results, opt.batch_options);
+  else
+    for (std::size_t i = 0; i < models.size(); ++i) results[i] = simulate(*models[i]);
+  outs.clear();
+  for (Item& it : items) {
+    if (!it.p.run) {
+      outs.push_back(outcome_of(sw, it.c, it.p, nullptr));
+      continue;
+    }
+    const RunReport rep = execute(*it.p.run, it.ro, it.slot != SIZE_MAX ? &results[it.slot] : nullptr);
+    outs.push_back(outcome_of(sw, it.c, it.p, &rep));
+  }
+}
+
+}  // namespace
+
 void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
                const std::function<void(CaseOutcome&&)>& sink) {
   const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
   const unsigned jobs =
       std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
   // Outcomes reach the sink in case order through a window of at most `window` cases: a worker does not start
-  // a case that far ahead of the oldest unfinished one, so memory does not grow with the sweep.
+  // a case that far ahead of the oldest unfinished one, so memory does not grow with the sweep. A worker takes
+  // up to `chunk` consecutive cases at a time, to step them together.
   const std::size_t window = std::max(limits::kCaseWindowMin, limits::kCaseWindowPerThread * static_cast<std::size_t>(jobs));
+  const std::size_t chunk = opt.batch ? std::min(limits::kBatchCases, window / jobs) : 1;
   std::mutex m;
   std::condition_variable cv;
   std::map<std::size_t, CaseOutcome> ready;
   std::size_t next = first, emitted = first, done = first;
   std::exception_ptr error;
   auto worker = [&] {
+    std::vector<CaseOutcome> outs;
     for (;;) {
-      std::size_t n;
+      std::size_t n0, n1;
       {
         std::unique_lock<std::mutex> lock(m);
         cv.wait(lock, [&] { return error || next >= n_cases || next < emitted + window; });
         if (error || next >= n_cases) return;
-        n = next++;
+        n0 = next;
+        n1 = std::min({n_cases, n0 + chunk, emitted + window});
+        next = n1;
       }
-      CaseOutcome out;
       try {
-        const SweepCase c = sw.case_at(shard_case(opt.shard, n));
-        const Prepared p = prepare_case(sw, c);
-        if (!p.run) {
-          out = outcome_of(sw, c, p, nullptr);
-        } else {
-          RunOutputs ro;
-          if (opt.per_run_dir) {
-            ro.out_dir = (fs::path(*opt.per_run_dir) / "cases" / fmt::format("{:06}", c.index)).string();
-            ro.timeseries = opt.timeseries;
-          }
-          const RunReport rep = execute(*p.run, ro);
-          out = outcome_of(sw, c, p, &rep);
-        }
+        run_chunk(sw, opt, n0, n1, outs);
       } catch (...) {
         std::lock_guard<std::mutex> lock(m);
         if (!error) error = std::current_exception();
@@ -76,14 +116,14 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
       }
       std::lock_guard<std::mutex> lock(m);
       if (error) return;
-      ready.emplace(n, std::move(out));
+      for (std::size_t j = 0; j < outs.size(); ++j) ready.emplace(n0 + j, std::move(outs[j]));
       try {
         for (auto it = ready.begin(); it != ready.end() && it->first == emitted; it = ready.erase(it), ++emitted)
           sink(std::move(it->second));
       } catch (...) {
         error = std::current_exception();
       }
-      ++done;
+      done += n1 - n0;
       if (opt.progress) opt.progress(done, n_cases);
       cv.notify_all();
     }

@@ -134,7 +134,8 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
                              bool force) {
   OutputDir od("--out", out_dir, OutputKind::sweep, force);
   const fs::path dir(out_dir), part = dir / kPartialDir;
-  const ordered_json inputs = sweep_inputs(sw, opt_in.shard, opt_in.per_run_dir.has_value(), opt_in.timeseries);
+  const ordered_json inputs = sweep_inputs(sw, opt_in.shard, opt_in.per_run_dir.has_value(), opt_in.timeseries,
+                                           opt_in.batch && opt_in.batch_options.sincos == BatchSinCos::polynomial);
   const std::string inputs_text = inputs.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const std::string header = runs_csv_header(sw);
   SweepTotals t;

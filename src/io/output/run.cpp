@@ -40,7 +40,7 @@ PreparedRun prepare_file(const std::string& path, const std::vector<std::string>
   return prepare(doc, doc.root());
 }
 
-RunReport execute(const PreparedRun& run, const RunOutputs& out) {
+RunReport execute(const PreparedRun& run, const RunOutputs& out, const RunResult* result) {
   namespace fs = std::filesystem;
   RunReport rep;
   rep.scenario_name = run.scenario.name;
@@ -65,7 +65,7 @@ RunReport execute(const PreparedRun& run, const RunOutputs& out) {
       rep.result = simulate(run.model, w);
       w.flush();
     } else {
-      rep.result = simulate(run.model);
+      rep.result = result ? *result : simulate(run.model);
     }
     if (rep.result.status == RunStatus::ok && out.out_dir) {
       const fs::path dir(*out.out_dir);

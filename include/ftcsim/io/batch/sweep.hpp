@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/core/batch.hpp"
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/format/sweep_file.hpp"
 #include "ftcsim/io/output/run.hpp"
@@ -36,6 +37,11 @@ struct SweepOptions {
   unsigned jobs{1};
   std::optional<std::string> per_run_dir;  // write each case's outputs into DIR/cases/NNNNNN
   bool timeseries{false};
+  // Cases of the fast path that share a trajectory and step are stepped together, kBatchCases at a time per
+  // worker (core/batch.hpp); off: one case at a time. Either way every row is the same, unless batch_options
+  // asks for the polynomial sin and cos (then within 1e-12; sweep_inputs records it).
+  bool batch{true};
+  BatchOptions batch_options{BatchIsa::automatic, BatchSinCos::libm};
   std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
 };
 
@@ -55,7 +61,9 @@ std::string runs_csv(const Sweep& sweep, const std::vector<CaseOutcome>& outcome
 // What makes a shard's output what it is: ftcsim build, sweep and base files and hashes, the files the cases
 // read and their hashes, --set, shard, columns, and the outputs asked for (--per-run, --timeseries). sweep.json
 // is this plus `failed`; --resume and merge compare it (sweep_identity).
-nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard, bool per_run = false, bool timeseries = false);
+// polynomial_sincos: the rows came from the batch's polynomial sin and cos (recorded as "batch").
+nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard, bool per_run = false, bool timeseries = false,
+                                    bool polynomial_sincos = false);
 // What two manifests must share to be one sweep: sweep_inputs without the spellings of the file names (their
 // hashes cover the contents: ./s.yaml and s.yaml are one sweep); `for_merge` also drops what differs between
 // the shards of one sweep (the shard's index and cases, the outputs, `failed`).

@@ -34,7 +34,8 @@ struct RunOutputs {
 
 // Runs and writes the outputs atomically; nothing is written (and no directory is left) when the run fails
 // numerically.
-RunReport execute(const PreparedRun& run, const RunOutputs& out);
+// result: the run's result computed already (a batch), used unless a time series is asked for.
+RunReport execute(const PreparedRun& run, const RunOutputs& out, const RunResult* result = nullptr);
 
 // execute() into a user's output directory, claimed as an OutputDir (output_dir.hpp): the files appear
 // together or not at all, and none of an earlier run's stays beside them. `adopted` receives the names that

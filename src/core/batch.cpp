@@ -1,0 +1,214 @@
+#include "ftcsim/core/batch.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+#include "ftcsim/core/batch_kernel.hpp"
+
+namespace ftcsim {
+
+namespace {
+
+bool cpu_has_avx2() {
+#if defined(FTCSIM_BATCH_HAVE_AVX2) && (defined(__x86_64__) || defined(__i386__))
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+// Trajectories equal in every parameter give the same reference at every t.
+bool same_reference(const Setpoint& a, const Setpoint& b) { return a.target == b.target; }
+bool same_reference(const Circle& a, const Circle& b) {
+  return a.center_m == b.center_m && a.radius_m == b.radius_m && a.omega_rad_s == b.omega_rad_s &&
+         a.phase_rad == b.phase_rad && a.heading == b.heading && a.heading_rad == b.heading_rad;
+}
+bool same_reference(const Line& a, const Line& b) {
+  return a.start_m == b.start_m && a.velocity_m_s == b.velocity_m_s && a.heading == b.heading && a.heading_rad == b.heading_rad;
+}
+bool same_reference(const FigureEight& a, const FigureEight& b) {
+  return a.center_m == b.center_m && a.amplitude_m == b.amplitude_m && a.omega_rad_s == b.omega_rad_s &&
+         a.heading == b.heading && a.heading_rad == b.heading_rad;
+}
+bool same_reference(const Waypoints& a, const Waypoints& b) {
+  return a.points == b.points && a.max_speed_m_s == b.max_speed_m_s && a.max_acceleration_m_s2 == b.max_acceleration_m_s2 &&
+         a.blend_radius_m == b.blend_radius_m && a.heading == b.heading && a.heading_rad == b.heading_rad;
+}
+bool same_reference(const Sampled& a, const Sampled& b) {
+  if (a.interpolation != b.interpolation) return false;
+  if (a.table == b.table) return true;
+  return a.table && b.table && a.table->t_s == b.table->t_s && a.table->eta == b.table->eta && a.table->eta_dot == b.table->eta_dot;
+}
+
+struct ReferenceSource {
+  const Trajectory* traj;
+  double dt_s;
+};
+
+void fill_reference(const void* ctx, std::int64_t k0, std::int64_t k1, double* out) {
+  const auto& src = *static_cast<const ReferenceSource*>(ctx);
+  std::visit(
+      [&](const auto& traj) {
+        for (std::int64_t k = k0; k < k1; ++k) {
+          const Reference r = traj.at(static_cast<double>(k) * src.dt_s);  // t as step() computes it
+          double* o = out + (k - k0) * 6;
+          for (int j = 0; j < 3; ++j) {
+            o[j] = r.eta_d(j);
+            o[3 + j] = r.eta_d_dot(j);
+          }
+        }
+      },
+      *src.traj);
+}
+
+batch::PhaseData phase_data(const Phase& ph) {
+  batch::PhaseData d;
+  d.k_begin = ph.k_begin;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) d.A[3 * i + j] = ph.alloc.A(i, j);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) d.M[3 * i + j] = ph.M(i, j);
+  for (int w = 0; w < 4; ++w) d.lambda[w] = ph.lambda(w);
+  d.known_dead = ph.known_dead;
+  d.delivers_exactly = ph.delivers_exactly;
+  return d;
+}
+
+// The State step() would have left, from the lane's, for run_result.
+RunResult lane_result(const Model& model, const batch::LaneResult& o) {
+  State st = initial_state(model);
+  st.k = o.k;
+  st.phase = static_cast<std::size_t>(o.phase);
+  st.eta = Pose(o.eta[0], o.eta[1], o.eta[2]);
+  ErrorAccumulator& e = st.errors;
+  for (int j = 0; j < 4; ++j) {
+    e.sum(j) = o.sum[j];
+    e.sumsq(j) = o.sumsq[j];
+    e.maxabs(j) = o.maxabs[j];
+    e.ss_sum_abs(j) = o.ss_sum_abs[j];
+    e.last(j) = o.last[j];
+    st.actuation.peak_cmd(j) = o.peak_cmd[j];
+    st.actuation.peak_del(j) = o.peak_del[j];
+    st.phase_peak_cmd(j) = o.phase_peak_cmd[j];
+  }
+  e.pose_sum = o.pose_sum;
+  e.pose_sumsq = o.pose_sumsq;
+  e.pose_max = o.pose_max;
+  e.pose_ss_sum = o.pose_ss_sum;
+  e.pose_last = o.pose_last;
+  e.n = o.n;
+  e.ss_n = o.ss_n;
+  for (int j = 0; j < 3; ++j) st.actuation.sf_sumsq(j) = o.sf_sumsq[j];
+  st.actuation.sf_max_sq = o.sf_max_sq;
+  if (o.diverged) {
+    st.status = RunStatus::diverged;
+    st.fail_step = o.fail_step;
+  }
+  return run_result(model, st);
+}
+
+}  // namespace
+
+BatchIsa resolve_batch_isa(BatchIsa isa) {
+  if (isa == BatchIsa::automatic) return cpu_has_avx2() ? BatchIsa::avx2 : BatchIsa::portable;
+  if (isa == BatchIsa::avx2 && !cpu_has_avx2())
+    throw std::invalid_argument("the batch kernel for avx2 needs a CPU with AVX2 and FMA (and an x86-64 build)");
+  return isa;
+}
+
+bool batchable(const Model& model) {
+  if (!model.stages.linear_map || model.stages.health_per_sample || model.integrator != Integrator::euler) return false;
+  if (model.allocator_plugin || model.controller_plugin || model.estimator_plugin) return false;
+  for (const Phase& ph : model.phases)
+    if (ph.line_of_sight || ph.unicycle) return false;
+  return !model.phases.empty();
+}
+
+bool same_batch(const Model& a, const Model& b) {
+  if (a.dt_s != b.dt_s || a.trajectory.index() != b.trajectory.index()) return false;
+  return std::visit(
+      [&](const auto& ta) {
+        using T = std::decay_t<decltype(ta)>;
+        return same_reference(ta, std::get<T>(b.trajectory));
+      },
+      a.trajectory);
+}
+
+void simulate_batch(std::span<const Model* const> models, std::span<RunResult> out, const BatchOptions& opt) {
+  if (out.size() != models.size()) throw std::invalid_argument("simulate_batch: one result per model");
+  const BatchIsa isa = resolve_batch_isa(opt.isa);
+  std::vector<bool> placed(models.size(), false);
+  std::vector<std::size_t> members;
+  std::vector<std::vector<batch::PhaseData>> phases;
+  std::vector<batch::LaneSetup> lanes;
+  std::vector<batch::LaneResult> results;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    if (placed[i]) continue;
+    placed[i] = true;
+    const Model& lead = *models[i];
+    if (!batchable(lead)) {
+      out[i] = simulate(lead);
+      continue;
+    }
+    members.assign(1, i);
+    for (std::size_t j = i + 1; j < models.size(); ++j)
+      if (!placed[j] && batchable(*models[j]) && same_batch(lead, *models[j])) {
+        placed[j] = true;
+        members.push_back(j);
+      }
+    phases.assign(members.size(), {});
+    lanes.assign(members.size(), {});
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const Model& md = *models[members[m]];
+      for (const Phase& ph : md.phases) phases[m].push_back(phase_data(ph));
+      batch::LaneSetup& ls = lanes[m];
+      for (int j = 0; j < 3; ++j) {
+        ls.eta0[j] = md.eta0(j);
+        ls.Kp[j] = md.Kp(j);
+      }
+      for (int w = 0; w < 4; ++w) {
+        ls.px_m[w] = md.contacts.x_m(w);
+        ls.py_m[w] = md.contacts.y_m(w);
+      }
+      ls.steps = md.steps;
+      ls.k_steady_begin = md.k_steady_begin;
+      ls.phases = phases[m].data();
+      ls.n_phases = static_cast<int>(phases[m].size());
+    }
+    const ReferenceSource src{&lead.trajectory, lead.dt_s};
+    batch::GroupInput in;
+    in.n_lanes = static_cast<int>(members.size());
+    in.lanes = lanes.data();
+    in.dt_s = lead.dt_s;
+    in.fill = &fill_reference;
+    in.fill_ctx = &src;
+    in.libm_sincos = opt.sincos == BatchSinCos::libm;
+    in.sincos_max_rad = limits::kBatchSinCosMax_rad;
+    in.pose_series_below_rad = limits::kPoseSeriesBelow_rad;
+    in.diverged_error_m = limits::kDivergedError_m;
+    in.diverged_state = limits::kDivergedState;
+    results.assign(members.size(), {});
+#if defined(FTCSIM_BATCH_HAVE_AVX2)
+    if (isa == BatchIsa::avx2)
+      batch::run_group_avx2(in, results.data());
+    else
+#endif
+      batch::run_group_portable(in, results.data());
+    for (std::size_t m = 0; m < members.size(); ++m) out[members[m]] = lane_result(*models[members[m]], results[m]);
+  }
+}
+
+void batch_sincos(BatchIsa isa, std::span<const double> x, std::span<double> s, std::span<double> c) {
+  if (s.size() != x.size() || c.size() != x.size()) throw std::invalid_argument("batch_sincos: sizes differ");
+  const int n = static_cast<int>(x.size());
+#if defined(FTCSIM_BATCH_HAVE_AVX2)
+  if (resolve_batch_isa(isa) == BatchIsa::avx2) return batch::sincos_avx2(x.data(), n, s.data(), c.data(), limits::kBatchSinCosMax_rad);
+#else
+  resolve_batch_isa(isa);
+#endif
+  batch::sincos_portable(x.data(), n, s.data(), c.data(), limits::kBatchSinCosMax_rad);
+}
+
+}  // namespace ftcsim
