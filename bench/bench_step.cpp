@@ -251,19 +251,20 @@ void BM_stepper_lanes(benchmark::State& st) {
 
 // Batched simulation (core/batch.hpp): 16 cases of Table 1's model, 1e6 steps each, wheel 1's health at 20 s
 // 0, 1/15, ..., 1 (so that no two lanes are the same), in packs of 4 lanes; the kernel's polynomial sin and cos
-// (Arg 0) or libm's (Arg 1, every lane bit for bit simulate()). Counted in case-steps, comparable with steps_per_s.
-void BM_batch_table1(benchmark::State& st) {
+// (even Arg) or libm's (odd Arg, every lane bit for bit simulate()). Counted in case-steps, comparable with
+// steps_per_s.
+void run_batch(benchmark::State& st, Desaturation desat, double omega_max) {
   constexpr int kCases = 16;
   std::vector<Model> models;
   for (int i = 0; i < kCases; ++i) {
-    Scenario s = table1();
+    Scenario s = table1(Integrator::euler, Allocation::weighted_pinv, desat, omega_max);
     s.faults[0].health = static_cast<double>(i) / (kCases - 1);
     models.push_back(make_model(s));
   }
   std::vector<const Model*> ptrs;
   for (const Model& m : models) ptrs.push_back(&m);
   std::vector<RunResult> out(ptrs.size());
-  const BatchOptions opt{BatchIsa::automatic, st.range(0) == 0 ? BatchSinCos::polynomial : BatchSinCos::libm};
+  const BatchOptions opt{BatchIsa::automatic, st.range(0) % 2 == 0 ? BatchSinCos::polynomial : BatchSinCos::libm};
   for (auto _ : st) {
     simulate_batch(ptrs, out, opt);
     benchmark::DoNotOptimize(out.data());
@@ -272,6 +273,12 @@ void BM_batch_table1(benchmark::State& st) {
   st.counters["case_steps_per_s"] = benchmark::Counter(
       static_cast<double>(kCases) * static_cast<double>(models[0].steps) * static_cast<double>(st.iterations()),
       benchmark::Counter::kIsRate);
+}
+void BM_batch_table1(benchmark::State& st) { run_batch(st, Desaturation::none, kUnlimited); }
+// The sampled loop batched: the same 16 cases under 10 rad/s wheel limits, weighted_pinv with the plant
+// clipping (Arg 0 / 1 as above) and with scale (Arg 2 / 3); compare with BM_limited_weighted_pinv and _scale.
+void BM_batch_limited(benchmark::State& st) {
+  run_batch(st, st.range(0) >= 2 ? Desaturation::scale : Desaturation::none, kLimit_rad_s);
 }
 
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -290,6 +297,7 @@ BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_batch_table1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_batch_limited)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_stepper_lanes)->Arg(1024)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.

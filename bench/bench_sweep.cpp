@@ -1,6 +1,8 @@
 // Sweep preparation and stepping apart: prepares every case of a sweep file as `ftcsim sweep` does and runs
-// each one alone, timing the two separately. Prints one JSON object: the case count, the preparation time per
-// case, and the single-run step rate of exactly these cases (the "ideal" of docs/performance.md).
+// each one alone, timing the two separately; then steps the same cases kBatchCases at a time with
+// simulate_batch (core/batch.hpp), as the sweep does by default (libm's sin and cos) and with --batch fast.
+// Prints one JSON object: the case count, the preparation time per case, and the step rates of exactly these
+// cases alone and batched (the "ideal" of docs/performance.md).
 // Usage: ftcsim_bench_sweep SWEEP.yaml [REPEATS]   (the median of REPEATS passes, default 3)
 #include <algorithm>
 #include <chrono>
@@ -8,6 +10,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "ftcsim/core/batch.hpp"
 #include "ftcsim/core/simulate.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
@@ -23,7 +26,7 @@ int main(int argc, char** argv) {
     const auto t_load = clock::now();
     const ftcsim::io::Sweep sw = ftcsim::io::load_sweep(argv[1], {});
     const double load_s = std::chrono::duration<double>(clock::now() - t_load).count();
-    std::vector<double> prep_s, sim_s;
+    std::vector<double> prep_s, sim_s, batch_s, fast_s;
     double steps = 0, checksum = 0;
     std::size_t invalid = 0;
     for (int r = 0; r < repeats; ++r) {
@@ -48,14 +51,40 @@ int main(int argc, char** argv) {
       }
       prep_s.push_back(prep);
       sim_s.push_back(sim);
+      // Batched: the same cases in the sweep's chunks, prepared first (untimed), then stepped.
+      for (const ftcsim::BatchSinCos sc : {ftcsim::BatchSinCos::libm, ftcsim::BatchSinCos::polynomial}) {
+        double t = 0;
+        for (std::size_t i0 = 0; i0 < sw.case_count; i0 += ftcsim::limits::kBatchCases) {
+          std::vector<ftcsim::io::PreparedRun> runs;
+          for (std::size_t i = i0; i < std::min(sw.case_count, i0 + ftcsim::limits::kBatchCases); ++i) {
+            try {
+              runs.push_back(ftcsim::io::prepare_sweep_case(sw, i));
+            } catch (const ftcsim::io::InputError&) {
+            }
+          }
+          std::vector<const ftcsim::Model*> models;
+          for (const auto& run : runs) models.push_back(&run.model);
+          std::vector<ftcsim::RunResult> out(models.size());
+          const auto t0 = clock::now();
+          ftcsim::simulate_batch(models, out, {ftcsim::BatchIsa::automatic, sc});
+          t += std::chrono::duration<double>(clock::now() - t0).count();
+          for (const auto& o : out) checksum += o.metrics.rms(3);
+        }
+        (sc == ftcsim::BatchSinCos::libm ? batch_s : fast_s).push_back(t);
+      }
     }
+    std::sort(batch_s.begin(), batch_s.end());
+    std::sort(fast_s.begin(), fast_s.end());
+    const double batch = batch_s[batch_s.size() / 2], fast = fast_s[fast_s.size() / 2];
     std::sort(prep_s.begin(), prep_s.end());
     std::sort(sim_s.begin(), sim_s.end());
     const double prep = prep_s[prep_s.size() / 2], sim = sim_s[sim_s.size() / 2];
     std::printf(
         "{\"cases\": %zu, \"invalid\": %zu, \"load_s\": %.6f, \"prepare_us_per_case\": %.3f, \"steps\": %.0f, "
-        "\"simulate_s\": %.6f, \"step_rate_per_s\": %.1f, \"checksum\": %.17g}\n",
-        sw.case_count, invalid, load_s, prep / static_cast<double>(sw.case_count) * 1e6, steps, sim, steps / sim,
+        "\"simulate_s\": %.6f, \"step_rate_per_s\": %.1f, \"batch_simulate_s\": %.6f, \"batch_step_rate_per_s\": %.1f, "
+        "\"fast_simulate_s\": %.6f, \"fast_step_rate_per_s\": %.1f, \"isa\": \"%s\", \"checksum\": %.17g}\n",
+        sw.case_count, invalid, load_s, prep / static_cast<double>(sw.case_count) * 1e6, steps, sim, steps / sim, batch,
+        steps / batch, fast, steps / fast, ftcsim::to_string(ftcsim::resolve_batch_isa(ftcsim::BatchIsa::automatic)),
         checksum);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ftcsim_bench_sweep: %s\n", e.what());

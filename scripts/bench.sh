@@ -73,6 +73,12 @@ print("## Step by step (core/stepper.hpp: lanes of Table 1's model, the caller's
 for lanes in (1024, 64):
     s = b[f"BM_stepper_lanes/{lanes}/real_time"]["case_steps_per_s"]
     print(f"{lanes:4d} lanes:                      {s / 1e6:7.2f} M case-steps/s; cost per case-step {f / s:.2f}x the fast path")
+print()
+isa = b["BM_batch_table1/0/real_time"].get("label", "?")
+print(f"## Batched simulation (core/batch.hpp: 16 cases of Table 1's model in packs of 4 lanes, {isa}; median of 9)")
+for arg, label in ((1, "libm sin/cos (exact, default):"), (0, "polynomial sin/cos (fast):")):
+    s = b[f"BM_batch_table1/{arg}/real_time"]["case_steps_per_s"]
+    print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / h:.2f}x the hand-written loop (target >= 3), {s / f:.2f}x the fast path")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
@@ -112,15 +118,18 @@ echo "## Sweeps (wall time, hyperfine median)"
 hyperfine -N -w 1 -r 5 --export-json "$tmp/paper.json" \
   "bash -c '$bin sweep scenarios/paper/table12.yaml -q --out $tmp/p12 && $bin sweep scenarios/paper/table3.yaml -q --out $tmp/p3 && $bin sweep scenarios/paper/table4.yaml -q --out $tmp/p4'" >/dev/null 2>&1
 hyperfine -N -w 1 -r 5 --export-json "$tmp/jobs.json" \
-  "$bin sweep bench/sweep_200.yaml -q --jobs 1 --out $tmp/j1" "$bin sweep bench/sweep_200.yaml -q --jobs 2 --out $tmp/j2" >/dev/null 2>&1
+  "$bin sweep bench/sweep_200.yaml -q --jobs 1 --out $tmp/j1" "$bin sweep bench/sweep_200.yaml -q --jobs 2 --out $tmp/j2" \
+  "$bin sweep bench/sweep_200.yaml -q --jobs 1 --batch off --out $tmp/j3" "$bin sweep bench/sweep_200.yaml -q --jobs 2 --batch off --out $tmp/j4" >/dev/null 2>&1
 python3 - "$tmp/paper.json" "$tmp/jobs.json" <<'PY'
 import json, sys
 p = json.load(open(sys.argv[1]))["results"][0]["median"]
-j1, j2 = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
+j1, j2, o1, o2 = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
 print(f"paper's four tables (3 sweeps, 56 cases): {p:.3f} s (target < 1 s)")
-print(f"200 cases x 65,000 steps: --jobs 1 {j1:.3f} s, --jobs 2 {j2:.3f} s: {j1 / j2:.2f}x (target >= 1.8)")
+print(f"200 cases x 65,000 steps, --batch off: --jobs 1 {o1:.3f} s, --jobs 2 {o2:.3f} s: {o1 / o2:.2f}x (target >= 1.8)")
+print(f"the same, batched (the default): --jobs 1 {j1:.3f} s, --jobs 2 {j2:.3f} s: {j1 / j2:.2f}x; {o2 / j2:.2f}x --batch off at --jobs 2")
 PY
-cmp "$tmp/j1/runs.csv" "$tmp/j2/runs.csv" && echo "--jobs 1 and --jobs 2 outputs byte-identical"
+cmp "$tmp/j1/runs.csv" "$tmp/j2/runs.csv" && cmp "$tmp/j1/runs.csv" "$tmp/j4/runs.csv" &&
+  echo "--jobs 1 and --jobs 2, batched or not: outputs byte-identical"
 /usr/bin/time -f "%e %M" -o "$tmp/10k" "$bin" sweep bench/sweep_10k.yaml -q --out "$tmp/s10k"
 read -r wall rss <"$tmp/10k"
 echo "$(($(wc -l <"$tmp/s10k/runs.csv") - 1))-case sweep (6,500 steps each, all cores): ${wall} s wall, peak RSS $((rss / 1024)) MiB"
@@ -130,13 +139,17 @@ echo "## Sweep preparation and the lazy grid"
 # (bench/bench_sweep.cpp, median of 3 passes), spread over 2 cores; measured next to the real sweep.
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases.json"
 hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k.yaml --dry-run" >/dev/null 2>&1
-hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" >/dev/null 2>&1
+hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" \
+  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch off --out $tmp/s10k3" \
+  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch fast --out $tmp/s10k4" >/dev/null 2>&1
+cmp "$tmp/s10k2/runs.csv" "$tmp/s10k3/runs.csv" && echo "12,928-case sweep: --batch exact (default) and --batch off runs.csv byte-identical"
+for m in exact off fast; do /usr/bin/time -f "%M" -o "$tmp/rss_$m" "$bin" sweep bench/sweep_10k.yaml -q --jobs 2 --batch $m --out "$tmp/rss_dir_$m"; done
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases2.json"
 /usr/bin/time -f "%e %M" -o "$tmp/10M" "$bin" sweep bench/sweep_10M.yaml --dry-run --shard 1/10000000 >/dev/null
-python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" <<'PY'
+python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" "$tmp" <<'PY'
 import json, statistics, sys
 dry = json.load(open(sys.argv[1]))["results"][0]["median"]
-run = json.load(open(sys.argv[2]))["results"][0]["median"]
+run_exact, run, run_fast = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
 fast = float(open(sys.argv[3]).read())
 wall, rss = open(sys.argv[4]).read().split()
 before, after = (json.load(open(p)) for p in sys.argv[5:7])
@@ -151,9 +164,19 @@ print(f"--dry-run of the same sweep, whole process (load, preparation, listing),
       f"{dry / cases * 1e6:.1f} us per case")
 print(f"single-run step rate of these cases: {rate / 1e6:.2f} M steps/s (before {before['step_rate_per_s'] / 1e6:.2f}, "
       f"after {after['step_rate_per_s'] / 1e6:.2f}); fast path (Table 1 setup above): {fast / 1e6:.2f}")
-print(f"{cases}-case sweep, --jobs 2 (median of 5): {run:.3f} s; ideal {ideal:.3f} s ({steps:.0f} steps / (2 x "
+print(f"{cases}-case sweep, --jobs 2, --batch off (median of 5): {run:.3f} s; ideal {ideal:.3f} s ({steps:.0f} steps / (2 x "
       f"{rate / 1e6:.2f} M steps/s)): {ideal / run:.2f} x the ideal (target >= 0.8); against the fast-path rate: "
       f"{steps / (2 * fast) / run:.2f} x")
+brate = statistics.mean([before["batch_step_rate_per_s"], after["batch_step_rate_per_s"]])
+frate = statistics.mean([before["fast_step_rate_per_s"], after["fast_step_rate_per_s"]])
+rss = {m: int(open(f"{sys.argv[7]}/rss_{m}").read()) / 1024 for m in ("off", "exact", "fast")}
+print(f"batched ({before['isa']}), the same cases in the sweep's chunks: {brate / 1e6:.2f} M case-steps/s with libm's sin/cos, "
+      f"{frate / 1e6:.2f} M with the polynomial ({brate / rate:.2f}x and {frate / rate:.2f}x alone)")
+for label, t, r, m in (("--batch exact (default)", run_exact, brate, "exact"), ("--batch fast", run_fast, frate, "fast")):
+    ideal_b = steps / (2 * r)
+    print(f"{cases}-case sweep, --jobs 2, {label}: {t:.3f} s, {run / t:.2f}x --batch off (target >= 2.5); its ideal "
+          f"{ideal_b:.3f} s (steps / (2 x {r / 1e6:.2f} M)): {ideal_b / t:.2f}x, with the preparation "
+          f"{(ideal_b + cases * prep * 1e-6 / 2) / t:.2f}x (target >= 0.9); peak RSS {rss[m]:.0f} MiB (off: {rss['off']:.0f})")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
 # The same ideal for 10,000 dynamic-plant cases (bench/sweep_dynamic_10k.yaml).

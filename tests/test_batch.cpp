@@ -82,6 +82,8 @@ void check_equal(const RunResult& a, const RunResult& b) {
   CHECK(a.actuation.shortfall_rms == b.actuation.shortfall_rms);
   CHECK(a.actuation.shortfall_max == b.actuation.shortfall_max);
   CHECK(a.actuation.shortfall_rms_components == b.actuation.shortfall_rms_components);
+  CHECK(a.actuation.saturated_time_s == b.actuation.saturated_time_s);
+  CHECK(a.actuation.rate_limited_time_s == b.actuation.rate_limited_time_s);
 }
 
 // Every figure of a within rel of b's (relative to the larger magnitude; equal zeros pass).
@@ -104,17 +106,32 @@ double worst_rel(const RunResult& a, const RunResult& b) {
   return w;
 }
 
+// The same with actuator limits or lag (the sampled loop): speed limits that the faulted cases reach, and in
+// some cases an acceleration limit, a motor lag, desaturation scale, column_removal.
+Scenario random_limited_case(std::mt19937_64& g, bool divergent) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scenario s = random_case(g, divergent);
+  if (g() % 3 == 0) s.controller.allocation = Allocation::column_removal;
+  for (int w = 0; w < 4; ++w) s.robot.max_wheel_speed_rad_s.value(w) = 6.0 + 10.0 * u(g);
+  s.robot.max_wheel_speed_rad_s.per_wheel = true;
+  if (g() % 2) s.robot.max_wheel_acceleration_rad_s2.value = Vec4::Constant(20.0 + 60.0 * u(g));
+  if (g() % 2) s.robot.motor_time_constant_s.value = Vec4::Constant(0.02 + 0.08 * u(g));
+  if (g() % 2) s.controller.desaturation = Desaturation::scale;
+  return s;
+}
+
 struct Cases {
   std::vector<Model> models;
   std::vector<const Model*> ptrs;
   std::vector<RunResult> scalar;
 };
 
-Cases random_cases(std::uint64_t seed, int n) {
+Cases random_cases(std::uint64_t seed, int n, bool limited = false) {
   std::mt19937_64 g(seed);
   Cases c;
   c.models.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) c.models.push_back(make_model(random_case(g, i % 7 == 3)));
+  for (int i = 0; i < n; ++i)
+    c.models.push_back(make_model(limited ? random_limited_case(g, i % 7 == 3) : random_case(g, i % 7 == 3)));
   for (const Model& m : c.models) {
     c.ptrs.push_back(&m);
     c.scalar.push_back(simulate(m));
@@ -152,22 +169,39 @@ TEST_CASE("batch: the random cases cover what the lanes must handle") {
   CHECK(multi_phase >= 5);
   CHECK(faulted >= 20);
   CHECK(std::unique(ends.begin(), ends.end()) - ends.begin() >= 20);
+  // The sampled loop's cases reach their speed limits, and some their acceleration limits.
+  const Cases l = random_cases(12, 61, true);
+  int saturated = 0, rate_limited = 0, sampled = 0;
+  for (std::size_t i = 0; i < l.models.size(); ++i) {
+    bool los = false;
+    for (const Phase& ph : l.models[i].phases) los = los || ph.line_of_sight;
+    CHECK(batchable(l.models[i]) == !los);
+    sampled += !l.models[i].stages.linear_map;
+    saturated += l.scalar[i].actuation.saturated_time_s.sum() > 0;
+    rate_limited += l.scalar[i].actuation.rate_limited_time_s.sum() > 0;
+  }
+  CHECK(sampled == 61);
+  CHECK(saturated >= 20);
+  CHECK(rate_limited >= 10);
 }
 
 TEST_CASE("batch: with libm's sin and cos every lane is simulate() bit for bit") {
-  const Cases c = random_cases(2, 61);
-  for (const BatchIsa isa : isas()) {
-    INFO("isa " << to_string(isa));
-    const std::vector<RunResult> b = batched(c.ptrs, {isa, BatchSinCos::libm});
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      INFO("case " << i);
-      check_equal(b[i], c.scalar[i]);
+  const Cases fast_path = random_cases(2, 61), sampled = random_cases(12, 61, true);
+  for (const BatchIsa isa : isas())
+    for (const Cases* cp : {&fast_path, &sampled}) {
+      INFO("isa " << to_string(isa) << (cp == &sampled ? ", the sampled loop" : ", the fast path"));
+      const std::vector<RunResult> b = batched(cp->ptrs, {isa, BatchSinCos::libm});
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        INFO("case " << i);
+        check_equal(b[i], cp->scalar[i]);
+      }
     }
-  }
 }
 
 TEST_CASE("batch: with the polynomial every lane is within 1e-12 of simulate(), and the sets agree bit for bit") {
-  const Cases c = random_cases(3, 61);
+  const bool limited = GENERATE(false, true);
+  INFO((limited ? "the sampled loop" : "the fast path"));
+  const Cases c = random_cases(limited ? 13 : 3, 61, limited);
   std::vector<std::vector<RunResult>> per_isa;
   for (const BatchIsa isa : isas()) {
     INFO("isa " << to_string(isa));
@@ -188,7 +222,13 @@ TEST_CASE("batch: with the polynomial every lane is within 1e-12 of simulate(), 
 }
 
 TEST_CASE("batch: a case gives the same result alone, in any batch and in any order") {
-  const Cases c = random_cases(4, 23);
+  // Fast-path and sampled-loop cases mixed: each kind is grouped with its own.
+  const Cases a = random_cases(4, 23), l = random_cases(14, 17, true);
+  Cases c;
+  c.ptrs = a.ptrs;
+  c.ptrs.insert(c.ptrs.end(), l.ptrs.begin(), l.ptrs.end());
+  std::mt19937_64 mix(3);
+  std::shuffle(c.ptrs.begin(), c.ptrs.end(), mix);
   const std::vector<RunResult> all = batched(c.ptrs, {});
   std::mt19937_64 g(9);
   for (int trial = 0; trial < 5; ++trial) {
@@ -208,7 +248,9 @@ TEST_CASE("batch: models that cannot share a pack run simulate() in place, in or
   std::mt19937_64 g7(7);
   Scenario limited = random_case(g7, false);
   limited.robot.max_wheel_speed_rad_s.value = Vec4::Constant(10.0);
-  const Model lim = make_model(limited);
+  const Model lim = make_model(limited);  // batchable (the sampled loop), but not in a fast-path pack
+  limited.controller.allocation = Allocation::wls;
+  const Model wls = make_model(limited);
   std::mt19937_64 g8(8);
   Scenario rk4 = random_case(g8, false);
   rk4.simulation.integrator = Integrator::rk4;
@@ -217,11 +259,13 @@ TEST_CASE("batch: models that cannot share a pack run simulate() in place, in or
   Scenario other = random_case(g9, false);
   other.simulation.dt_s = 0.005;  // another step: its own group
   const Model oth = make_model(other);
-  CHECK_FALSE(batchable(lim));
+  CHECK(batchable(lim));
+  CHECK_FALSE(same_batch(c.models[0], lim));
+  CHECK_FALSE(batchable(wls));
   CHECK_FALSE(batchable(rk));
   CHECK(batchable(oth));
   CHECK_FALSE(same_batch(c.models[0], oth));
-  std::vector<const Model*> mix{c.ptrs[0], &lim, c.ptrs[1], &rk, &oth, c.ptrs[2]};
+  std::vector<const Model*> mix{c.ptrs[0], &lim, c.ptrs[1], &rk, &oth, &wls, c.ptrs[2]};
   const std::vector<RunResult> b = batched(mix, {BatchIsa::automatic, BatchSinCos::libm});
   for (std::size_t i = 0; i < mix.size(); ++i) check_equal(b[i], simulate(*mix[i]));
   std::vector<RunResult> wrong(2);

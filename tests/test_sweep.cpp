@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -197,6 +198,60 @@ TEST_CASE("sweep via the binary: jobs and shards give byte-identical files") {
   // 88 rows: 4 configurations x 11 fault sets x 2 allocations, plus the header.
   const std::string csv = slurp(d / "j1/runs.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 89);
+}
+
+namespace {
+
+// Every number of a within rel of b's (relative to the larger magnitude), everything else equal.
+void check_close(const nlohmann::json& a, const nlohmann::json& b, double rel, const std::string& where) {
+  INFO(where);
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    CHECK(std::abs(x - y) <= rel * std::max(std::abs(x), std::abs(y)));
+  } else if (a.is_object() && b.is_object()) {
+    REQUIRE(a.size() == b.size());
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      REQUIRE(b.contains(it.key()));
+      check_close(it.value(), b[it.key()], rel, where + "." + it.key());
+    }
+  } else if (a.is_array() && b.is_array()) {
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) check_close(a[i], b[i], rel, where + "[" + std::to_string(i) + "]");
+  } else {
+    CHECK(a == b);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("sweep --batch: exact under either instruction set is --batch off byte for byte, fast within 1e-12 and marked") {
+  const fs::path d = dir_for("batch");
+  // 88 cases: the one-fault ones on the fast path run batched, the two-fault ones with LOS alone.
+  const std::string sweep = kSrc + "/scenarios/sweeps/one_fault_all_wheels.yaml -q";
+  REQUIRE(sh(kBin + " sweep " + sweep + " --batch off --out " + (d / "off").string()) == 0);
+  for (const std::string isa : {"auto", "portable"}) {
+    const fs::path o = d / ("exact_" + isa);
+    REQUIRE(sh(kBin + " sweep " + sweep + " --isa " + isa + " --out " + o.string()) == 0);
+    for (const char* f : {"runs.csv", "runs.jsonl", "sweep.json"}) CHECK(slurp(o / f) == slurp(d / "off" / f));
+  }
+  REQUIRE(sh(kBin + " sweep " + sweep + " --batch fast --isa portable --out " + (d / "fast").string()) == 0);
+  const nlohmann::json off = read_runs(d / "off"), fast = read_runs(d / "fast");
+  CHECK(fast["batch"]["sincos"] == "polynomial");
+  CHECK_FALSE(off.contains("batch"));
+  REQUIRE(off["runs"].size() == 88);
+  for (std::size_t i = 0; i < off["runs"].size(); ++i)
+    check_close(fast["runs"][i], off["runs"][i], 1e-12, "case " + std::to_string(i));
+  CHECK(slurp(d / "fast/runs.csv") != slurp(d / "off/runs.csv"));  // not bit for bit, as documented
+  // Shards of an exact and a fast sweep are not one sweep.
+  REQUIRE(sh(kBin + " sweep " + sweep + " --shard 1/2 --out " + (d / "s1").string()) == 0);
+  REQUIRE(sh(kBin + " sweep " + sweep + " --shard 2/2 --batch fast --out " + (d / "s2").string()) == 0);
+  CHECK(sh(kBin + " merge " + (d / "s1").string() + " " + (d / "s2").string() + " --out " + (d / "m").string() +
+           " 2>/dev/null") == 2);
+  CHECK_FALSE(fs::exists(d / "m"));
+  // Bad values: exit 2, nothing written.
+  CHECK(sh(kBin + " sweep " + sweep + " --batch quick --out " + (d / "bad").string() + " 2>/dev/null") == 2);
+  CHECK(sh(kBin + " sweep " + sweep + " --isa sse9 --out " + (d / "bad").string() + " 2>/dev/null") == 2);
+  CHECK_FALSE(fs::exists(d / "bad"));
 }
 
 TEST_CASE("a failing case records its error and the sweep exits 4") {

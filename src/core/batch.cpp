@@ -70,7 +70,11 @@ batch::PhaseData phase_data(const Phase& ph) {
     for (int j = 0; j < 3; ++j) d.A[3 * i + j] = ph.alloc.A(i, j);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) d.M[3 * i + j] = ph.M(i, j);
-  for (int w = 0; w < 4; ++w) d.lambda[w] = ph.lambda(w);
+  for (int w = 0; w < 4; ++w) {
+    d.lambda[w] = ph.lambda(w);
+    d.qdot_max[w] = ph.alloc.qdot_max(w);
+  }
+  d.scale = ph.alloc.desaturation == Desaturation::scale;
   d.known_dead = ph.known_dead;
   d.delivers_exactly = ph.delivers_exactly;
   return d;
@@ -102,6 +106,14 @@ RunResult lane_result(const Model& model, const batch::LaneResult& o) {
   e.ss_n = o.ss_n;
   for (int j = 0; j < 3; ++j) st.actuation.sf_sumsq(j) = o.sf_sumsq[j];
   st.actuation.sf_max_sq = o.sf_max_sq;
+  if (!model.stages.linear_map) {
+    for (int w = 0; w < 4; ++w) {
+      st.m(w) = o.m[w];
+      st.actuation.sat_steps[static_cast<std::size_t>(w)] = o.sat_steps[w];
+      st.actuation.rate_steps[static_cast<std::size_t>(w)] = o.rate_steps[w];
+    }
+    st.actuation.n = o.act_n;
+  }
   if (o.diverged) {
     st.status = RunStatus::diverged;
     st.fail_step = o.fail_step;
@@ -119,15 +131,23 @@ BatchIsa resolve_batch_isa(BatchIsa isa) {
 }
 
 bool batchable(const Model& model) {
-  if (!model.stages.linear_map || model.stages.health_per_sample || model.integrator != Integrator::euler) return false;
+  if (model.stages.health_per_sample || model.stages.dynamic_plant || model.integrator != Integrator::euler) return false;
   if (model.allocator_plugin || model.controller_plugin || model.estimator_plugin) return false;
-  for (const Phase& ph : model.phases)
+  for (const Phase& ph : model.phases) {
     if (ph.line_of_sight || ph.unicycle) return false;
+    // The sampled loop is batched for the linear allocations, with or without scale.
+    const Allocation a = ph.alloc.method;
+    if (!model.stages.linear_map &&
+        !((a == Allocation::pinv || a == Allocation::weighted_pinv || a == Allocation::column_removal) &&
+          (ph.alloc.desaturation == Desaturation::none || ph.alloc.desaturation == Desaturation::scale)))
+      return false;
+  }
   return !model.phases.empty();
 }
 
 bool same_batch(const Model& a, const Model& b) {
-  if (a.dt_s != b.dt_s || a.trajectory.index() != b.trajectory.index()) return false;
+  if (a.dt_s != b.dt_s || a.stages.linear_map != b.stages.linear_map || a.trajectory.index() != b.trajectory.index())
+    return false;
   return std::visit(
       [&](const auto& ta) {
         using T = std::decay_t<decltype(ta)>;
@@ -176,6 +196,20 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
       ls.k_steady_begin = md.k_steady_begin;
       ls.phases = phases[m].data();
       ls.n_phases = static_cast<int>(phases[m].size());
+      if (!md.stages.linear_map) {
+        const ActuatorModel& act = md.actuators;
+        ls.sampled = true;
+        ls.speed_limited = act.speed_limited;
+        ls.accel_limited = act.accel_limited;
+        ls.lagged = act.lagged;
+        for (int w = 0; w < 4; ++w) {
+          ls.max_speed_rad_s[w] = act.max_speed_rad_s(w);
+          ls.dm_max_rad_s[w] = act.max_accel_rad_s2(w) * md.dt_s;  // as actuate() forms it
+          ls.lag_gain[w] = act.lag_gain(w);
+        }
+        for (int r = 0; r < 3; ++r)
+          for (int j = 0; j < 4; ++j) ls.B[4 * r + j] = md.kin.B(r, j);
+      }
     }
     const ReferenceSource src{&lead.trajectory, lead.dt_s};
     batch::GroupInput in;
@@ -189,6 +223,7 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
     in.pose_series_below_rad = limits::kPoseSeriesBelow_rad;
     in.diverged_error_m = limits::kDivergedError_m;
     in.diverged_state = limits::kDivergedState;
+    in.saturation_factor = 1.0 - limits::kSaturationRelTol;
     results.assign(members.size(), {});
 #if defined(FTCSIM_BATCH_HAVE_AVX2)
     if (isa == BatchIsa::avx2)

@@ -128,6 +128,12 @@ struct Pack {
   vd peak_cmd[4], peak_del[4];
   vd sf_sumsq[3], sf_max_sq;
   vd phase_peak[4];
+  // The sampled loop: the phase's bounds, true health and known-dead wheels; the motors and their limits; B.
+  vd qdot_max[4], lam[4];
+  vi dead[4];
+  vd m[4], max_speed[4], dm_max[4], lag_gain[4], B[12];
+  vi scale, speed_limited, accel_limited, lagged;
+  vi sat_steps[4], rate_steps[4], act_n;
   // Per lane: the next phase's first sample, the phase index, the last sample, and whether the lane is over.
   std::int64_t next_phase_k[L];
   int phase[L];
@@ -140,6 +146,12 @@ void load_phase(Pack& p, int i, const PhaseData& ph) {
   for (int j = 0; j < 12; ++j) p.A[j][i] = ph.A[j];
   for (int j = 0; j < 9; ++j) p.M[j][i] = ph.M[j];
   p.exact[i] = ph.delivers_exactly ? -1 : 0;
+  p.scale[i] = ph.scale ? -1 : 0;
+  for (int w = 0; w < 4; ++w) {
+    p.qdot_max[w][i] = ph.qdot_max[w];
+    p.lam[w][i] = ph.lambda[w];
+    p.dead[w][i] = ((ph.known_dead >> w) & 1u) ? -1 : 0;
+  }
 }
 
 void init_pack(Pack& p, const LaneSetup* const* lanes) {
@@ -162,6 +174,15 @@ void init_pack(Pack& p, const LaneSetup* const* lanes) {
     p.next_phase_k[i] = ls.n_phases > 1 ? ls.phases[1].k_begin : INT64_MAX;
     p.steps[i] = ls.steps;
     p.done[i] = false;
+    p.speed_limited[i] = ls.speed_limited ? -1 : 0;
+    p.accel_limited[i] = ls.accel_limited ? -1 : 0;
+    p.lagged[i] = ls.lagged ? -1 : 0;
+    for (int w = 0; w < 4; ++w) {
+      p.max_speed[w][i] = ls.max_speed_rad_s[w];
+      p.dm_max[w][i] = ls.dm_max_rad_s[w];
+      p.lag_gain[w][i] = ls.lag_gain[w];
+    }
+    for (int j = 0; j < 12; ++j) p.B[j][i] = ls.B[j];
     load_phase(p, i, ls.phases[0]);
   }
 }
@@ -202,6 +223,12 @@ void snapshot(const Pack& p, int i, std::int64_t k, bool diverged, LaneResult& o
   o.ss_n = p.ss_n[i];
   for (int j = 0; j < 3; ++j) o.sf_sumsq[j] = p.sf_sumsq[j][i];
   o.sf_max_sq = p.sf_max_sq[i];
+  for (int w = 0; w < 4; ++w) {
+    o.m[w] = p.m[w][i];
+    o.sat_steps[w] = p.sat_steps[w][i];
+    o.rate_steps[w] = p.rate_steps[w][i];
+  }
+  o.act_n = p.act_n[i];
   o.diverged = diverged;
   o.fail_step = diverged ? k : -1;
 }
@@ -217,6 +244,9 @@ std::int64_t pack_next_event(const Pack& p) {
 }
 
 // Samples k0..k1-1 of one pack; ref holds their reference. Each line is the scalar step's (simulate.hpp).
+// kSampled: the sampled loop's allocator, actuators and plant (the general variant of step() for a lane with
+// actuator limits or lag) in place of the linear map.
+template <bool kSampled>
 [[gnu::always_inline]] inline void run_pack(Pack& p, const GroupInput& in, std::int64_t k0, std::int64_t k1,
                                             const double* ref, LaneResult* const* out) {
   const double dt = in.dt_s;
@@ -226,8 +256,10 @@ std::int64_t pack_next_event(const Pack& p) {
     // Health: a lane whose next phase begins here folds the last one's peak and loads the new phase.
     for (int i = 0; event && i < L; ++i)
       if (k == p.next_phase_k[i]) {
-        fold_phase(p, i);
-        for (int w = 0; w < 4; ++w) p.phase_peak[w][i] = 0.0;
+        if (!kSampled) {
+          fold_phase(p, i);
+          for (int w = 0; w < 4; ++w) p.phase_peak[w][i] = 0.0;
+        }
         const LaneSetup& ls = *p.setup[i];
         const int ph = ++p.phase[i];
         p.next_phase_k[i] = ph + 1 < ls.n_phases ? ls.phases[ph + 1].k_begin : INT64_MAX;
@@ -292,24 +324,77 @@ std::int64_t pack_next_event(const Pack& p) {
     // Control law, eq. (12), with the trajectory's heading (no LOS in a batch).
     const vd v0 = r[3] + p.Kp0 * e0, v1 = r[4] + p.Kp1 * e1, v2 = r[5] + p.Kp2 * e2;
     const vd xc0 = c * v0 + s * v1, xc1 = -s * v0 + c * v1, xc2 = v2;
-    // The linear map of the phase: qdot = A xi_c, xi = B H A xi_c = M xi_c.
-    for (int w = 0; w < 4; ++w) {
-      const vd q = p.A[3 * w] * xc0 + p.A[3 * w + 1] * xc1 + p.A[3 * w + 2] * xc2;
-      p.phase_peak[w] = vmax(p.phase_peak[w], vabs(q));
-    }
-    const vd xi0 = p.M[0] * xc0 + p.M[1] * xc1 + p.M[2] * xc2;
-    const vd xi1 = p.M[3] * xc0 + p.M[4] * xc1 + p.M[5] * xc2;
-    const vd xi2 = p.M[6] * xc0 + (p.M[7] * xc1 + p.M[8] * xc2);  // Eigen's order for the last row of a 3 x 3 product
-    if (any(~p.exact)) [[unlikely]] {
+    vd xi0, xi1, xi2;
+    if constexpr (!kSampled) {
+      // The linear map of the phase: qdot = A xi_c, xi = B H A xi_c = M xi_c.
+      for (int w = 0; w < 4; ++w) {
+        const vd q = p.A[3 * w] * xc0 + p.A[3 * w + 1] * xc1 + p.A[3 * w + 2] * xc2;
+        p.phase_peak[w] = vmax(p.phase_peak[w], vabs(q));
+      }
+      xi0 = p.M[0] * xc0 + p.M[1] * xc1 + p.M[2] * xc2;
+      xi1 = p.M[3] * xc0 + p.M[4] * xc1 + p.M[5] * xc2;
+      xi2 = p.M[6] * xc0 + (p.M[7] * xc1 + p.M[8] * xc2);  // Eigen's order for the last row of a 3 x 3 product
+      if (any(~p.exact)) [[unlikely]] {
+        const vd d0 = xc0 - xi0, d1 = xc1 - xi1, d2 = xc2 - xi2;
+        const vd q0 = d0 * d0, q1 = d1 * d1, q2 = d2 * d2;
+        const vi add = ~p.exact;
+        p.sf_sumsq[0] = add ? p.sf_sumsq[0] + q0 : p.sf_sumsq[0];
+        p.sf_sumsq[1] = add ? p.sf_sumsq[1] + q1 : p.sf_sumsq[1];
+        p.sf_sumsq[2] = add ? p.sf_sumsq[2] + q2 : p.sf_sumsq[2];
+        p.sf_max_sq = add ? vmax(p.sf_max_sq, (q0 + q1) + q2) : p.sf_max_sq;
+      }
+    } else {
+      // allocate(): qdot = A xi_c, scaled into the bounds where desaturation is scale (scale_to_limits).
+      vd q[4];
+      vd ratio = splat(0.0);
+      for (int w = 0; w < 4; ++w) {
+        q[w] = p.A[3 * w] * xc0 + p.A[3 * w + 1] * xc1 + p.A[3 * w + 2] * xc2;
+        ratio = q[w] != 0.0 ? vmax(ratio, vabs(q[w]) / p.qdot_max[w]) : ratio;
+      }
+      const vi scaled = p.scale & (ratio > 1.0);
+      if (any(scaled)) [[unlikely]]
+        for (int w = 0; w < 4; ++w) q[w] = scaled ? q[w] / ratio : q[w];
+      // actuate(): the lag, the acceleration limit, the speed clip; omega = lambda m.
+      vd om[4];
+      vi sat[4], rate[4];
+      for (int w = 0; w < 4; ++w) {
+        vd target = p.lagged ? p.m[w] + p.lag_gain[w] * (q[w] - p.m[w]) : q[w];
+        const vd dm = target - p.m[w];
+        rate[w] = p.accel_limited & (vabs(dm) > p.dm_max[w]);
+        const vd step_max = (vd)((vi)p.dm_max[w] | ((vi)dm & (vi{} + INT64_MIN)));  // copysign(dm_max, dm)
+        target = rate[w] ? p.m[w] + step_max : target;
+        const vd lim = p.max_speed[w];
+        target = target < -lim ? -lim : (lim < target ? lim : target);  // std::clamp
+        sat[w] = p.speed_limited & (vabs(target) >= lim * in.saturation_factor);
+        p.m[w] = target;
+        om[w] = p.lam[w] * target;
+      }
+      // The plant: xi = B omega, in Eigen's order for a 3 x 4 product.
+      xi0 = ((p.B[0] * om[0] + p.B[1] * om[1]) + p.B[2] * om[2]) + p.B[3] * om[3];
+      xi1 = ((p.B[4] * om[0] + p.B[5] * om[1]) + p.B[6] * om[2]) + p.B[7] * om[3];
+      xi2 = (p.B[8] * om[0] + p.B[9] * om[1]) + (p.B[10] * om[2] + p.B[11] * om[3]);
+      // ActuationAccumulator::add, and below add_flags (not at the last sample).
+      for (int w = 0; w < 4; ++w) {
+        p.peak_cmd[w] = vmax(p.peak_cmd[w], p.dead[w] ? splat(0.0) : vabs(q[w]));
+        p.peak_del[w] = vmax(p.peak_del[w], vabs(om[w]));
+      }
       const vd d0 = xc0 - xi0, d1 = xc1 - xi1, d2 = xc2 - xi2;
       const vd q0 = d0 * d0, q1 = d1 * d1, q2 = d2 * d2;
-      const vi add = ~p.exact;
-      p.sf_sumsq[0] = add ? p.sf_sumsq[0] + q0 : p.sf_sumsq[0];
-      p.sf_sumsq[1] = add ? p.sf_sumsq[1] + q1 : p.sf_sumsq[1];
-      p.sf_sumsq[2] = add ? p.sf_sumsq[2] + q2 : p.sf_sumsq[2];
-      p.sf_max_sq = add ? vmax(p.sf_max_sq, (q0 + q1) + q2) : p.sf_max_sq;
+      p.sf_sumsq[0] += q0;
+      p.sf_sumsq[1] += q1;
+      p.sf_sumsq[2] += q2;
+      p.sf_max_sq = vmax(p.sf_max_sq, (q0 + q1) + q2);
+      p.act_n += 1;
+      for (int i = 0; event && i < L; ++i)
+        if (k == p.steps[i] && !p.done[i]) {
+          snapshot(p, i, k, false, *out[i]);
+          p.done[i] = true;
+        }
+      for (int w = 0; w < 4; ++w) {
+        p.sat_steps[w] -= sat[w] & ~p.dead[w];  // a mask is -1 where true
+        p.rate_steps[w] -= rate[w];
+      }
     }
-
     // A lane ends at its last sample (and is stepped on, masked).
     for (int i = 0; event && i < L; ++i)
       if (k == p.steps[i] && !p.done[i]) {
@@ -364,7 +449,11 @@ void run_group(const GroupInput& in, LaneResult* out) {
       Pack& p = packs[static_cast<std::size_t>(pk)];
       bool live = false;
       for (int i = 0; i < L; ++i) live = live || !p.done[i];
-      if (live) run_pack(p, in, k0, k1, ref.data(), &outs[static_cast<std::size_t>(pk) * L]);
+      if (!live) continue;
+      if (in.lanes[0].sampled)
+        run_pack<true>(p, in, k0, k1, ref.data(), &outs[static_cast<std::size_t>(pk) * L]);
+      else
+        run_pack<false>(p, in, k0, k1, ref.data(), &outs[static_cast<std::size_t>(pk) * L]);
     }
   }
 }

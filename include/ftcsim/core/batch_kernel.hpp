@@ -15,6 +15,8 @@ struct PhaseData {
   double A[12]{};  // 4 x 3
   double M[9]{};   // 3 x 3
   double lambda[4]{};
+  double qdot_max[4]{};  // the allocation's bounds, and whether it scales into them (the sampled loop)
+  bool scale{false};
   unsigned known_dead{0};
   bool delivers_exactly{true};
 };
@@ -28,6 +30,11 @@ struct LaneSetup {
   std::int64_t k_steady_begin{0};
   const PhaseData* phases{nullptr};
   int n_phases{0};
+  // The sampled loop (actuator limits or lag: allocate and actuate at every sample); its actuators and B.
+  bool sampled{false};
+  bool speed_limited{false}, accel_limited{false}, lagged{false};
+  double max_speed_rad_s[4]{}, dm_max_rad_s[4]{}, lag_gain[4]{};  // dm_max = max_accel dt
+  double B[12]{};  // 3 x 4, row-major
 };
 
 // The parts of State the fast path changes, at the lane's end (its last sample, or the sample it diverged at).
@@ -41,6 +48,8 @@ struct LaneResult {
   double peak_cmd[4]{}, peak_del[4]{};
   double sf_sumsq[3]{}, sf_max_sq{0};
   double phase_peak_cmd[4]{};
+  double m[4]{};  // the sampled loop: motor speeds, and steps saturated and rate-limited per wheel
+  std::int64_t sat_steps[4]{}, rate_steps[4]{}, act_n{0};
   bool diverged{false};
   std::int64_t fail_step{-1};
 };
@@ -57,6 +66,7 @@ struct GroupInput {
   bool libm_sincos{false};  // the heading's sin and cos from libm (bit-identical to step()) instead of the polynomial
   // The thresholds of constants.hpp, passed in so that this kernel includes nothing of the core.
   double sincos_max_rad{0}, pose_series_below_rad{0}, diverged_error_m{0}, diverged_state{0};
+  double saturation_factor{0};  // 1 - kSaturationRelTol
 };
 
 // Runs every lane to its end; out has n_lanes entries. One per instruction set, same results bit for bit.

@@ -241,5 +241,9 @@ inline constexpr double kBatchSinCosMaxUlp = 2.0;
 // Cases a sweep worker takes at a time and steps together where they can share packs: large enough to fill them,
 // small enough to keep the sweep's window of outcomes (kCaseWindowPerThread) and its memory as they were.
 inline constexpr std::size_t kBatchCases = 32;
+// Near the end of a sweep a worker takes fewer, down to one pack of kBatchTailCases, so that the workers finish
+// together (a chunk is at most a 1 / (kBatchChunksPerWorker x workers) share of the cases left).
+inline constexpr std::size_t kBatchTailCases = 4;
+inline constexpr std::size_t kBatchChunksPerWorker = 2;
 
 }  // namespace ftcsim::limits

@@ -103,7 +103,9 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
         cv.wait(lock, [&] { return error || next >= n_cases || next < emitted + window; });
         if (error || next >= n_cases) return;
         n0 = next;
-        n1 = std::min({n_cases, n0 + chunk, emitted + window});
+        const std::size_t share = (n_cases - n0) / (limits::kBatchChunksPerWorker * jobs);
+        const std::size_t take = opt.batch ? std::clamp(share, limits::kBatchTailCases, chunk) : 1;
+        n1 = std::min({n_cases, n0 + take, emitted + window});
         next = n1;
       }
       try {
