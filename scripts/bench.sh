@@ -22,7 +22,7 @@ echo "# ftcsim benchmarks, $(date -u +%Y-%m-%dT%H:%MZ), commit $(git rev-parse -
 echo "# machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(free -g | awk '/Mem:/{print $2}') GiB"
 echo
 echo "## Step loop (Google Benchmark, 1e6 steps, one core, median of 9)"
-build/bench/ftcsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true \
+build/bench/ftcsim_bench --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true \
   --benchmark_format=json >"$tmp/gb.json" 2>/dev/null
 python3 - "$tmp/gb.json" "$tmp/rate" <<'PY'
 import json, sys
@@ -79,6 +79,10 @@ print(f"## Batched simulation (core/batch.hpp: 16 cases of Table 1's model in pa
 for arg, label in ((1, "libm sin/cos (exact, default):"), (0, "polynomial sin/cos (fast):")):
     s = b[f"BM_batch_table1/{arg}/real_time"]["case_steps_per_s"]
     print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / h:.2f}x the hand-written loop (target >= 3), {s / f:.2f}x the fast path")
+for arg, label, base in ((1, "10 rad/s limits, exact:", "weighted_pinv"), (0, "10 rad/s limits, fast:", "weighted_pinv"),
+                         (3, "limits + scale, exact:", "scale"), (2, "limits + scale, fast:", "scale")):
+    s = b[f"BM_batch_limited/{arg}/real_time"]["case_steps_per_s"]
+    print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / lim[base]:.2f}x the same cases one at a time ({lim[base] / 1e6:.2f} M steps/s)")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"
@@ -169,14 +173,14 @@ print(f"{cases}-case sweep, --jobs 2, --batch off (median of 5): {run:.3f} s; id
       f"{steps / (2 * fast) / run:.2f} x")
 brate = statistics.mean([before["batch_step_rate_per_s"], after["batch_step_rate_per_s"]])
 frate = statistics.mean([before["fast_step_rate_per_s"], after["fast_step_rate_per_s"]])
-rss = {m: int(open(f"{sys.argv[7]}/rss_{m}").read()) / 1024 for m in ("off", "exact", "fast")}
+rss_mode = {m: int(open(f"{sys.argv[7]}/rss_{m}").read()) / 1024 for m in ("off", "exact", "fast")}
 print(f"batched ({before['isa']}), the same cases in the sweep's chunks: {brate / 1e6:.2f} M case-steps/s with libm's sin/cos, "
       f"{frate / 1e6:.2f} M with the polynomial ({brate / rate:.2f}x and {frate / rate:.2f}x alone)")
 for label, t, r, m in (("--batch exact (default)", run_exact, brate, "exact"), ("--batch fast", run_fast, frate, "fast")):
     ideal_b = steps / (2 * r)
     print(f"{cases}-case sweep, --jobs 2, {label}: {t:.3f} s, {run / t:.2f}x --batch off (target >= 2.5); its ideal "
           f"{ideal_b:.3f} s (steps / (2 x {r / 1e6:.2f} M)): {ideal_b / t:.2f}x, with the preparation "
-          f"{(ideal_b + cases * prep * 1e-6 / 2) / t:.2f}x (target >= 0.9); peak RSS {rss[m]:.0f} MiB (off: {rss['off']:.0f})")
+          f"{(ideal_b + cases * prep * 1e-6 / 2) / t:.2f}x (target >= 0.9); peak RSS {rss_mode[m]:.0f} MiB (off: {rss_mode['off']:.0f})")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
 # The same ideal for 10,000 dynamic-plant cases (bench/sweep_dynamic_10k.yaml).

@@ -1,5 +1,6 @@
-// The fast path of step() (simulate.hpp, Variant<true, ...> with Euler) over packs of kLanes cases in
-// structure-of-arrays form. Compiled twice, FTCSIM_BATCH_ISA = portable (the x86-64 baseline) and avx2
+// Two variants of step() (simulate.hpp) with Euler over packs of kLanes cases in structure-of-arrays form: the
+// fast path (Variant<true, ...>) and the sampled loop of a model with actuator limits or lag under a linear
+// allocation (Variant<false, zero_order>). Compiled twice, FTCSIM_BATCH_ISA = portable (the x86-64 baseline) and avx2
 // (-mavx2 -mfma), both with -ffp-contract=off: every operation is the scalar step's, in its order, so a lane
 // equals step() bit for bit when the heading's sin and cos come from libm (GroupInput::libm_sincos), and the two
 // builds equal each other bit for bit whichever sin and cos they use (docs/performance.md, "Batched simulation").

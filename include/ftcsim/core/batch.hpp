@@ -1,5 +1,5 @@
-// Batched simulation: many cases of the paper's fast path stepped together, kLanes to a SIMD pack, each lane the
-// fast-path step() of its own model (docs/performance.md, "Batched simulation").
+// Batched simulation: many cases stepped together, four to a SIMD pack, each lane the step() of its own model
+// (its fast path, or its sampled loop with actuator limits; docs/performance.md, "Batched simulation").
 #pragma once
 #include <cstddef>
 #include <span>
@@ -28,10 +28,12 @@ struct BatchOptions {
 // this build) has none.
 BatchIsa resolve_batch_isa(BatchIsa isa);
 
-// Whether a model runs in a batch: the linear-map fast path with Euler (or a continuous hold, the same under
-// Euler), no LOS phase and no plug-in. Everything else runs simulate() (batchable() says which, for the docs).
+// Whether a model runs in a batch: the linear-map fast path, or the sampled loop with actuator limits or lag under
+// pinv, weighted_pinv or column_removal (desaturation none or scale); Euler (a continuous hold is the same under
+// Euler), health known per phase, the kinematic plant, no LOS or unicycle phase, no plug-in.
 bool batchable(const Model& model);
-// Whether two batchable models can share one pack: the same trajectory and step, so one reference serves both.
+// Whether two batchable models can share one pack: the same variant, trajectory and step (one reference serves
+// both).
 bool same_batch(const Model& a, const Model& b);
 
 // Runs the models and writes their results, out[i] for models[i]. Batchable models that can share are stepped
