@@ -52,9 +52,10 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
       ->needs(out)
       ->excludes(dry);
   app.add_option("--batch", o.batch,
-                 "How cases of the fast path (fixed linear map per phase, Euler, no LOS) that share a trajectory and "
-                 "step are run: exact (default): stepped together in SIMD lanes, every row bit for bit as one at a "
-                 "time; fast: the same with a polynomial sin and cos, about 15 % faster, every figure within 1e-12 "
+                 "How the cases of the fast path, and of the sampled loop under speed, acceleration or lag limits "
+                 "with pinv, weighted_pinv or column_removal (Euler, no LOS), that share a trajectory and step are "
+                 "run: exact (default): stepped together in SIMD lanes, every row bit for bit as one at a time; "
+                 "fast: the same with a polynomial sin and cos, about 15-20 % faster, every figure within 1e-12 "
                  "relative (recorded in sweep.json); off: one case at a time (docs/performance.md, \"Batched "
                  "simulation\")")
       ->type_name("MODE")

@@ -37,9 +37,9 @@ struct SweepOptions {
   unsigned jobs{1};
   std::optional<std::string> per_run_dir;  // write each case's outputs into DIR/cases/NNNNNN
   bool timeseries{false};
-  // Cases of the fast path that share a trajectory and step are stepped together, kBatchCases at a time per
-  // worker (core/batch.hpp); off: one case at a time. Either way every row is the same, unless batch_options
-  // asks for the polynomial sin and cos (then within 1e-12; sweep_inputs records it).
+  // Cases that batchable() accepts and that share a trajectory and step are stepped together, up to kBatchCases
+  // at a time per worker (core/batch.hpp); off: one case at a time. Either way every row is the same, unless
+  // batch_options asks for the polynomial sin and cos (then within 1e-12; sweep_inputs records it).
   bool batch{true};
   BatchOptions batch_options{BatchIsa::automatic, BatchSinCos::libm};
   std::function<void(std::size_t done, std::size_t total)> progress;  // called from worker threads
