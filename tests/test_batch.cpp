@@ -139,6 +139,68 @@ Cases random_cases(std::uint64_t seed, int n, bool limited = false) {
   return c;
 }
 
+// The noisy path: the sampled loop's cases with encoders (noise, ticks or both: kind 0, 1, 2), each seeded, and
+// fault events of every kind the health stage has; health estimated in half of them (the detector then changes
+// the allocation), else true.
+Scenario random_noisy_case(std::mt19937_64& g, int kind, bool divergent) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // A divergent case without limits, which would bound it.
+  Scenario s = divergent ? random_case(g, true) : random_limited_case(g, false);
+  if (!divergent && g() % 3 == 0) s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(40.0);  // rarely reached
+  s.sensors.present = true;
+  s.sensors.encoder_noise_rad_s = kind == 1 ? 0.0 : 0.02 + 0.2 * u(g);
+  s.sensors.encoder_ticks_per_rev = kind == 0 ? 0.0 : 512.0 + static_cast<double>(g() % 2048);
+  s.simulation.seed = g();
+  if (!divergent && g() % 2) s.controller.health = HealthMode::estimated;
+  const FaultKind kinds[] = {FaultKind::step, FaultKind::ramp, FaultKind::intermittent, FaultKind::stuck, FaultKind::locked};
+  for (FaultSpec& f : s.faults) {
+    f.kind = kinds[g() % 5];
+    if (f.kind == FaultKind::ramp) f.duration_s = 0.2 + u(g);
+    if (f.kind == FaultKind::intermittent) {
+      f.period_s = 0.2 + 0.5 * u(g);
+      f.duty = 0.2 + 0.6 * u(g);
+    }
+    if (f.kind == FaultKind::stuck) f.stuck_speed_rad_s = 4.0 * (u(g) - 0.5);
+  }
+  return s;
+}
+
+Cases random_noisy_cases(std::uint64_t seed, int n, int kind) {
+  std::mt19937_64 g(seed);
+  Cases c;
+  c.models.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) c.models.push_back(make_model(random_noisy_case(g, kind, i % 9 == 4)));
+  for (const Model& m : c.models) {
+    c.ptrs.push_back(&m);
+    c.scalar.push_back(simulate(m));
+  }
+  return c;
+}
+
+// check_equal and the health stage's and detector's figures.
+void check_equal_noisy(const RunResult& a, const RunResult& b) {
+  check_equal(a, b);
+  REQUIRE(a.dynamic_health == b.dynamic_health);
+  const FdiLog &x = a.fdi, &y = b.fdi;
+  CHECK(x.detected == y.detected);
+  CHECK(std::equal(x.onset_speed_rad_s.begin(), x.onset_speed_rad_s.end(), y.onset_speed_rad_s.begin(), y.onset_speed_rad_s.end(),
+                   [](double p, double q) { return p == q || (std::isnan(p) && std::isnan(q)); }));
+  CHECK(std::equal(x.estimate_at_check.begin(), x.estimate_at_check.end(), y.estimate_at_check.begin(), y.estimate_at_check.end(),
+                   [](double p, double q) { return p == q || (std::isnan(p) && std::isnan(q)); }));
+  CHECK(x.false_alarm_count == y.false_alarm_count);
+  CHECK(x.false_alarms.size() == y.false_alarms.size());
+  CHECK(x.repeat_alarms == y.repeat_alarms);
+  CHECK(x.reconfigurations == y.reconfigurations);
+  CHECK(x.min_allocation_rank == y.min_allocation_rank);
+  CHECK(x.line_of_sight_used == y.line_of_sight_used);
+  CHECK(a.lambda_hat == b.lambda_hat);
+  CHECK(a.Hhat_final == b.Hhat_final);
+  CHECK(a.lambda_final == b.lambda_final);
+  CHECK(a.alarm_count == b.alarm_count);
+  CHECK(a.rejected_updates == b.rejected_updates);
+  CHECK(a.reconfiguration_builds == b.reconfiguration_builds);
+}
+
 std::vector<RunResult> batched(const std::vector<const Model*>& ptrs, BatchOptions opt) {
   std::vector<RunResult> out(ptrs.size());
   simulate_batch(ptrs, out, opt);
@@ -319,4 +381,49 @@ TEST_CASE("batch: the instruction set is chosen from the CPU, and the portable o
     CHECK_THROWS_AS(resolve_batch_isa(BatchIsa::avx2), std::invalid_argument);
   else
     CHECK(resolve_batch_isa(BatchIsa::avx2) == BatchIsa::avx2);
+}
+
+TEST_CASE("batch: the noisy path (encoders, health per sample, the detector) is simulate() bit for bit") {
+  const int kind = GENERATE(0, 1, 2);
+  INFO("encoders: " << (kind == 0 ? "noise" : kind == 1 ? "ticks" : "noise and ticks"));
+  const Cases c = random_noisy_cases(21 + static_cast<std::uint64_t>(kind), 45, kind);
+  int estimated = 0, alarmed = 0, reconfigured = 0, diverged = 0, los = 0;
+  for (std::size_t i = 0; i < c.models.size(); ++i) {
+    CHECK(c.models[i].stages.health_per_sample);
+    bool los_phase = false;
+    for (const Phase& ph : c.models[i].phases) los_phase = los_phase || ph.line_of_sight;
+    CHECK(batchable(c.models[i]) == !los_phase);
+    estimated += c.models[i].stages.estimator;
+    alarmed += c.scalar[i].alarm_count > 0;
+    reconfigured += c.scalar[i].fdi.reconfigurations >= 2;
+    diverged += c.scalar[i].status == RunStatus::diverged;
+    los += c.scalar[i].fdi.line_of_sight_used;  // such a lane leaves the batch when its allocation turns LOS
+  }
+  // Coverage: the detector raises alarms and changes the allocation; some lanes diverge.
+  CHECK(estimated >= 15);
+  CHECK(alarmed >= 8);
+  CHECK(reconfigured >= 10);
+  CHECK(diverged >= 3);
+  CHECK(los >= 2);  // lanes that leave the batch for simulate() when the detector's allocation turns LOS on
+  for (const BatchIsa isa : isas())
+    for (const BatchSinCos sc : {BatchSinCos::libm, BatchSinCos::polynomial}) {
+      // The noisy path keeps libm's sin and cos whatever is asked: its detector thresholds.
+      INFO("isa " << to_string(isa) << ", sincos " << to_string(sc) << ", " << los << " cases use LOS");
+      const std::vector<RunResult> b = batched(c.ptrs, {isa, sc});
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        INFO("case " << i);
+        check_equal_noisy(b[i], c.scalar[i]);
+      }
+    }
+  // Alone and in any subset.
+  std::mt19937_64 g(5);
+  std::vector<std::size_t> idx(c.ptrs.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::shuffle(idx.begin(), idx.end(), g);
+  idx.resize(7);
+  std::vector<const Model*> sub;
+  for (const std::size_t i : idx) sub.push_back(c.ptrs[i]);
+  const std::vector<RunResult> b = batched(sub, {});
+  for (std::size_t j = 0; j < idx.size(); ++j) check_equal_noisy(b[j], c.scalar[idx[j]]);
+  for (const std::size_t i : idx) check_equal_noisy(batched({c.ptrs[i]}, {})[0], c.scalar[i]);
 }

@@ -63,6 +63,81 @@ void fill_reference(const void* ctx, std::int64_t k0, std::int64_t k1, double* o
       *src.traj);
 }
 
+// The allocations the sampled loop batches: the linear ones, with or without scale.
+bool batched_allocation(const AllocationProblem& a) {
+  return (a.method == Allocation::pinv || a.method == Allocation::weighted_pinv || a.method == Allocation::column_removal) &&
+         (a.desaturation == Desaturation::none || a.desaturation == Desaturation::scale);
+}
+
+// A lane of the noisy path: its model and the State whose health stage and detector the hooks run.
+struct HookedLane {
+  const Model* model{nullptr};
+  State st;
+  Vec4 lambda{Vec4::Ones()};  // the true health at the current sample
+  // What the kernel holds: the known health, true health and stuck wheels it was last given.
+  Vec4 Hhat_loaded{Vec4::Constant(-1.0)}, lambda_loaded{Vec4::Constant(-1.0)}, stuck_speed_loaded{Vec4::Zero()};
+  unsigned stuck_loaded{0};
+  // Samples at which the true or the told health can change (the events' k_on and k_known, ascending), when every
+  // event holds its level (no ramp or intermittent): between two of them health_per_sample() would change nothing
+  // unless the detector moved Hhat. Empty otherwise: the stage runs at every sample.
+  std::vector<std::int64_t> changes;
+  std::size_t next_change{0};
+  bool every_sample{true};
+};
+
+HookedLane hooked_lane(const Model& md) {
+  HookedLane h;
+  h.model = &md;
+  h.st = initial_state(md);
+  h.every_sample = md.estimator_plugin != nullptr;
+  for (const FaultEvent& e : md.events) {
+    h.every_sample = h.every_sample || e.spec.kind == FaultKind::ramp || e.spec.kind == FaultKind::intermittent;
+    h.changes.push_back(e.k_on);
+    h.changes.push_back(e.k_known);
+  }
+  std::sort(h.changes.begin(), h.changes.end());
+  return h;
+}
+
+int health_hook(void* ctx, int lane, std::int64_t k, batch::PhaseData* out) {
+  HookedLane& h = (*static_cast<std::vector<HookedLane>*>(ctx))[static_cast<std::size_t>(lane)];
+  if (!h.every_sample && k > 0) {
+    while (h.next_change < h.changes.size() && h.changes[h.next_change] < k) ++h.next_change;
+    const bool event_now = h.next_change < h.changes.size() && h.changes[h.next_change] == k;
+    if (!event_now && (!h.model->stages.estimator || h.st.fdi.Hhat == h.st.Hhat)) return 0;
+  }
+  Vec4 lambda;
+  unsigned stuck = 0;
+  Vec4 stuck_speed = Vec4::Zero();
+  const Reconfiguration& rc = detail::health_per_sample(*h.model, k, h.st, lambda, stuck, stuck_speed);
+  h.lambda = lambda;
+  if (h.st.Hhat == h.Hhat_loaded && lambda == h.lambda_loaded && stuck == h.stuck_loaded && stuck_speed == h.stuck_speed_loaded)
+    return 0;
+  if (rc.line_of_sight || rc.unicycle || !batched_allocation(rc.alloc)) return -1;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) out->A[3 * i + j] = rc.alloc.A(i, j);
+  for (int w = 0; w < 4; ++w) {
+    out->lambda[w] = lambda(w);
+    out->qdot_max[w] = rc.alloc.qdot_max(w);
+    out->stuck_speed_rad_s[w] = stuck_speed(w);
+  }
+  out->scale = rc.alloc.desaturation == Desaturation::scale;
+  out->known_dead = known_dead_mask(h.st.Hhat);
+  out->stuck = stuck;
+  h.Hhat_loaded = h.st.Hhat;
+  h.lambda_loaded = lambda;
+  h.stuck_loaded = stuck;
+  h.stuck_speed_loaded = stuck_speed;
+  return 1;
+}
+
+void detect_hook(void* ctx, int lane, std::int64_t k, const double* m, const double* y) {
+  HookedLane& h = (*static_cast<std::vector<HookedLane>*>(ctx))[static_cast<std::size_t>(lane)];
+  h.st.m = Vec4(m[0], m[1], m[2], m[3]);
+  if (h.model->stages.sensors) h.st.omega_meas = Vec4(y[0], y[1], y[2], y[3]);
+  detail::detect(*h.model, k, h.lambda, h.st, nullptr);
+}
+
 batch::PhaseData phase_data(const Phase& ph) {
   batch::PhaseData d;
   d.k_begin = ph.k_begin;
@@ -80,9 +155,10 @@ batch::PhaseData phase_data(const Phase& ph) {
   return d;
 }
 
-// The State step() would have left, from the lane's, for run_result.
-RunResult lane_result(const Model& model, const batch::LaneResult& o) {
-  State st = initial_state(model);
+// The State step() would have left, from the lane's, for run_result; hooked: the lane's own State, whose health
+// stage and detector the hooks ran.
+RunResult lane_result(const Model& model, const batch::LaneResult& o, HookedLane* hooked) {
+  State st = hooked ? std::move(hooked->st) : initial_state(model);
   st.k = o.k;
   st.phase = static_cast<std::size_t>(o.phase);
   st.eta = Pose(o.eta[0], o.eta[1], o.eta[2]);
@@ -131,22 +207,26 @@ BatchIsa resolve_batch_isa(BatchIsa isa) {
 }
 
 bool batchable(const Model& model) {
-  if (model.stages.health_per_sample || model.stages.dynamic_plant || model.integrator != Integrator::euler) return false;
+  if (model.stages.dynamic_plant || model.stages.pose_noise || model.stages.current_sensor ||
+      model.integrator != Integrator::euler)
+    return false;
   if (model.allocator_plugin || model.controller_plugin || model.estimator_plugin) return false;
   for (const Phase& ph : model.phases) {
     if (ph.line_of_sight || ph.unicycle) return false;
     // The sampled loop is batched for the linear allocations, with or without scale.
-    const Allocation a = ph.alloc.method;
-    if (!model.stages.linear_map &&
-        !((a == Allocation::pinv || a == Allocation::weighted_pinv || a == Allocation::column_removal) &&
-          (ph.alloc.desaturation == Desaturation::none || ph.alloc.desaturation == Desaturation::scale)))
-      return false;
+    if (!model.stages.linear_map && !batched_allocation(ph.alloc)) return false;
   }
   return !model.phases.empty();
 }
 
 bool same_batch(const Model& a, const Model& b) {
   if (a.dt_s != b.dt_s || a.stages.linear_map != b.stages.linear_map || a.trajectory.index() != b.trajectory.index())
+    return false;
+  // The noisy path: the same encoder stages (their lanes draw in step).
+  const SensorSpec &sa = a.sensors, &sb = b.sensors;
+  if (a.stages.health_per_sample != b.stages.health_per_sample || a.stages.sensors != b.stages.sensors ||
+      (sa.encoder_ticks_per_rev > 0) != (sb.encoder_ticks_per_rev > 0) ||
+      (sa.encoder_noise_rad_s > 0) != (sb.encoder_noise_rad_s > 0))
     return false;
   return std::visit(
       [&](const auto& ta) {
@@ -164,6 +244,8 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
   std::vector<std::vector<batch::PhaseData>> phases;
   std::vector<batch::LaneSetup> lanes;
   std::vector<batch::LaneResult> results;
+  std::vector<HookedLane> hooked;
+  std::vector<int> hook_of;  // member -> index into hooked, or -1
   for (std::size_t i = 0; i < models.size(); ++i) {
     if (placed[i]) continue;
     placed[i] = true;
@@ -180,6 +262,9 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
       }
     phases.assign(members.size(), {});
     lanes.assign(members.size(), {});
+    hooked.clear();
+    hooked.reserve(members.size());  // the hooks hold pointers into it: no reallocation
+    hook_of.assign(members.size(), -1);
     for (std::size_t m = 0; m < members.size(); ++m) {
       const Model& md = *models[members[m]];
       for (const Phase& ph : md.phases) phases[m].push_back(phase_data(ph));
@@ -210,6 +295,20 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
         for (int r = 0; r < 3; ++r)
           for (int j = 0; j < 4; ++j) ls.B[4 * r + j] = md.kin.B(r, j);
       }
+      if (md.stages.health_per_sample) {
+        hook_of[m] = static_cast<int>(hooked.size());
+        HookedLane& h = hooked.emplace_back(hooked_lane(md));
+        ls.hooked = true;
+        ls.hook_lane = hook_of[m];
+        const SensorSpec& sn = md.sensors;
+        ls.encoders = md.stages.sensors;
+        ls.enc_ticks = sn.encoder_ticks_per_rev > 0;
+        ls.enc_noise = sn.encoder_noise_rad_s > 0;
+        ls.enc_tick_rad = ls.enc_ticks ? 2.0 * kPi / sn.encoder_ticks_per_rev : 0.0;  // as measure_wheels forms it
+        ls.enc_noise_rad_s = sn.encoder_noise_rad_s;
+        for (int w = 0; w < 4; ++w)
+          for (int j = 0; j < 4; ++j) ls.enc_rng[w][j] = h.st.enc.rng[w].words()[j];
+      }
     }
     const ReferenceSource src{&lead.trajectory, lead.dt_s};
     batch::GroupInput in;
@@ -218,7 +317,11 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
     in.dt_s = lead.dt_s;
     in.fill = &fill_reference;
     in.fill_ctx = &src;
-    in.libm_sincos = opt.sincos == BatchSinCos::libm;
+    in.health = &health_hook;
+    in.detect = &detect_hook;
+    in.hook_ctx = &hooked;
+    // The noisy path keeps libm's: its detector compares with thresholds, which an ulp can cross.
+    in.libm_sincos = opt.sincos == BatchSinCos::libm || lead.stages.health_per_sample;
     in.sincos_max_rad = limits::kBatchSinCosMax_rad;
     in.pose_series_below_rad = limits::kPoseSeriesBelow_rad;
     in.diverged_error_m = limits::kDivergedError_m;
@@ -231,7 +334,13 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
     else
 #endif
       batch::run_group_portable(in, results.data());
-    for (std::size_t m = 0; m < members.size(); ++m) out[members[m]] = lane_result(*models[members[m]], results[m]);
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const Model& md = *models[members[m]];
+      if (results[m].left)
+        out[members[m]] = simulate(md);  // a reconfiguration the kernel does not have (LOS, unicycle, another allocation)
+      else
+        out[members[m]] = lane_result(md, results[m], hook_of[m] >= 0 ? &hooked[static_cast<std::size_t>(hook_of[m])] : nullptr);
+    }
   }
 }
 

@@ -30,6 +30,7 @@ namespace {
 constexpr int L = kLanes;
 typedef double vd __attribute__((vector_size(L * 8)));
 typedef std::int64_t vi __attribute__((vector_size(L * 8)));
+typedef std::uint64_t vu __attribute__((vector_size(L * 8)));
 
 constexpr double kPi = 3.141592653589793238462643383279502884;  // std::numbers::pi, as types.hpp's kPi
 
@@ -115,6 +116,49 @@ constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-
   }
 }
 
+// xoshiro256** 1.0 (random.hpp's Rng::next) on one stream per lane: s[0..3] are its words.
+[[gnu::always_inline]] inline vu rotl(vu x, int k) { return (x << k) | (x >> (64 - k)); }
+[[gnu::always_inline]] inline vu xoshiro_next(vu* s) {
+  const vu result = rotl(s[1] * 5, 7) * 9;
+  const vu t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = rotl(s[3], 45);
+  return result;
+}
+
+// Rng::normal over lanes: Box-Muller, the cosine returned and the sine held for the next call. The lanes of a
+// pack draw in step, so whether a normal is held is the same for all. log, sin and cos are libm's, lane by lane,
+// so that every draw is the scalar stream's bit for bit; the rest (the 53-bit uniforms, sqrt) is exact.
+struct NormalStream {
+  vu s[4];
+  vd spare;
+  bool has_spare;
+};
+[[gnu::always_inline]] inline vd normal(NormalStream& g) {
+  if (g.has_spare) {
+    g.has_spare = false;
+    return g.spare;
+  }
+  const vu a = xoshiro_next(g.s), b = xoshiro_next(g.s);
+  const vd u1 = __builtin_convertvector((a >> 11) + 1, vd) * 0x1.0p-53;  // below 2^53 + 1: exact
+  const vd u2 = __builtin_convertvector(b >> 11, vd) * 0x1.0p-53;
+  vd lg{}, sn{}, cs{};
+  const vd ang = (2.0 * kPi) * u2;
+  for (int i = 0; i < L; ++i) lg[i] = std::log(u1[i]);
+  const vd r = vsqrt(-2.0 * lg);
+  for (int i = 0; i < L; ++i) {
+    sn[i] = std::sin(ang[i]);
+    cs[i] = std::cos(ang[i]);
+  }
+  g.spare = r * sn;
+  g.has_spare = true;
+  return r * cs;
+}
+
 // One pack's state: the fields of State the fast path moves, lane by lane.
 struct Pack {
   vd x, y, psi;
@@ -135,12 +179,18 @@ struct Pack {
   vd m[4], max_speed[4], dm_max[4], lag_gain[4], B[12];
   vi scale, speed_limited, accel_limited, lagged;
   vi sat_steps[4], rate_steps[4], act_n;
+  // The noisy path: stuck wheels; the encoders' angles, counts and streams.
+  vi stuck[4];
+  vd stuck_speed[4];
+  vd enc_angle[4], enc_count[4], enc_tick, enc_noise;
+  NormalStream enc_rng[4];
   // Per lane: the next phase's first sample, the phase index, the last sample, and whether the lane is over.
   std::int64_t next_phase_k[L];
   int phase[L];
   std::int64_t steps[L];
   bool done[L];
   const LaneSetup* setup[L];
+  int hook_lane[L];
 };
 
 void load_phase(Pack& p, int i, const PhaseData& ph) {
@@ -152,10 +202,13 @@ void load_phase(Pack& p, int i, const PhaseData& ph) {
     p.qdot_max[w][i] = ph.qdot_max[w];
     p.lam[w][i] = ph.lambda[w];
     p.dead[w][i] = ((ph.known_dead >> w) & 1u) ? -1 : 0;
+    p.stuck[w][i] = ((ph.stuck >> w) & 1u) ? -1 : 0;
+    p.stuck_speed[w][i] = ph.stuck_speed_rad_s[w];
   }
 }
 
-void init_pack(Pack& p, const LaneSetup* const* lanes) {
+// pad: lanes that only fill the pack (copies of a real lane): never read, and never hooked.
+void init_pack(Pack& p, const LaneSetup* const* lanes, const bool* pad) {
   std::memset(static_cast<void*>(&p), 0, sizeof(Pack));
   for (int i = 0; i < L; ++i) {
     const LaneSetup& ls = *lanes[i];
@@ -174,7 +227,15 @@ void init_pack(Pack& p, const LaneSetup* const* lanes) {
     p.phase[i] = 0;
     p.next_phase_k[i] = ls.n_phases > 1 ? ls.phases[1].k_begin : INT64_MAX;
     p.steps[i] = ls.steps;
-    p.done[i] = false;
+    p.done[i] = pad[i];
+    p.hook_lane[i] = ls.hook_lane;
+    if (ls.hooked) {
+      p.next_phase_k[i] = INT64_MAX;  // the health hook loads what the lane uses, from k = 0
+      p.enc_tick[i] = ls.enc_tick_rad;
+      p.enc_noise[i] = ls.enc_noise_rad_s;
+      for (int w = 0; w < 4; ++w)
+        for (int j = 0; j < 4; ++j) p.enc_rng[w].s[j][i] = ls.enc_rng[w][j];
+    }
     p.speed_limited[i] = ls.speed_limited ? -1 : 0;
     p.accel_limited[i] = ls.accel_limited ? -1 : 0;
     p.lagged[i] = ls.lagged ? -1 : 0;
@@ -246,8 +307,9 @@ std::int64_t pack_next_event(const Pack& p) {
 
 // Samples k0..k1-1 of one pack; ref holds their reference. Each line is the scalar step's (simulate.hpp).
 // kSampled: the sampled loop's allocator, actuators and plant (the general variant of step() for a lane with
-// actuator limits or lag) in place of the linear map.
-template <bool kSampled>
+// actuator limits or lag) in place of the linear map. kNoisy (with kSampled): the health stage per sample and the
+// detector in the group's hooks, the encoders here.
+template <bool kSampled, bool kNoisy>
 [[gnu::always_inline]] inline void run_pack(Pack& p, const GroupInput& in, std::int64_t k0, std::int64_t k1,
                                             const double* ref, LaneResult* const* out) {
   const double dt = in.dt_s;
@@ -265,6 +327,18 @@ template <bool kSampled>
         const int ph = ++p.phase[i];
         p.next_phase_k[i] = ph + 1 < ls.n_phases ? ls.phases[ph + 1].k_begin : INT64_MAX;
         load_phase(p, i, ls.phases[ph]);
+      }
+    if constexpr (kNoisy)
+      for (int i = 0; i < L; ++i) {
+        if (p.done[i]) continue;
+        PhaseData ph;
+        const int h = in.health(in.hook_ctx, p.hook_lane[i], k, &ph);
+        if (h > 0) {
+          load_phase(p, i, ph);
+        } else if (h < 0) [[unlikely]] {
+          out[i]->left = true;
+          p.done[i] = true;
+        }
       }
     vd c{}, s{};
     if (in.libm_sincos)
@@ -369,6 +443,31 @@ template <bool kSampled>
         sat[w] = p.speed_limited & (vabs(target) >= lim * in.saturation_factor);
         p.m[w] = target;
         om[w] = p.lam[w] * target;
+        if constexpr (kNoisy) om[w] = p.stuck[w] ? p.stuck_speed[w] : om[w];  // a stuck wheel ignores its motor
+      }
+      if constexpr (kNoisy) {
+        // measure_wheels (sensors.hpp), then the detector of each live lane.
+        const LaneSetup& ls0 = *p.setup[0];
+        vd y[4];
+        for (int w = 0; w < 4; ++w) {
+          y[w] = om[w];
+          if (!ls0.encoders) continue;
+          p.enc_angle[w] += om[w] * dt;
+          if (ls0.enc_ticks) {
+            const vd turns = p.enc_angle[w] / p.enc_tick;
+            vd cnt{};
+            for (int i = 0; i < L; ++i) cnt[i] = std::floor(turns[i]);
+            y[w] = (cnt - p.enc_count[w]) * p.enc_tick / dt;
+            p.enc_count[w] = cnt;
+          }
+          if (ls0.enc_noise) y[w] += p.enc_noise * normal(p.enc_rng[w]);
+        }
+        for (int i = 0; i < L; ++i) {
+          if (p.done[i]) continue;
+          const double mi[4] = {p.m[0][i], p.m[1][i], p.m[2][i], p.m[3][i]};
+          const double yi[4] = {y[0][i], y[1][i], y[2][i], y[3][i]};
+          in.detect(in.hook_ctx, p.hook_lane[i], k, mi, yi);
+        }
       }
       // The plant: xi = B omega, in Eigen's order for a 3 x 4 product.
       xi0 = ((p.B[0] * om[0] + p.B[1] * om[1]) + p.B[2] * om[2]) + p.B[3] * om[3];
@@ -433,13 +532,15 @@ void run_group(const GroupInput& in, LaneResult* out) {
   std::int64_t last_k = 0;
   for (int pk = 0; pk < n_packs; ++pk) {
     const LaneSetup* lanes[L];
+    bool pad[L];
     for (int i = 0; i < L; ++i) {
       const int lane = pk * L + i;
       const bool real = lane < in.n_lanes;
       lanes[i] = &in.lanes[real ? lane : in.n_lanes - 1];
+      pad[i] = !real;
       outs[static_cast<std::size_t>(lane)] = real ? &out[lane] : &spare[static_cast<std::size_t>(i)];
     }
-    init_pack(packs[static_cast<std::size_t>(pk)], lanes);
+    init_pack(packs[static_cast<std::size_t>(pk)], lanes, pad);
     for (int i = 0; i < L; ++i) last_k = lanes[i]->steps > last_k ? lanes[i]->steps : last_k;
   }
   std::vector<double> ref(static_cast<std::size_t>(kBlockSteps) * 6);
@@ -451,10 +552,13 @@ void run_group(const GroupInput& in, LaneResult* out) {
       bool live = false;
       for (int i = 0; i < L; ++i) live = live || !p.done[i];
       if (!live) continue;
-      if (in.lanes[0].sampled)
-        run_pack<true>(p, in, k0, k1, ref.data(), &outs[static_cast<std::size_t>(pk) * L]);
+      LaneResult* const* o = &outs[static_cast<std::size_t>(pk) * L];
+      if (in.lanes[0].hooked)
+        run_pack<true, true>(p, in, k0, k1, ref.data(), o);
+      else if (in.lanes[0].sampled)
+        run_pack<true, false>(p, in, k0, k1, ref.data(), o);
       else
-        run_pack<false>(p, in, k0, k1, ref.data(), &outs[static_cast<std::size_t>(pk) * L]);
+        run_pack<false, false>(p, in, k0, k1, ref.data(), o);
     }
   }
 }

@@ -19,6 +19,8 @@ struct PhaseData {
   bool scale{false};
   unsigned known_dead{0};
   bool delivers_exactly{true};
+  unsigned stuck{0};  // bit w: wheel w turns at stuck_speed whatever its motor does (health per sample)
+  double stuck_speed_rad_s[4]{};
 };
 
 // One case: what its model gives the fast path.
@@ -35,6 +37,15 @@ struct LaneSetup {
   bool speed_limited{false}, accel_limited{false}, lagged{false};
   double max_speed_rad_s[4]{}, dm_max_rad_s[4]{}, lag_gain[4]{};  // dm_max = max_accel dt
   double B[12]{};  // 3 x 4, row-major
+  // The noisy path (health per sample, sampled loop): the health stage and the detector run per lane in the
+  // group's hooks, on the lane's own State (hook_lane names it); the encoders run here, over lanes, on the same
+  // random streams as measure_wheels (sensors.hpp). Every lane of a group has the same flags below.
+  bool hooked{false};
+  int hook_lane{0};
+  bool encoders{false};  // sensors: the encoders measure (else the detector sees nothing new)
+  bool enc_ticks{false}, enc_noise{false};  // counted in ticks; Gaussian noise added
+  double enc_tick_rad{0}, enc_noise_rad_s{0};
+  std::uint64_t enc_rng[4][4]{};  // per wheel, the xoshiro256** words of its stream at k = 0
 };
 
 // The parts of State the fast path changes, at the lane's end (its last sample, or the sample it diverged at).
@@ -52,10 +63,16 @@ struct LaneResult {
   std::int64_t sat_steps[4]{}, rate_steps[4]{}, act_n{0};
   bool diverged{false};
   std::int64_t fail_step{-1};
+  bool left{false};  // a hook took the lane out of the batch (a stage the kernel does not have): run it alone
 };
 
 // The reference at samples k0..k1-1, six doubles each (eta_d, eta_d_dot), shared by every lane of the group.
 using FillReference = void (*)(const void* ctx, std::int64_t k0, std::int64_t k1, double* out);
+// The noisy path's hooks. The health stage at sample k: 0, unchanged; 1, ph holds the lane's new allocation, true
+// health and stuck wheels; -1, the lane leaves the batch. The detector after the encoders: motor speeds m and the
+// measurement y, 4 each.
+using HealthHook = int (*)(void* ctx, int lane, std::int64_t k, PhaseData* ph);
+using DetectHook = void (*)(void* ctx, int lane, std::int64_t k, const double* m, const double* y);
 
 struct GroupInput {
   int n_lanes{0};
@@ -63,6 +80,9 @@ struct GroupInput {
   double dt_s{0};
   FillReference fill{nullptr};
   const void* fill_ctx{nullptr};
+  HealthHook health{nullptr};
+  DetectHook detect{nullptr};
+  void* hook_ctx{nullptr};
   bool libm_sincos{false};  // the heading's sin and cos from libm (bit-identical to step()) instead of the polynomial
   // The thresholds of constants.hpp, passed in so that this kernel includes nothing of the core.
   double sincos_max_rad{0}, pose_series_below_rad{0}, diverged_error_m{0}, diverged_state{0};

@@ -44,6 +44,9 @@ class Rng {
     s_[3] = rotl(s_[3], 45);
     return result;
   }
+  // The generator's four words and whether a second normal is held (the batch steps the same streams in lanes).
+  const std::uint64_t* words() const { return s_; }
+  bool holds_spare() const { return has_spare_; }
   // Uniform on [0, 1): the top 53 bits.
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   // Standard normal by Box-Muller: u1 on (0, 1], u2 on [0, 1); z0 = sqrt(-2 ln u1) cos(2 pi u2) is returned and

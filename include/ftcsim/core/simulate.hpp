@@ -160,13 +160,10 @@ Twist plugged_control(const Model& model, const Reconfiguration& rc, std::int64_
 // The wheels whose known health fell (the plug-in's alarms); the new known health is in st.plugin_Hhat.
 unsigned plugged_estimate(const Model& model, std::int64_t k, State& st);
 
-// The encoders (and on the dynamic plant the motor currents), the detector, and the per-event records (all after
-// the step's actuation). dyn: what the dynamic plant did over the step (nullptr on the kinematic plant).
-inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st,
-                             const DynamicStep* dyn) {
-  if (model.stages.sensors) st.omega_meas = measure_wheels(model.sensors, model.dt_s, omega, st.enc);
-  if (model.stages.current_sensor && dyn && k < model.steps)
-    st.tau_meas = measure_current(model.current_sigma_Nm, dyn->tau_motor_mean, st.current_rng);
+// The detector and the per-event records, on the measurements in st.omega_meas and st.tau_meas (the batch calls
+// it with its lanes' own encoder readings). dyn: what the dynamic plant did over the step (nullptr on the
+// kinematic plant).
+inline void detect(const Model& model, std::int64_t k, const Vec4& lambda, State& st, const DynamicStep* dyn) {
   unsigned raised = 0;
   if (model.stages.estimator && k < model.steps) {
     if (dyn) {
@@ -215,6 +212,15 @@ inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& ome
       ++st.log.repeat_alarms;
     }
   }
+}
+
+// The encoders (and on the dynamic plant the motor currents), then detect() (all after the step's actuation).
+inline void sense_and_detect(const Model& model, std::int64_t k, const Vec4& omega, const Vec4& lambda, State& st,
+                             const DynamicStep* dyn) {
+  if (model.stages.sensors) st.omega_meas = measure_wheels(model.sensors, model.dt_s, omega, st.enc);
+  if (model.stages.current_sensor && dyn && k < model.steps)
+    st.tau_meas = measure_current(model.current_sigma_Nm, dyn->tau_motor_mean, st.current_rng);
+  detect(model, k, lambda, st, dyn);
 }
 
 inline Vec4 allocate_stage(const Model& model, const Reconfiguration& rc, const Twist& xi_c, std::int64_t k, double t,
