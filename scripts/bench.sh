@@ -206,6 +206,19 @@ rm -rf "$tmp/s1M"
 read -r wall rss <"$tmp/1Ms"
 echo "1,000,000-case seeded sweep, 1,000 groups x 1,000 seeds, with groups.csv (bench/sweep_1M_seeded.yaml, --jobs 2): ${wall} s, peak RSS $((rss / 1024)) MiB (target < 100 MiB)"
 rm -rf "$tmp/s1Ms"
+# The same Monte Carlo with the health estimated (the detector on the noisy encoders), batched and --batch off.
+for m in exact off; do
+  /usr/bin/time -f "%e %M" -o "$tmp/1Me_$m" "$bin" sweep bench/sweep_1M_seeded.yaml --set controller.health=estimated -q --jobs 2 \
+    --batch $m --out "$tmp/s1Me_$m"
+done
+cmp "$tmp/s1Me_exact/runs.csv" "$tmp/s1Me_off/runs.csv" && cmp "$tmp/s1Me_exact/groups.csv" "$tmp/s1Me_off/groups.csv" &&
+  echo "the estimated-health Monte Carlo: runs.csv and groups.csv byte-identical batched and --batch off"
+read -r wall_e rss_e <"$tmp/1Me_exact"
+read -r wall_o rss_o <"$tmp/1Me_off"
+echo "1,000,000-case seeded sweep with health estimated (--set controller.health=estimated, --jobs 2, one run each):" \
+  "batched ${wall_e} s, --batch off ${wall_o} s: $(python3 -c "print(f'{$wall_o / $wall_e:.2f}')")x; peak RSS" \
+  "$((rss_e / 1024)) MiB and $((rss_o / 1024)) MiB"
+rm -rf "$tmp/s1Me_exact" "$tmp/s1Me_off"
 if [[ -d build/python/ftcsim ]]; then
   echo
   echo "## The Python module (bench/python_bench.py, medians of 7 interleaved repetitions)"

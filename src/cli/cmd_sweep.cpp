@@ -53,11 +53,12 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
       ->excludes(dry);
   app.add_option("--batch", o.batch,
                  "How the cases of the fast path, and of the sampled loop under speed, acceleration or lag limits "
-                 "with pinv, weighted_pinv or column_removal (Euler, no LOS), that share a trajectory and step are "
-                 "run: exact (default): stepped together in SIMD lanes, every row bit for bit as one at a time; "
-                 "fast: the same with a polynomial sin and cos, about 15-20 % faster, every figure within 1e-12 "
-                 "relative (recorded in sweep.json); off: one case at a time (docs/performance.md, \"Batched "
-                 "simulation\")")
+                 "with pinv, weighted_pinv or column_removal, with or without encoders and estimated health (Euler, "
+                 "no LOS, no pose sensor), that share a trajectory and step are run: exact (default): stepped "
+                 "together in SIMD lanes, every row bit for bit as one at a time; fast: the same with a polynomial "
+                 "sin and cos (cases with the health per sample keep libm's), about 15-20 % faster, every figure "
+                 "within 1e-12 relative (recorded in sweep.json); off: one case at a time (docs/performance.md, "
+                 "\"Batched simulation\")")
       ->type_name("MODE")
       ->check(CLI::IsMember({"exact", "fast", "off"}));
   app.add_option("--isa", o.isa,

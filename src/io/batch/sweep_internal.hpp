@@ -28,9 +28,17 @@ struct Prepared {
 // path, and the one that gives located messages. `strict` (the up-front check of every axis value): an
 // unreadable case throws. Otherwise it is an invalid row: its values clash only in this combination.
 Prepared prepare_case_parsed(const Sweep& sw, const SweepCase& c, bool strict = false);
+// The model of a worker's previous case, and its values on the axes other than the seed.
+struct CaseMemo {
+  std::vector<std::size_t> key;
+  std::optional<Model> model;
+  std::string resolved_yaml;  // its resolved scenario, which differs from this case's in the seed line only
+};
 // The same result without YAML (sweep_planner.cpp): the base and every axis value were read once by
-// plan_sweep; a case that fails is redone by prepare_case_parsed for its message.
-Prepared prepare_case(const Sweep& sw, const SweepCase& c);
+// plan_sweep; a case that fails is redone by prepare_case_parsed for its message. memo: a case that differs
+// from the previous one only in its seed, and draws no fault from it, copies its model (make_model reads the
+// seed for nothing else) and its resolved scenario with the seed line replaced, instead of building them.
+Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo = nullptr);
 // Reads the base and every axis value (strictly: a bad value throws InputError) and stores them in sw.planner.
 void plan_sweep(Sweep& sw);
 // Combinations of values read and kept per scenario section when several axes change it (bounded memory).

@@ -186,7 +186,7 @@ void plan_sweep(Sweep& sw) {
   sw.planner = std::move(pl);
 }
 
-Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
+Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo) {
   const CasePlanner* pl = sw.planner.get();
   if (!pl || c.value_index.size() != sw.axes.size()) return prepare_case_parsed(sw, c);
   Scenario s = pl->base;
@@ -207,14 +207,43 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c) {
   Prepared p;
   p.run.emplace();
   PreparedRun& r = *p.run;
-  try {
-    r.model = make_model(s);
-  } catch (const ScenarioError&) {
-    return prepare_case_parsed(sw, c);
+  std::vector<std::size_t> memo_key;
+  const bool draws = std::any_of(s.faults.begin(), s.faults.end(), [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
+  if (memo && !draws)
+    for (std::size_t a = 0; a < sw.axes.size(); ++a)
+      if (pl->axes[a].section >= 0) memo_key.push_back(c.value_index[a]);
+  bool yaml_done = false;
+  if (memo && !draws && memo->model && memo->key == memo_key) {
+    const std::string before = resolved_seed_line(memo->model->seed);
+    r.model = *memo->model;
+    r.model.seed = s.simulation.seed.value_or(0);  // as make_model sets it
+    const std::size_t at = memo->resolved_yaml.find(before);
+    if (at != std::string::npos && memo->resolved_yaml.find(before, at + 1) == std::string::npos) {
+      r.resolved_yaml = memo->resolved_yaml;
+      r.resolved_yaml.replace(at, before.size(), resolved_seed_line(r.model.seed));
+      yaml_done = true;
+    }
+  } else {
+    try {
+      r.model = make_model(s);
+    } catch (const ScenarioError&) {
+      return prepare_case_parsed(sw, c);
+    }
+    if (memo) {
+      memo->model.reset();
+      if (!draws) {
+        memo->key = std::move(memo_key);
+        memo->model = r.model;
+      }
+    }
   }
   r.file = pl->base_doc.source();
   r.scenario = s;
-  r.resolved_yaml = resolved_yaml(r.scenario, r.model);
+  if (!yaml_done) r.resolved_yaml = resolved_yaml(r.scenario, r.model);
+  if (memo && memo->model) {
+    memo->model->seed = r.model.seed;  // the seed line memo->resolved_yaml holds
+    memo->resolved_yaml = r.resolved_yaml;
+  }
   r.sha256 = sha256_hex(r.resolved_yaml);
   for (const auto& w : r.model.warnings) {
     const std::string key = join_key(sw.base_prefix, field_key(w.field));

@@ -36,7 +36,8 @@ namespace {
 
 // Cases n0..n1-1 of the shard, their outcomes in outs: prepared one by one, the runs without a time series
 // stepped together (simulate_batch runs alone what cannot share a pack), then written one by one.
-void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::size_t n1, std::vector<CaseOutcome>& outs) {
+void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::size_t n1, std::vector<CaseOutcome>& outs,
+               CaseMemo& memo) {
   struct Item {
     SweepCase c;
     Prepared p;
@@ -48,7 +49,7 @@ void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::si
   std::size_t batched = 0;
   for (std::size_t n = n0; n < n1; ++n) {
     Item it{sw.case_at(shard_case(opt.shard, n)), {}, {}};
-    it.p = prepare_case(sw, it.c);
+    it.p = prepare_case(sw, it.c, &memo);
     if (it.p.run) {
       if (opt.per_run_dir) {
         it.ro.out_dir = (fs::path(*opt.per_run_dir) / "cases" / fmt::format("{:06}", it.c.index)).string();
@@ -96,6 +97,7 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
   std::exception_ptr error;
   auto worker = [&] {
     std::vector<CaseOutcome> outs;
+    CaseMemo memo;
     for (;;) {
       std::size_t n0, n1;
       {
@@ -109,7 +111,7 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
         next = n1;
       }
       try {
-        run_chunk(sw, opt, n0, n1, outs);
+        run_chunk(sw, opt, n0, n1, outs, memo);
       } catch (...) {
         std::lock_guard<std::mutex> lock(m);
         if (!error) error = std::current_exception();

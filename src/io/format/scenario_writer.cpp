@@ -27,9 +27,17 @@ std::string per_wheel(const PerWheel& p) {
 }
 }  // namespace
 
+std::string resolved_seed_line(std::uint64_t seed) {
+  return "\n  seed: " + std::to_string(seed) + "  # every random stream derives from it\n";
+}
+
 std::string resolved_yaml(const Scenario& s, const Model& model) {
   std::string o;
-  auto line = [&o](const std::string& l) { o += l + "\n"; };
+  o.reserve(4096);  // a resolved scenario is about 2 KB
+  auto line = [&o](const std::string& l) {
+    o += l;
+    o += '\n';
+  };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
   line("name: " + nlohmann::json(s.name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   line("robot:");
@@ -216,8 +224,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   line(std::string("  integrator: ") + to_string(s.simulation.integrator));
   const bool draws = std::any_of(s.faults.begin(), s.faults.end(),
                                  [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
-  if (s.sensors.present || draws)
-    line("  seed: " + std::to_string(model.seed) + "  # every random stream derives from it");
+  if (s.sensors.present || draws) o += resolved_seed_line(model.seed).substr(1);
   line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
   return o;
 }

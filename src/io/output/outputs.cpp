@@ -229,75 +229,101 @@ std::vector<std::string> metric_values(const RunReport& r) {
 }
 
 namespace {
-nlohmann::ordered_json vec4_json(const Vec4& v) { return {v(0) + 0.0, v(1) + 0.0, v(2) + 0.0, v(3) + 0.0}; }
-nlohmann::ordered_json opt_json(double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); }
+template <class W>
+void write_vec4(W& w, const Vec4& v) {
+  w.begin_array();
+  for (int i = 0; i < 4; ++i) w.value(v(i) + 0.0);  // no -0
+  w.end_array();
+}
+template <class W>
+void write_opt(W& w, double v) {
+  if (std::isnan(v))
+    w.value(nullptr);
+  else
+    w.value(v);
+}
 
-// The health stage: mode, sensors, and what the detector did, classified against the true events.
-nlohmann::ordered_json health_stage_json(const RunReport& r) {
-  using nlohmann::ordered_json;
+// The health stage: mode, sensors, and what the detector did, classified against the true events. Written
+// straight into the writer: a tree per case cost a tenth of a sweep's time.
+template <class W>
+void write_health_stage(W& w, const RunReport& r) {
   const Model& model = *r.model;
   const FdiLog& log = r.result.fdi;
   const DetectionScore score = score_detection(model, r.result);
-  ordered_json j;
-  j["health"] = to_string(model.health_mode);
-  j["seed"] = model.seed;
-  j["sensors"] = model.sensors.present ? ordered_json{{"encoder_noise_rad_s", model.sensors.encoder_noise_rad_s},
-                                                  {"encoder_ticks_per_revolution", model.sensors.encoder_ticks_per_rev > 0
-                                                                                       ? ordered_json(static_cast<std::int64_t>(model.sensors.encoder_ticks_per_rev))
-                                                                                       : ordered_json(nullptr)},
-                                                  {"encoder_sigma_rad_s", model.encoder_sigma_rad_s},
-                                                  {"pose_noise_m", model.sensors.pose_noise_m},
-                                                  {"pose_noise_rad", model.sensors.pose_noise_rad}}
-                                     : ordered_json(nullptr);
-  if (model.stages.current_sensor) j["sensors"]["current_noise_Nm"] = model.current_sigma_Nm;  // dynamic plant only
-  if (model.health_mode == HealthMode::estimated && !model.stages.dynamic_plant) {  // the speed residual's window
-    j["fdi_window_s"] = static_cast<double>(model.fdi_window_steps) * model.dt_s;
-    j["fdi_residual_sigma_rad_s"] = model.fdi_sigma_rad_s;
+  w.begin_object();
+  w.key("health").value(to_string(model.health_mode));
+  w.key("seed").value(model.seed);
+  w.key("sensors");
+  if (model.sensors.present) {
+    w.begin_object().key("encoder_noise_rad_s").value(model.sensors.encoder_noise_rad_s).key("encoder_ticks_per_revolution");
+    if (model.sensors.encoder_ticks_per_rev > 0)
+      w.value(static_cast<std::int64_t>(model.sensors.encoder_ticks_per_rev));
+    else
+      w.value(nullptr);
+    w.key("encoder_sigma_rad_s").value(model.encoder_sigma_rad_s);
+    w.key("pose_noise_m").value(model.sensors.pose_noise_m);
+    w.key("pose_noise_rad").value(model.sensors.pose_noise_rad);
+    if (model.stages.current_sensor) w.key("current_noise_Nm").value(model.current_sigma_Nm);  // dynamic plant only
+    w.end_object();
+  } else {
+    w.value(nullptr);
   }
-  j["reconfigurations"] = log.reconfigurations;
-  ordered_json events = ordered_json::array();
+  if (model.health_mode == HealthMode::estimated && !model.stages.dynamic_plant) {  // the speed residual's window
+    w.key("fdi_window_s").value(static_cast<double>(model.fdi_window_steps) * model.dt_s);
+    w.key("fdi_residual_sigma_rad_s").value(model.fdi_sigma_rad_s);
+  }
+  w.key("reconfigurations").value(log.reconfigurations);
+  w.key("events").begin_array();
   for (std::size_t i = 0; i < model.events.size(); ++i) {
     const FaultEvent& e = model.events[i];
-    ordered_json ev = {{"event", i},
-                       {"wheel", e.spec.wheel + 1},
-                       {"wheel_name", kWheelNames[e.spec.wheel]},
-                       {"type", to_string(e.spec.kind)},
-                       {"onset_s", e.spec.onset_s},
-                       {"speed_at_onset_rad_s", opt_json(log.onset_speed_rad_s[i])}};
+    w.begin_object()
+        .key("event").value(i)
+        .key("wheel").value(e.spec.wheel + 1)
+        .key("wheel_name").value(kWheelNames[e.spec.wheel])
+        .key("type").value(to_string(e.spec.kind))
+        .key("onset_s").value(e.spec.onset_s)
+        .key("speed_at_onset_rad_s");
+    write_opt(w, log.onset_speed_rad_s[i]);
     if (log.active) {
       const EventScore& es = score.events[i];
-      ev["detected"] = es.detected;
-      ev["detected_at_s"] = opt_json(es.detected_at_s);
-      ev["delay_s"] = opt_json(es.delay_s);
-      ev["missed"] = es.missed;
-      ev["lambda_hat_at_1s"] = opt_json(log.estimate_at_check[i]);
-      ev["lambda_at_1s"] = opt_json(log.lambda_at_check[i]);
+      w.key("detected").value(es.detected);
+      w.key("detected_at_s");
+      write_opt(w, es.detected_at_s);
+      w.key("delay_s");
+      write_opt(w, es.delay_s);
+      w.key("missed").value(es.missed);
+      w.key("lambda_hat_at_1s");
+      write_opt(w, log.estimate_at_check[i]);
+      w.key("lambda_at_1s");
+      write_opt(w, log.lambda_at_check[i]);
     }
-    events.push_back(ev);
+    w.end_object();
   }
-  j["events"] = events;
+  w.end_array();
   if (log.active) {
-    const DetectionScore& f = score;
-    ordered_json times = ordered_json::array(), wheels = ordered_json::array();
-    for (const auto& a : log.false_alarms) {
-      times.push_back(static_cast<double>(a.k) * model.dt_s);
-      wheels.push_back(a.wheel + 1);
-    }
-    j["alarms"] = r.result.alarm_count;
-    j["detections"] = f.detections;
-    j["missed"] = f.missed;
-    j["false_alarms"] = {{"count", log.false_alarm_count}, {"times_s", times}, {"wheels", wheels},
-                         {"times_listed", log.false_alarms.size()}};
-    j["repeat_alarms"] = log.repeat_alarms;
-    j["rejected_updates"] = r.result.rejected_updates;
+    w.key("alarms").value(r.result.alarm_count);
+    w.key("detections").value(score.detections);
+    w.key("missed").value(score.missed);
+    w.key("false_alarms").begin_object().key("count").value(log.false_alarm_count).key("times_s").begin_array();
+    for (const auto& a : log.false_alarms) w.value(static_cast<double>(a.k) * model.dt_s);
+    w.end_array().key("wheels").begin_array();
+    for (const auto& a : log.false_alarms) w.value(a.wheel + 1);
+    w.end_array().key("times_listed").value(log.false_alarms.size()).end_object();
+    w.key("repeat_alarms").value(log.repeat_alarms);
+    w.key("rejected_updates").value(r.result.rejected_updates);
     Vec4 err;
-    for (int w = 0; w < kWheels; ++w) err(w) = std::abs(r.result.lambda_hat(w) - r.result.lambda_final(w));
-    j["final"] = {{"lambda_hat", vec4_json(r.result.lambda_hat)},
-                  {"health_known", vec4_json(r.result.Hhat_final)},
-                  {"health", vec4_json(r.result.lambda_final)},
-                  {"lambda_hat_error", vec4_json(err)}};
+    for (int i = 0; i < kWheels; ++i) err(i) = std::abs(r.result.lambda_hat(i) - r.result.lambda_final(i));
+    w.key("final").begin_object().key("lambda_hat");
+    write_vec4(w, r.result.lambda_hat);
+    w.key("health_known");
+    write_vec4(w, r.result.Hhat_final);
+    w.key("health");
+    write_vec4(w, r.result.lambda_final);
+    w.key("lambda_hat_error");
+    write_vec4(w, err);
+    w.end_object();
   }
-  return j;
+  w.end_object();
 }
 }  // namespace
 
@@ -345,7 +371,10 @@ void write_run_figures(W& w, const RunReport& r) {
   const bool dyn = r.result.dynamic_health;
   w.key("min_allocation_rank").value(dyn ? r.result.fdi.min_allocation_rank : min_rank(*r.model));
   w.key("line_of_sight_used").value(dyn ? r.result.fdi.line_of_sight_used : line_of_sight_used(*r.model));
-  if (dyn) w.key("health_stage").value(health_stage_json(r));
+  if (dyn) {
+    w.key("health_stage");
+    write_health_stage(w, r);
+  }
   if (r.result.dynamic_plant) {
     const DynamicStats& d = r.result.dynamics;
     w.key("dynamic_plant").begin_object().key("type").value("dynamic").key("motor_period_s").value(r.model->dyn.period_s);
@@ -364,7 +393,7 @@ void write_run_figures(W& w, const RunReport& r) {
 }
 template void write_run_figures<JsonText>(JsonText&, const RunReport&);
 
-// Written beside write_run_figures and health_stage_json, from the same names: a key added there and not here is
+// Written beside write_run_figures and write_health_stage, from the same names: a key added there and not here is
 // refused by merge, which the merge tests of every kind of run catch.
 const nlohmann::ordered_json& run_figure_schema() {
   using nlohmann::ordered_json;

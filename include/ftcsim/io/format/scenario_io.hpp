@@ -31,6 +31,8 @@ SampleTable read_reference_csv(const std::string& file, const std::string& relat
 
 // The scenario with every default explicit, as canonical YAML: running it gives the same result.
 std::string resolved_yaml(const Scenario& s, const Model& model);
+// Its seed line, with the newline before and after (written only when a case draws from the seed).
+std::string resolved_seed_line(std::uint64_t seed);
 
 // --- typed accessors shared with the sweep reader ---
 double read_number(const Document& doc, const YAML::Node& n, const std::string& key);
