@@ -281,6 +281,31 @@ void BM_batch_limited(benchmark::State& st) {
   run_batch(st, st.range(0) >= 2 ? Desaturation::scale : Desaturation::none, kLimit_rad_s);
 }
 
+// The noisy path batched: BM_health_true_sensors' (Arg 0) and BM_health_estimated's (Arg 1) model, 16 cases
+// with seeds 1..16, in packs of 4 lanes (every lane bit for bit simulate()); compare with those two.
+void BM_batch_health(benchmark::State& st) {
+  constexpr int kCases = 16;
+  std::vector<Model> models;
+  for (int i = 0; i < kCases; ++i) {
+    Scenario s = table1();
+    s.controller.health = st.range(0) == 1 ? HealthMode::estimated : HealthMode::true_health;
+    s.sensors.present = true;
+    s.simulation.seed = static_cast<std::uint64_t>(i + 1);
+    models.push_back(make_model(s));
+  }
+  std::vector<const Model*> ptrs;
+  for (const Model& m : models) ptrs.push_back(&m);
+  std::vector<RunResult> out(ptrs.size());
+  for (auto _ : st) {
+    simulate_batch(ptrs, out, {});
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetLabel(to_string(resolve_batch_isa(BatchIsa::automatic)));
+  st.counters["case_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(kCases) * static_cast<double>(models[0].steps) * static_cast<double>(st.iterations()),
+      benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_ftcsim_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_handwritten_euler)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ftcsim_rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -298,6 +323,7 @@ BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_batch_table1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_batch_limited)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_batch_health)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_stepper_lanes)->Arg(1024)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.

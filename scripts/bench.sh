@@ -83,6 +83,9 @@ for arg, label, base in ((1, "10 rad/s limits, exact:", "weighted_pinv"), (0, "1
                          (3, "limits + scale, exact:", "scale"), (2, "limits + scale, fast:", "scale")):
     s = b[f"BM_batch_limited/{arg}/real_time"]["case_steps_per_s"]
     print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / lim[base]:.2f}x the same cases one at a time ({lim[base] / 1e6:.2f} M steps/s)")
+for arg, label, one in ((0, "health true, noisy encoders:", ts), (1, "health estimated (CUSUM + RLS):", est)):
+    s = b[f"BM_batch_health/{arg}/real_time"]["case_steps_per_s"]
+    print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / one:.2f}x the same model one at a time ({one / 1e6:.2f} M steps/s)")
 PY
 echo
 echo "## Whole process: ftcsim run, Table 1 scenario (hyperfine, median)"

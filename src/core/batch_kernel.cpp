@@ -314,6 +314,7 @@ template <bool kSampled, bool kNoisy>
                                             const double* ref, LaneResult* const* out) {
   const double dt = in.dt_s;
   std::int64_t next_event = pack_next_event(p);
+  PhaseData loaded;  // the noisy path: what the health hook hands over (out of the loop: it is 300 bytes)
   for (std::int64_t k = k0; k < k1; ++k) {
     const bool event = k == next_event;
     // Health: a lane whose next phase begins here folds the last one's peak and loads the new phase.
@@ -331,10 +332,9 @@ template <bool kSampled, bool kNoisy>
     if constexpr (kNoisy)
       for (int i = 0; i < L; ++i) {
         if (p.done[i]) continue;
-        PhaseData ph;
-        const int h = in.health(in.hook_ctx, p.hook_lane[i], k, &ph);
+        const int h = in.health(in.hook_ctx, p.hook_lane[i], k, &loaded);
         if (h > 0) {
-          load_phase(p, i, ph);
+          load_phase(p, i, loaded);
         } else if (h < 0) [[unlikely]] {
           out[i]->left = true;
           p.done[i] = true;
