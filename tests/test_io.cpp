@@ -2,9 +2,11 @@
 
 #include "ftcsim/io/output/outputs.hpp"
 #include "ftcsim/io/output/json_text.hpp"
+#include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/sha256.hpp"
 
 #include <limits>
+#include <sstream>
 
 using ftcsim::io::csv_field;
 using ftcsim::io::sha256_hex;
@@ -25,6 +27,50 @@ TEST_CASE("CSV fields are quoted only when needed") {
   CHECK(csv_field("plain") == "plain");
   CHECK(csv_field("a,b") == "\"a,b\"");
   CHECK(csv_field("say \"hi\"") == "\"say \"\"hi\"\"\"");
+}
+
+TEST_CASE("CsvReader: quotes, escaped quotes, newlines in quotes, comments, records across its buffer") {
+  using ftcsim::io::CsvReader;
+  using ftcsim::io::CsvRecord;
+  const std::string big(200000, 'x');  // longer than the reader's 64 KiB buffer
+  std::istringstream in("a,\"b,c\",\"say \"\"hi\"\"\"\n"
+                        "  # a comment, with \"quotes\n"
+                        "x#y,\"two\nlines\",\n" +
+                        big + "," + big + "\n"
+                        "last,line");
+  CsvReader rd(in, true);
+  CsvRecord r;
+  REQUIRE(rd.next(r));
+  CHECK(r.value == std::vector<std::string>{"a", "b,c", "say \"hi\""});
+  CHECK(r.raw(1) == "\"b,c\"");
+  CHECK(r.line == 1);
+  CHECK(r.offset == 0);
+  REQUIRE(rd.next(r));  // the comment line is skipped; '#' inside a field is data
+  CHECK(r.value == std::vector<std::string>{"x#y", "two\nlines", ""});
+  CHECK(r.line == 3);
+  const std::uint64_t third = r.offset;
+  CHECK(third == std::string("a,\"b,c\",\"say \"\"hi\"\"\"\n  # a comment, with \"quotes\n").size());
+  REQUIRE(rd.next(r));
+  CHECK(r.line == 5);
+  REQUIRE(r.value.size() == 2);
+  CHECK(r.value[0] == big);
+  CHECK(r.value[1] == big);
+  CHECK(r.text == big + "," + big);
+  REQUIRE(rd.next(r));
+  CHECK(r.value == std::vector<std::string>{"last", "line"});
+  CHECK_FALSE(r.terminated);
+  CHECK(r.line == 6);
+  CHECK_FALSE(rd.next(r));
+  rd.seek(third, 3);  // back to the third record
+  REQUIRE(rd.next(r));
+  CHECK(r.value == std::vector<std::string>{"x#y", "two\nlines", ""});
+  CHECK(r.line == 3);
+  // Without comment skipping a '#' line is a record; a record past the limit is an error naming its line.
+  std::istringstream in2("# not a comment\n" + big + "\n");
+  CsvReader rd2(in2, false, 1000);
+  REQUIRE(rd2.next(r));
+  CHECK(r.value == std::vector<std::string>{"# not a comment"});
+  CHECK_THROWS_WITH(rd2.next(r), Catch::Contains("line 2: a record longer than 1000 bytes"));
 }
 
 TEST_CASE("JsonText writes the bytes of ordered_json::dump, JsonBuilder builds the same document") {

@@ -16,12 +16,33 @@ bool CsvReader::next(CsvRecord& r) {
   r.line = line_;
   r.terminated = true;
   bool quoted = false;
-  for (int ch; (ch = get()) != EOF;) {
+  for (;;) {
+    // A run of ordinary characters at once, as the loop below would append each to the text and the field: up to
+    // the next quote or newline, and outside quotes also the next comma (and '#', where comments are skipped).
+    if (pos_ < len_) {
+      const char *b = buf_.data() + pos_, *e = buf_.data() + len_, *q = b;
+      if (quoted)
+        while (q < e && *q != '"' && *q != '\n') ++q;
+      else
+        while (q < e && *q != ',' && *q != '"' && *q != '\n' && !(comments_ && *q == '#')) ++q;
+      if (q > b) {
+        r.text.append(b, q);
+        r.value.back().append(b, q);
+        pos_ += static_cast<std::size_t>(q - b);
+        offset_ += static_cast<std::uint64_t>(q - b);
+        if (r.text.size() > max_record_bytes_)
+          throw InputError("line " + std::to_string(r.line) + ": a record longer than " + std::to_string(max_record_bytes_) +
+                           " bytes");
+      }
+    }
+    const int ch = get();
+    if (ch == EOF) break;
     const char c = static_cast<char>(ch);
     if (comments_ && !quoted && c == '#' && r.text.find_first_not_of(" \t") == std::string::npos) {
-      while ((ch = get()) != EOF && ch != '\n') {
+      int skip;
+      while ((skip = get()) != EOF && skip != '\n') {
       }
-      if (ch == EOF) return false;
+      if (skip == EOF) return false;
       ++line_;
       r.text.clear();
       r.value.assign(1, std::string());
