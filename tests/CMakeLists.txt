@@ -28,6 +28,8 @@ add_executable(ftcsim_tests
   test_plugin.cpp
   test_stepper.cpp
   test_batch.cpp)
+# The sweep layer's internal header, for its groups.csv builder.
+target_include_directories(ftcsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io/batch)
 target_link_libraries(ftcsim_tests PRIVATE ftcsim::io ftcsim::core Catch2::Catch2 nlohmann_json::nlohmann_json ftcsim_warnings)
 target_compile_definitions(ftcsim_tests PRIVATE
   FTCSIM_BIN="$<TARGET_FILE:ftcsim>"

@@ -10,10 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
 #include "ftcsim/io/format/scenario_io.hpp"
 #include "ftcsim/io/output/outputs.hpp"
+#include "sweep_internal.hpp"  // src/io/batch: groups.csv built as the rows come
 
 using namespace ftcsim::io;
 namespace fs = std::filesystem;
@@ -666,6 +668,87 @@ TEST_CASE("groups.csv: interleaved groups, failed rows, and the same bytes whate
   CHECK_FALSE(lines >> id);
 }
 
+
+// groups.csv as the rows come (sweep_internal.hpp's StreamedGroups) against the pass over the file above: the
+// same bytes, or it gives up and the pass is used.
+TEST_CASE("groups.csv built as the rows come: the file pass's bytes, or it gives up") {
+  const fs::path d = dir_for("groups_streamed");
+  const std::string head =
+      "case,configuration,label,simulation.seed,status,error,rms_pos_m,fdi_false_alarms,scenario_sha256\n";
+  // Group 0 (5 rows: 1 invalid) and group 1 (3 rows: 1 diverged), interleaved or one after the other.
+  const std::vector<std::string> a = {"0,1,\"a,\nb\",1,ok,,1,0,h", "2,1,\"a,\nb\",2,ok,,2,0,h",
+                                      "4,1,\"a,\nb\",3,invalid,\"bad, very\",,,", "5,1,\"a,\nb\",4,ok,,4,1,h",
+                                      "7,1,\"a,\nb\",5,ok,,3,0,h"};
+  const std::vector<std::string> b = {"1,2,c,1,ok,,10,1,h", "3,2,c,2,diverged,\"the run diverged\",,,",
+                                      "6,2,c,3,ok,,20,0,h"};
+  const std::vector<std::string> interleaved = {a[0], b[0], a[1], b[1], a[2], a[3], b[2], a[4]};
+  std::vector<std::string> contiguous = a;  // as when the seed axis is the last
+  contiguous.insert(contiguous.end(), b.begin(), b.end());
+  const auto pass = [&](const std::vector<std::string>& rows) {
+    std::string text = head;
+    for (const auto& r : rows) text += r + "\n";
+    const fs::path runs = write(d / "runs.csv", text);
+    std::string out;
+    REQUIRE(write_groups_csv(runs.string(), [&](std::string_view s) { out += s; }));
+    return out;
+  };
+  std::istringstream hs(head);
+  CsvReader hr(hs);
+  CsvRecord hrec;
+  REQUIRE(hr.next(hrec));
+  const detail::GroupColumns cols(hrec.value);
+  REQUIRE(cols.valid());
+  detail::RowSampler sampler(cols);
+  // (finished, bytes) of the streamed build over rows, each group complete at group_rows rows.
+  const auto streamed = [&](const std::vector<std::string>& rows, std::size_t group_rows, std::size_t budget) {
+    std::string out;
+    detail::StreamedGroups sg(cols, group_rows, budget, [&](std::string_view s) { out += s; });
+    detail::GroupSample s;
+    for (const auto& r : rows) {
+      sampler.sample(r, s);
+      sg.add(s);
+    }
+    const bool done = sg.finish();
+    return std::make_pair(done, out);
+  };
+  for (const std::vector<std::string>* rows : std::vector<const std::vector<std::string>*>{&interleaved, &contiguous}) {
+    const std::string want = pass(*rows);
+    // Each group's size known: group 0 completes at its 5th row, group 1 (3 rows) only at the end.
+    const auto [ok5, got5] = streamed(*rows, 5, kGroupStatsBudgetBytes);
+    CHECK(ok5);
+    CHECK(got5 == want);
+    // Both groups at 3 rows: group 0's 4th row comes after it was complete.
+    CHECK_FALSE(streamed(*rows, 3, kGroupStatsBudgetBytes).first);
+    // More than the budget held.
+    CHECK_FALSE(streamed(*rows, 5, 64).first);
+  }
+  // Group 1 completes first in the interleaved order, and its line waits for group 0's.
+  const std::vector<std::string> b_first = {a[0], b[0], b[1], b[2], a[1], a[2], a[3], a[4]};
+  const auto [ok, got] = streamed(b_first, 3, kGroupStatsBudgetBytes);
+  CHECK_FALSE(ok);  // group 0 has 5 rows
+  const auto [ok_b, got_b] = streamed(b_first, 5, kGroupStatsBudgetBytes);
+  CHECK(ok_b);
+  CHECK(got_b == pass(b_first));
+}
+
+TEST_CASE("a sweep's groups.csv is the pass's over its runs.csv, the seed axis inside the others or not") {
+  const fs::path d = dir_for("groups_sweep");
+  const std::string noisy = "  sensors: {encoders: {noise: 0.05}}\n  controller: {health: estimated}\n"
+                            "  faults: [{wheel: 2, health: 0.3, onset: 4}]\n";
+  for (const std::string grid : {"grid:\n  controller.gain: [1, 2, 3]\n  seed: {count: 4}\n",
+                                 "grid:\n  seed: {count: 4}\n  controller.gain: [1, 2, 3]\n",
+                                 "grid:\n  controller.gain: [1, 2]\n  seed: [5, 9, 2]\n  robot.configuration: [1, 2]\n"}) {
+    CAPTURE(grid);
+    const fs::path f = write(d / "s.yaml", kSmallBase + noisy + grid);
+    const fs::path out = d / "out";
+    fs::remove_all(out);
+    REQUIRE(sh(kBin + " sweep " + f.string() + " -q --jobs 2 --out " + out.string()) == 0);
+    std::string want;
+    REQUIRE(write_groups_csv((out / "runs.csv").string(), [&](std::string_view s) { want += s; }));
+    CHECK(slurp(out / "groups.csv") == want);
+    CHECK(std::count(want.begin(), want.end(), '\n') == (grid.find("configuration") != std::string::npos ? 5 : 4));
+  }
+}
 
 // Provenance (docs/sweep-format.md): every file a case reads is hashed into the inputs that --resume and merge
 // compare, so are the outputs asked for; the spelling of a path is not.

@@ -1,14 +1,21 @@
 // What the files of the sweep layer share (src/io/sweep_*.cpp); not part of the public API.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/text.hpp"
 #include "ftcsim/io/output/run.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
@@ -63,6 +70,81 @@ std::string read_all(const std::filesystem::path& p, const char* what);
 nlohmann::ordered_json parse_json(const std::string& text, const std::string& where);
 // groups.csv from a runs.csv, written atomically; false (nothing written) when it has no seed column.
 bool write_groups_file(const std::filesystem::path& runs_csv, const std::filesystem::path& groups_csv);
+
+// A runs.csv row's share of groups.csv: its group's key and, for an ok row, its metric values.
+struct GroupSample {
+  std::string key;  // the key fields as groups.csv writes them, each followed by ','
+  bool ok{false};
+  signed char rate[2]{-1, -1};   // false alarms, missed faults: > 0 (1), 0 (0), or no value (-1)
+  std::vector<double> x;          // per metric column
+  std::vector<unsigned char> has;  // 0 where the field is empty or not a number
+};
+// groups.csv's columns over a runs.csv header: the key columns, the metric columns, and how a row is read.
+class GroupColumns {
+ public:
+  explicit GroupColumns(const std::vector<std::string>& head);
+  bool valid() const { return valid_; }  // false without a seed or a status column: no groups.csv
+  std::size_t metric_count() const { return metric_cols_.size(); }
+  std::string header_line() const;
+  std::string key_of(const std::vector<std::string>& fields) const;
+  void sample(const std::vector<std::string>& fields, GroupSample& s) const;
+
+ private:
+  std::vector<std::string> head_;
+  bool valid_{false};
+  std::size_t status_col_{0};
+  std::optional<std::size_t> rate_cols_[2];
+  std::vector<std::size_t> key_cols_, metric_cols_;
+};
+// One group's runs and values, and its groups.csv line.
+struct GroupStats {
+  std::string key;
+  std::size_t runs{0}, ok{0}, rate_n[2]{0, 0}, rate_hit[2]{0, 0};
+  std::vector<std::vector<double>> x;  // per metric column, over the ok runs
+  void add(const GroupSample& s, std::size_t metric_count);
+  std::string line(std::size_t group);  // sorts x
+  static std::size_t row_bytes(std::size_t metric_count);  // what a row holds, as the budget counts it
+};
+// Reads runs.csv rows from their text with the file pass's reader, on a worker thread (one per thread).
+class RowSampler {
+ public:
+  explicit RowSampler(const GroupColumns& cols);
+  void sample(const std::string& csv_row, GroupSample& s);
+
+ private:
+  const GroupColumns& cols_;
+  std::istringstream text_;
+  CsvReader reader_;
+  CsvRecord rec_;
+};
+// groups.csv built while the rows are written, in case order: a group is complete at `group_rows` rows (the
+// seed axis's length) and its line is written once the groups before it are. It gives up (finish() false,
+// and the caller discards what it wrote and runs the pass over the file, write_groups_csv) when more than
+// budget_bytes would be held, or when a complete group's key comes again or two keys share a hash. So its
+// bytes are always the pass's.
+class StreamedGroups {
+ public:
+  StreamedGroups(const GroupColumns& cols, std::size_t group_rows, std::size_t budget_bytes,
+                 std::function<void(std::string_view)> out);
+  void add(const GroupSample& s);
+  bool finish();
+  bool failed() const { return failed_; }
+
+ private:
+  void give_up();
+  void flush();
+  const GroupColumns& cols_;
+  std::size_t group_rows_, budget_, held_{0};
+  std::function<void(std::string_view)> out_;
+  bool failed_{false};
+  std::uint32_t next_id_{0}, written_{0};
+  std::unordered_map<std::uint64_t, std::uint32_t> by_hash_;
+  std::map<std::uint32_t, GroupStats> open_;
+  std::map<std::uint32_t, std::string> pending_;
+};
+// run_cases with a GroupSample of each row taken on its worker (when `groups` is set), handed to the sink with it.
+void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
+                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink);
 // sweep.json: the inputs plus `failed`.
 std::string manifest_text(nlohmann::ordered_json inputs, std::size_t failed);
 // The first key path where two manifests differ ("" when equal), for a one-line reason.

@@ -80,8 +80,10 @@ void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::si
 
 }  // namespace
 
-void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
-               const std::function<void(CaseOutcome&&)>& sink) {
+namespace detail {
+
+void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
+                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink) {
   const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
   const unsigned jobs =
       std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
@@ -92,11 +94,14 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
   const std::size_t chunk = opt.batch ? std::min(limits::kBatchCases, window / jobs) : 1;
   std::mutex m;
   std::condition_variable cv;
-  std::map<std::size_t, CaseOutcome> ready;
+  std::map<std::size_t, std::pair<CaseOutcome, GroupSample>> ready;
   std::size_t next = first, emitted = first, done = first;
   std::exception_ptr error;
   auto worker = [&] {
     std::vector<CaseOutcome> outs;
+    std::vector<GroupSample> samples;
+    std::optional<RowSampler> sampler;
+    if (groups) sampler.emplace(*groups);
     CaseMemo memo;
     for (;;) {
       std::size_t n0, n1;
@@ -112,6 +117,9 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
       }
       try {
         run_chunk(sw, opt, n0, n1, outs, memo);
+        samples.resize(outs.size());
+        if (sampler)  // here rather than in the sink, which holds the lock
+          for (std::size_t j = 0; j < outs.size(); ++j) sampler->sample(outs[j].csv_row, samples[j]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(m);
         if (!error) error = std::current_exception();
@@ -120,10 +128,11 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
       }
       std::lock_guard<std::mutex> lock(m);
       if (error) return;
-      for (std::size_t j = 0; j < outs.size(); ++j) ready.emplace(n0 + j, std::move(outs[j]));
+      for (std::size_t j = 0; j < outs.size(); ++j)
+        ready.emplace(n0 + j, std::make_pair(std::move(outs[j]), std::move(samples[j])));
       try {
         for (auto it = ready.begin(); it != ready.end() && it->first == emitted; it = ready.erase(it), ++emitted)
-          sink(std::move(it->second));
+          sink(std::move(it->second.first), groups ? &it->second.second : nullptr);
       } catch (...) {
         error = std::current_exception();
       }
@@ -144,6 +153,13 @@ void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+}  // namespace detail
+
+void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
+               const std::function<void(CaseOutcome&&)>& sink) {
+  run_cases_sampled(sw, opt, first, nullptr, [&](CaseOutcome&& o, const GroupSample*) { sink(std::move(o)); });
 }
 
 std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {

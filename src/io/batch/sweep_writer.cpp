@@ -128,6 +128,22 @@ Recovered recover(const fs::path& part, const Sweep& sw, Shard shard, const std:
   return r;
 }
 
+// The number of seeds the grid gives each combination of the other axes (0 without a seed axis).
+std::size_t seed_axis_length(const Sweep& sw) {
+  for (const GridAxis& a : sw.axes)
+    if (a.size() > 0 && a.at(0).key == "simulation.seed") return a.size();
+  return 0;
+}
+
+// The fields of a CSV line, as the file pass reads them.
+std::vector<std::string> csv_header_fields(const std::string& line) {
+  std::istringstream in(line);
+  CsvReader r(in);
+  CsvRecord rec;
+  r.next(rec);
+  return rec.value;
+}
+
 }  // namespace
 
 SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const std::string& out_dir, bool resume,
@@ -172,18 +188,38 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
   SweepOptions opt = opt_in;
   if (opt.per_run_dir) opt.per_run_dir = part.string();
   Appender csv(part / "runs.csv", "ab"), jsonl(part / "runs.jsonl", "ab");
-  run_cases(sw, opt, t.resumed, [&](CaseOutcome&& o) {
+  // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
+  const auto& extra = sw.extra_columns;
+  const bool seeded = opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end();
+  // groups.csv as the rows are written, when each group's rows come together (the seed axis inside the others);
+  // else, or after a resume, the pass over runs.csv.
+  std::optional<GroupColumns> group_cols;
+  std::optional<AtomicFile> groups_file;
+  std::optional<StreamedGroups> streamed;
+  const std::size_t group_rows = seed_axis_length(sw);
+  if (seeded && t.resumed == 0 && group_rows > 0) {
+    group_cols.emplace(csv_header_fields(header));
+    if (group_cols->valid()) {
+      groups_file.emplace((part / "groups.csv").string());
+      streamed.emplace(*group_cols, group_rows, kGroupStatsBudgetBytes,
+                       [&](std::string_view s) { groups_file->write(s); });
+    }
+  }
+  run_cases_sampled(sw, opt, t.resumed, streamed ? &*group_cols : nullptr, [&](CaseOutcome&& o, const GroupSample* s) {
     csv.write(o.csv_row + "\n");
     jsonl.write(o.json_row + "\n");
     t.failed += o.status != CaseStatus::ok;
     t.warned += o.warnings > 0;
+    if (s && !streamed->failed()) streamed->add(*s);
   });
   csv.close();
   jsonl.close();
-  // Monte Carlo statistics only over the whole grid: a shard's groups would be partial (merge writes them).
-  const auto& extra = sw.extra_columns;
-  const bool seeded = opt.shard.count == 1 && std::find(extra.begin(), extra.end(), "simulation.seed") != extra.end();
-  if (seeded) write_groups_file(part / "runs.csv", part / "groups.csv");
+  if (streamed && streamed->finish()) {
+    groups_file->commit();
+  } else {
+    groups_file.reset();  // removes what it wrote
+    if (seeded) write_groups_file(part / "runs.csv", part / "groups.csv");
+  }
   AtomicFile m((part / "sweep.json").string());
   m.write(manifest_text(inputs, t.failed));
   m.commit();
