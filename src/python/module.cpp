@@ -426,9 +426,14 @@ class Simulator {
 // and take Ctrl-C: cancel() makes the next outcome stop the sweep, and the cases in flight finish first.
 class SweepJob {
  public:
-  SweepJob(ftcsim::io::Sweep sweep, unsigned jobs) : sweep_(std::move(sweep)) {
+  // batch: "exact", "fast" or "off", as `ftcsim sweep --batch` (checked by the Python side).
+  SweepJob(ftcsim::io::Sweep sweep, unsigned jobs, const std::string& batch) : sweep_(std::move(sweep)) {
     ftcsim::io::SweepOptions opt;
     opt.jobs = jobs ? jobs : std::max(1u, std::thread::hardware_concurrency());
+    if (batch != "exact" && batch != "fast" && batch != "off")
+      throw std::invalid_argument("batch: expected 'exact', 'fast' or 'off', got '" + batch + "'");
+    opt.batch = batch != "off";
+    opt.batch_options.sincos = batch == "fast" ? ftcsim::BatchSinCos::polynomial : ftcsim::BatchSinCos::libm;
     thread_ = std::thread([this, opt] {
       try {
         ftcsim::io::run_cases(sweep_, opt, 0, [this](ftcsim::io::CaseOutcome&& o) {
@@ -604,12 +609,13 @@ PYBIND11_MODULE(_ftcsim, m) {
       .def("result", &SweepJob::result)
       .def_property_readonly("warnings", &SweepJob::warnings)
       .def_property_readonly("cases", &SweepJob::cases);
-  m.def("sweep_file", [](const std::string& path, const std::vector<std::string>& sets, unsigned jobs) {
-    return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets), jobs);
-  });
-  m.def("sweep_text",
-        [](const std::string& text, const std::string& source, const std::vector<std::string>& sets, unsigned jobs) {
-          return std::make_unique<SweepJob>(
-              ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets), jobs);
+  m.def("sweep_file",
+        [](const std::string& path, const std::vector<std::string>& sets, unsigned jobs, const std::string& batch) {
+          return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets), jobs, batch);
         });
+  m.def("sweep_text", [](const std::string& text, const std::string& source, const std::vector<std::string>& sets,
+                         unsigned jobs, const std::string& batch) {
+    return std::make_unique<SweepJob>(ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets),
+                                      jobs, batch);
+  });
 }

@@ -346,18 +346,22 @@ class SweepResult:
         return f"<ftcsim.SweepResult: {len(self)} cases, {len(self.runs)} columns>"
 
 
-def sweep(sweep_file, set=None, jobs=None):
+def sweep(sweep_file, set=None, jobs=None, batch="exact"):
     """Runs every case of a sweep (a path or a dict with the sweep file's structure; docs/sweep-format.md) on
     `jobs` C++ threads (default: all cores) with the interpreter lock released, and returns a SweepResult equal
-    to what `ftcsim sweep --out DIR` writes into runs.csv and groups.csv. Ctrl-C stops it: the cases in flight
-    finish, nothing is returned, and KeyboardInterrupt propagates."""
+    to what `ftcsim sweep --out DIR` writes into runs.csv and groups.csv. `batch` is `ftcsim sweep --batch`:
+    "exact" (cases stepped together in SIMD lanes, every row as one at a time), "fast" (the same with a
+    polynomial sin and cos, every figure within 1e-12 relative) or "off" (one case at a time). Ctrl-C stops it:
+    the cases in flight finish, nothing is returned, and KeyboardInterrupt propagates."""
     sets = _set_lines(set)
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise ValueError(f"jobs: expected an integer >= 1 or None, got {jobs!r}")
+    if not isinstance(batch, str) or batch not in ("exact", "fast", "off"):
+        raise ValueError(f"batch: expected 'exact', 'fast' or 'off', got {batch!r}")
     source, path, text = _source("sweep", sweep_file)
     try:
-        job = (_ftcsim.sweep_file(path, sets, jobs or 0) if text is None
-               else _ftcsim.sweep_text(text, source, sets, jobs or 0))
+        job = (_ftcsim.sweep_file(path, sets, jobs or 0, batch) if text is None
+               else _ftcsim.sweep_text(text, source, sets, jobs or 0, batch))
     except ScenarioError as e:
         e._locate(source)
         raise

@@ -222,6 +222,30 @@ def test_a_sweep_equals_the_clis_runs_csv(tmp_path):
     assert got.runs["status"].dtype.kind == "U" and set(got.runs["status"]) == {"ok"}
 
 
+def test_a_sweeps_batch_modes_are_the_clis(tmp_path):
+    # Seeded noisy cases with the health estimated: the batch's noisy path, and groups.csv.
+    sweep = {"base": os.path.join(ROOT, "scenarios", "examples", "circle_one_fault_estimated.yaml"),
+             "grid": {"controller.gain": [1, 2], "seed": {"count": 3}}}
+    path = tmp_path / "s.yaml"
+    path.write_text(json.dumps(sweep))
+    runs, groups = cli_sweep(tmp_path, str(path), "--set", "simulation.duration=20")
+    exact = ftcsim.sweep(sweep, set={"simulation.duration": 20}, jobs=2)
+    off = ftcsim.sweep(sweep, set={"simulation.duration": 20}, jobs=2, batch="off")
+    assert exact.runs_csv == runs == off.runs_csv and exact.groups_csv == groups == off.groups_csv
+    # The fast path's 88 cases: "fast" within 1e-12 of "exact", column by column.
+    one = os.path.join(SWEEPS, "one_fault_all_wheels.yaml")
+    ex, fast = ftcsim.sweep(one, jobs=2), ftcsim.sweep(one, jobs=2, batch="fast")
+    assert list(ex.runs) == list(fast.runs) and fast.runs_csv != ex.runs_csv  # another sin and cos
+    for name, col in ex.runs.items():
+        if col.dtype.kind == "f":
+            assert np.allclose(fast.runs[name], col, rtol=1e-12, atol=0, equal_nan=True), name
+        else:
+            assert list(fast.runs[name]) == list(col), name
+    for bad in ("Exact", "", None, 1):
+        with pytest.raises(ValueError):
+            ftcsim.sweep(one, batch=bad)
+
+
 def test_a_seeded_dict_sweep_has_the_clis_groups(tmp_path):
     sweep = {"base": os.path.join(ROOT, "scenarios", "examples", "circle_one_fault_estimated.yaml"),
              "grid": {"controller.gain": [1, 2], "seed": {"count": 3, "first": 5}}}
