@@ -188,19 +188,23 @@ void StreamedGroups::add(const GroupSample& s) {
   if (failed_) return;
   const auto [it, fresh] = by_hash_.try_emplace(fnv1a64(s.key), next_id_);
   std::map<std::uint32_t, GroupStats>::iterator g;
+  const std::size_t group_bytes = s.key.size() + group_rows_ * GroupStats::row_bytes(cols_.metric_count());
   if (fresh) {
+    // A group's values are reserved whole when it opens, so that what is held is what is counted.
+    if (held_ + group_bytes > budget_) return give_up();
     g = open_.emplace(next_id_++, GroupStats{}).first;
     g->second.key = s.key;
-    held_ += s.key.size();
+    g->second.x.resize(cols_.metric_count());
+    for (auto& x : g->second.x) x.reserve(group_rows_);
+    held_ += group_bytes;
   } else {
     g = open_.find(it->second);
     // A key seen again after its group was complete, or a hash shared by two keys: the pass over the file decides.
     if (g == open_.end() || g->second.key != s.key) return give_up();
   }
   g->second.add(s, cols_.metric_count());
-  held_ += GroupStats::row_bytes(cols_.metric_count());
   if (g->second.runs == group_rows_) {
-    held_ -= g->second.key.size() + g->second.runs * GroupStats::row_bytes(cols_.metric_count());
+    held_ -= group_bytes;
     std::string line = g->second.line(g->first);
     held_ += line.size();
     pending_.emplace(g->first, std::move(line));

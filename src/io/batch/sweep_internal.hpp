@@ -1,5 +1,6 @@
 // What the files of the sweep layer share (src/io/sweep_*.cpp); not part of the public API.
 #pragma once
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -118,10 +119,10 @@ class RowSampler {
   CsvRecord rec_;
 };
 // groups.csv built while the rows are written, in case order: a group is complete at `group_rows` rows (the
-// seed axis's length) and its line is written once the groups before it are. It gives up (finish() false,
-// and the caller discards what it wrote and runs the pass over the file, write_groups_csv) when more than
-// budget_bytes would be held, or when a complete group's key comes again or two keys share a hash. So its
-// bytes are always the pass's.
+// seed axis's length; its values are reserved for that many when it opens) and its line is written once the
+// groups before it are. It gives up (finish() false, and the caller discards what it wrote and runs the pass
+// over the file, write_groups_csv) when more than budget_bytes would be held, or when a complete group's key
+// comes again or two keys share a hash. So its bytes are always the pass's.
 class StreamedGroups {
  public:
   StreamedGroups(const GroupColumns& cols, std::size_t group_rows, std::size_t budget_bytes,
@@ -142,8 +143,10 @@ class StreamedGroups {
   std::map<std::uint32_t, GroupStats> open_;
   std::map<std::uint32_t, std::string> pending_;
 };
-// run_cases with a GroupSample of each row taken on its worker (when `groups` is set), handed to the sink with it.
+// run_cases with a GroupSample of each row taken on its worker (when `groups` is set), handed to the sink with it;
+// workers stop sampling once `sampling` is false (the sink's StreamedGroups gave up).
 void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
+                       const std::atomic<bool>* sampling,
                        const std::function<void(CaseOutcome&&, const GroupSample*)>& sink);
 // sweep.json: the inputs plus `failed`.
 std::string manifest_text(nlohmann::ordered_json inputs, std::size_t failed);

@@ -1,6 +1,7 @@
 // Running a shard's cases on worker threads, their outcomes handed on in case order.
 #include <pthread.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <csignal>
 #include <exception>
@@ -83,6 +84,7 @@ void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::si
 namespace detail {
 
 void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
+                       const std::atomic<bool>* sampling,
                        const std::function<void(CaseOutcome&&, const GroupSample*)>& sink) {
   const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
   const unsigned jobs =
@@ -118,7 +120,7 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
       try {
         run_chunk(sw, opt, n0, n1, outs, memo);
         samples.resize(outs.size());
-        if (sampler)  // here rather than in the sink, which holds the lock
+        if (sampler && (!sampling || sampling->load(std::memory_order_relaxed)))  // here, not in the sink: it holds the lock
           for (std::size_t j = 0; j < outs.size(); ++j) sampler->sample(outs[j].csv_row, samples[j]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(m);
@@ -159,7 +161,7 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
 
 void run_cases(const Sweep& sw, const SweepOptions& opt, std::size_t first,
                const std::function<void(CaseOutcome&&)>& sink) {
-  run_cases_sampled(sw, opt, first, nullptr, [&](CaseOutcome&& o, const GroupSample*) { sink(std::move(o)); });
+  run_cases_sampled(sw, opt, first, nullptr, nullptr, [&](CaseOutcome&& o, const GroupSample*) { sink(std::move(o)); });
 }
 
 std::vector<CaseOutcome> run_sweep(const Sweep& sw, const SweepOptions& opt) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -205,13 +206,18 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
                        [&](std::string_view s) { groups_file->write(s); });
     }
   }
-  run_cases_sampled(sw, opt, t.resumed, streamed ? &*group_cols : nullptr, [&](CaseOutcome&& o, const GroupSample* s) {
-    csv.write(o.csv_row + "\n");
-    jsonl.write(o.json_row + "\n");
-    t.failed += o.status != CaseStatus::ok;
-    t.warned += o.warnings > 0;
-    if (s && !streamed->failed()) streamed->add(*s);
-  });
+  std::atomic<bool> sampling{true};
+  run_cases_sampled(sw, opt, t.resumed, streamed ? &*group_cols : nullptr, &sampling,
+                    [&](CaseOutcome&& o, const GroupSample* s) {
+                      csv.write(o.csv_row + "\n");
+                      jsonl.write(o.json_row + "\n");
+                      t.failed += o.status != CaseStatus::ok;
+                      t.warned += o.warnings > 0;
+                      if (s && !streamed->failed()) {
+                        streamed->add(*s);
+                        if (streamed->failed()) sampling = false;
+                      }
+                    });
   csv.close();
   jsonl.close();
   if (streamed && streamed->finish()) {
