@@ -14,7 +14,8 @@ ctest --test-dir build --output-on-failure --no-tests=error -j"$(nproc)"
 part "tests (Release)"
 # Warnings are errors in the Release build only: under -fsanitize GCC 12 reports -Wmaybe-uninitialized inside
 # libstdc++ (std::function in std::regex), a false positive of the instrumented code.
-# -g1: line tables only, which is what the sanitizers' stack traces print; full -g made this build a third slower.
+# -g1: line tables only, which is what the sanitizers' stack traces print; with full -g a test file took 1.46x as
+# long (docs/performance.md, "Build time").
 cmake -S . -B build-asan -DFTCSIM_SANITIZE=ON -DFTCSIM_WERROR=OFF -DFTCSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" >/dev/null
 cmake --build build-asan -j"$(nproc)"
