@@ -722,13 +722,20 @@ TEST_CASE("groups.csv built as the rows come: the file pass's bytes, or it gives
     // More than the budget held.
     CHECK_FALSE(streamed(*rows, 5, 64).first);
   }
-  // Group 1 completes first in the interleaved order, and its line waits for group 0's.
+  // Group 1's rows all come before group 0's last ones: at 3 rows a group, group 0's 4th row comes after it
+  // was complete; at 5, group 1 (3 rows) is completed at the end.
   const std::vector<std::string> b_first = {a[0], b[0], b[1], b[2], a[1], a[2], a[3], a[4]};
-  const auto [ok, got] = streamed(b_first, 3, kGroupStatsBudgetBytes);
-  CHECK_FALSE(ok);  // group 0 has 5 rows
+  CHECK_FALSE(streamed(b_first, 3, kGroupStatsBudgetBytes).first);
   const auto [ok_b, got_b] = streamed(b_first, 5, kGroupStatsBudgetBytes);
   CHECK(ok_b);
   CHECK(got_b == pass(b_first));
+  // Two groups of 3 rows, group 1 complete while group 0 is open: its line waits, and the lines come in the
+  // order of the groups' first rows.
+  const std::vector<std::string> waits = {a[0], b[0], b[1], b[2], a[1], a[3]};
+  const auto [ok_w, got_w] = streamed(waits, 3, kGroupStatsBudgetBytes);
+  CHECK(ok_w);
+  CHECK(got_w == pass(waits));
+  CHECK(got_w.find("\n0,") < got_w.find("\n1,"));
 }
 
 TEST_CASE("a sweep's groups.csv is the pass's over its runs.csv, the seed axis inside the others or not") {
