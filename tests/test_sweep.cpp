@@ -572,6 +572,54 @@ TEST_CASE("Planned cases equal parsed cases on every shipped sweep") {
   check_planned_equals_parsed(load_sweep(kSrc + "/bench/sweep_10k.yaml", {}), 24);
 }
 
+TEST_CASE("axis values read on several threads: the same cases, and the first bad value's error, as on one") {
+  const fs::path d = dir_for("threads");
+  // 400 gains, one per line from line 7, so that every thread count splits them; three bad ones.
+  std::string grid = "grid:\n  controller.allocation: [pinv, weighted_pinv]\n  controller.gain:\n";
+  const int first_line = 8;  // kSmallBase is 4 lines, then "grid:", the allocation axis, "controller.gain:"
+  auto gains = [&](const std::vector<int>& bad) {
+    std::string g;
+    for (int i = 0; i < 400; ++i)
+      g += std::find(bad.begin(), bad.end(), i) != bad.end() ? "    - '2'\n" : "    - " + std::to_string(1.0 + 0.01 * i) + "\n";
+    return g;
+  };
+  const std::string good = write(d / "good.yaml", kSmallBase + grid + gains({})).string();
+  const Sweep one = load_sweep(good, {}, 1);
+  SweepOptions opt;
+  opt.jobs = 2;
+  opt.shard.count = 40;  // 20 cases from each
+  const auto rows_one = run_sweep(one, opt);
+  for (unsigned jobs : {2u, 3u, 8u}) {
+    INFO("jobs " << jobs);
+    const Sweep many = load_sweep(good, {}, jobs);
+    const auto rows = run_sweep(many, opt);
+    REQUIRE(rows.size() == rows_one.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      CHECK(rows[i].csv_row == rows_one[i].csv_row);
+      CHECK(rows[i].json_row == rows_one[i].json_row);
+    }
+    check_planned_equals_parsed(many, 20);
+  }
+  // The bad values at 390, 157 and 158 (in file order 157 first): every thread count names line 8 + 157.
+  const std::string bad = write(d / "bad.yaml", kSmallBase + grid + gains({390, 157, 158})).string();
+  const std::string expected =
+      bad + ":" + std::to_string(first_line + 157) + ":7: base.controller.gain: wrong type: a quoted string";
+  for (unsigned jobs : {1u, 2u, 3u, 8u}) {
+    INFO("jobs " << jobs);
+    try {
+      (void)load_sweep(bad, {}, jobs);
+      FAIL("no error");
+    } catch (const InputError& e) {
+      CHECK_THAT(e.what(), Catch::StartsWith(expected));
+    }
+  }
+  // The CLI passes its --jobs, and gives the same message.
+  const fs::path err = d / "err";
+  CHECK(sh(kBin + " sweep " + bad + " -q --jobs 2 --out " + (d / "o").string() + " 2>" + err.string()) == 2);
+  CHECK_THAT(slurp(err), Catch::StartsWith("error: " + expected));
+  CHECK_FALSE(fs::exists(d / "o"));
+}
+
 TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or vary the seed") {
   const fs::path d = dir_for("planned");
   // controller.allocation x controller.gain share a section (read per combination); heading_rad clashes with a

@@ -90,7 +90,8 @@ Exit run_sweep(const SweepArgs& o) {
   }
   if (!o.dry_run && o.out_dir.empty())
     throw io::InputError("sweep: --out DIR is required (a non-empty name; or use --dry-run)");
-  const io::Sweep sw = io::load_sweep(o.sweep, o.sets);
+  const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const io::Sweep sw = io::load_sweep(o.sweep, o.sets, jobs);
   for (const std::string& w : sw.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (o.dry_run) {
     const std::string s = io::dry_run_listing(sw, shard);
@@ -108,7 +109,7 @@ Exit run_sweep(const SweepArgs& o) {
   } catch (const std::invalid_argument& e) {
     throw io::InputError(std::string("sweep: --isa ") + o.isa + ": " + e.what() + "; use --isa auto or portable");
   }
-  opt.jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  opt.jobs = jobs;
   if (o.per_run) opt.per_run_dir = o.out_dir;
   opt.timeseries = o.timeseries;
   const bool tty = !o.quiet && ::isatty(2);

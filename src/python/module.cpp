@@ -422,6 +422,9 @@ class Simulator {
   mutable std::mutex mu_;
 };
 
+// Worker threads of a sweep: 0 is all cores, as in the CLI.
+unsigned sweep_jobs(unsigned jobs) { return jobs ? jobs : std::max(1u, std::thread::hardware_concurrency()); }
+
 // A sweep on its own thread and `jobs` workers, so that the interpreter's main thread can wait in short slices
 // and take Ctrl-C: cancel() makes the next outcome stop the sweep, and the cases in flight finish first.
 class SweepJob {
@@ -429,7 +432,7 @@ class SweepJob {
   // batch: "exact", "fast" or "off", as `ftcsim sweep --batch` (checked by the Python side).
   SweepJob(ftcsim::io::Sweep sweep, unsigned jobs, const std::string& batch) : sweep_(std::move(sweep)) {
     ftcsim::io::SweepOptions opt;
-    opt.jobs = jobs ? jobs : std::max(1u, std::thread::hardware_concurrency());
+    opt.jobs = sweep_jobs(jobs);
     if (batch != "exact" && batch != "fast" && batch != "off")
       throw std::invalid_argument("batch: expected 'exact', 'fast' or 'off', got '" + batch + "'");
     opt.batch = batch != "off";
@@ -611,11 +614,11 @@ PYBIND11_MODULE(_ftcsim, m) {
       .def_property_readonly("cases", &SweepJob::cases);
   m.def("sweep_file",
         [](const std::string& path, const std::vector<std::string>& sets, unsigned jobs, const std::string& batch) {
-          return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets), jobs, batch);
+          return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets, sweep_jobs(jobs)), jobs, batch);
         });
   m.def("sweep_text", [](const std::string& text, const std::string& source, const std::vector<std::string>& sets,
                          unsigned jobs, const std::string& batch) {
-    return std::make_unique<SweepJob>(ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets),
-                                      jobs, batch);
+    return std::make_unique<SweepJob>(
+        ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets, sweep_jobs(jobs)), jobs, batch);
   });
 }

@@ -245,5 +245,8 @@ inline constexpr std::size_t kBatchCases = 32;
 // together (a chunk is at most a 1 / (kBatchChunksPerWorker x workers) share of the cases left).
 inline constexpr std::size_t kBatchTailCases = 4;
 inline constexpr std::size_t kBatchChunksPerWorker = 2;
+// Axis values a thread reads, at least, when a sweep is loaded on several: each thread parses the base once, which
+// costs about as much as reading one value.
+inline constexpr std::size_t kSweepValuesPerThread = 64;
 
 }  // namespace ftcsim::limits

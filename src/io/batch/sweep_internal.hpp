@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -47,8 +48,12 @@ struct CaseMemo {
 // from the previous one only in its seed, and draws no fault from it, copies its model (make_model reads the
 // seed for nothing else) and its resolved scenario with the seed line replaced, instead of building them.
 Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo = nullptr);
-// Reads the base and every axis value (strictly: a bad value throws InputError) and stores them in sw.planner.
-void plan_sweep(Sweep& sw);
+// A thread that runs f with SIGINT and SIGTERM blocked, so that the handler runs on the thread that started it
+// (docs/robustness.md): the sweep's workers, and the threads that read axis values.
+std::thread worker_thread(std::function<void()> f);
+// Reads the base and every axis value (strictly: a bad value throws InputError) and stores them in sw.planner,
+// on up to `jobs` threads.
+void plan_sweep(Sweep& sw, unsigned jobs = 1);
 // Combinations of values read and kept per scenario section when several axes change it (bounded memory).
 inline constexpr std::size_t kMaxSectionMemo = 65536;
 // The descriptor and grid columns of a case (all null but the grid's when it could not be read).

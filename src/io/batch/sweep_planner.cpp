@@ -2,13 +2,17 @@
 // base's Scenario with the sections its values change copied in (docs/sweep-format.md, "How a case is
 // prepared"). Any failure is redone by the parsing path, which gives the message with its file and line.
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <variant>
 #include <vector>
 
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/error.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/format/fields.hpp"
@@ -82,11 +86,19 @@ struct CasePlanner {
 
 namespace {
 
-// base + overrides read and planned on a clone of the parsed base (p.run stays empty); a failure is redone by
+// The base text parsed, --set applied; each thread that reads values has its own (yaml-cpp is not thread-safe).
+Document parse_base(const Sweep& sw) {
+  // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
+  Document doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
+  for (const auto& s : sw.sets) doc.apply_set(s, sw.base_prefix);
+  return doc;
+}
+
+// base + overrides read and planned on a clone of base_doc (p.run stays empty); a failure is redone by
 // parsing, for its message.
-Prepared prepare_on_clone(const Sweep& sw, const CasePlanner& pl, const std::vector<GridOverride>& ovs, bool strict) {
+Prepared prepare_on_clone(const Sweep& sw, const Document& base_doc, const std::vector<GridOverride>& ovs, bool strict) {
   try {
-    Document doc = pl.base_doc.clone();
+    Document doc = base_doc.clone();
     for (const auto& o : ovs) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
     YAML::Node node = doc.root();
     if (!sw.base_prefix.empty()) node.reset(doc.root()[sw.base_prefix]);
@@ -128,27 +140,69 @@ std::optional<SectionValue> combined_section(const Sweep& sw, const CasePlanner&
 
 }  // namespace
 
-void plan_sweep(Sweep& sw) {
+namespace {
+
+// Every axis value read against the base alone, in value order (a seed axis: its first value only, as seeds
+// differ only in value). On `jobs` threads, each with its own parse of the base; the error thrown is the one
+// the first bad value in that order gives, as on one thread.
+void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
+  struct Task {
+    std::size_t axis, value;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t ai = 0; ai < sw.axes.size(); ++ai) {
+    CasePlanner::Axis ax;
+    if (sw.axes[ai].at(0).key != "simulation.seed") ax.section = section_of(sw.axes[ai].at(0).key);
+    const std::size_t n = ax.section < 0 ? 1 : sw.axes[ai].size();
+    for (std::size_t v = 0; v < n; ++v) tasks.push_back({ai, v});
+    ax.values.resize(ax.section < 0 ? 0 : n);
+    if (ax.section >= 0) pl.section_axes[ax.section].push_back(ai);
+    pl.axes.push_back(std::move(ax));
+  }
+  std::vector<std::exception_ptr> errors(tasks.size());
+  std::atomic<std::size_t> next{0}, first_error{tasks.size()};
+  const auto work = [&](const Document& base_doc) {
+    for (std::size_t t; (t = next.fetch_add(1)) < first_error.load();) {  // later than a failure: not needed
+      try {
+        const Prepared p = prepare_on_clone(sw, base_doc, {sw.axes[tasks[t].axis].at(tasks[t].value)}, true);
+        CasePlanner::Axis& ax = pl.axes[tasks[t].axis];
+        if (ax.section >= 0) ax.values[tasks[t].value] = get_section(*p.scenario, ax.section);
+      } catch (...) {
+        errors[t] = std::current_exception();
+        for (std::size_t e = first_error.load(); t < e && !first_error.compare_exchange_weak(e, t);) {
+        }
+      }
+    }
+  };
+  const std::size_t threads =
+      std::clamp<std::size_t>(tasks.size() / limits::kSweepValuesPerThread, 1, std::max(1u, jobs));
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> thread_errors(threads);
+  for (std::size_t i = 1; i < threads; ++i)
+    pool.push_back(worker_thread([&, i] {
+      try {
+        work(parse_base(sw));
+      } catch (...) {  // the parse itself (this thread parsed the same text): out of memory, say
+        thread_errors[i] = std::current_exception();
+        next.store(tasks.size());
+      }
+    }));
+  work(pl.base_doc);
+  for (auto& th : pool) th.join();
+  if (first_error.load() < tasks.size()) std::rethrow_exception(errors[first_error.load()]);
+  for (const auto& e : thread_errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
+void plan_sweep(Sweep& sw, unsigned jobs) {
   auto pl = std::make_shared<CasePlanner>();
-  // The base text was checked (limits, duplicate keys) when the sweep was loaded: parse it only.
-  pl->base_doc = Document::load_text(sw.base_text, sw.base_source, Document::kChecked);
-  for (const auto& s : sw.sets) pl->base_doc.apply_set(s, sw.base_prefix);
+  pl->base_doc = parse_base(sw);
   // Every axis value is read now against the base alone, so a malformed value fails before anything runs; a
   // clash that only some combinations have is an invalid row later.
-  pl->base = *prepare_on_clone(sw, *pl, {}, true).scenario;
-  for (std::size_t ai = 0; ai < sw.axes.size(); ++ai) {
-    const GridAxis& a = sw.axes[ai];
-    CasePlanner::Axis ax;
-    const std::string key = a.at(0).key;
-    if (key != "simulation.seed") ax.section = section_of(key);
-    for (std::size_t v = 0; v < a.size(); ++v) {
-      const Prepared p = prepare_on_clone(sw, *pl, {a.at(v)}, true);
-      if (ax.section < 0) break;  // seeds differ only in value: read one
-      ax.values.push_back(get_section(*p.scenario, ax.section));
-    }
-    if (ax.section >= 0) pl->section_axes[ax.section].push_back(ai);
-    pl->axes.push_back(std::move(ax));
-  }
+  pl->base = *prepare_on_clone(sw, pl->base_doc, {}, true).scenario;
+  read_axis_values(sw, *pl, jobs);
   // A seed axis over cases that draw nothing from the seed: every seed gives the same result. A case can draw
   // only through sensors (noise) or a drawn onset or health, from the base or a sensors or faults value.
   const auto random = [](const Scenario& s) {
@@ -264,13 +318,13 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo) {
 
 namespace ftcsim::io {
 
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets) {
-  return load_sweep(Document::load_file(path), path, sets);
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets, unsigned jobs) {
+  return load_sweep(Document::load_file(path), path, sets, jobs);
 }
 
-Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets) {
+Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets, unsigned jobs) {
   Sweep sw = read_sweep(doc, path, sets);
-  detail::plan_sweep(sw);
+  detail::plan_sweep(sw, jobs);
   return sw;
 }
 

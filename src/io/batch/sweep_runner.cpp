@@ -83,6 +83,17 @@ void run_chunk(const Sweep& sw, const SweepOptions& opt, std::size_t n0, std::si
 
 namespace detail {
 
+std::thread worker_thread(std::function<void()> f) {
+  sigset_t block, old;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
+  std::thread t(std::move(f));  // inherits the mask
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  return t;
+}
+
 void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
                        const std::atomic<bool>* sampling,
                        const std::function<void(CaseOutcome&&, const GroupSample*)>& sink) {
@@ -143,16 +154,9 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
       cv.notify_all();
     }
   };
-  // The workers block SIGINT and SIGTERM, so the signal handler runs on this thread, which only waits and
-  // never holds a file half-created (docs/robustness.md).
-  sigset_t block, old;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &block, &old);
+  // The signal handler runs on this thread, which only waits and never holds a file half-created.
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  for (unsigned t = 0; t < jobs; ++t) pool.push_back(worker_thread(worker));
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }

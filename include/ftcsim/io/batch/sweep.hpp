@@ -19,9 +19,10 @@
 
 namespace ftcsim::io {
 
-// Reads and checks the sweep file, sizes the grid and reads every axis value once (the planner). Throws InputError.
-Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets);
-Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets);
+// Reads and checks the sweep file, sizes the grid and reads every axis value once (the planner), on up to `jobs`
+// threads; the result and any error are the same for any jobs. Throws InputError.
+Sweep load_sweep(const std::string& path, const std::vector<std::string>& sets, unsigned jobs = 1);
+Sweep load_sweep(const Document& doc, const std::string& path, const std::vector<std::string>& sets, unsigned jobs = 1);
 
 struct CaseOutcome {
   std::size_t index{0};
