@@ -148,10 +148,16 @@ Scenario random_noisy_case(std::mt19937_64& g, int kind, bool divergent) {
   Scenario s = divergent ? random_case(g, true) : random_limited_case(g, false);
   if (!divergent && g() % 3 == 0) s.robot.max_wheel_speed_rad_s.value = Vec4::Constant(40.0);  // rarely reached
   s.sensors.present = true;
-  s.sensors.encoder_noise_rad_s = kind == 1 ? 0.0 : 0.02 + 0.2 * u(g);
-  s.sensors.encoder_ticks_per_rev = kind == 0 ? 0.0 : 512.0 + static_cast<double>(g() % 2048);
+  // kind 0: encoder noise; 1: ticks; 2: both; 3: noise and the pose sensor; 4: the pose sensor alone.
+  s.sensors.encoder_noise_rad_s = kind == 1 || kind == 4 ? 0.0 : 0.02 + 0.2 * u(g);
+  s.sensors.encoder_ticks_per_rev = kind == 0 || kind >= 3 ? 0.0 : 512.0 + static_cast<double>(g() % 2048);
+  if (kind >= 3) {  // now and then one of the two sigmas 0
+    const std::uint64_t which = g() % 4;
+    s.sensors.pose_noise_m = which == 0 ? 0.0 : 0.002 + 0.05 * u(g);
+    s.sensors.pose_noise_rad = which == 1 ? 0.0 : 0.002 + 0.05 * u(g);
+  }
   s.simulation.seed = g();
-  if (!divergent && g() % 2) s.controller.health = HealthMode::estimated;
+  if (!divergent && g() % 2 && kind != 4) s.controller.health = HealthMode::estimated;  // it needs the encoders' noise
   const FaultKind kinds[] = {FaultKind::step, FaultKind::ramp, FaultKind::intermittent, FaultKind::stuck, FaultKind::locked};
   for (FaultSpec& f : s.faults) {
     f.kind = kinds[g() % 5];
@@ -383,13 +389,16 @@ TEST_CASE("batch: the instruction set is chosen from the CPU, and the portable o
     CHECK(resolve_batch_isa(BatchIsa::avx2) == BatchIsa::avx2);
 }
 
-TEST_CASE("batch: the noisy path (encoders, health per sample, the detector) is simulate() bit for bit") {
-  const int kind = GENERATE(0, 1, 2);
-  INFO("encoders: " << (kind == 0 ? "noise" : kind == 1 ? "ticks" : "noise and ticks"));
+TEST_CASE("batch: the noisy path (encoders, the pose sensor, health per sample, the detector) is simulate() bit for bit") {
+  const int kind = GENERATE(0, 1, 2, 3, 4);
+  const char* const kinds[] = {"encoder noise", "ticks", "noise and ticks", "encoder noise and the pose sensor",
+                               "the pose sensor alone"};
+  INFO("sensors: " << kinds[kind]);
   const Cases c = random_noisy_cases(21 + static_cast<std::uint64_t>(kind), 45, kind);
   int estimated = 0, alarmed = 0, reconfigured = 0, diverged = 0, los = 0;
   for (std::size_t i = 0; i < c.models.size(); ++i) {
     CHECK(c.models[i].stages.health_per_sample);
+    CHECK(c.models[i].stages.pose_noise == (kind >= 3));
     bool los_phase = false;
     for (const Phase& ph : c.models[i].phases) los_phase = los_phase || ph.line_of_sight;
     CHECK(batchable(c.models[i]) == !los_phase);
@@ -399,12 +408,15 @@ TEST_CASE("batch: the noisy path (encoders, health per sample, the detector) is 
     diverged += c.scalar[i].status == RunStatus::diverged;
     los += c.scalar[i].fdi.line_of_sight_used;  // such a lane leaves the batch when its allocation turns LOS
   }
-  // Coverage: the detector raises alarms and changes the allocation; some lanes diverge.
-  CHECK(estimated >= 15);
-  CHECK(alarmed >= 8);
-  CHECK(reconfigured >= 10);
+  // Coverage: the detector raises alarms and changes the allocation; some lanes diverge. The pose sensor alone
+  // has no detector (the health is true), so only the divergence applies to it.
   CHECK(diverged >= 3);
-  CHECK(los >= 2);  // lanes that leave the batch for simulate() when the detector's allocation turns LOS on
+  if (kind != 4) {
+    CHECK(estimated >= 15);
+    CHECK(alarmed >= 8);
+    CHECK(reconfigured >= 10);
+    CHECK(los >= 2);  // lanes that leave the batch for simulate() when the detector's allocation turns LOS on
+  }
   for (const BatchIsa isa : isas())
     for (const BatchSinCos sc : {BatchSinCos::libm, BatchSinCos::polynomial}) {
       // The noisy path keeps libm's sin and cos whatever is asked: its detector thresholds.
@@ -426,4 +438,33 @@ TEST_CASE("batch: the noisy path (encoders, health per sample, the detector) is 
   const std::vector<RunResult> b = batched(sub, {});
   for (std::size_t j = 0; j < idx.size(); ++j) check_equal_noisy(b[j], c.scalar[idx[j]]);
   for (const std::size_t i : idx) check_equal_noisy(batched({c.ptrs[i]}, {})[0], c.scalar[i]);
+}
+
+TEST_CASE("batch: lanes with the pose sensor share packs with each other only, whatever their sigmas") {
+  std::mt19937_64 g(77);
+  Scenario s = random_noisy_case(g, 3, false);
+  s.sensors.pose_noise_m = 0.01;
+  s.sensors.pose_noise_rad = 0.02;
+  const Model pose = make_model(s);
+  s.sensors.pose_noise_m = 0.03;
+  s.sensors.pose_noise_rad = 0.0;
+  const Model other_sigma = make_model(s);
+  s.sensors.pose_noise_m = 0.0;
+  const Model none = make_model(s);
+  REQUIRE(pose.stages.pose_noise);
+  REQUIRE(other_sigma.stages.pose_noise);
+  REQUIRE_FALSE(none.stages.pose_noise);
+  CHECK(batchable(pose));
+  CHECK(same_batch(pose, other_sigma));
+  CHECK_FALSE(same_batch(pose, none));
+  const std::vector<const Model*> mix{&pose, &none, &other_sigma, &none, &pose};
+  for (const BatchIsa isa : isas()) {
+    INFO("isa " << to_string(isa));
+    const std::vector<RunResult> b = batched(mix, {isa, BatchSinCos::polynomial});
+    for (std::size_t i = 0; i < mix.size(); ++i) check_equal_noisy(b[i], simulate(*mix[i]));
+  }
+  // The noise reaches the control law: the three differ.
+  const RunResult a = simulate(pose), o = simulate(other_sigma), n = simulate(none);
+  CHECK(a.metrics.rms(3) != n.metrics.rms(3));
+  CHECK(o.metrics.rms(3) != n.metrics.rms(3));
 }

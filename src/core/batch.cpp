@@ -207,9 +207,8 @@ BatchIsa resolve_batch_isa(BatchIsa isa) {
 }
 
 bool batchable(const Model& model) {
-  if (model.stages.dynamic_plant || model.stages.pose_noise || model.stages.current_sensor ||
-      model.integrator != Integrator::euler)
-    return false;
+  if (model.stages.dynamic_plant || model.stages.current_sensor || model.integrator != Integrator::euler) return false;
+  if (model.stages.pose_noise && !model.stages.health_per_sample) return false;  // the noisy path has the pose sensor
   if (model.allocator_plugin || model.controller_plugin || model.estimator_plugin) return false;
   for (const Phase& ph : model.phases) {
     if (ph.line_of_sight || ph.unicycle) return false;
@@ -222,9 +221,10 @@ bool batchable(const Model& model) {
 bool same_batch(const Model& a, const Model& b) {
   if (a.dt_s != b.dt_s || a.stages.linear_map != b.stages.linear_map || a.trajectory.index() != b.trajectory.index())
     return false;
-  // The noisy path: the same encoder stages (their lanes draw in step).
+  // The noisy path: the same encoder and pose-sensor stages (their lanes draw in step).
   const SensorSpec &sa = a.sensors, &sb = b.sensors;
   if (a.stages.health_per_sample != b.stages.health_per_sample || a.stages.sensors != b.stages.sensors ||
+      a.stages.pose_noise != b.stages.pose_noise ||
       (sa.encoder_ticks_per_rev > 0) != (sb.encoder_ticks_per_rev > 0) ||
       (sa.encoder_noise_rad_s > 0) != (sb.encoder_noise_rad_s > 0))
     return false;
@@ -308,6 +308,10 @@ void simulate_batch(std::span<const Model* const> models, std::span<RunResult> o
         ls.enc_noise_rad_s = sn.encoder_noise_rad_s;
         for (int w = 0; w < 4; ++w)
           for (int j = 0; j < 4; ++j) ls.enc_rng[w][j] = h.st.enc.rng[w].words()[j];
+        ls.pose_noise = md.stages.pose_noise;
+        ls.pose_noise_m = sn.pose_noise_m;
+        ls.pose_noise_rad = sn.pose_noise_rad;
+        for (int j = 0; j < 4; ++j) ls.pose_rng[j] = h.st.pose_rng.words()[j];
       }
     }
     const ReferenceSource src{&lead.trajectory, lead.dt_s};

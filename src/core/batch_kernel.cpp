@@ -1,6 +1,7 @@
 // Two variants of step() (simulate.hpp) with Euler over packs of kLanes cases in structure-of-arrays form: the
 // fast path (Variant<true, ...>) and the sampled loop of a model with actuator limits or lag under a linear
-// allocation (Variant<false, zero_order>). Compiled twice, FTCSIM_BATCH_ISA = portable (the x86-64 baseline) and avx2
+// allocation (Variant<false, zero_order>), with the health stage and the sensors per sample on the noisy path.
+// Compiled twice, FTCSIM_BATCH_ISA = portable (the x86-64 baseline) and avx2
 // (-mavx2 -mfma), both with -ffp-contract=off: every operation is the scalar step's, in its order, so a lane
 // equals step() bit for bit when the heading's sin and cos come from libm (GroupInput::libm_sincos), and the two
 // builds equal each other bit for bit whichever sin and cos they use (docs/performance.md, "Batched simulation").
@@ -184,6 +185,9 @@ struct Pack {
   vd stuck_speed[4];
   vd enc_angle[4], enc_count[4], enc_tick, enc_noise;
   NormalStream enc_rng[4];
+  // The pose sensor's sigmas and stream.
+  vd pose_sigma_xy, pose_sigma_psi;
+  NormalStream pose_rng;
   // Per lane: the next phase's first sample, the phase index, the last sample, and whether the lane is over.
   std::int64_t next_phase_k[L];
   int phase[L];
@@ -235,6 +239,9 @@ void init_pack(Pack& p, const LaneSetup* const* lanes, const bool* pad) {
       p.enc_noise[i] = ls.enc_noise_rad_s;
       for (int w = 0; w < 4; ++w)
         for (int j = 0; j < 4; ++j) p.enc_rng[w].s[j][i] = ls.enc_rng[w][j];
+      p.pose_sigma_xy[i] = ls.pose_noise_m;
+      p.pose_sigma_psi[i] = ls.pose_noise_rad;
+      for (int j = 0; j < 4; ++j) p.pose_rng.s[j][i] = ls.pose_rng[j];
     }
     p.speed_limited[i] = ls.speed_limited ? -1 : 0;
     p.accel_limited[i] = ls.accel_limited ? -1 : 0;
@@ -396,9 +403,27 @@ template <bool kSampled, bool kNoisy>
           p.done[i] = true;
         }
 
+    // The pose sensor (measure_pose: x, y, psi drawn in that order): the control law sees the measured pose and
+    // libm's sin and cos of its heading, as step() does; the plant moves with the true one.
+    vd ce0 = e0, ce1 = e1, ce2 = e2, cc = c, cs = s;
+    if constexpr (kNoisy)
+      if (p.setup[0]->pose_noise) {
+        const vd nx = normal(p.pose_rng);
+        const vd ny = normal(p.pose_rng);
+        const vd npsi = normal(p.pose_rng);
+        const vd xm = p.x + p.pose_sigma_xy * nx, ym = p.y + p.pose_sigma_xy * ny, psim = p.psi + p.pose_sigma_psi * npsi;
+        for (int i = 0; i < L; ++i) {
+          cc[i] = std::cos(psim[i]);
+          cs[i] = std::sin(psim[i]);
+        }
+        ce0 = r[0] - xm;
+        ce1 = r[1] - ym;
+        ce2 = wrap(r[2] - psim);
+      }
+
     // Control law, eq. (12), with the trajectory's heading (no LOS in a batch).
-    const vd v0 = r[3] + p.Kp0 * e0, v1 = r[4] + p.Kp1 * e1, v2 = r[5] + p.Kp2 * e2;
-    const vd xc0 = c * v0 + s * v1, xc1 = -s * v0 + c * v1, xc2 = v2;
+    const vd v0 = r[3] + p.Kp0 * ce0, v1 = r[4] + p.Kp1 * ce1, v2 = r[5] + p.Kp2 * ce2;
+    const vd xc0 = cc * v0 + cs * v1, xc1 = -cs * v0 + cc * v1, xc2 = v2;
     vd xi0, xi1, xi2;
     if constexpr (!kSampled) {
       // The linear map of the phase: qdot = A xi_c, xi = B H A xi_c = M xi_c.

@@ -29,8 +29,9 @@ struct BatchOptions {
 BatchIsa resolve_batch_isa(BatchIsa isa);
 
 // Whether a model runs in a batch: the linear-map fast path, or the sampled loop with actuator limits or lag under
-// pinv, weighted_pinv or column_removal (desaturation none or scale); Euler (a continuous hold is the same under
-// Euler), health known per phase, the kinematic plant, no LOS or unicycle phase, no plug-in.
+// pinv, weighted_pinv or column_removal (desaturation none or scale), or that loop with the health stage per
+// sample (the noisy path: encoders, the pose sensor, the detector); Euler (a continuous hold is the same under
+// Euler), the kinematic plant, no LOS or unicycle phase, no plug-in.
 bool batchable(const Model& model);
 // Whether two batchable models can share one pack: the same variant, trajectory and step (one reference serves
 // both).

@@ -46,6 +46,10 @@ struct LaneSetup {
   bool enc_ticks{false}, enc_noise{false};  // counted in ticks; Gaussian noise added
   double enc_tick_rad{0}, enc_noise_rad_s{0};
   std::uint64_t enc_rng[4][4]{};  // per wheel, the xoshiro256** words of its stream at k = 0
+  // The pose sensor (measure_pose): the control law sees the pose plus noise; its stream's words at k = 0.
+  bool pose_noise{false};
+  double pose_noise_m{0}, pose_noise_rad{0};
+  std::uint64_t pose_rng[4]{};
 };
 
 // The parts of State the fast path changes, at the lane's end (its last sample, or the sample it diverged at).
