@@ -191,10 +191,14 @@ void BM_two_fault_unicycle_kanayama(benchmark::State& st) { run_two_fault(st, 2,
 // Active fault tolerance (wheel 1 failing at 20 s, docs/fdi.md): the health stage with noisy encoders and the
 // CUSUM + RLS detector, against the same fault known at once; and the true health through the health stage
 // (sensors present, so the general loop and the encoders run, but nothing is estimated).
-void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
+// The pose sensor's sigma in the benchmarks with it [m] and [rad].
+constexpr double kPoseSigma = 0.002;
+
+void run_health(benchmark::State& st, HealthMode mode, bool sensors, bool pose = false) {
   Scenario s = table1();
   s.controller.health = mode;
   s.sensors.present = sensors;
+  if (pose) s.sensors.pose_noise_m = s.sensors.pose_noise_rad = kPoseSigma;
   s.simulation.seed = 1;
   const Model model = make_model(s);
   RunResult r;
@@ -205,6 +209,7 @@ void run_health(benchmark::State& st, HealthMode mode, bool sensors) {
 }
 void BM_health_true_sensors(benchmark::State& st) { run_health(st, HealthMode::true_health, true); }
 void BM_health_estimated(benchmark::State& st) { run_health(st, HealthMode::estimated, true); }
+void BM_health_estimated_pose(benchmark::State& st) { run_health(st, HealthMode::estimated, true, true); }
 
 // The dynamic plant (docs/dynamics.md) on Table 1's circle at dt = 1 ms (one motor period and one plant step per
 // control step), 1e6 steps; the fault at 20 s leaves wheel 1 without torque (free rolling).
@@ -281,15 +286,17 @@ void BM_batch_limited(benchmark::State& st) {
   run_batch(st, st.range(0) >= 2 ? Desaturation::scale : Desaturation::none, kLimit_rad_s);
 }
 
-// The noisy path batched: BM_health_true_sensors' (Arg 0) and BM_health_estimated's (Arg 1) model, 16 cases
-// with seeds 1..16, in packs of 4 lanes (every lane bit for bit simulate()); compare with those two.
+// The noisy path batched: BM_health_true_sensors' (Arg 0), BM_health_estimated's (Arg 1) and
+// BM_health_estimated_pose's (Arg 2) model, 16 cases with seeds 1..16, in packs of 4 lanes (every lane bit for bit
+// simulate()); compare with those three.
 void BM_batch_health(benchmark::State& st) {
   constexpr int kCases = 16;
   std::vector<Model> models;
   for (int i = 0; i < kCases; ++i) {
     Scenario s = table1();
-    s.controller.health = st.range(0) == 1 ? HealthMode::estimated : HealthMode::true_health;
+    s.controller.health = st.range(0) >= 1 ? HealthMode::estimated : HealthMode::true_health;
     s.sensors.present = true;
+    if (st.range(0) == 2) s.sensors.pose_noise_m = s.sensors.pose_noise_rad = kPoseSigma;
     s.simulation.seed = static_cast<std::uint64_t>(i + 1);
     models.push_back(make_model(s));
   }
@@ -320,10 +327,11 @@ BENCHMARK(BM_two_fault_unicycle_centre)->Unit(benchmark::kMillisecond)->UseRealT
 BENCHMARK(BM_two_fault_unicycle_kanayama)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_true_sensors)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_health_estimated)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_health_estimated_pose)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_dynamic_plant)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_batch_table1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_batch_limited)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_batch_health)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_batch_health)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_stepper_lanes)->Arg(1024)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The baseline must compute what ftcsim computes, or the comparison means nothing.

@@ -62,6 +62,8 @@ print(f"fast path (health true, no sensors): {f / 1e6:7.2f} M steps/s")
 print(f"health true, noisy encoders:     {ts / 1e6:7.2f} M steps/s; cost per step {f / ts:.2f}x the fast path")
 print(f"health estimated (CUSUM + RLS):  {est / 1e6:7.2f} M steps/s; cost per step {f / est:.2f}x the fast path, "
       f"{ts / est:.2f}x with the encoders alone")
+estp = rate["BM_health_estimated_pose"]
+print(f"the same with the pose sensor:   {estp / 1e6:7.2f} M steps/s; cost per step {est / estp:.2f}x without it")
 print()
 print("## The dynamic plant (Table 1's circle at dt = 1 ms, free-rolling wheel 1 from 20 s, median of 9)")
 dyn = rate["BM_dynamic_plant"]
@@ -83,7 +85,8 @@ for arg, label, base in ((1, "10 rad/s limits, exact:", "weighted_pinv"), (0, "1
                          (3, "limits + scale, exact:", "scale"), (2, "limits + scale, fast:", "scale")):
     s = b[f"BM_batch_limited/{arg}/real_time"]["case_steps_per_s"]
     print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / lim[base]:.2f}x the same cases one at a time ({lim[base] / 1e6:.2f} M steps/s)")
-for arg, label, one in ((0, "health true, noisy encoders:", ts), (1, "health estimated (CUSUM + RLS):", est)):
+for arg, label, one in ((0, "health true, noisy encoders:", ts), (1, "health estimated (CUSUM + RLS):", est),
+                        (2, "estimated, with the pose sensor:", estp)):
     s = b[f"BM_batch_health/{arg}/real_time"]["case_steps_per_s"]
     print(f"{label:32} {s / 1e6:7.2f} M case-steps/s; {s / one:.2f}x the same model one at a time ({one / 1e6:.2f} M steps/s)")
 PY
