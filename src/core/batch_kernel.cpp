@@ -405,7 +405,7 @@ template <bool kSampled, bool kNoisy>
 
     // The pose sensor (measure_pose: x, y, psi drawn in that order): the control law sees the measured pose and
     // libm's sin and cos of its heading, as step() does; the plant moves with the true one.
-    vd ce0 = e0, ce1 = e1, ce2 = e2, cc = c, cs = s;
+    vd ce0 = e0, ce1 = e1, ce2 = e2, cm = c, sm = s;  // the error and heading the control law sees
     if constexpr (kNoisy)
       if (p.setup[0]->pose_noise) {
         const vd nx = normal(p.pose_rng);
@@ -413,8 +413,8 @@ template <bool kSampled, bool kNoisy>
         const vd npsi = normal(p.pose_rng);
         const vd xm = p.x + p.pose_sigma_xy * nx, ym = p.y + p.pose_sigma_xy * ny, psim = p.psi + p.pose_sigma_psi * npsi;
         for (int i = 0; i < L; ++i) {
-          cc[i] = std::cos(psim[i]);
-          cs[i] = std::sin(psim[i]);
+          cm[i] = std::cos(psim[i]);
+          sm[i] = std::sin(psim[i]);
         }
         ce0 = r[0] - xm;
         ce1 = r[1] - ym;
@@ -423,7 +423,7 @@ template <bool kSampled, bool kNoisy>
 
     // Control law, eq. (12), with the trajectory's heading (no LOS in a batch).
     const vd v0 = r[3] + p.Kp0 * ce0, v1 = r[4] + p.Kp1 * ce1, v2 = r[5] + p.Kp2 * ce2;
-    const vd xc0 = cc * v0 + cs * v1, xc1 = -cs * v0 + cc * v1, xc2 = v2;
+    const vd xc0 = cm * v0 + sm * v1, xc1 = -sm * v0 + cm * v1, xc2 = v2;
     vd xi0, xi1, xi2;
     if constexpr (!kSampled) {
       // The linear map of the phase: qdot = A xi_c, xi = B H A xi_c = M xi_c.

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <variant>
 #include <vector>
@@ -177,16 +178,22 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
   const std::size_t threads =
       std::clamp<std::size_t>(tasks.size() / limits::kSweepValuesPerThread, 1, std::max(1u, jobs));
   std::vector<std::thread> pool;
+  pool.reserve(threads);  // push_back cannot throw with a thread started
   std::vector<std::exception_ptr> thread_errors(threads);
-  for (std::size_t i = 1; i < threads; ++i)
-    pool.push_back(worker_thread([&, i] {
-      try {
-        work(parse_base(sw));
-      } catch (...) {  // the parse itself (this thread parsed the same text): out of memory, say
-        thread_errors[i] = std::current_exception();
-        next.store(tasks.size());
-      }
-    }));
+  for (std::size_t i = 1; i < threads; ++i) {
+    try {
+      pool.push_back(worker_thread([&, i] {
+        try {
+          work(parse_base(sw));
+        } catch (...) {  // the parse itself (this thread parsed the same text): out of memory, say
+          thread_errors[i] = std::current_exception();
+          next.store(tasks.size());
+        }
+      }));
+    } catch (const std::system_error&) {  // no more threads: the ones started read the rest
+      break;
+    }
+  }
   work(pl.base_doc);
   for (auto& th : pool) th.join();
   if (first_error.load() < tasks.size()) std::rethrow_exception(errors[first_error.load()]);
