@@ -25,7 +25,8 @@ void setup_sweep(CLI::App& app, SweepArgs& o) {
   app.add_option("sweep", o.sweep, "Sweep YAML file")->required();
   app.add_option("--set", o.sets, "Override a key of the base scenario for every case (KEY=VALUE, repeatable)")
       ->type_name("KEY=VALUE");
-  app.add_option("-j,--jobs", o.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
+  app.add_option("-j,--jobs", o.jobs, "Worker threads, for reading the grid's values and running the cases (default: all cores)")
+      ->check(CLI::Range(1u, 4096u));
   app.add_option("--shard", o.shard, "Run only the I-th of N interleaved slices (1 <= I <= N); join with 'ftcsim merge'")
       ->type_name("I/N")
       ->check(CLI::Validator(

@@ -612,13 +612,21 @@ PYBIND11_MODULE(_ftcsim, m) {
       .def("result", &SweepJob::result)
       .def_property_readonly("warnings", &SweepJob::warnings)
       .def_property_readonly("cases", &SweepJob::cases);
+  // The grid's values are read on the jobs threads too, with the interpreter lock released.
   m.def("sweep_file",
         [](const std::string& path, const std::vector<std::string>& sets, unsigned jobs, const std::string& batch) {
-          return std::make_unique<SweepJob>(ftcsim::io::load_sweep(path, sets, sweep_jobs(jobs)), jobs, batch);
+          ftcsim::io::Sweep sw = [&] {
+            py::gil_scoped_release release;
+            return ftcsim::io::load_sweep(path, sets, sweep_jobs(jobs));
+          }();
+          return std::make_unique<SweepJob>(std::move(sw), jobs, batch);
         });
   m.def("sweep_text", [](const std::string& text, const std::string& source, const std::vector<std::string>& sets,
                          unsigned jobs, const std::string& batch) {
-    return std::make_unique<SweepJob>(
-        ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets, sweep_jobs(jobs)), jobs, batch);
+    ftcsim::io::Sweep sw = [&] {
+      py::gil_scoped_release release;
+      return ftcsim::io::load_sweep(ftcsim::io::Document::load_text(text, source), source, sets, sweep_jobs(jobs));
+    }();
+    return std::make_unique<SweepJob>(std::move(sw), jobs, batch);
   });
 }
