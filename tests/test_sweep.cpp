@@ -574,7 +574,7 @@ TEST_CASE("Planned cases equal parsed cases on every shipped sweep") {
 
 TEST_CASE("axis values read on several threads: the same cases, and the first bad value's error, as on one") {
   const fs::path d = dir_for("threads");
-  // 400 gains, one per line from line 7, so that every thread count splits them; three bad ones.
+  // 400 gains, one per line from line 8, so that every thread count splits them (and, below, three bad ones).
   std::string grid = "grid:\n  controller.allocation: [pinv, weighted_pinv]\n  controller.gain:\n";
   const int first_line = 8;  // kSmallBase is 4 lines, then "grid:", the allocation axis, "controller.gain:"
   auto gains = [&](const std::vector<int>& bad) {
