@@ -152,11 +152,15 @@ hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k
 hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" \
   "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch off --out $tmp/s10k3" \
   "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch fast --out $tmp/s10k4" >/dev/null 2>&1
+# The same cases with one step each (their faults never act): what the sweep costs beyond the stepping.
+hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k1.json" \
+  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --set simulation.duration=0.01 --out $tmp/s10k5" >/dev/null 2>&1
 cmp "$tmp/s10k2/runs.csv" "$tmp/s10k3/runs.csv" && echo "12,928-case sweep: --batch exact (default) and --batch off runs.csv byte-identical"
 for m in exact off fast; do /usr/bin/time -f "%M" -o "$tmp/rss_$m" "$bin" sweep bench/sweep_10k.yaml -q --jobs 2 --batch $m --out "$tmp/rss_dir_$m"; done
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases2.json"
 /usr/bin/time -f "%e %M" -o "$tmp/10M" "$bin" sweep bench/sweep_10M.yaml --dry-run --shard 1/10000000 >/dev/null
-python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" "$tmp" <<'PY'
+python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" "$tmp" \
+  "$tmp/j10k1.json" <<'PY'
 import json, statistics, sys
 dry = json.load(open(sys.argv[1]))["results"][0]["median"]
 run_exact, run, run_fast = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
@@ -187,6 +191,17 @@ for label, t, r, m in (("--batch exact (default)", run_exact, brate, "exact"), (
     print(f"{cases}-case sweep, --jobs 2, {label}: {t:.3f} s, {run / t:.2f}x --batch off (target >= 2.5); its ideal "
           f"{ideal_b:.3f} s (steps / (2 x {r / 1e6:.2f} M)): {ideal_b / t:.2f}x, with the preparation "
           f"{(ideal_b + cases * prep * 1e-6 / 2) / t:.2f}x (target >= 0.9); peak RSS {rss_mode[m]:.0f} MiB (off: {rss_mode['off']:.0f})")
+one_step = json.load(open(sys.argv[8]))["results"][0]["median"]
+ideal_b = steps / (2 * brate)
+print(f"the same {cases} cases with one step each (--set simulation.duration=0.01, their faults never act), --jobs 2: "
+      f"{one_step:.3f} s, {2 * one_step / cases * 1e6:.1f} us of the 2 cores' time per case: the sweep's cost beyond the "
+      f"stepping. "
+      f"With it, --batch exact is at most ideal / (ideal + {one_step:.3f} s) = {ideal_b / (ideal_b + one_step):.2f}x its "
+      f"ideal; 0.9x would leave it {ideal_b / 9:.3f} s, {ideal_b / 9 * 2 / cases * 1e6:.1f} us per case")
+floor = statistics.mean([before["digits_us_per_case"] + before["sha256_us_per_case"], after["digits_us_per_case"] + after["sha256_us_per_case"]])
+print(f"of which the rows' least text (bench_sweep): their {before['figures_per_case']} run figures as digits twice "
+      f"(std::to_chars, nlohmann) and the SHA-256 of the resolved scenario, {floor:.1f} us per case "
+      f"({before['digits_us_per_case']:.1f} + {before['sha256_us_per_case']:.1f} us before the sweeps)")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
 # The same ideal for 10,000 dynamic-plant cases (bench/sweep_dynamic_10k.yaml).
