@@ -4,7 +4,7 @@
 // Prints one JSON object: the case count, the preparation time per case, and the step rates of exactly these
 // cases alone and batched (the "ideal" of docs/performance.md). Last, the least text a case's rows need, whatever
 // the code that writes them: its 46 run figures as digits twice (std::to_chars for runs.csv, nlohmann's for
-// runs.jsonl) and the SHA-256 of its resolved scenario, timed over the same cases.
+// runs.jsonl) and the SHA-256 of its resolved scenario, timed over the same cases (the first kTextCases).
 // Usage: ftcsim_bench_sweep SWEEP.yaml [REPEATS]   (the median of REPEATS passes, default 3)
 #include <algorithm>
 #include <charconv>
@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
     std::vector<double> figures;  // every case's run figures, kFigures a case
     std::vector<std::string> resolved;
     constexpr std::size_t kFigures = 46;  // 5 x 5 error statistics, 4 x 4 wheel figures, 5 shortfalls
+    constexpr std::size_t kTextCases = 16384;  // the cases whose text is timed: about 35 MB held
     double steps = 0, checksum = 0;
     std::size_t invalid = 0;
     for (int r = 0; r < repeats; ++r) {
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
           t += std::chrono::duration<double>(clock::now() - t0).count();
           for (const auto& o : out) checksum += o.metrics.rms(3);
           if (r == 0 && sc == ftcsim::BatchSinCos::libm)
-            for (std::size_t k = 0; k < out.size(); ++k) {
+            for (std::size_t k = 0; k < out.size() && resolved.size() < kTextCases; ++k) {
               const ftcsim::ErrorStats& m = out[k].metrics;
               for (const auto* v : {&m.rms, &m.mean, &m.max_abs, &m.final, &m.steady_state})
                 for (int c = 0; c < 5; ++c) figures.push_back((*v)(c));
