@@ -149,21 +149,22 @@ echo "## Sweep preparation and the lazy grid"
 # (bench/bench_sweep.cpp, median of 3 passes), spread over 2 cores; measured next to the real sweep.
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases.json"
 hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k.yaml --dry-run" >/dev/null 2>&1
-hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k.json" "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" \
+# The three modes, and the same cases with one step each (their faults never act: what the sweep costs beyond the
+# stepping), alternated over 7 rounds so that the machine's drift slows them alike (scripts/common/interleaved.py).
+python3 scripts/common/interleaved.py "$tmp/j10k.json" 7 "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" \
   "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch off --out $tmp/s10k3" \
-  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch fast --out $tmp/s10k4" >/dev/null 2>&1
-# The same cases with one step each (their faults never act): what the sweep costs beyond the stepping.
-hyperfine -N -w 1 -r 5 --export-json "$tmp/j10k1.json" \
-  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --set simulation.duration=0.01 --out $tmp/s10k5" >/dev/null 2>&1
+  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --batch fast --out $tmp/s10k4" \
+  "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --set simulation.duration=0.01 --out $tmp/s10k5"
 cmp "$tmp/s10k2/runs.csv" "$tmp/s10k3/runs.csv" && echo "12,928-case sweep: --batch exact (default) and --batch off runs.csv byte-identical"
 for m in exact off fast; do /usr/bin/time -f "%M" -o "$tmp/rss_$m" "$bin" sweep bench/sweep_10k.yaml -q --jobs 2 --batch $m --out "$tmp/rss_dir_$m"; done
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases2.json"
 /usr/bin/time -f "%e %M" -o "$tmp/10M" "$bin" sweep bench/sweep_10M.yaml --dry-run --shard 1/10000000 >/dev/null
-python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" "$tmp" \
-  "$tmp/j10k1.json" <<'PY'
+python3 - "$tmp/dry.json" "$tmp/j10k.json" "$tmp/rate" "$tmp/10M" "$tmp/cases.json" "$tmp/cases2.json" "$tmp" <<'PY'
 import json, statistics, sys
 dry = json.load(open(sys.argv[1]))["results"][0]["median"]
-run_exact, run, run_fast = (r["median"] for r in json.load(open(sys.argv[2]))["results"])
+alternated = json.load(open(sys.argv[2]))
+run_exact, run, run_fast, one_step = (r["median"] for r in alternated["results"])
+per_round = {m: sorted(t[1] / t[i] for t in alternated["rounds"]) for m, i in (("exact", 0), ("fast", 2))}
 fast = float(open(sys.argv[3]).read())
 wall, rss = open(sys.argv[4]).read().split()
 before, after = (json.load(open(p)) for p in sys.argv[5:7])
@@ -178,7 +179,7 @@ print(f"--dry-run of the same sweep, whole process (load, preparation, listing),
       f"{dry / cases * 1e6:.1f} us per case")
 print(f"single-run step rate of these cases: {rate / 1e6:.2f} M steps/s (before {before['step_rate_per_s'] / 1e6:.2f}, "
       f"after {after['step_rate_per_s'] / 1e6:.2f}); fast path (Table 1 setup above): {fast / 1e6:.2f}")
-print(f"{cases}-case sweep, --jobs 2, --batch off (median of 5): {run:.3f} s; ideal {ideal:.3f} s ({steps:.0f} steps / (2 x "
+print(f"{cases}-case sweep, --jobs 2, --batch off (median of 7 rounds, alternated with the others): {run:.3f} s; ideal {ideal:.3f} s ({steps:.0f} steps / (2 x "
       f"{rate / 1e6:.2f} M steps/s)): {ideal / run:.2f} x the ideal (target >= 0.8); against the fast-path rate: "
       f"{steps / (2 * fast) / run:.2f} x")
 brate = statistics.mean([before["batch_step_rate_per_s"], after["batch_step_rate_per_s"]])
@@ -188,10 +189,11 @@ print(f"batched ({before['isa']}), the same cases in the sweep's chunks: {brate 
       f"{frate / 1e6:.2f} M with the polynomial ({brate / rate:.2f}x and {frate / rate:.2f}x alone)")
 for label, t, r, m in (("--batch exact (default)", run_exact, brate, "exact"), ("--batch fast", run_fast, frate, "fast")):
     ideal_b = steps / (2 * r)
-    print(f"{cases}-case sweep, --jobs 2, {label}: {t:.3f} s, {run / t:.2f}x --batch off (target >= 2.5); its ideal "
+    pr = per_round[m]
+    print(f"{cases}-case sweep, --jobs 2, {label}: {t:.3f} s, {run / t:.2f}x --batch off (target >= 2.5; round by round "
+          f"{statistics.median(pr):.2f}x, {pr[0]:.2f}x to {pr[-1]:.2f}x); its ideal "
           f"{ideal_b:.3f} s (steps / (2 x {r / 1e6:.2f} M)): {ideal_b / t:.2f}x, with the preparation "
           f"{(ideal_b + cases * prep * 1e-6 / 2) / t:.2f}x (target >= 0.9); peak RSS {rss_mode[m]:.0f} MiB (off: {rss_mode['off']:.0f})")
-one_step = json.load(open(sys.argv[8]))["results"][0]["median"]
 ideal_b = steps / (2 * brate)
 print(f"the same {cases} cases with one step each (--set simulation.duration=0.01, their faults never act), --jobs 2: "
       f"{one_step:.3f} s, {2 * one_step / cases * 1e6:.1f} us of the 2 cores' time per case: the sweep's cost beyond the "
