@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -89,7 +90,13 @@ std::thread worker_thread(std::function<void()> f) {
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &block, &old);
-  std::thread t(std::move(f));  // inherits the mask
+  std::thread t;
+  try {
+    t = std::thread(std::move(f));  // inherits the mask
+  } catch (...) {  // no thread (its caller may go on with fewer): this thread's mask as it was
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    throw;
+  }
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
   return t;
 }
@@ -156,7 +163,15 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
   };
   // The signal handler runs on this thread, which only waits and never holds a file half-created.
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < jobs; ++t) pool.push_back(worker_thread(worker));
+  pool.reserve(jobs);  // push_back cannot throw with a thread started
+  for (unsigned t = 0; t < jobs; ++t) {
+    try {
+      pool.push_back(worker_thread(worker));
+    } catch (const std::system_error&) {  // no more threads: the ones started run every case
+      if (pool.empty()) throw;
+      break;
+    }
+  }
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }
