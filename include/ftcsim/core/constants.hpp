@@ -1,7 +1,8 @@
 // Every numerical threshold and limit of ftcsim, in one place (docs/model.md explains each).
 #pragma once
-#include <cstdint>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 
 namespace ftcsim::limits {
@@ -72,6 +73,15 @@ inline constexpr std::size_t kMaxPathComponentChars = 255;
 // Longest runs.csv record and runs.jsonl line that merge reads [bytes]; a row is a few kB, with 1,000 stored
 // alarms under 100 kB.
 inline constexpr std::size_t kMaxRunsLineBytes = std::size_t{4} << 20;
+// Room reserved for a runs.jsonl line and a runs.csv row as they are built [bytes]: a kinematic case's are about
+// 2,100 and 860, so neither grows by copying; a longer one grows as any string.
+inline constexpr std::size_t kRowJsonBytes = 4096;
+inline constexpr std::size_t kRowCsvBytes = 2048;
+// Buffer of runs.csv and runs.jsonl as a sweep appends its rows [bytes], flushed at least this often: a
+// signal ends the process with the buffer unwritten, so it loses at most the rows of the last interval (or of
+// 64 kB), which --resume runs again.
+inline constexpr std::size_t kRowsBufferBytes = std::size_t{64} << 10;
+inline constexpr std::chrono::milliseconds kRowsFlushInterval{1000};
 // Largest marker (DIR/.ftcsim) read [bytes]; ftcsim writes under 300.
 inline constexpr std::size_t kMaxMarkerBytes = 65536;
 

@@ -111,11 +111,15 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   o.index = c.index;
   const auto desc = descriptors(sw, c, p.scenario);
   JsonText j;  // the bytes ordered_json::dump() would give, without the tree
+  j.reserve(limits::kRowJsonBytes);
+  std::string row;
+  row.reserve(limits::kRowCsvBytes);
+  row += std::to_string(c.index);
   j.begin_object().key("case").value(c.index);
-  std::string row = std::to_string(c.index);
   for (const auto& [k, v] : desc) {
     j.key(k).value(v);
-    row += "," + csv_value(v);
+    row += ',';
+    append_csv_value(row, v);
   }
   if (!p.run) {
     o.status = CaseStatus::invalid;
@@ -129,35 +133,33 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
     j.value(nullptr);
   else
     j.value(o.error);
-  row += "," + std::string(to_string(o.status)) + "," + csv_field(o.error);
+  row += ',';
+  row += to_string(o.status);
+  row += ',';
+  append_csv_field(row, o.error);
   // Warnings of a case that ran (an invalid one has its error instead).
   const std::vector<std::string> warnings = p.run ? warning_lines(p.run->model) : std::vector<std::string>{};
   o.warnings = warnings.size();
   j.key("warnings").begin_array();
   for (const auto& w : warnings) j.value(w);
   j.end_array();
-  row += "," + csv_value(ordered_json(warnings));  // as every list column: ';' between items
+  row += ',';
+  if (!warnings.empty()) append_csv_value(row, ordered_json(warnings));  // as every list column: ';' between items
   const std::size_t n_metric = metric_column_names().size() + (sw.plant_columns ? plant_column_names().size() : 0);
   if (o.status == CaseStatus::ok) {
-    for (const auto& v : metric_values(*rep)) {
-      row += ',';
-      row += v;
-    }
-    if (sw.plant_columns)
-      for (const auto& v : plant_values(*rep)) {
-        row += ',';
-        row += v;
-      }
-    row += "," + p.run->sha256;
+    append_metric_values(*rep, row);
+    if (sw.plant_columns) append_plant_values(*rep, row);
+    row += ',';
+    row += p.run->sha256;
     write_run_figures(j, *rep);
     j.key("scenario_sha256").value(p.run->sha256);
   } else {
-    row += std::string(n_metric + 1, ',');
+    row.append(n_metric + 1, ',');
     j.key("metrics").value(nullptr);
   }
   j.end_object();
-  o.csv_row = row;
-  o.json_row = j.str();
+  o.csv_row = std::move(row);
+  o.json_row = std::move(j).str();
   return o;
 }
 
@@ -165,16 +167,30 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
 
 using namespace detail;
 
-std::string csv_value(const nlohmann::ordered_json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return csv_field(v.get<std::string>());
+void append_csv_value(std::string& out, const nlohmann::ordered_json& v) {
+  if (v.is_null()) return;
+  if (v.is_string()) return append_csv_field(out, v.get_ref<const std::string&>());
   if (v.is_array()) {
-    std::vector<std::string> parts;
-    for (const auto& x : v) parts.push_back(x.is_string() ? x.get<std::string>() : x.is_number_float() ? format_number(x.get<double>()) : x.dump());
-    return csv_field(join(parts, ";"));
+    std::string joined;
+    for (const auto& x : v) {
+      if (&x != &v.front()) joined += ';';
+      if (x.is_string())
+        joined += x.get_ref<const std::string&>();
+      else if (x.is_number_float())
+        append_number(joined, x.get<double>());
+      else
+        joined += x.dump();
+    }
+    return append_csv_field(out, joined);
   }
-  if (v.is_number_float()) return format_number(v.get<double>());
-  return v.dump();
+  if (v.is_number_float()) return append_number(out, v.get<double>());
+  out += v.dump();
+}
+
+std::string csv_value(const nlohmann::ordered_json& v) {
+  std::string s;
+  append_csv_value(s, v);
+  return s;
 }
 
 std::vector<std::string> runs_columns(const Sweep& sw) {

@@ -95,19 +95,20 @@ Document parse_base(const Sweep& sw) {
   return doc;
 }
 
-// base + overrides read and planned on a clone of base_doc (p.run stays empty); a failure is redone by
-// parsing, for its message.
-Prepared prepare_on_clone(const Sweep& sw, const Document& base_doc, const std::vector<GridOverride>& ovs, bool strict) {
+// The Scenario of `doc` with the overrides applied to it in place (p.run stays empty; whether it plans is
+// decided per case). A failure is redone by parsing, for its message, and `applied` is false: doc may then
+// hold part of the overrides.
+Prepared read_applied(const Sweep& sw, Document& doc, const std::vector<GridOverride>& ovs, bool strict, bool& applied) {
+  applied = true;
   try {
-    Document doc = base_doc.clone();
     for (const auto& o : ovs) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
     YAML::Node node = doc.root();
     if (!sw.base_prefix.empty()) node.reset(doc.root()[sw.base_prefix]);
     Prepared p;
     p.scenario = read_scenario(doc, node, sw.base_prefix);
-    plan_scenario(doc, *p.scenario, sw.base_prefix);  // only whether it plans: the cases are planned later
     return p;
   } catch (const InputError&) {
+    applied = false;
     return prepare_case_parsed(sw, SweepCase{0, ovs, {}}, strict);
   }
 }
@@ -163,12 +164,25 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
   std::vector<std::exception_ptr> errors(tasks.size());
   std::atomic<std::size_t> next{0}, first_error{tasks.size()};
   const auto work = [&](const Document& base_doc) {
+    // The base with values of one key applied in turn, each replacing the one before: a clone per axis, not
+    // per value (the clones were a fifth of a sweep's start).
+    std::optional<Document> doc;
+    std::optional<std::string> doc_key;  // the key of the values doc has had; none: a fresh clone first
     for (std::size_t t; (t = next.fetch_add(1)) < first_error.load();) {  // later than a failure: not needed
       try {
-        const Prepared p = prepare_on_clone(sw, base_doc, {sw.axes[tasks[t].axis].at(tasks[t].value)}, true);
+        const GridOverride o = sw.axes[tasks[t].axis].at(tasks[t].value);
+        if (doc_key != o.key) {
+          doc_key.reset();
+          doc.emplace(base_doc.clone());
+          doc_key = o.key;
+        }
+        bool applied = true;
+        const Prepared p = read_applied(sw, *doc, {o}, true, applied);
+        if (!applied) doc_key.reset();  // part of the value may be in doc
         CasePlanner::Axis& ax = pl.axes[tasks[t].axis];
         if (ax.section >= 0) ax.values[tasks[t].value] = get_section(*p.scenario, ax.section);
       } catch (...) {
+        doc_key.reset();
         errors[t] = std::current_exception();
         for (std::size_t e = first_error.load(); t < e && !first_error.compare_exchange_weak(e, t);) {
         }
@@ -208,7 +222,8 @@ void plan_sweep(Sweep& sw, unsigned jobs) {
   pl->base_doc = parse_base(sw);
   // Every axis value is read now against the base alone, so a malformed value fails before anything runs; a
   // clash that only some combinations have is an invalid row later.
-  pl->base = *prepare_on_clone(sw, pl->base_doc, {}, true).scenario;
+  bool applied = true;
+  pl->base = *read_applied(sw, pl->base_doc, {}, true, applied).scenario;  // no overrides: base_doc unchanged
   read_axis_values(sw, *pl, jobs);
   // A seed axis over cases that draw nothing from the seed: every seed gives the same result. A case can draw
   // only through sensors (noise) or a drawn onset or health, from the base or a sensors or faults value.

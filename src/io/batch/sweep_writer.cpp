@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
 #include "ftcsim/io/output/atomic_file.hpp"
 #include "ftcsim/io/format/error.hpp"
@@ -39,12 +41,17 @@ struct Appender {
   Appender(const fs::path& p, const char* mode) : path(p.string()) {
     f = std::fopen(path.c_str(), mode);
     if (!f) throw OutputError("cannot open " + path + ": " + errno_text());
+    // stdio's default (one 4 kB block) made a write call every row or two: a tenth of a short case's time.
+    std::setvbuf(f, nullptr, _IOFBF, limits::kRowsBufferBytes);
   }
   ~Appender() {
     if (f) std::fclose(f);
   }
-  void write(const std::string& s) {
+  void write(std::string_view s) {
     if (std::fwrite(s.data(), 1, s.size(), f) != s.size()) throw OutputError("cannot write " + path + ": " + errno_text());
+  }
+  void flush() {
+    if (std::fflush(f) != 0) throw OutputError("cannot write " + path + ": " + errno_text());
   }
   void close() {
     const bool ok = std::fflush(f) == 0 && !std::ferror(f);
@@ -207,10 +214,19 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     }
   }
   std::atomic<bool> sampling{true};
+  auto flushed = std::chrono::steady_clock::now();
   run_cases_sampled(sw, opt, t.resumed, streamed ? &*group_cols : nullptr, &sampling,
                     [&](CaseOutcome&& o, const GroupSample* s) {
-                      csv.write(o.csv_row + "\n");
-                      jsonl.write(o.json_row + "\n");
+                      csv.write(o.csv_row);
+                      csv.write("\n");
+                      jsonl.write(o.json_row);
+                      jsonl.write("\n");
+                      // A signal ends the process without flushing: it loses at most the last second's rows.
+                      if (const auto now = std::chrono::steady_clock::now(); now - flushed >= limits::kRowsFlushInterval) {
+                        csv.flush();
+                        jsonl.flush();
+                        flushed = now;
+                      }
                       t.failed += o.status != CaseStatus::ok;
                       t.warned += o.warnings > 0;
                       if (s && !streamed->failed()) {

@@ -15,8 +15,12 @@ namespace {
 std::string num(double v) { return format_number(v); }
 std::string vec(const double* v, int n) {
   std::string s = "[";
-  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + "]";
+  for (int i = 0; i < n; ++i) {
+    if (i) s += ", ";
+    append_number(s, v[i]);
+  }
+  s += ']';
+  return s;
 }
 std::string limit(double v) { return std::isinf(v) ? std::string("unlimited") : num(v); }
 std::string per_wheel(const PerWheel& p) {
@@ -34,24 +38,25 @@ std::string resolved_seed_line(std::uint64_t seed) {
 std::string resolved_yaml(const Scenario& s, const Model& model) {
   std::string o;
   o.reserve(4096);  // a resolved scenario is about 2 KB
-  auto line = [&o](const std::string& l) {
-    o += l;
+  // Each part appended in turn: a line built by + first cost an allocation per part.
+  auto line = [&o](const auto&... part) {
+    (o.append(std::string_view(part)), ...);
     o += '\n';
   };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
-  line("name: " + nlohmann::json(s.name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  line("name: ", nlohmann::json(s.name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   line("robot:");
-  line("  wheel_radius: " + num(s.robot.wheel_radius_m) + "  # a [m]");
-  line("  half_length: " + num(s.robot.half_length_m) + "  # L [m]");
-  line("  half_width: " + num(s.robot.half_width_m) + "  # d [m]");
+  line("  wheel_radius: ", num(s.robot.wheel_radius_m), "  # a [m]");
+  line("  half_length: ", num(s.robot.half_length_m), "  # L [m]");
+  line("  half_width: ", num(s.robot.half_width_m), "  # d [m]");
   if (s.robot.configuration != 0)
-    line("  configuration: " + std::to_string(s.robot.configuration) + "  # roller angles [deg] " +
+    line("  configuration: ", std::to_string(s.robot.configuration), "  # roller angles [deg] ",
          vec(s.robot.roller_angles_deg.data(), 4));
   else
-    line("  roller_angles_deg: " + vec(s.robot.roller_angles_deg.data(), 4));
-  line("  max_wheel_speed: " + per_wheel(s.robot.max_wheel_speed_rad_s) + "  # omega_max [rad/s]");
-  line("  max_wheel_acceleration: " + per_wheel(s.robot.max_wheel_acceleration_rad_s2) + "  # [rad/s^2]");
-  line("  motor_time_constant: " + per_wheel(s.robot.motor_time_constant_s) + "  # tau [s]; 0: no lag");
+    line("  roller_angles_deg: ", vec(s.robot.roller_angles_deg.data(), 4));
+  line("  max_wheel_speed: ", per_wheel(s.robot.max_wheel_speed_rad_s), "  # omega_max [rad/s]");
+  line("  max_wheel_acceleration: ", per_wheel(s.robot.max_wheel_acceleration_rad_s2), "  # [rad/s^2]");
+  line("  motor_time_constant: ", per_wheel(s.robot.motor_time_constant_s), "  # tau [s]; 0: no lag");
   if (s.faults.empty()) {
     line("faults: []");
   } else {
@@ -79,120 +84,123 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
       if (f.detection_delay_s) units += ", detection_delay [s]";
       if (f.known_health) units += ", known_health: the health the controller is told";
-      line(item + fmt::format("}}  # wheel {}, {}{}", f.wheel + 1, units, drawn));
+      line(item, fmt::format("}}  # wheel {}, {}{}", f.wheel + 1, units, drawn));
     }
   }
   const ControllerSpec& c = s.controller;
   line("controller:");
-  line(std::string("  allocation: ") + to_string(c.allocation));
+  line("  allocation: ", to_string(c.allocation));
   if (limit_aware(c.allocation)) {
     if (c.allocation == Allocation::wls)
-      line("  wls: {gamma: " + num(model.allocation.wls.gamma) + ", twist_weight: " + vec(model.allocation.wls.twist_weight.data(), 3) +
-           ", max_iterations: " + std::to_string(model.allocation.wls.max_iterations) + "}");
+      line("  wls: {gamma: ", num(model.allocation.wls.gamma), ", twist_weight: ",
+           vec(model.allocation.wls.twist_weight.data(), 3), ", max_iterations: ",
+           std::to_string(model.allocation.wls.max_iterations), "}");
   } else {
-    line(std::string("  desaturation: ") + to_string(c.desaturation));
+    line("  desaturation: ", to_string(c.desaturation));
   }
-  line("  gain: " + (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)) + "  # Kp [1/s]");
-  line(std::string("  guidance: ") + to_string(c.guidance));
+  line("  gain: ", (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)), "  # Kp [1/s]");
+  line("  guidance: ", to_string(c.guidance));
   if (c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight)
-    line(std::string("  los_axis: ") + to_string(model.los_axis));
+    line("  los_axis: ", to_string(model.los_axis));
   if (c.guidance == Guidance::unicycle) {
     const UnicycleGains& g = model.unicycle;
     line("  unicycle:");
-    line("    k_x: " + num(g.k_x_1_s) + "  # [1/s]");
-    line("    k_y: " + num(g.k_y_1_m2) + "  # [1/m^2]");
-    line("    k_theta: " + num(g.k_theta_1_m) + "  # [1/m]");
-    line("    k_psi: " + num(g.k_psi_1_s) + "  # [1/s]");
-    line("    polar_gamma: " + num(g.polar_gamma_1_s) + "  # [1/s]");
-    line("    polar_k: " + num(g.polar_k_1_s) + "  # [1/s]");
-    line("    polar_h: " + num(g.polar_h) + "  # [-]");
-    line("    capture_radius: " + num(g.capture_radius_m) + "  # [m]");
+    line("    k_x: ", num(g.k_x_1_s), "  # [1/s]");
+    line("    k_y: ", num(g.k_y_1_m2), "  # [1/m^2]");
+    line("    k_theta: ", num(g.k_theta_1_m), "  # [1/m]");
+    line("    k_psi: ", num(g.k_psi_1_s), "  # [1/s]");
+    line("    polar_gamma: ", num(g.polar_gamma_1_s), "  # [1/s]");
+    line("    polar_k: ", num(g.polar_k_1_s), "  # [1/s]");
+    line("    polar_h: ", num(g.polar_h), "  # [-]");
+    line("    capture_radius: ", num(g.capture_radius_m), "  # [m]");
   }
-  line(std::string("  health: ") + to_string(model.health_mode) + "  # the health the controller knows");
-  if (model.health_mode == HealthMode::delayed) line("  detection_delay: " + num(c.detection_delay_s) + "  # [s]");
+  line("  health: ", to_string(model.health_mode), "  # the health the controller knows");
+  if (model.health_mode == HealthMode::delayed) line("  detection_delay: ", num(c.detection_delay_s), "  # [s]");
   if (model.health_mode == HealthMode::estimated) {
     const FdiParams& d = model.fdi;
     line("  fdi:");
-    line("    cusum_drift: " + num(d.cusum_drift) + "  # kappa [residual sigmas]");
-    line("    cusum_threshold: " + num(d.cusum_threshold) + "  # h [residual sigmas]");
-    line("    forgetting: " + num(d.forgetting) + "  # mu, per sample");
-    line("    min_excitation: " + num(d.min_excitation_rad_s) + "  # [rad/s]");
-    line("    hysteresis: " + num(d.hysteresis) + "  # [-]");
-    line("    hold: " + num(d.hold_s) + "  # [s]");
-    line("    dead_health: " + num(d.dead_health) + "  # [-]");
+    line("    cusum_drift: ", num(d.cusum_drift), "  # kappa [residual sigmas]");
+    line("    cusum_threshold: ", num(d.cusum_threshold), "  # h [residual sigmas]");
+    line("    forgetting: ", num(d.forgetting), "  # mu, per sample");
+    line("    min_excitation: ", num(d.min_excitation_rad_s), "  # [rad/s]");
+    line("    hysteresis: ", num(d.hysteresis), "  # [-]");
+    line("    hold: ", num(d.hold_s), "  # [s]");
+    line("    dead_health: ", num(d.dead_health), "  # [-]");
     if (!model.stages.dynamic_plant)
-      line("    window: " + num(static_cast<double>(model.fdi_window_steps) * model.dt_s) + "  # [s], " +
-           std::to_string(model.fdi_window_steps) + " step(s) of dt");
+      line("    window: ", num(static_cast<double>(model.fdi_window_steps) * model.dt_s), "  # [s], ",
+           std::to_string(model.fdi_window_steps), " step(s) of dt");
   }
-  line("  lookahead: " + num(c.lookahead_s) + "  # [s]");
+  line("  lookahead: ", num(c.lookahead_s), "  # [s]");
   // Only when given: by default the hold follows from the actuators, guidance and health (docs/model.md).
-  if (c.hold) line(std::string("  hold: ") + to_string(*c.hold));
+  if (c.hold) line("  hold: ", to_string(*c.hold));
   line("trajectory:");
   std::visit(
       [&](const auto& t) {
         using T = std::decay_t<decltype(t)>;
-        line(std::string("  type: ") + trajectory_type(Trajectory{t}));
+        line("  type: ", trajectory_type(Trajectory{t}));
         auto heading = [&](HeadingMode h, double rad) {
-          line(std::string("  heading: ") + to_string(h));
-          if (h == HeadingMode::fixed) line("  heading_rad: " + num(rad));
+          line("  heading: ", to_string(h));
+          if (h == HeadingMode::fixed) line("  heading_rad: ", num(rad));
         };
         if constexpr (std::is_same_v<T, Setpoint>) {
-          line("  target: " + vec(t.target.data(), 3) + "  # [x m, y m, psi rad]");
+          line("  target: ", vec(t.target.data(), 3), "  # [x m, y m, psi rad]");
         } else if constexpr (std::is_same_v<T, Circle>) {
-          line("  center: " + vec(t.center_m.data(), 2) + "  # [m]");
-          line("  radius: " + num(t.radius_m) + "  # [m]");
+          line("  center: ", vec(t.center_m.data(), 2), "  # [m]");
+          line("  radius: ", num(t.radius_m), "  # [m]");
           if (t.period_s > 0)
-            line("  period: " + num(t.period_s) + "  # [s]");
+            line("  period: ", num(t.period_s), "  # [s]");
           else
-            line("  speed: " + num(t.speed_m_s) + "  # [m/s]");
-          line("  phase_rad: " + num(t.phase_rad));
-          line(std::string("  direction: ") + (t.clockwise ? "cw" : "ccw"));
+            line("  speed: ", num(t.speed_m_s), "  # [m/s]");
+          line("  phase_rad: ", num(t.phase_rad));
+          line("  direction: ", (t.clockwise ? "cw" : "ccw"));
           heading(t.heading, t.heading_rad);
         } else if constexpr (std::is_same_v<T, Line>) {
-          line("  start: " + vec(t.start_m.data(), 2) + "  # [m]");
-          line("  velocity: " + vec(t.velocity_m_s.data(), 2) + "  # [m/s]");
+          line("  start: ", vec(t.start_m.data(), 2), "  # [m]");
+          line("  velocity: ", vec(t.velocity_m_s.data(), 2), "  # [m/s]");
           heading(t.heading, t.heading_rad);
         } else if constexpr (std::is_same_v<T, Waypoints>) {
           const bool psi = t.heading == HeadingMode::waypoints;
-          line(std::string("  points:  # ") + (psi ? "[x m, y m, psi rad]" : "[x m, y m]") + "; the path is " +
-               format_significant(t.plan->length_m, 6) + " m long and ends at " +
-               format_significant(t.plan->end_time_s, 6) + " s");
-          for (const Vec3& q : t.points) line("    - " + vec(q.data(), psi ? 3 : 2));
-          line("  max_speed: " + num(t.max_speed_m_s) + "  # [m/s]");
-          line("  max_acceleration: " + num(t.max_acceleration_m_s2) + "  # [m/s^2]");
-          line("  blend_radius: " + num(t.blend_radius_m) + "  # [m]" +
+          line("  points:  # ", (psi ? "[x m, y m, psi rad]" : "[x m, y m]"), "; the path is ",
+               format_significant(t.plan->length_m, 6), " m long and ends at ",
+               format_significant(t.plan->end_time_s, 6), " s");
+          for (const Vec3& q : t.points) line("    - ", vec(q.data(), psi ? 3 : 2));
+          line("  max_speed: ", num(t.max_speed_m_s), "  # [m/s]");
+          line("  max_acceleration: ", num(t.max_acceleration_m_s2), "  # [m/s^2]");
+          line("  blend_radius: ", num(t.blend_radius_m), "  # [m]",
                (t.blend_radius_m > 0 ? "" : "; 0: stops at every waypoint"));
           heading(t.heading, t.heading_rad);
         } else if constexpr (std::is_same_v<T, Sampled>) {
           const SampleTable& tb = *t.table;
           const bool v = !tb.eta_dot.empty();
-          line(std::string("  interpolation: ") + to_string(t.interpolation));
-          line("  samples:  # [t s, x m, y m, psi rad" + std::string(v ? ", x_dot m/s, y_dot m/s, psi_dot rad/s]" : "]") +
-               "; " + std::to_string(tb.t_s.size()) + " rows");
+          line("  interpolation: ", to_string(t.interpolation));
+          line("  samples:  # [t s, x m, y m, psi rad",
+               std::string(v ? ", x_dot m/s, y_dot m/s, psi_dot rad/s]" : "]"), "; ", std::to_string(tb.t_s.size()),
+               " rows");
           for (std::size_t i = 0; i < tb.t_s.size(); ++i) {
             double row[7] = {tb.t_s[i], tb.eta[i](0), tb.eta[i](1), tb.eta[i](2), 0, 0, 0};
             if (v)
               for (int j = 0; j < 3; ++j) row[4 + j] = tb.eta_dot[i](j);
-            line("    - " + vec(row, v ? 7 : 4));
+            line("    - ", vec(row, v ? 7 : 4));
           }
         } else {
-          line("  center: " + vec(t.center_m.data(), 2) + "  # [m]");
-          line("  amplitude: " + vec(t.amplitude_m.data(), 2) + "  # [m]");
-          line("  period: " + num(t.period_s) + "  # [s]");
+          line("  center: ", vec(t.center_m.data(), 2), "  # [m]");
+          line("  amplitude: ", vec(t.amplitude_m.data(), 2), "  # [m]");
+          line("  period: ", num(t.period_s), "  # [s]");
           heading(t.heading, t.heading_rad);
         }
       },
       model.trajectory);  // derived: a waypoint path carries its plan
-  line("initial_pose: " + vec(model.eta0.data(), 3) + "  # [x m, y m, psi rad]");
+  line("initial_pose: ", vec(model.eta0.data(), 3), "  # [x m, y m, psi rad]");
   if (s.sensors.present) {
     const SensorSpec& d = s.sensors;
     line("sensors:");
-    line("  encoders: {noise: " + num(d.encoder_noise_rad_s) + ", ticks_per_revolution: " +
-         (d.encoder_ticks_per_rev > 0 ? num(d.encoder_ticks_per_rev) : std::string("none")) +
+    line("  encoders: {noise: ", num(d.encoder_noise_rad_s), ", ticks_per_revolution: ",
+         (d.encoder_ticks_per_rev > 0 ? num(d.encoder_ticks_per_rev) : std::string("none")),
          "}  # sigma_enc [rad/s], counts per wheel revolution");
-    line("  pose: {noise_xy: " + num(d.pose_noise_m) + ", noise_psi: " + num(d.pose_noise_rad) + "}  # [m], [rad]");
+    line("  pose: {noise_xy: ", num(d.pose_noise_m), ", noise_psi: ", num(d.pose_noise_rad), "}  # [m], [rad]");
     if (model.stages.current_sensor)
-      line("  current: {noise: " + num(model.current_sigma_Nm) + "}  # sigma_tau of the motor currents, as torque at the wheel [N m]");
+      line("  current: {noise: ", num(model.current_sigma_Nm),
+           "}  # sigma_tau of the motor currents, as torque at the wheel [N m]");
   }
   if (s.plant) {
     const PlantSpec& p = *s.plant;
@@ -202,30 +210,30 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
       const MotorSpec& mo = p.motor;
       line("plant:");
       line("  type: dynamic");
-      line("  mass: " + num(p.mass_kg) + "  # m [kg]");
-      line("  yaw_inertia: " + num(p.yaw_inertia_kgm2) + "  # I_z about the centre of mass [kg m^2]");
-      line("  com_offset: " + vec(p.com_offset_m.data(), 2) + "  # [m]");
-      line("  wheel_inertia: " + num(p.wheel_inertia_kgm2) + "  # J_w [kg m^2]");
-      line("  wheel_damping: " + num(p.wheel_damping_Nms) + "  # b_w [N m s/rad]");
-      line("  friction: " + num(p.friction) + "  # mu [-]");
-      line("  slip_velocity: " + num(p.slip_velocity_m_s) + "  # v_s [m/s]");
-      line("  rolling_resistance: " + num(p.rolling_resistance) + "  # c_rr [-]");
-      line("  wheel_radius: " + num(p.wheel_radius_m.value_or(s.robot.wheel_radius_m)) +
+      line("  mass: ", num(p.mass_kg), "  # m [kg]");
+      line("  yaw_inertia: ", num(p.yaw_inertia_kgm2), "  # I_z about the centre of mass [kg m^2]");
+      line("  com_offset: ", vec(p.com_offset_m.data(), 2), "  # [m]");
+      line("  wheel_inertia: ", num(p.wheel_inertia_kgm2), "  # J_w [kg m^2]");
+      line("  wheel_damping: ", num(p.wheel_damping_Nms), "  # b_w [N m s/rad]");
+      line("  friction: ", num(p.friction), "  # mu [-]");
+      line("  slip_velocity: ", num(p.slip_velocity_m_s), "  # v_s [m/s]");
+      line("  rolling_resistance: ", num(p.rolling_resistance), "  # c_rr [-]");
+      line("  wheel_radius: ", num(p.wheel_radius_m.value_or(s.robot.wheel_radius_m)),
            "  # the wheels' true a [m]; the controller's model assumes robot.wheel_radius");
-      line("  substeps: " + std::to_string(p.substeps) + "  # plant steps per motor period");
-      line("  motor: {stall_torque: " + num(mo.stall_torque_Nm) + ", free_speed: " + num(mo.free_speed_rad_s) +
-           ", max_torque: " + num(mo.max_torque_Nm) + ", kp: " + num(mo.kp_Nms) + ", ki: " + num(mo.ki_Nm) +
-           ", period: " + num(model.dyn.period_s) + "}  # [N m], [rad/s], [N m], [N m s/rad], [N m/rad], [s]");
+      line("  substeps: ", std::to_string(p.substeps), "  # plant steps per motor period");
+      line("  motor: {stall_torque: ", num(mo.stall_torque_Nm), ", free_speed: ", num(mo.free_speed_rad_s),
+           ", max_torque: ", num(mo.max_torque_Nm), ", kp: ", num(mo.kp_Nms), ", ki: ", num(mo.ki_Nm), ", period: ",
+           num(model.dyn.period_s), "}  # [N m], [rad/s], [N m], [N m s/rad], [N m/rad], [s]");
     }
   }
   line("simulation:");
-  line("  dt: " + num(s.simulation.dt_s) + "  # [s]");
-  line("  duration: " + num(s.simulation.duration_s) + "  # [s], " + std::to_string(model.steps) + " steps");
-  line(std::string("  integrator: ") + to_string(s.simulation.integrator));
+  line("  dt: ", num(s.simulation.dt_s), "  # [s]");
+  line("  duration: ", num(s.simulation.duration_s), "  # [s], ", std::to_string(model.steps), " steps");
+  line("  integrator: ", to_string(s.simulation.integrator));
   const bool draws = std::any_of(s.faults.begin(), s.faults.end(),
                                  [](const FaultSpec& f) { return f.onset_uniform_s || f.health_uniform; });
   if (s.sensors.present || draws) o += resolved_seed_line(model.seed).substr(1);
-  line("  steady_window: " + num(s.simulation.steady_window_or_default()) + "  # [s]");
+  line("  steady_window: ", num(s.simulation.steady_window_or_default()), "  # [s]");
   return o;
 }
 

@@ -50,11 +50,23 @@ int min_rank(const Model& model) {
 
 }  // namespace
 
+void append_csv_field(std::string& out, std::string_view s) {
+  if (s.find_first_of(",\"\n\r") == std::string_view::npos) {
+    out += s;
+    return;
+  }
+  out += '"';
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
+}
+
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
+  std::string o;
+  append_csv_field(o, s);
+  return o;
 }
 
 namespace {
@@ -74,14 +86,35 @@ struct MetricInputs {
   bool dyn;  // the health ran per sample: the ranks and LOS come from what the run did
   bool est;  // health estimated: the detection columns have values
 };
-using MetricValue = std::string (*)(const MetricInputs&, int arg);
+// One column's value: a number, an integer, text, or empty; written as text only where it is placed.
+struct Cell {
+  enum class Kind { empty, number, integer, text } kind{Kind::empty};
+  double number{0};
+  long long integer{0};
+  std::string text;
+  static Cell of(double v) { return {Kind::number, v, 0, {}}; }
+  static Cell count(long long v) { return {Kind::integer, 0, v, {}}; }
+  static Cell opt(double v) { return std::isnan(v) ? Cell{} : of(v); }  // NaN: no value
+  static Cell words(std::string t) { return {Kind::text, 0, 0, std::move(t)}; }
+  void append_to(std::string& out) const {
+    switch (kind) {
+      case Kind::empty: break;
+      case Kind::number: append_number(out, number); break;
+      case Kind::integer: {
+        char buf[24];
+        out.append(buf, std::to_chars(buf, buf + sizeof buf, integer).ptr);  // as std::to_string
+        break;
+      }
+      case Kind::text: out += text; break;
+    }
+  }
+};
+using MetricValue = Cell (*)(const MetricInputs&, int arg);
 struct MetricColumn {
   std::string name;
   MetricValue value;
   int arg;  // the statistic, component or wheel the column is of
 };
-
-std::string opt_number(double v) { return std::isnan(v) ? std::string() : format_number(v); }
 
 // The metric columns of runs.csv and summary.csv: each name beside its value, in column order.
 std::vector<MetricColumn> make_metric_columns() {
@@ -91,61 +124,66 @@ std::vector<MetricColumn> make_metric_columns() {
     for (int c = 0; c < kErrorComponents; ++c)
       add(fmt::format("{}_{}_{}", kStatNames[s], kComponents[c], kUnits[c]),
           [](const MetricInputs& in, int sc) {
-            return format_number(stat(in.r.result.metrics, sc / kErrorComponents)(sc % kErrorComponents));
+            return Cell::of(stat(in.r.result.metrics, sc / kErrorComponents)(sc % kErrorComponents));
           },
           s * kErrorComponents + c);
   for (int w = 0; w < 4; ++w)
     add(fmt::format("peak_qdot_{}_rad_s", kWheelNames[w]),
-        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.peak_commanded_rad_s(i)); }, w);
+        [](const MetricInputs& in, int i) { return Cell::of(in.r.result.actuation.peak_commanded_rad_s(i)); }, w);
   add("min_allocation_rank", [](const MetricInputs& in, int) {
-    return std::to_string(in.dyn ? in.r.result.fdi.min_allocation_rank : min_rank(*in.r.model));
+    return Cell::count(in.dyn ? in.r.result.fdi.min_allocation_rank : min_rank(*in.r.model));
   });
   add("line_of_sight_used", [](const MetricInputs& in, int) {
-    return std::string((in.dyn ? in.r.result.fdi.line_of_sight_used : line_of_sight_used(*in.r.model)) ? "true" : "false");
+    return Cell::words((in.dyn ? in.r.result.fdi.line_of_sight_used : line_of_sight_used(*in.r.model)) ? "true" : "false");
   });
   for (int w = 0; w < 4; ++w)
     add(fmt::format("peak_delivered_{}_rad_s", kWheelNames[w]),
-        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.peak_delivered_rad_s(i)); }, w);
+        [](const MetricInputs& in, int i) { return Cell::of(in.r.result.actuation.peak_delivered_rad_s(i)); }, w);
   for (int w = 0; w < 4; ++w)
     add(fmt::format("saturated_time_{}_s", kWheelNames[w]),
-        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.saturated_time_s(i)); }, w);
+        [](const MetricInputs& in, int i) { return Cell::of(in.r.result.actuation.saturated_time_s(i)); }, w);
   for (int w = 0; w < 4; ++w)
     add(fmt::format("rate_limited_time_{}_s", kWheelNames[w]),
-        [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.rate_limited_time_s(i)); }, w);
-  add("twist_shortfall_rms", [](const MetricInputs& in, int) { return format_number(in.r.result.actuation.shortfall_rms); });
-  add("twist_shortfall_max", [](const MetricInputs& in, int) { return format_number(in.r.result.actuation.shortfall_max); });
+        [](const MetricInputs& in, int i) { return Cell::of(in.r.result.actuation.rate_limited_time_s(i)); }, w);
+  add("twist_shortfall_rms", [](const MetricInputs& in, int) { return Cell::of(in.r.result.actuation.shortfall_rms); });
+  add("twist_shortfall_max", [](const MetricInputs& in, int) { return Cell::of(in.r.result.actuation.shortfall_max); });
   for (const auto& [name, c] : {std::pair{"twist_shortfall_rms_u_m_s", 0}, std::pair{"twist_shortfall_rms_v_m_s", 1},
                                 std::pair{"twist_shortfall_rms_r_rad_s", 2}})
-    add(name, [](const MetricInputs& in, int i) { return format_number(in.r.result.actuation.shortfall_rms_components(i)); }, c);
-  add("allocation_fallbacks", [](const MetricInputs& in, int) { return std::to_string(in.r.result.allocation_fallbacks); });
-  add("wls_mean_iterations", [](const MetricInputs& in, int) { return format_number(wls_mean_iterations(in.r.result)); });
+    add(name, [](const MetricInputs& in, int i) { return Cell::of(in.r.result.actuation.shortfall_rms_components(i)); }, c);
+  add("allocation_fallbacks", [](const MetricInputs& in, int) { return Cell::count(in.r.result.allocation_fallbacks); });
+  add("wls_mean_iterations", [](const MetricInputs& in, int) { return Cell::of(wls_mean_iterations(in.r.result)); });
   // Fault detection: empty unless the health is estimated (or, for the onset speed, the health stage ran).
-  add("fdi_alarms", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.r.result.alarm_count) : ""; });
-  add("fdi_detections", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.det.detections) : ""; });
-  add("fdi_missed", [](const MetricInputs& in, int) { return in.est ? std::to_string(in.det.missed) : ""; });
+  add("fdi_alarms", [](const MetricInputs& in, int) { return in.est ? Cell::count(in.r.result.alarm_count) : Cell{}; });
+  add("fdi_detections", [](const MetricInputs& in, int) { return in.est ? Cell::count(in.det.detections) : Cell{}; });
+  add("fdi_missed", [](const MetricInputs& in, int) { return in.est ? Cell::count(in.det.missed) : Cell{}; });
   add("fdi_false_alarms",
-      [](const MetricInputs& in, int) { return in.est ? std::to_string(in.r.result.fdi.false_alarm_count) : ""; });
-  add("detection_delay_max_s", [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.delay_max_s) : ""; });
-  add("detection_delay_mean_s", [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.delay_mean_s) : ""; });
+      [](const MetricInputs& in, int) { return in.est ? Cell::count(in.r.result.fdi.false_alarm_count) : Cell{}; });
+  add("detection_delay_max_s", [](const MetricInputs& in, int) { return in.est ? Cell::opt(in.det.delay_max_s) : Cell{}; });
+  add("detection_delay_mean_s", [](const MetricInputs& in, int) { return in.est ? Cell::opt(in.det.delay_mean_s) : Cell{}; });
   add("estimate_error_1s_max",
-      [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.estimate_error_check_max) : ""; });
+      [](const MetricInputs& in, int) { return in.est ? Cell::opt(in.det.estimate_error_check_max) : Cell{}; });
   add("estimate_error_final_max",
-      [](const MetricInputs& in, int) { return in.est ? opt_number(in.det.estimate_error_final_max) : ""; });
-  add("onset_speed_min_rad_s", [](const MetricInputs& in, int) { return opt_number(in.det.onset_speed_min_rad_s); });
+      [](const MetricInputs& in, int) { return in.est ? Cell::opt(in.det.estimate_error_final_max) : Cell{}; });
+  add("onset_speed_min_rad_s", [](const MetricInputs& in, int) { return Cell::opt(in.det.onset_speed_min_rad_s); });
   // The fault values in effect (drawn from the seed where the scenario asks), ;-joined per event.
   add("fault_onsets_s", [](const MetricInputs& in, int) {
     std::string onsets;
-    for (const FaultEvent& e : in.r.model->events) onsets += (onsets.empty() ? "" : ";") + format_number(e.spec.onset_s);
-    return onsets;
+    for (const FaultEvent& e : in.r.model->events) {
+      if (!onsets.empty()) onsets += ';';
+      append_number(onsets, e.spec.onset_s);
+    }
+    return Cell::words(std::move(onsets));
   });
   add("fault_healths", [](const MetricInputs& in, int) {
     std::string healths;
-    for (const FaultEvent& e : in.r.model->events)
-      healths += (healths.empty() ? "" : ";") +
-                 (e.spec.kind == FaultKind::step || e.spec.kind == FaultKind::ramp || e.spec.kind == FaultKind::intermittent
-                      ? format_number(e.spec.health)
-                      : std::string(to_string(e.spec.kind)));
-    return healths;
+    for (const FaultEvent& e : in.r.model->events) {
+      if (!healths.empty()) healths += ';';
+      if (e.spec.kind == FaultKind::step || e.spec.kind == FaultKind::ramp || e.spec.kind == FaultKind::intermittent)
+        append_number(healths, e.spec.health);
+      else
+        healths += to_string(e.spec.kind);
+    }
+    return Cell::words(std::move(healths));
   });
   return cols;
 }
@@ -199,6 +237,25 @@ std::vector<std::string> plant_values(const RunReport& r) {
   return out;
 }
 
+void append_plant_values(const RunReport& r, std::string& row) {
+  if (!r.result.dynamic_plant) {
+    row.append(plant_column_names().size(), ',');
+    return;
+  }
+  const DynamicStats& d = r.result.dynamics;
+  for (const auto& f : kPlantWheelFigures)
+    for (int w = 0; w < 4; ++w) {
+      row += ',';
+      append_number(row, (d.*f.value)(w));
+    }
+  row += ',';
+  append_number(row, d.energy_J.sum());
+  row += ',';
+  append_number(row, d.newton_mean_iterations);
+  row += ',';
+  row += std::to_string(d.unconverged_steps);
+}
+
 const std::vector<std::string>& metric_column_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
@@ -224,8 +281,16 @@ std::vector<std::string> metric_values(const RunReport& r) {
   const MetricInputs in{r, score_detection(*r.model, r.result), r.result.dynamic_health, r.result.fdi.active};
   std::vector<std::string> out;
   out.reserve(metric_table().size());
-  for (const auto& c : metric_table()) out.push_back(c.value(in, c.arg));
+  for (const auto& c : metric_table()) c.value(in, c.arg).append_to(out.emplace_back());
   return out;
+}
+
+void append_metric_values(const RunReport& r, std::string& row) {
+  const MetricInputs in{r, score_detection(*r.model, r.result), r.result.dynamic_health, r.result.fdi.active};
+  for (const auto& c : metric_table()) {
+    row += ',';
+    c.value(in, c.arg).append_to(row);
+  }
 }
 
 namespace {

@@ -31,7 +31,9 @@ class JsonText {
     text_ += std::to_string(v);
     return *this;
   }
-  const std::string& str() const { return text_; }
+  const std::string& str() const& { return text_; }
+  std::string str() && { return std::move(text_); }
+  void reserve(std::size_t bytes) { text_.reserve(bytes); }
 
  private:
   JsonText& open(char bracket);

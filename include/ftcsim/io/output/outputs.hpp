@@ -45,12 +45,15 @@ struct RunReport {
 std::vector<std::pair<std::string, std::string>> metric_columns(const RunReport& r);
 // The values alone, in the same order (a sweep's rows).
 std::vector<std::string> metric_values(const RunReport& r);
+// The same values, each after a ',', appended to a runs.csv row without a string per value.
+void append_metric_values(const RunReport& r, std::string& row);
 const std::vector<std::string>& metric_column_names();
 // The dynamic plant's columns (docs/dynamics.md, "Outputs"): in summary.csv of a dynamic run and in runs.csv
 // of a sweep where some case has the dynamic plant, after the metrics; plant_values is empty strings for a
 // kinematic run.
 const std::vector<std::string>& plant_column_names();
 std::vector<std::string> plant_values(const RunReport& r);
+void append_plant_values(const RunReport& r, std::string& row);  // as append_metric_values
 // The run's figures (metrics, wheels, twist shortfall, allocation counters) as JSON members; shared by
 // summary.json and the sweep's runs.jsonl rows, so that the two never disagree.
 nlohmann::ordered_json run_figures_json(const RunReport& r);
@@ -74,6 +77,7 @@ std::string summary_table(const RunReport& r);  // aligned text for a terminal
 
 // RFC 4180 field quoting.
 std::string csv_field(const std::string& s);
+void append_csv_field(std::string& out, std::string_view s);  // the same, appended to out
 
 // The time series' columns, as timeseries.csv and the Python module's run(timeseries=True) hold them. They depend
 // on the model: sensors add the measured pose and wheel speeds, health estimated adds lambda_hat and the CUSUM
