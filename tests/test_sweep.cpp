@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ftcsim/core/constants.hpp"
 #include "ftcsim/io/format/csv.hpp"
 #include "ftcsim/io/format/error.hpp"
 #include "ftcsim/io/batch/sweep.hpp"
@@ -618,6 +619,33 @@ TEST_CASE("axis values read on several threads: the same cases, and the first ba
   CHECK(sh(kBin + " sweep " + bad + " -q --jobs 2 --out " + (d / "o").string() + " 2>" + err.string()) == 2);
   CHECK_THAT(slurp(err), Catch::StartsWith("error: " + expected));
   CHECK_FALSE(fs::exists(d / "o"));
+}
+
+TEST_CASE("axis values read one after another on one copy of the base: each case has its own value only") {
+  const fs::path d = dir_for("one_copy");
+  // A sensors axis the base lacks, whose second value has no encoders: were the first value's kept, its cases
+  // would have noisy encoders. A dotted key that creates maps on its way down. 70 gains: more than
+  // kSweepValuesPerClone, so the copy is made again within the axis. Each case against its own parse.
+  std::string gains = "  controller.gain: [";
+  for (int i = 0; i < 70; ++i) gains += (i ? ", " : "") + std::to_string(0.5 + 0.05 * i);
+  const auto sw = load_sweep(write(d / "s.yaml", kSmallBase +
+                                                     "  faults: [{wheel: 1, health: 0.5, onset: 2.0}]\n"
+                                                     "grid:\n"
+                                                     "  sensors: [{encoders: {noise: 0.1}}, {pose: {noise_xy: 0.01, noise_psi: 0.001}},"
+                                                     " {encoders: {noise: 0.2, ticks_per_revolution: 1024}}]\n"
+                                                     "  controller.fdi.hold: [0.1, 0.3]\n" +
+                                                     gains + "]\n"
+                                                     "  seed: [5]\n")
+                                 .string(),
+                             {"controller.health=estimated"});
+  REQUIRE(sw.case_count == 3 * 2 * 70);
+  check_planned_equals_parsed(sw, 420);
+  // And directly: the pose-only value's cases have the default encoders, not the first value's 0.1 rad/s.
+  const PreparedRun pose_only = prepare_sweep_case(sw, 1 * 2 * 70 + 3);
+  CHECK(pose_only.scenario.sensors.encoder_noise_rad_s == ftcsim::limits::kDefaultEncoderNoise_rad_s);
+  CHECK(pose_only.scenario.sensors.encoder_ticks_per_rev == ftcsim::limits::kDefaultEncoderTicksPerRev);
+  CHECK(pose_only.scenario.sensors.pose_noise_m == 0.01);
+  CHECK(pose_only.scenario.controller.gain(0) == Approx(0.5 + 0.05 * 3));
 }
 
 TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or vary the seed") {

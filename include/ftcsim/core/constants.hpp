@@ -258,5 +258,8 @@ inline constexpr std::size_t kBatchChunksPerWorker = 2;
 // Axis values a thread reads, at least, when a sweep is loaded on several: each thread parses the base once, which
 // costs about as much as reading one value.
 inline constexpr std::size_t kSweepValuesPerThread = 64;
+// Axis values applied in turn to one clone of the base when they are read: each keeps its nodes in the clone
+// until it goes (yaml-cpp frees a document's nodes together), so this bounds what the clone holds.
+inline constexpr std::size_t kSweepValuesPerClone = 32;
 
 }  // namespace ftcsim::limits

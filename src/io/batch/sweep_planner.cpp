@@ -164,18 +164,21 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
   std::vector<std::exception_ptr> errors(tasks.size());
   std::atomic<std::size_t> next{0}, first_error{tasks.size()};
   const auto work = [&](const Document& base_doc) {
-    // The base with values of one key applied in turn, each replacing the one before: a clone per axis, not
-    // per value (the clones were a fifth of a sweep's start).
+    // The base with values of one key applied in turn, each replacing the one before: a clone per
+    // kSweepValuesPerClone values, not per value (the clones were a fifth of a sweep's start).
     std::optional<Document> doc;
     std::optional<std::string> doc_key;  // the key of the values doc has had; none: a fresh clone first
+    std::size_t doc_values = 0;
     for (std::size_t t; (t = next.fetch_add(1)) < first_error.load();) {  // later than a failure: not needed
       try {
         const GridOverride o = sw.axes[tasks[t].axis].at(tasks[t].value);
-        if (doc_key != o.key) {
+        if (doc_key != o.key || doc_values == limits::kSweepValuesPerClone) {
           doc_key.reset();
           doc.emplace(base_doc.clone());
           doc_key = o.key;
+          doc_values = 0;
         }
+        ++doc_values;
         bool applied = true;
         const Prepared p = read_applied(sw, *doc, {o}, true, applied);
         if (!applied) doc_key.reset();  // part of the value may be in doc
