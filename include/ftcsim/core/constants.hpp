@@ -64,7 +64,7 @@ inline constexpr double kMaxIntegerMagnitude = 1e15;
 // minimum.
 inline constexpr std::size_t kCaseWindowPerThread = 16;
 inline constexpr std::size_t kCaseWindowMin = 64;
-// Buffer of an output file, and the time-series bytes held before they are written [bytes].
+// The time-series bytes held before they are written [bytes].
 inline constexpr std::size_t kOutputBufferBytes = std::size_t{1} << 20;
 // Output directories (docs/robustness.md): the longest --out accepted, so that every file ftcsim writes below it
 // (at most 40 more characters) stays within Linux's PATH_MAX of 4096, and NAME_MAX for one part of it.

@@ -16,6 +16,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "ftcsim/core/constants.hpp"
 #include "ftcsim/core/number_text.hpp"
@@ -36,14 +37,17 @@ using namespace detail;
 namespace {
 
 struct Appender {
+  std::vector<char> buffer;  // outlives f: the destructor closes f first
   std::FILE* f{nullptr};
   std::string path;
-  Appender(const fs::path& p, const char* mode) : path(p.string()) {
+  Appender(const fs::path& p, const char* mode) : buffer(limits::kRowsBufferBytes), path(p.string()) {
     f = std::fopen(path.c_str(), mode);
     if (!f) throw OutputError("cannot open " + path + ": " + errno_text());
-    // stdio's default (one 4 kB block) made a write call every row or two: a tenth of a short case's time.
-    std::setvbuf(f, nullptr, _IOFBF, limits::kRowsBufferBytes);
+    // stdio's own block (4 kB) made a write call every row or two. glibc takes a size only with a buffer.
+    std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
   }
+  Appender(const Appender&) = delete;
+  Appender& operator=(const Appender&) = delete;
   ~Appender() {
     if (f) std::fclose(f);
   }

@@ -137,7 +137,9 @@ AtomicFile::AtomicFile(std::string final_path) : final_(std::move(final_path)) {
     unregister_tmp(slot_);
     throw OutputError("cannot open " + tmp_ + ": " + errno_text());
   }
-  std::setvbuf(f_, nullptr, _IOFBF, limits::kOutputBufferBytes);
+  // Fully buffered in stdio's own block: glibc takes no size without a buffer, and a 1 MiB one per file would
+  // cost a sweep with --jobs 200 --per-run 200 MiB. Large outputs (the time series) hand over whole blocks.
+  std::setvbuf(f_, nullptr, _IOFBF, 0);
 }
 
 AtomicFile::~AtomicFile() {
