@@ -55,72 +55,138 @@ Prepared prepare_case_parsed(const Sweep& sw, const SweepCase& c, bool strict) {
   return p;
 }
 
-std::vector<std::pair<std::string, ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
-                                                              const std::optional<Scenario>& sc) {
-  std::vector<std::pair<std::string, ordered_json>> d;
+namespace {
+
+// The descriptor and grid columns, written into a runs.jsonl line (when json is set) and a runs.csv row at
+// once: each value as ordered_json's dump and csv_value would give it, without building either.
+class DescriptorOut {
+ public:
+  DescriptorOut(JsonText* json, std::string& row) : json_(json), row_(row) {}
+  void null(std::string_view k) {
+    if (json_) json_->key(k).value(nullptr);
+    row_ += ',';
+  }
+  void integer(std::string_view k, long long v) {
+    if (json_) json_->key(k).value(v);
+    row_ += ',';
+    row_ += std::to_string(v);
+  }
+  void text(std::string_view k, std::string_view v) {
+    if (json_) json_->key(k).value(v);
+    row_ += ',';
+    append_csv_field(row_, v);
+  }
+  // A list: a JSON array, and in runs.csv its items joined by ';' as one field.
+  void begin_list(std::string_view k) {
+    if (json_) json_->key(k).begin_array();
+    list_.clear();
+    items_ = 0;
+  }
+  void item(long long v) {
+    if (json_) json_->value(v);
+    separate();
+    list_ += std::to_string(v);
+  }
+  void item(double v) {
+    if (json_) json_->value(v);
+    separate();
+    append_number(list_, v);
+  }
+  void item(std::string_view v) {
+    if (json_) json_->value(v);
+    separate();
+    list_ += v;
+  }
+  void end_list() {
+    if (json_) json_->end_array();
+    row_ += ',';
+    append_csv_field(row_, list_);
+  }
+
+ private:
+  void separate() {
+    if (items_++) list_ += ';';
+  }
+  JsonText* json_;
+  std::string& row_;
+  std::string list_;
+  std::size_t items_{0};
+};
+
+// The descriptor and grid columns of a case (all null but the grid's when it could not be read).
+void write_descriptors(const Sweep& sw, const SweepCase& c, const std::optional<Scenario>& sc, DescriptorOut& out) {
   auto grid_columns = [&] {
     for (const auto& col : sw.extra_columns) {
-      std::string v;
+      std::string_view v;
       for (const auto& o : c.overrides)
         if (o.key == col) v = o.label;
-      d.emplace_back(col, v);
+      out.text(col, v);
     }
   };
   if (!sc) {  // unreadable: only the grid's own values are known
-    for (const auto& col : kDescriptorColumns) d.emplace_back(col, nullptr);
+    for (const auto& col : kDescriptorColumns) out.null(col);
     grid_columns();
-    return d;
+    return;
   }
   const Scenario& s = *sc;
   if (s.robot.configuration != 0) {
-    d.emplace_back("configuration", s.robot.configuration);
+    out.integer("configuration", s.robot.configuration);
   } else {
-    std::vector<std::string> a;
-    for (double x : s.robot.roller_angles_deg) a.push_back(format_number(x));
-    d.emplace_back("configuration", "angles " + join(a, ";"));
+    std::string a = "angles ";
+    for (std::size_t i = 0; i < s.robot.roller_angles_deg.size(); ++i) {
+      if (i) a += ';';
+      append_number(a, s.robot.roller_angles_deg[i]);
+    }
+    out.text("configuration", a);
   }
   std::vector<int> failed;
-  ordered_json wheels = ordered_json::array(), names = ordered_json::array(), health = ordered_json::array(),
-               onset = ordered_json::array();
-  // The specification: a drawn value shows its range (the value drawn is in fault_onsets_s, fault_healths).
-  auto spec = [](double v, const std::optional<Vec2>& u) {
-    return u ? ordered_json("uniform(" + format_number(u->x()) + ".." + format_number(u->y()) + ")") : ordered_json(v);
-  };
-  for (const auto& f : s.faults) {
-    failed.push_back(f.wheel);
-    wheels.push_back(f.wheel + 1);
-    names.push_back(std::string(kWheelNames[f.wheel]));
-    health.push_back(spec(f.health, f.health_uniform));
-    onset.push_back(spec(f.onset_s, f.onset_uniform_s));
-  }  d.emplace_back("fault_count", static_cast<int>(s.faults.size()));
-  d.emplace_back("failed_wheels", wheels);
-  d.emplace_back("failed_wheel_names", names);
+  for (const auto& f : s.faults) failed.push_back(f.wheel);
+  out.integer("fault_count", static_cast<long long>(s.faults.size()));
+  out.begin_list("failed_wheels");
+  for (const auto& f : s.faults) out.item(static_cast<long long>(f.wheel + 1));
+  out.end_list();
+  out.begin_list("failed_wheel_names");
+  for (const auto& f : s.faults) out.item(kWheelNames[f.wheel]);
+  out.end_list();
   const std::string pair = active_pair_name(failed);
-  d.emplace_back("active_pair", pair.empty() ? ordered_json(nullptr) : ordered_json(pair));
-  d.emplace_back("health", health);
-  d.emplace_back("onset_s", onset);
-  d.emplace_back("allocation", to_string(s.controller.allocation));
-  d.emplace_back("desaturation", limit_aware(s.controller.allocation) ? ordered_json(nullptr)
-                                                                      : ordered_json(to_string(s.controller.desaturation)));
+  if (pair.empty())
+    out.null("active_pair");
+  else
+    out.text("active_pair", pair);
+  // The specification: a drawn value shows its range (the value drawn is in fault_onsets_s, fault_healths).
+  const auto spec = [&out](double v, const std::optional<Vec2>& u) {
+    if (u)
+      out.item("uniform(" + format_number(u->x()) + ".." + format_number(u->y()) + ")");
+    else
+      out.item(v);
+  };
+  out.begin_list("health");
+  for (const auto& f : s.faults) spec(f.health, f.health_uniform);
+  out.end_list();
+  out.begin_list("onset_s");
+  for (const auto& f : s.faults) spec(f.onset_s, f.onset_uniform_s);
+  out.end_list();
+  out.text("allocation", to_string(s.controller.allocation));
+  if (limit_aware(s.controller.allocation))
+    out.null("desaturation");
+  else
+    out.text("desaturation", to_string(s.controller.desaturation));
   grid_columns();
-  return d;
 }
+
+}  // namespace
 
 CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep) {
   CaseOutcome o;
   o.index = c.index;
-  const auto desc = descriptors(sw, c, p.scenario);
   JsonText j;  // the bytes ordered_json::dump() would give, without the tree
   j.reserve(limits::kRowJsonBytes);
   std::string row;
   row.reserve(limits::kRowCsvBytes);
   row += std::to_string(c.index);
   j.begin_object().key("case").value(c.index);
-  for (const auto& [k, v] : desc) {
-    j.key(k).value(v);
-    row += ',';
-    append_csv_value(row, v);
-  }
+  DescriptorOut desc(&j, row);
+  write_descriptors(sw, c, p.scenario, desc);
   if (!p.run) {
     o.status = CaseStatus::invalid;
     o.error = one_line(p.error);
@@ -274,7 +340,8 @@ std::string dry_run_listing(const Sweep& sw, Shard shard) {
     const SweepCase c = sw.case_at(shard_case(shard, n));
     const Prepared p = prepare_case(sw, c);
     s += std::to_string(c.index);
-    for (const auto& [k, v] : descriptors(sw, c, p.scenario)) s += "," + csv_value(v);
+    DescriptorOut desc(nullptr, s);
+    write_descriptors(sw, c, p.scenario, desc);
     s += p.run ? ",ready," : ",invalid," + csv_field(one_line(p.error));
     s += "\n";
   }

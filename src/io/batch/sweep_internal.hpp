@@ -56,9 +56,6 @@ std::thread worker_thread(std::function<void()> f);
 void plan_sweep(Sweep& sw, unsigned jobs = 1);
 // Combinations of values read and kept per scenario section when several axes change it (bounded memory).
 inline constexpr std::size_t kMaxSectionMemo = 65536;
-// The descriptor and grid columns of a case (all null but the grid's when it could not be read).
-std::vector<std::pair<std::string, nlohmann::ordered_json>> descriptors(const Sweep& sw, const SweepCase& c,
-                                                                        const std::optional<Scenario>& sc);
 // The case's runs.csv row and runs.jsonl line.
 CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, const RunReport* rep);
 
