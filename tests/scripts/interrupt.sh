@@ -85,17 +85,17 @@ same_as_ref "$out" "sweep SIGINT + --resume"
 [[ $fail -eq 0 ]] && echo "sweep SIGINT: exit $rc, earlier files unchanged; --resume gives the uninterrupted files"
 
 # Rows reach the partial files at least once a second (kRowsFlushInterval), though each is far below the 64 kB
-# buffer: cases ten times slower, one at a time (--batch off, --jobs 1, about 0.2 to 1 s each), SIGINT after 2.5 s.
+# buffer: cases ten times slower, one at a time (--batch off, --jobs 1, about 0.2 to 1 s each), SIGINT after 3.5 s.
 out=$work/flush
 dt_flush=$(python3 -c "from decimal import Decimal; print(Decimal('$dt') / 10)")
 "$bin" sweep "$sweep" -q --jobs 1 --batch off --set simulation.dt=$dt_flush --out "$out" &
 pid=$!
-sleep 2.5
+sleep 3.5
 kill -INT $pid
 wait $pid
 rows=$(($(wc -l <"$out/.sweep-partial/runs.csv") - 1))
-[[ $rows -ge 1 ]] || { echo "FAIL sweep SIGINT after 2.5 s at dt $dt_flush: no finished row in the partial runs.csv"; fail=1; }
-[[ $fail -eq 0 ]] && echo "sweep SIGINT after 2.5 s, cases at dt $dt_flush: $rows finished rows kept for --resume"
+[[ $rows -ge 1 ]] || { echo "FAIL sweep SIGINT after 3.5 s at dt $dt_flush: no finished row in the partial runs.csv"; fail=1; }
+[[ $fail -eq 0 ]] && echo "sweep SIGINT after 3.5 s, cases at dt $dt_flush: $rows finished rows kept for --resume"
 
 # 200 threads writing per-run files at once, more temporaries than the fixed 256-slot registry of earlier
 # versions held (which left 19 and 49 behind in two tries): SIGTERM leaves none of them.

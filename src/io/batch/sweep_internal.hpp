@@ -146,10 +146,13 @@ class StreamedGroups {
   std::map<std::uint32_t, std::string> pending_;
 };
 // run_cases with a GroupSample of each row taken on its worker (when `groups` is set), handed to the sink with it;
-// workers stop sampling once `sampling` is false (the sink's StreamedGroups gave up).
+// workers stop sampling once `sampling` is false (the sink's StreamedGroups gave up). `tick`, when set, is called
+// every kRowsFlushInterval while the workers run, on the calling thread and never beside the sink (the writer
+// flushes its rows then).
 void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
                        const std::atomic<bool>* sampling,
-                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink);
+                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink,
+                       const std::function<void()>& tick = {});
 // sweep.json: the inputs plus `failed`.
 std::string manifest_text(nlohmann::ordered_json inputs, std::size_t failed);
 // The first key path where two manifests differ ("" when equal), for a one-line reason.

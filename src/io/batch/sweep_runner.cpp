@@ -103,7 +103,8 @@ std::thread worker_thread(std::function<void()> f) {
 
 void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t first, const GroupColumns* groups,
                        const std::atomic<bool>* sampling,
-                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink) {
+                       const std::function<void(CaseOutcome&&, const GroupSample*)>& sink,
+                       const std::function<void()>& tick) {
   const std::size_t n_cases = shard_size(sw.case_count, opt.shard);
   const unsigned jobs =
       std::max(1u, std::min<unsigned>(opt.jobs, static_cast<unsigned>(std::max<std::size_t>(n_cases - std::min(first, n_cases), 1))));
@@ -115,9 +116,19 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
   std::mutex m;
   std::condition_variable cv;
   std::map<std::size_t, std::pair<CaseOutcome, GroupSample>> ready;
-  std::size_t next = first, emitted = first, done = first;
+  std::size_t next = first, emitted = first, done = first, finished = 0;
   std::exception_ptr error;
   auto worker = [&] {
+    struct Finished {  // on every return, after the worker's own locks are released
+      std::mutex& m;
+      std::condition_variable& cv;
+      std::size_t& finished;
+      ~Finished() {
+        std::lock_guard<std::mutex> lock(m);
+        ++finished;
+        cv.notify_all();
+      }
+    } finished_guard{m, cv, finished};
     std::vector<CaseOutcome> outs;
     std::vector<GroupSample> samples;
     std::optional<RowSampler> sampler;
@@ -170,6 +181,17 @@ void run_cases_sampled(const Sweep& sw, const SweepOptions& opt, std::size_t fir
     } catch (const std::system_error&) {  // no more threads: the ones started run every case
       if (pool.empty()) throw;
       break;
+    }
+  }
+  if (tick) {
+    std::unique_lock<std::mutex> lock(m);
+    while (!cv.wait_for(lock, limits::kRowsFlushInterval, [&] { return finished == pool.size(); })) {
+      try {
+        tick();
+      } catch (...) {
+        if (!error) error = std::current_exception();
+        cv.notify_all();
+      }
     }
   }
   for (auto& t : pool) t.join();

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -218,25 +217,23 @@ SweepTotals run_sweep_to_dir(const Sweep& sw, const SweepOptions& opt_in, const 
     }
   }
   std::atomic<bool> sampling{true};
-  auto flushed = std::chrono::steady_clock::now();
   run_cases_sampled(sw, opt, t.resumed, streamed ? &*group_cols : nullptr, &sampling,
                     [&](CaseOutcome&& o, const GroupSample* s) {
                       csv.write(o.csv_row);
                       csv.write("\n");
                       jsonl.write(o.json_row);
                       jsonl.write("\n");
-                      // A signal ends the process without flushing: it loses at most the last second's rows.
-                      if (const auto now = std::chrono::steady_clock::now(); now - flushed >= limits::kRowsFlushInterval) {
-                        csv.flush();
-                        jsonl.flush();
-                        flushed = now;
-                      }
                       t.failed += o.status != CaseStatus::ok;
                       t.warned += o.warnings > 0;
                       if (s && !streamed->failed()) {
                         streamed->add(*s);
                         if (streamed->failed()) sampling = false;
                       }
+                    },
+                    // A signal ends the process without a flush: this bounds what it loses to a second's rows.
+                    [&] {
+                      csv.flush();
+                      jsonl.flush();
                     });
   csv.close();
   jsonl.close();
