@@ -84,10 +84,19 @@ fi
 same_as_ref "$out" "sweep SIGINT + --resume"
 [[ $fail -eq 0 ]] && echo "sweep SIGINT: exit $rc, earlier files unchanged; --resume gives the uninterrupted files"
 
-# Rows reach the partial files at least once a second (kRowsFlushInterval), though each is far below the 64 kB
-# buffer: cases ten times slower, one at a time (--batch off, --jobs 1, about 0.2 to 1 s each), SIGINT after 3.5 s.
+# Rows reach the partial files at least once a second (kRowsFlushInterval), though they fill far less than the
+# 64 kB buffer: cases run one at a time (--batch off, --jobs 1) at a step chosen from one timed case so that each
+# takes 0.4 to 1 s (so that the few rows done by then, about 1 kB each, cannot fill the buffer), SIGINT after 3.5 s.
 out=$work/flush
-dt_flush=$(python3 -c "from decimal import Decimal; print(Decimal('$dt') / 10)")
+one_case() {  # ms of a one-case shard at --set ARG
+  local t0=$(date +%s%N)
+  "$bin" sweep "$sweep" -q --jobs 1 --batch off --shard 1/200 --set "$1" --out "$work/one" >/dev/null 2>&1
+  rm -rf "$work/one"
+  echo $((($(date +%s%N) - t0) / 1000000))
+}
+start_ms=$(one_case simulation.duration=0.01)
+case_ms=$(($(one_case simulation.dt=0.0001) - start_ms))
+dt_flush=$(python3 -c "print(next((d for d in ('0.001', '0.0005', '0.00025', '0.0002', '0.0001', '0.00005', '0.000025', '0.00001', '0.000005') if float(d) <= 1e-4 * max($case_ms, 1) / 400), '0.0000025'))")
 "$bin" sweep "$sweep" -q --jobs 1 --batch off --set simulation.dt=$dt_flush --out "$out" &
 pid=$!
 sleep 3.5
@@ -95,7 +104,7 @@ kill -INT $pid
 wait $pid
 rows=$(($(wc -l <"$out/.sweep-partial/runs.csv") - 1))
 [[ $rows -ge 1 ]] || { echo "FAIL sweep SIGINT after 3.5 s at dt $dt_flush: no finished row in the partial runs.csv"; fail=1; }
-[[ $fail -eq 0 ]] && echo "sweep SIGINT after 3.5 s, cases at dt $dt_flush: $rows finished rows kept for --resume"
+[[ $fail -eq 0 ]] && echo "sweep SIGINT after 3.5 s, cases at dt $dt_flush (one at dt 0.0001: $case_ms ms): $rows finished rows kept for --resume"
 
 # 200 threads writing per-run files at once, more temporaries than the fixed 256-slot registry of earlier
 # versions held (which left 19 and 49 behind in two tries): SIGTERM leaves none of them.
