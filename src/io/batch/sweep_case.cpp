@@ -209,8 +209,13 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
   j.key("warnings").begin_array();
   for (const auto& w : warnings) j.value(w);
   j.end_array();
+  std::string joined;  // as every list column: ';' between items
+  for (std::size_t i = 0; i < warnings.size(); ++i) {
+    if (i) joined += ';';
+    joined += warnings[i];
+  }
   row += ',';
-  if (!warnings.empty()) append_csv_value(row, ordered_json(warnings));  // as every list column: ';' between items
+  append_csv_field(row, joined);
   const std::size_t n_metric = metric_column_names().size() + (sw.plant_columns ? plant_column_names().size() : 0);
   if (o.status == CaseStatus::ok) {
     append_metric_values(*rep, row);
@@ -233,9 +238,9 @@ CaseOutcome outcome_of(const Sweep& sw, const SweepCase& c, const Prepared& p, c
 
 using namespace detail;
 
-void append_csv_value(std::string& out, const nlohmann::ordered_json& v) {
-  if (v.is_null()) return;
-  if (v.is_string()) return append_csv_field(out, v.get_ref<const std::string&>());
+std::string csv_value(const nlohmann::ordered_json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return csv_field(v.get_ref<const std::string&>());
   if (v.is_array()) {
     std::string joined;
     for (const auto& x : v) {
@@ -247,16 +252,10 @@ void append_csv_value(std::string& out, const nlohmann::ordered_json& v) {
       else
         joined += x.dump();
     }
-    return append_csv_field(out, joined);
+    return csv_field(joined);
   }
-  if (v.is_number_float()) return append_number(out, v.get<double>());
-  out += v.dump();
-}
-
-std::string csv_value(const nlohmann::ordered_json& v) {
-  std::string s;
-  append_csv_value(s, v);
-  return s;
+  if (v.is_number_float()) return format_number(v.get<double>());
+  return v.dump();
 }
 
 std::vector<std::string> runs_columns(const Sweep& sw) {

@@ -71,7 +71,6 @@ nlohmann::ordered_json sweep_inputs(const Sweep& sweep, Shard shard, bool per_ru
 nlohmann::ordered_json sweep_identity(nlohmann::ordered_json manifest, bool for_merge);
 // A JSON value as its runs.csv field (arrays joined by ';', null empty, strings quoted as needed).
 std::string csv_value(const nlohmann::ordered_json& v);
-void append_csv_value(std::string& out, const nlohmann::ordered_json& v);  // the same, appended to out
 
 // groups.csv from the runs.csv file at `runs_csv`, when the sweep varies simulation.seed (else false, nothing
 // written): one row per group of cases that differ only in the seed, with mean, sd, min, p5, p50, p95 and max
