@@ -648,6 +648,56 @@ TEST_CASE("axis values read one after another on one copy of the base: each case
   CHECK(pose_only.scenario.controller.gain(0) == Approx(0.5 + 0.05 * 3));
 }
 
+TEST_CASE("a faults-axis value is the faults its YAML text reads as, without reading it") {
+  // Every kind of value the axis makes: no fault, one and two wheels, numbers (a negative zero, the smallest
+  // normal, many digits) and {uniform: [a, b]} for either key. Each value's faults, as the grid made them,
+  // against the scenario reader's on the value's own text.
+  const fs::path d = dir_for("typed_faults");
+  const auto sw = load_sweep(write(d / "s.yaml", kSmallBase +
+                                                     "grid:\n"
+                                                     "  faults: {wheels: [none, single, [1, 3]], health: [-0.0, 2.2250738585072014e-308,"
+                                                     " 0.1234567890123456789, {uniform: [0.25, 0.75]}], onset: [0, 1.5, {uniform: [1e-3, 2]}]}\n")
+                                 .string(),
+                             {});
+  REQUIRE(sw.axes.size() == 1);
+  const auto& values = sw.axes[0].values;
+  REQUIRE(values.size() == 1 + (4 + 1) * 4 * 3);
+  std::size_t uniform_health = 0, uniform_onset = 0;
+  for (const GridOverride& v : values) {
+    INFO(v.yaml);
+    REQUIRE(v.faults);
+    const Document doc = Document::load_text("faults: " + v.yaml + "\n", "value.yaml");
+    const ftcsim::Scenario read = read_scenario_section(doc, doc.root(), "", kFaults);
+    REQUIRE(v.faults->size() == read.faults.size());
+    for (std::size_t i = 0; i < read.faults.size(); ++i) {
+      const ftcsim::FaultSpec &a = (*v.faults)[i], &b = read.faults[i];
+      CHECK(a.wheel == b.wheel);
+      CHECK(a.kind == b.kind);
+      // Bit for bit, so that a negative zero stays one.
+      CHECK(std::signbit(a.health) == std::signbit(b.health));
+      CHECK(a.health == b.health);
+      CHECK(a.onset_s == b.onset_s);
+      CHECK(a.duration_s == b.duration_s);
+      CHECK(a.period_s == b.period_s);
+      CHECK(a.duty == b.duty);
+      CHECK(a.stuck_speed_rad_s == b.stuck_speed_rad_s);
+      CHECK(a.health_uniform.has_value() == b.health_uniform.has_value());
+      if (a.health_uniform && b.health_uniform) CHECK(*a.health_uniform == *b.health_uniform);
+      CHECK(a.onset_uniform_s.has_value() == b.onset_uniform_s.has_value());
+      if (a.onset_uniform_s && b.onset_uniform_s) CHECK(*a.onset_uniform_s == *b.onset_uniform_s);
+      CHECK(a.detection_delay_s.has_value() == b.detection_delay_s.has_value());
+      CHECK(a.known_health.has_value() == b.known_health.has_value());
+      uniform_health += b.health_uniform.has_value();
+      uniform_onset += b.onset_uniform_s.has_value();
+    }
+  }
+  // The uniform draws were among them: 6 faults per health and onset pair (4 single wheels, the pair's 2), one
+  // uniform health of 4 and one uniform onset of 3.
+  CHECK(uniform_health == 6 * 1 * 3);
+  CHECK(uniform_onset == 6 * 4 * 1);
+  check_planned_equals_parsed(sw, 61);
+}
+
 TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or vary the seed") {
   const fs::path d = dir_for("planned");
   // controller.allocation x controller.gain share a section (read per combination); heading_rad clashes with a

@@ -96,16 +96,18 @@ Document parse_base(const Sweep& sw) {
 }
 
 // The Scenario of `doc` with the overrides applied to it in place (p.run stays empty; whether it plans is
-// decided per case). A failure is redone by parsing, for its message, and `applied` is false: doc may then
-// hold part of the overrides.
-Prepared read_applied(const Sweep& sw, Document& doc, const std::vector<GridOverride>& ovs, bool strict, bool& applied) {
+// decided per case); with `section` (>= 0), only that section is read, the rest left at its defaults. A failure
+// is redone by parsing, for its message, and `applied` is false: doc may then hold part of the overrides.
+Prepared read_applied(const Sweep& sw, Document& doc, const std::vector<GridOverride>& ovs, bool strict, bool& applied,
+                      int section = -1) {
   applied = true;
   try {
     for (const auto& o : ovs) doc.apply_value(join_key(sw.base_prefix, o.key), o.yaml, o.location);
     YAML::Node node = doc.root();
     if (!sw.base_prefix.empty()) node.reset(doc.root()[sw.base_prefix]);
     Prepared p;
-    p.scenario = read_scenario(doc, node, sw.base_prefix);
+    p.scenario = section < 0 ? read_scenario(doc, node, sw.base_prefix)
+                             : read_scenario_section(doc, node, sw.base_prefix, static_cast<Section>(section));
     return p;
   } catch (const InputError&) {
     applied = false;
@@ -145,8 +147,8 @@ std::optional<SectionValue> combined_section(const Sweep& sw, const CasePlanner&
 namespace {
 
 // Every axis value read against the base alone, in value order (a seed axis: its first value only, as seeds
-// differ only in value). On `jobs` threads, each with its own parse of the base; the error thrown is the one
-// the first bad value in that order gives, as on one thread.
+// differ only in value; a generated faults value: as it was made, with no YAML). On `jobs` threads, each with
+// its own parse of the base; the error thrown is the one the first bad value in that order gives, as on one.
 void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
   struct Task {
     std::size_t axis, value;
@@ -156,8 +158,14 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
     CasePlanner::Axis ax;
     if (sw.axes[ai].at(0).key != "simulation.seed") ax.section = section_of(sw.axes[ai].at(0).key);
     const std::size_t n = ax.section < 0 ? 1 : sw.axes[ai].size();
-    for (std::size_t v = 0; v < n; ++v) tasks.push_back({ai, v});
     ax.values.resize(ax.section < 0 ? 0 : n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const GridAxis& ga = sw.axes[ai];
+      if (ga.seed_count == 0 && ga.values[v].faults)  // a faults-axis value, read as it was made
+        ax.values[v] = SectionValue(std::in_place_index<kFaults>, *ga.values[v].faults);
+      else
+        tasks.push_back({ai, v});
+    }
     if (ax.section >= 0) pl.section_axes[ax.section].push_back(ai);
     pl.axes.push_back(std::move(ax));
   }
@@ -171,6 +179,7 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
     std::size_t doc_values = 0;
     for (std::size_t t; (t = next.fetch_add(1)) < first_error.load();) {  // later than a failure: not needed
       try {
+        CasePlanner::Axis& ax = pl.axes[tasks[t].axis];
         const GridOverride o = sw.axes[tasks[t].axis].at(tasks[t].value);
         if (doc_key != o.key || doc_values == limits::kSweepValuesPerClone) {
           doc_key.reset();
@@ -180,9 +189,8 @@ void read_axis_values(const Sweep& sw, CasePlanner& pl, unsigned jobs) {
         }
         ++doc_values;
         bool applied = true;
-        const Prepared p = read_applied(sw, *doc, {o}, true, applied);
+        const Prepared p = read_applied(sw, *doc, {o}, true, applied, ax.section);
         if (!applied) doc_key.reset();  // part of the value may be in doc
-        CasePlanner::Axis& ax = pl.axes[tasks[t].axis];
         if (ax.section >= 0) ax.values[tasks[t].value] = get_section(*p.scenario, ax.section);
       } catch (...) {
         doc_key.reset();

@@ -412,12 +412,15 @@ std::string read_string(const Document& doc, const YAML::Node& n, const std::str
   return n.Scalar();
 }
 
-Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::string& pre) {
-  Scenario s;
-  Fields top(doc, root, pre, kScenarioSections);
-  if (top.has("name")) s.name = read_string(doc, top.get("name"), top.key("name"));
+namespace {
 
-  if (top.has("robot")) {
+// The sections of `sections` (bit i: Section i) into s, from their defaults (s holds them: a fresh Scenario).
+void read_sections(const Document& doc, const YAML::Node& root, const std::string& pre, unsigned sections, Scenario& s) {
+  Fields top(doc, root, pre, kScenarioSections);
+  const auto wanted = [sections](Section sec) { return ((sections >> sec) & 1u) != 0; };
+  if (wanted(kName) && top.has("name")) s.name = read_string(doc, top.get("name"), top.key("name"));
+
+  if (wanted(kRobot) && top.has("robot")) {
     Fields f(doc, top.get("robot"), top.key("robot"),
              {"wheel_radius", "half_length", "half_width", "configuration", "roller_angles_deg", "max_wheel_speed",
               "max_wheel_acceleration", "motor_time_constant"});
@@ -469,7 +472,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       r.motor_time_constant_s = read_per_wheel(doc, f.get("motor_time_constant"), f.key("motor_time_constant"), "s", false);
   }
 
-  if (top.has("faults")) {
+  if (wanted(kFaults) && top.has("faults")) {
     const YAML::Node fl = top.get("faults");
     const std::string k = top.key("faults");
     if (!fl.IsSequence()) doc.fail(k, fl, "wrong type", describe(fl), "a list of {wheel, health, onset}");
@@ -529,7 +532,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
   }
 
-  if (top.has("controller")) {
+  if (wanted(kController) && top.has("controller")) {
     Fields f(doc, top.get("controller"), top.key("controller"),
              {"allocation", "desaturation", "wls", "gain", "guidance", "los_axis", "unicycle", "health",
               "detection_delay", "fdi", "lookahead", "hold"});
@@ -599,12 +602,12 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
       c.hold = read_choice<Hold>(doc, f.get("hold"), f.key("hold"), kHoldNames);
   }
 
-  s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));
+  if (wanted(kTrajectory)) s.trajectory = read_trajectory(doc, top.get("trajectory"), top.key("trajectory"));
 
-  if (top.has("initial_pose"))
+  if (wanted(kInitialPose) && top.has("initial_pose"))
     s.initial_pose = Pose(read_vec3(doc, top.get("initial_pose"), top.key("initial_pose"), "[x m, y m, psi rad]"));
 
-  if (top.node().IsMap() && top.get("sensors").IsDefined()) {
+  if (wanted(kSensors) && top.node().IsMap() && top.get("sensors").IsDefined()) {
     const YAML::Node sn = top.get("sensors");
     if (sn.IsNull())
       doc.fail(top.key("sensors"), sn, "empty sensors section", "nothing",
@@ -644,7 +647,7 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
   }
 
-  if (top.has("plant")) {
+  if (wanted(kPlant) && top.has("plant")) {
     // Every key but type belongs to the dynamic plant: given with the kinematic one, it is an error at that key.
     Fields f(doc, top.get("plant"), top.key("plant"),
              {"type", "mass", "yaw_inertia", "com_offset", "wheel_inertia", "wheel_damping", "friction", "slip_velocity",
@@ -687,9 +690,9 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
   }
 
-  if (!top.has("simulation"))
-    doc.fail(top.key("simulation"), root, "missing required section 'simulation'", "", "simulation: {duration: ...}");
-  {
+  if (wanted(kSimulation)) {
+    if (!top.has("simulation"))
+      doc.fail(top.key("simulation"), root, "missing required section 'simulation'", "", "simulation: {duration: ...}");
     Fields f(doc, top.get("simulation"), top.key("simulation"), {"dt", "duration", "integrator", "seed", "steady_window"});
     SimulationSpec& sim = s.simulation;
     sim.dt_s = f.number("dt", sim.dt_s);
@@ -701,7 +704,30 @@ Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::s
     }
     if (f.has("steady_window")) sim.steady_window_s = f.number("steady_window", 0.0);
   }
+}
+
+}  // namespace
+
+Scenario read_scenario(const Document& doc, const YAML::Node& root, const std::string& pre) {
+  Scenario s;
+  read_sections(doc, root, pre, (1u << kSections) - 1, s);
   return s;
+}
+
+Scenario read_scenario_section(const Document& doc, const YAML::Node& root, const std::string& pre, Section section) {
+  Scenario s;
+  read_sections(doc, root, pre, 1u << section, s);
+  return s;
+}
+
+FaultSpec step_fault(int wheel, const NumberOrUniform& health, const NumberOrUniform& onset) {
+  FaultSpec fs;  // type step; duration, period, duty and speed 0, as read_sections leaves them without their keys
+  fs.wheel = wheel;
+  fs.health_uniform = health.uniform;
+  fs.health = health.uniform ? health.uniform->x() : health.value;
+  fs.onset_uniform_s = onset.uniform;
+  fs.onset_s = onset.uniform ? onset.uniform->x() : onset.value;
+  return fs;
 }
 
 Model plan_scenario(const Document& doc, const Scenario& s, const std::string& pre) {

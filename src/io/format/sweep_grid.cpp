@@ -66,11 +66,22 @@ std::string flow_yaml(const YAML::Node& n) {
   return e.c_str();
 }
 
-// health and onset are YAML texts: a number, or {uniform: [a, b]}.
-std::string faults_yaml(const std::vector<int>& wheels, const std::string& health, const std::string& onset) {
+// A health or onset of the faults axis: its YAML text (a number, or {uniform: [a, b]}) and its value.
+struct AxisNumber {
+  std::string yaml;
+  NumberOrUniform value;
+};
+
+// One value of the faults axis: its YAML text, and the faults that text reads as (without reading it).
+GridOverride faults_value(const std::vector<int>& wheels, const AxisNumber& health, const AxisNumber& onset,
+                          std::string location, std::string label) {
   std::vector<std::string> items;
-  for (int w : wheels) items.push_back(fmt::format("{{wheel: {}, health: {}, onset: {}}}", w + 1, health, onset));
-  return "[" + join(items, ", ") + "]";
+  auto faults = std::make_shared<std::vector<FaultSpec>>();
+  for (int w : wheels) {
+    items.push_back(fmt::format("{{wheel: {}, health: {}, onset: {}}}", w + 1, health.yaml, onset.yaml));
+    faults->push_back(step_fault(w, health.value, onset.value));
+  }
+  return {"faults", "[" + join(items, ", ") + "]", std::move(location), std::move(label), std::move(faults)};
 }
 
 std::string wheel_set_label(const std::vector<int>& wheels) {
@@ -107,20 +118,21 @@ std::vector<std::vector<int>> read_wheel_item(const Document& doc, const YAML::N
 }
 
 // A list of numbers, or of {uniform: [a, b]} draws; returned as YAML texts.
-std::vector<std::string> read_value_list(const Document& doc, const YAML::Node& n, const std::string& key) {
+std::vector<AxisNumber> read_value_list(const Document& doc, const YAML::Node& n, const std::string& key) {
   constexpr const char* kExpected = "a non-empty list of numbers or {uniform: [a, b]}";
   if (!n.IsSequence() || n.size() == 0) doc.fail(key, n, "wrong type", describe(n), kExpected);
-  std::vector<std::string> v;
+  std::vector<AxisNumber> v;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string ki = key + "." + std::to_string(i);
     if (n[i].IsMap()) {
       check_keys(doc, n[i], ki, {"uniform"});
       const YAML::Node u = n[i]["uniform"];
       if (!u.IsDefined() || !u.IsSequence() || u.size() != 2) doc.fail(ki + ".uniform", n[i], "wrong type", describe(n[i]), "uniform: [a, b]");
-      v.push_back("{uniform: [" + format_number(read_number(doc, u[0], ki + ".uniform.0")) + ", " +
-                  format_number(read_number(doc, u[1], ki + ".uniform.1")) + "]}");
+      const double a = read_number(doc, u[0], ki + ".uniform.0"), b = read_number(doc, u[1], ki + ".uniform.1");
+      v.push_back({"{uniform: [" + format_number(a) + ", " + format_number(b) + "]}", {0.0, Vec2(a, b)}});
     } else {
-      v.push_back(format_number(read_number(doc, n[i], ki)));
+      const double x = read_number(doc, n[i], ki);
+      v.push_back({format_number(x), {x, std::nullopt}});  // the shortest text that reads back as x
     }
   }
   return v;
@@ -129,7 +141,7 @@ std::vector<std::string> read_value_list(const Document& doc, const YAML::Node& 
 // The faults axis: sequence of wheel-set items, or {wheels: [...], health: [...], onset: [...]}.
 std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node& n, const std::string& key) {
   YAML::Node wheels = n;
-  std::vector<std::string> health{"0"}, onset{"0"};
+  std::vector<AxisNumber> health{{"0", {}}}, onset{{"0", {}}};
   std::string wkey = key;
   if (n.IsMap()) {
     check_keys(doc, n, key, {"wheels", "health", "onset"});
@@ -147,13 +159,13 @@ std::vector<GridOverride> read_faults_axis(const Document& doc, const YAML::Node
     const std::string ki = wkey + "." + std::to_string(i);
     for (const auto& ws : read_wheel_item(doc, wheels[i], ki)) {
       if (ws.empty()) {
-        if (!have_none) axis.push_back({"faults", faults_yaml(ws, health[0], onset[0]), loc(doc.source(), wheels[i]), wheel_set_label(ws)});
+        if (!have_none) axis.push_back(faults_value(ws, health[0], onset[0], loc(doc.source(), wheels[i]), wheel_set_label(ws)));
         have_none = true;
         continue;
       }
       for (const auto& h : health)
         for (const auto& o : onset)
-          axis.push_back({"faults", faults_yaml(ws, h, o), loc(doc.source(), wheels[i]), wheel_set_label(ws)});
+          axis.push_back(faults_value(ws, h, o, loc(doc.source(), wheels[i]), wheel_set_label(ws)));
     }
   }
   return axis;
@@ -182,7 +194,7 @@ GridAxis read_seed_axis(const Document& doc, const YAML::Node& n, const std::str
       const std::uint64_t v = read_seed(doc, n[i], key + "." + std::to_string(i));
       if (!seen.insert(v).second) doc.fail(key + "." + std::to_string(i), n[i], "duplicate seed", describe(n[i]), "distinct seeds");
       const std::string t = std::to_string(v);
-      axis.values.push_back({"simulation.seed", t, where, t});
+      axis.values.push_back({"simulation.seed", t, where, t, nullptr});
     }
   } else {
     doc.fail(key, n, "wrong type", describe(n), "a non-empty list of seeds, or {count: N, first: S}");
@@ -272,7 +284,7 @@ std::string active_pair_name(const std::vector<int>& failed) {
 GridOverride GridAxis::at(std::size_t i) const {
   if (seed_count == 0) return values[i];
   const std::string t = std::to_string(seed_first + static_cast<std::uint64_t>(i));
-  return {"simulation.seed", t, seed_location, t};
+  return {"simulation.seed", t, seed_location, t, nullptr};
 }
 
 SweepCase Sweep::case_at(std::size_t i) const {
@@ -365,7 +377,7 @@ Sweep read_sweep(const Document& doc, const std::string& path, const std::vector
       std::vector<GridOverride> axis;
       for (std::size_t i = 0; i < v.size(); ++i) {
         const std::string text = flow_yaml(v[i]);
-        axis.push_back({k, text, loc(path, v[i]), v[i].IsScalar() ? v[i].Scalar() : text});
+        axis.push_back({k, text, loc(path, v[i]), v[i].IsScalar() ? v[i].Scalar() : text, nullptr});
       }
       GridAxis ga;
       ga.values = std::move(axis);

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -21,6 +22,17 @@ inline constexpr std::string_view kScenarioSections[kSections] = {"name",       
 
 // Reads the scenario keys of `node` (the document root, or an inline sweep base). Throws InputError.
 Scenario read_scenario(const Document& doc, const YAML::Node& node, const std::string& key_prefix = "");
+// Only the section `section` of `node`, into a Scenario otherwise at its defaults: the same as read_scenario's
+// for a document whose other sections read without error.
+Scenario read_scenario_section(const Document& doc, const YAML::Node& node, const std::string& key_prefix, Section section);
+// A number, or {uniform: [a, b]} drawn from the seed (a fault's health or onset).
+struct NumberOrUniform {
+  double value{0.0};
+  std::optional<Vec2> uniform;
+};
+// The fault the faults section reads from {wheel: W, health: H, onset: O} (wheel 0-based), without YAML: the
+// sweep grid's faults axis (tests/test_sweep.cpp holds the two equal).
+FaultSpec step_fault(int wheel, const NumberOrUniform& health, const NumberOrUniform& onset);
 // make_model with each ScenarioError turned into an InputError at the offending key's location.
 Model plan_scenario(const Document& doc, const Scenario& s, const std::string& key_prefix = "");
 

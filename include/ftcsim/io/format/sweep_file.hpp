@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "ftcsim/core/scenario.hpp"
+
 namespace ftcsim::io {
 
 class Document;  // format/yaml_tree.hpp
@@ -37,6 +39,8 @@ struct GridOverride {
   std::string yaml;      // value as YAML text
   std::string location;  // FILE:LINE:COL of the value in the sweep file
   std::string label;     // readable value for the output column
+  // A faults-axis value as read from `yaml` (step_fault), so that reading it needs no YAML; else null.
+  std::shared_ptr<const std::vector<FaultSpec>> faults;
 };
 
 struct SweepCase {
