@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -696,6 +697,70 @@ TEST_CASE("a faults-axis value is the faults its YAML text reads as, without rea
   CHECK(uniform_health == 6 * 1 * 3);
   CHECK(uniform_onset == 6 * 4 * 1);
   check_planned_equals_parsed(sw, 61);
+}
+
+namespace {
+bool same_bits(const double* a, const double* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(double)) == 0; }
+}  // namespace
+
+TEST_CASE("a model whose phases come from a PhaseMemo is the model made without one, bit for bit") {
+  // Every case of every shipped sweep in grid order (the order a worker prepares them in), through one memo: the
+  // allocations (pinv, weighted_pinv, wls, cgi, column_removal, direct), guidance (LOS, unicycle), limits,
+  // ramps and intermittent faults they hold. The memo must have been used, and each phase must equal the one
+  // made afresh in every field a run reads.
+  ftcsim::PhaseMemo memo;
+  std::size_t cases = 0, phases = 0;
+  for (const char* dir : {"scenarios/sweeps", "scenarios/paper"})
+    for (const auto& e : fs::directory_iterator(kSrc + "/" + dir)) {
+      if (e.path().extension() != ".yaml" || slurp(e.path()).find("\ngrid:") == std::string::npos) continue;
+      const Sweep sw = load_sweep(e.path().string(), {});
+      for (std::size_t i = 0; i < std::min<std::size_t>(sw.case_count, 400); ++i) {
+        ftcsim::Scenario s;
+        try {
+          s = prepare_sweep_case(sw, i).scenario;
+        } catch (const InputError&) {
+          continue;  // an invalid case: nothing to compare
+        }
+        INFO(e.path().filename().string() << " case " << i);
+        const ftcsim::Model fresh = ftcsim::make_model(s);
+        const ftcsim::Model kept = ftcsim::make_model(s, &memo);
+        REQUIRE(kept.phases.size() == fresh.phases.size());
+        CHECK(kept.stages.linear_map == fresh.stages.linear_map);
+        CHECK(kept.stages.hold == fresh.stages.hold);
+        CHECK(kept.warnings.size() == fresh.warnings.size());
+        for (std::size_t p = 0; p < fresh.phases.size(); ++p) {
+          const ftcsim::Phase &a = kept.phases[p], &b = fresh.phases[p];
+          CHECK(a.k_begin == b.k_begin);
+          CHECK(same_bits(&a.t_begin_s, &b.t_begin_s, 1));
+          CHECK(same_bits(a.lambda.data(), b.lambda.data(), 4));
+          CHECK(same_bits(a.Hhat.data(), b.Hhat.data(), 4));
+          CHECK(same_bits(a.M.data(), b.M.data(), 9));
+          CHECK(same_bits(a.alloc.A.data(), b.alloc.A.data(), 12));
+          CHECK(same_bits(a.alloc.BH.data(), b.alloc.BH.data(), 12));
+          CHECK(same_bits(a.alloc.qdot_max.data(), b.alloc.qdot_max.data(), 4));
+          CHECK(a.alloc.locked == b.alloc.locked);
+          CHECK(a.alloc.method == b.alloc.method);
+          CHECK(a.alloc.desaturation == b.alloc.desaturation);
+          CHECK(a.alloc.A_subset.size() == b.alloc.A_subset.size());
+          CHECK(a.allocation_rank == b.allocation_rank);
+          CHECK(a.effective_rank == b.effective_rank);
+          CHECK(a.delivers_exactly == b.delivers_exactly);
+          CHECK(a.known_dead == b.known_dead);
+          CHECK(a.line_of_sight == b.line_of_sight);
+          CHECK(same_bits(&a.los_axis_rad, &b.los_axis_rad, 1));
+          CHECK(a.unicycle == b.unicycle);
+          CHECK(a.axle.mode == b.axle.mode);
+          CHECK(same_bits(a.axle.c.data(), b.axle.c.data(), 3));
+          CHECK(same_bits(&a.axle.rho_m, &b.axle.rho_m, 1));
+          ++phases;
+        }
+        ++cases;
+      }
+    }
+  INFO(cases << " cases, " << phases << " phases, " << memo.hits() << " from the memo");
+  CHECK(cases > 500);
+  CHECK(memo.hits() > phases / 2);
+  CHECK(memo.hits() < phases);
 }
 
 TEST_CASE("Planned cases equal parsed cases when axes share a section, clash, or vary the seed") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -746,8 +747,9 @@ void build_fault_events(const Scenario& s, Model& model) {
 
 // The health phases: a precomputed phase at every sample where H or Hhat changes, checked for at most two dead
 // wheels and rank(B H) >= 2; the linear-map stage and the hold.
-void build_phases(const Scenario& s, Model& model) {
+void build_phases(const Scenario& s, Model& model, PhaseMemo* memo) {
   const ControllerSpec& c = s.controller;
+  const PhaseMemo::Inputs memo_inputs = memo ? PhaseMemo::inputs_of(model) : PhaseMemo::Inputs{};
   std::vector<std::int64_t> bounds{0};
   for (const FaultEvent& e : model.events) {
     bounds.push_back(e.k_on);
@@ -776,22 +778,27 @@ void build_phases(const Scenario& s, Model& model) {
       if (knows_health(c.allocation)) Hhat(w) = told(w);
     }
     const double t_k = static_cast<double>(k) * model.dt_s;
-    const HealthScope scope = health_scope(B, worst);
-    if (scope == HealthScope::too_many_dead) {
-      const int dead = static_cast<int>((worst.array() == 0.0).count());
-      throw ScenarioError(FieldId::faults, "fewer than two working wheels from t = " + format_number(t_k) + " s",
-                          std::to_string(dead) + " wheels with health 0 (or stuck)",
-                          "at most two failed wheels (three faults are outside the model's scope)");
+    const Phase* seen = memo ? memo->find(memo_inputs, lambda, Hhat, worst) : nullptr;
+    Phase ph = seen ? *seen : Phase{};  // made before from the same inputs, which passed the checks below then
+    if (!seen) {
+      const HealthScope scope = health_scope(B, worst);
+      if (scope == HealthScope::too_many_dead) {
+        const int dead = static_cast<int>((worst.array() == 0.0).count());
+        throw ScenarioError(FieldId::faults, "fewer than two working wheels from t = " + format_number(t_k) + " s",
+                            std::to_string(dead) + " wheels with health 0 (or stuck)",
+                            "at most two failed wheels (three faults are outside the model's scope)");
+      }
+      if (scope == HealthScope::cannot_steer)
+        throw ScenarioError(FieldId::faults, "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
+                            "rank(B H) < 2", "rank(B H) >= 2");
+      ph = make_phase(model, lambda, Hhat);
+      if (memo) memo->add(memo_inputs, lambda, Hhat, worst, ph);
     }
-    if (scope == HealthScope::cannot_steer)
-      throw ScenarioError(FieldId::faults, "the working wheels cannot steer the platform from t = " + format_number(t_k) + " s",
-                          "rank(B H) < 2", "rank(B H) >= 2");
-    Phase ph = make_phase(model, lambda, Hhat);
     ph.known_dead = known_dead_mask(told);  // what the controller is told, whether or not its allocation uses it
     ph.k_begin = k;
     ph.t_begin_s = t_k;
     model.stages.linear_map = model.stages.linear_map && !ph.unicycle && !model.stages.health_per_sample;
-    model.phases.push_back(ph);
+    model.phases.push_back(std::move(ph));
   }
   model.stages.hold = hold_stage(c, model, model.stages.linear_map);
   if (c.guidance == Guidance::unicycle && model.health_mode != HealthMode::estimated && std::none_of(model.phases.begin(), model.phases.end(), [](const Phase& ph) { return ph.unicycle; }))
@@ -891,7 +898,54 @@ void warn_alignment_gain(Model& model) {
                                      "use dt < " + below(limits::kAlignOscillatesGainDt) + " s or a smaller k_psi"});
 }
 
-Model make_model(const Scenario& s) {
+namespace {
+
+bool same_bits(const double* a, const double* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(double)) == 0; }
+
+// Every input of a phase, bit for bit (a negative zero is not a zero here: it can reach an output's sign).
+bool same_inputs(const PhaseMemo::Inputs& a, const PhaseMemo::Inputs& b) {
+  static_assert(sizeof(AllocationSpec) == 2 * sizeof(int) + sizeof(WlsParams) && sizeof(WlsParams) == 5 * sizeof(double),
+                "a field was added to AllocationSpec or WlsParams: compare it here");
+  const WlsParams &wa = a.allocation.wls, &wb = b.allocation.wls;
+  return same_bits(a.B.data(), b.B.data(), 12) && a.allocation.method == b.allocation.method &&
+         a.allocation.desaturation == b.allocation.desaturation && same_bits(&wa.gamma, &wb.gamma, 1) &&
+         same_bits(wa.twist_weight.data(), wb.twist_weight.data(), 3) && wa.max_iterations == wb.max_iterations &&
+         same_bits(a.max_speed_rad_s.data(), b.max_speed_rad_s.data(), 4) &&
+         same_bits(&a.half_diagonal_m, &b.half_diagonal_m, 1) && a.guidance == b.guidance && a.los_axis == b.los_axis;
+}
+
+}  // namespace
+
+PhaseMemo::Inputs PhaseMemo::inputs_of(const Model& model) {
+  return {model.kin.B, model.allocation, model.actuators.max_speed_rad_s, model.half_diagonal_m, model.guidance, model.los_axis};
+}
+
+const Phase* PhaseMemo::find(const Inputs& in, const Vec4& lambda, const Vec4& Hhat, const Vec4& worst) const {
+  if (entries_.empty() || !same_inputs(in, inputs_)) return nullptr;
+  for (const Entry& e : entries_)
+    if (same_bits(e.lambda.data(), lambda.data(), 4) && same_bits(e.Hhat.data(), Hhat.data(), 4) &&
+        same_bits(e.worst.data(), worst.data(), 4)) {
+      ++hits_;
+      return &e.phase;
+    }
+  return nullptr;
+}
+
+void PhaseMemo::add(const Inputs& in, const Vec4& lambda, const Vec4& Hhat, const Vec4& worst, const Phase& ph) {
+  if (!same_inputs(in, inputs_)) {
+    inputs_ = in;
+    entries_.clear();
+    next_ = 0;
+  }
+  if (entries_.size() < limits::kPhaseMemoEntries) {
+    entries_.push_back({lambda, Hhat, worst, ph});
+    return;
+  }
+  entries_[next_] = {lambda, Hhat, worst, ph};
+  next_ = (next_ + 1) % entries_.size();
+}
+
+Model make_model(const Scenario& s, PhaseMemo* memo) {
   Model model;
   build_geometry(s, model);
   build_clock(s, model);
@@ -902,7 +956,7 @@ Model make_model(const Scenario& s) {
   build_health(s, model);
   warn_alignment_gain(model);
   build_fault_events(s, model);
-  build_phases(s, model);
+  build_phases(s, model, memo);
   return model;
 }
 

@@ -126,6 +126,9 @@ inline constexpr double kExactTwistTol = 1e-12;
 // fault or an estimate needs a few; a ramp's Hhat never repeats, so more would only hold memory (about 4 KB each
 // with wls) [-].
 inline constexpr std::size_t kReconfigurationCacheSize = 64;
+// Phases a PhaseMemo keeps (make_model across the cases of a sweep on one thread): the healthy phase and the
+// faulty ones of the last few cases, which differ in the onset only [-].
+inline constexpr std::size_t kPhaseMemoEntries = 8;
 // cgi: each pass fixes at least one wheel, so four passes always finish.
 inline constexpr int kCgiMaxIterations = 4;
 // wls: a step is feasible up to this relative overshoot of a bound (then clipped onto it).

@@ -141,7 +141,39 @@ Vec4 reconfiguration_key(const Model& model, const Vec4& Hhat);
 // A phase: the reconfiguration for Hhat under the true health lambda.
 Phase make_phase(const Model& model, const Vec4& lambda, const Vec4& Hhat);
 
-// Validates the scenario (throws ScenarioError naming the key) and builds the model.
-Model make_model(const Scenario& s);
+// Phases made for earlier models, kept so that a later model with the same inputs copies them: the cases of a
+// sweep share most (the healthy phase, the faulty one across onsets). A phase, and the health checks before it,
+// are pure functions of the model's B, allocation, speed limits, half diagonal, guidance and LOS axis (Inputs)
+// and of the phase's lambda, Hhat and worst health; every input is compared bit for bit. One per thread.
+class PhaseMemo {
+ public:
+  struct Inputs {
+    Mat34 B{Mat34::Zero()};
+    AllocationSpec allocation;
+    Vec4 max_speed_rad_s{Vec4::Zero()};
+    double half_diagonal_m{0.0};
+    Guidance guidance{Guidance::automatic};
+    LosAxis los_axis{LosAxis::body_x};
+  };
+  static Inputs inputs_of(const Model& model);
+  // The phase made for these inputs, or null.
+  const Phase* find(const Inputs& in, const Vec4& lambda, const Vec4& Hhat, const Vec4& worst) const;
+  void add(const Inputs& in, const Vec4& lambda, const Vec4& Hhat, const Vec4& worst, const Phase& ph);
+  std::size_t hits() const { return hits_; }
+
+ private:
+  struct Entry {
+    Vec4 lambda, Hhat, worst;
+    Phase phase;
+  };
+  Inputs inputs_;
+  std::vector<Entry> entries_;  // all made for inputs_; at most kPhaseMemoEntries, the oldest replaced
+  std::size_t next_{0};
+  mutable std::size_t hits_{0};
+};
+
+// Validates the scenario (throws ScenarioError naming the key) and builds the model; with a memo, copies the
+// phases it holds for the same inputs instead of making them (the same model bit for bit).
+Model make_model(const Scenario& s, PhaseMemo* memo = nullptr);
 
 }  // namespace ftcsim

@@ -42,11 +42,13 @@ struct CaseMemo {
   std::vector<std::size_t> key;
   std::optional<Model> model;
   std::string resolved_yaml;  // its resolved scenario, which differs from this case's in the seed line only
+  PhaseMemo phases;           // the phases of the worker's earlier cases, for make_model
 };
 // The same result without YAML (sweep_planner.cpp): the base and every axis value were read once by
 // plan_sweep; a case that fails is redone by prepare_case_parsed for its message. memo: a case that differs
 // from the previous one only in its seed, and draws no fault from it, copies its model (make_model reads the
-// seed for nothing else) and its resolved scenario with the seed line replaced, instead of building them.
+// seed for nothing else) and its resolved scenario with the seed line replaced, instead of building them; any
+// other case's model copies the phases the worker made before for the same inputs (PhaseMemo).
 Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo = nullptr);
 // A thread that runs f with SIGINT and SIGTERM blocked, so that the handler runs on the thread that started it
 // (docs/robustness.md): the sweep's workers, and the threads that read axis values.

@@ -312,7 +312,7 @@ Prepared prepare_case(const Sweep& sw, const SweepCase& c, CaseMemo* memo) {
     }
   } else {
     try {
-      r.model = make_model(s);
+      r.model = make_model(s, memo ? &memo->phases : nullptr);
     } catch (const ScenarioError&) {
       return prepare_case_parsed(sw, c);
     }
