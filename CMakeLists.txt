@@ -75,6 +75,9 @@ target_include_directories(ftcsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ftcsim_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ftcsim_warnings>)
 set_target_properties(ftcsim_core PROPERTIES EXPORT_NAME core)
+# The core never reads errno: without it, std::sqrt is one instruction instead of one and a check for the libm
+# call that would set errno. No value changes (sqrt is correctly rounded either way).
+target_compile_options(ftcsim_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 # The batch kernel, compiled once per instruction set (docs/performance.md, "Batched simulation"): the x86-64
 # baseline, and AVX2 with FMA where the compiler targets x86-64; batch.cpp picks one at run time. Contraction off,
 # so that every lane computes what the scalar step computes, operation for operation.

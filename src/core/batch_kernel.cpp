@@ -2,8 +2,8 @@
 // fast path (Variant<true, ...>) and the sampled loop of a model with actuator limits or lag under a linear
 // allocation (Variant<false, zero_order>), with the health stage and the sensors per sample on the noisy path.
 // Compiled twice, FTCSIM_BATCH_ISA = portable (the x86-64 baseline) and avx2
-// (-mavx2 -mfma), both with -ffp-contract=off: every operation is the scalar step's, in its order, so a lane
-// equals step() bit for bit when the heading's sin and cos come from libm (GroupInput::libm_sincos), and the two
+// (-mavx2 -mfma), both with -ffp-contract=off: every operation is the scalar step's, in its order (the stages'
+// arithmetic is lanes.hpp's, which step() runs on a double), so a lane equals step() bit for bit when the heading's sin and cos come from libm (GroupInput::libm_sincos), and the two
 // builds equal each other bit for bit whichever sin and cos they use (docs/performance.md, "Batched simulation").
 #include <cmath>
 #include <cstdint>
@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "ftcsim/core/batch_kernel.hpp"
+
+#pragma GCC diagnostic ignored "-Wpsabi"  // vectors passed by value are inlined; no ABI crosses this file
+#include "ftcsim/core/lanes.hpp"
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -23,7 +26,6 @@
 #define FTCSIM_BATCH_CAT(a, b) FTCSIM_BATCH_CAT2(a, b)
 #define FTCSIM_BATCH_FN(name) FTCSIM_BATCH_CAT(name, FTCSIM_BATCH_ISA)
 
-#pragma GCC diagnostic ignored "-Wpsabi"  // vectors passed by value are inlined; no ABI crosses this file
 
 namespace ftcsim::batch {
 namespace {
@@ -33,7 +35,7 @@ typedef double vd __attribute__((vector_size(L * 8)));
 typedef std::int64_t vi __attribute__((vector_size(L * 8)));
 typedef std::uint64_t vu __attribute__((vector_size(L * 8)));
 
-constexpr double kPi = 3.141592653589793238462643383279502884;  // std::numbers::pi, as types.hpp's kPi
+using lanes::kPi;
 
 [[gnu::always_inline]] inline vd splat(double x) { return vd{} + x; }
 [[gnu::always_inline]] inline vd vabs(vd x) { return (vd)((vi)x & (vi{} + 0x7fffffffffffffffLL)); }
@@ -61,19 +63,35 @@ static_assert(L == 4, "any() and vsqrt() are written for 4 lanes");
 #endif
 // (sqrt is correctly rounded in every form: each lane is std::sqrt's.)
 
-// wrap_angle (reference.hpp) lane by lane: inside (-pi, pi] unchanged, else the same libm remainder.
-[[gnu::always_inline]] inline vd wrap(vd a) {
-  const vi inside = (a > -kPi) & (a <= kPi);
-  if (!any(~inside)) [[likely]] return a;
-  vd w = a;
-  for (int i = 0; i < L; ++i)
-    if (!inside[i]) {
-      double x = std::remainder(a[i], 2 * kPi);
-      if (x <= -kPi) x += 2 * kPi;
-      w[i] = x;
+// The lane type of the stages' arithmetic (lanes.hpp) for a pack: in this file's unnamed namespace, so that the
+// portable and AVX2 builds each keep their own instantiations.
+struct PackLane {
+  using D = vd;
+  using M = vi;
+  static constexpr int kLanes = L;
+  [[gnu::always_inline]] static D abs(D x) { return vabs(x); }
+  [[gnu::always_inline]] static D sqrt(D x) { return vsqrt(x); }
+  [[gnu::always_inline]] static D max(D a, D b) { return vmax(a, b); }
+  [[gnu::always_inline]] static D copysign(D mag, D sgn) {
+    return (vd)(((vi)mag & (vi{} + INT64_MAX)) | ((vi)sgn & (vi{} + INT64_MIN)));
+  }
+  [[gnu::always_inline]] static D select(M m, D a, D b) { return m ? a : b; }
+  [[gnu::always_inline]] static bool all(M m) { return !any(~m); }
+  static double get(D x, int i) { return x[i]; }
+  static bool get(M m, int i) { return m[i] != 0; }
+  static void set(D& x, int i, double v) { x[i] = v; }
+  [[gnu::always_inline]] static D mean_contact_distance(D ux, D uy, D cm1, D sn, const D* px, const D* py) {
+    D d[4];
+    for (int w = 0; w < 4; ++w) {
+      const D dx = ux + cm1 * px[w] - sn * py[w], dy = uy + sn * px[w] + cm1 * py[w];
+      d[w] = vsqrt(dx * dx + dy * dy);
     }
-  return w;
-}
+    return 0.25 * ((d[0] + d[2]) + (d[1] + d[3]));  // Eigen's sum of an Array4d, in its order
+  }
+};
+using Lane = PackLane;
+
+[[gnu::always_inline]] inline vd wrap(vd a) { return lanes::wrap<Lane>(a); }
 
 // sin and cos: Cody-Waite reduction by pi/2 in three parts (fdlibm's e_rem_pio2.c constants, exact products for
 // |n| < 2^20), then fdlibm's k_sin.c and k_cos.c polynomials on [-pi/4, pi/4] (each within 1 ulp there).
@@ -357,25 +375,9 @@ template <bool kSampled, bool kNoisy>
     const double* r = ref + (k - k0) * 6;
     const vd e0 = r[0] - p.x, e1 = r[1] - p.y, e2 = wrap(r[2] - p.psi);
     const vd e3 = vsqrt(e0 * e0 + e1 * e1);
-    // The pose error (metrics.hpp, pose_error_m).
-    const vd ux = c * e0 + s * e1, uy = -s * e0 + c * e1;
-    const vd a = e2, a2 = a * a;
-    vd cm1 = a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 + a2 * (-1.0 / 3628800 + a2 * (1.0 / 479001600))))));
-    vd sn = a * (1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 + a2 * (-1.0 / 39916800))))));
-    const vi series = vabs(a) <= in.pose_series_below_rad;
-    if (any(~series)) [[unlikely]]
-      for (int i = 0; i < L; ++i)
-        if (!series[i]) {
-          cm1[i] = std::cos(a[i]) - 1.0;
-          sn[i] = std::sin(a[i]);
-        }
-    vd d[4];
-    for (int w = 0; w < 4; ++w) {
-      const vd dx = ux + cm1 * p.px[w] - sn * p.py[w], dy = uy + sn * p.px[w] + cm1 * p.py[w];
-      d[w] = vsqrt(dx * dx + dy * dy);
-    }
-    const vd pose = 0.25 * ((d[0] + d[2]) + (d[1] + d[3]));  // Eigen's sum of an Array4d, in its order
-    // ErrorAccumulator::add.
+    // The pose error (metrics.hpp, pose_error_m), and ErrorAccumulator::add (one case keeps its sums as Eigen's
+    // Array4d, which it adds in pairs: written out here).
+    const vd pose = lanes::pose_error<Lane>(e0, e1, e2, c, s, p.px, p.py, in.pose_series_below_rad);
     const vd e[4] = {e0, e1, e2, e3};
     const vi steady = (vi{} + k) >= p.k_steady;
     for (int j = 0; j < 4; ++j) {
@@ -423,7 +425,9 @@ template <bool kSampled, bool kNoisy>
 
     // Control law, eq. (12), with the trajectory's heading (no LOS in a batch).
     const vd v0 = r[3] + p.Kp0 * ce0, v1 = r[4] + p.Kp1 * ce1, v2 = r[5] + p.Kp2 * ce2;
-    const vd xc0 = cm * v0 + sm * v1, xc1 = -sm * v0 + cm * v1, xc2 = v2;
+    vd xc0, xc1;
+    lanes::body_command<Lane>(cm, sm, v0, v1, xc0, xc1);
+    const vd xc2 = v2;
     vd xi0, xi1, xi2;
     if constexpr (!kSampled) {
       // The linear map of the phase: qdot = A xi_c, xi = B H A xi_c = M xi_c.
@@ -458,16 +462,9 @@ template <bool kSampled, bool kNoisy>
       vd om[4];
       vi sat[4], rate[4];
       for (int w = 0; w < 4; ++w) {
-        vd target = p.lagged ? p.m[w] + p.lag_gain[w] * (q[w] - p.m[w]) : q[w];
-        const vd dm = target - p.m[w];
-        rate[w] = p.accel_limited & (vabs(dm) > p.dm_max[w]);
-        const vd step_max = (vd)((vi)p.dm_max[w] | ((vi)dm & (vi{} + INT64_MIN)));  // copysign(dm_max, dm)
-        target = rate[w] ? p.m[w] + step_max : target;
-        const vd lim = p.max_speed[w];
-        target = target < -lim ? -lim : (lim < target ? lim : target);  // std::clamp
-        sat[w] = p.speed_limited & (vabs(target) >= lim * in.saturation_factor);
-        p.m[w] = target;
-        om[w] = p.lam[w] * target;
+        lanes::actuate_wheel<Lane>(q[w], p.m[w], p.lagged, p.lag_gain[w], p.accel_limited, p.dm_max[w], p.speed_limited,
+                                   p.max_speed[w], in.saturation_factor, rate[w], sat[w]);
+        om[w] = p.lam[w] * p.m[w];
         if constexpr (kNoisy) om[w] = p.stuck[w] ? p.stuck_speed[w] : om[w];  // a stuck wheel ignores its motor
       }
       if constexpr (kNoisy) {
@@ -529,9 +526,7 @@ template <bool kSampled, bool kNoisy>
     if (event) [[unlikely]] next_event = pack_next_event(p);
 
     // Integrator: Euler under the held twist.
-    p.x = p.x + dt * (c * xi0 - s * xi1);
-    p.y = p.y + dt * (s * xi0 + c * xi1);
-    p.psi = p.psi + dt * xi2;
+    lanes::euler_step<Lane>(p.x, p.y, p.psi, xi0, xi1, xi2, c, s, dt);
     const vi bad = ~(((vabs(p.x) + vabs(p.y)) + vabs(p.psi)) <= in.diverged_state) | failed;
     if (any(bad)) [[unlikely]]
       for (int i = 0; i < L; ++i) {

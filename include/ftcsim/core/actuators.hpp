@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/scalar_lane.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
@@ -34,20 +35,13 @@ inline Vec4 actuate(const ActuatorModel& a, double dt_s, const Vec4& qdot, const
   flags = {};
   Vec4 omega;
   for (int w = 0; w < kWheels; ++w) {
-    double target = a.lagged ? m(w) + a.lag_gain(w) * (qdot(w) - m(w)) : qdot(w);  // m += (1 - e^(-dt/tau)) (qdot - m)
-    if (a.accel_limited) {
-      const double dm_max = a.max_accel_rad_s2(w) * dt_s;
-      const double dm = target - m(w);
-      if (std::abs(dm) > dm_max) {
-        target = m(w) + std::copysign(dm_max, dm);
-        flags.rate_limited |= 1u << w;
-      }
-    }
-    const double lim = a.max_speed_rad_s(w);
-    target = std::clamp(target, -lim, lim);
-    if (a.speed_limited && std::abs(target) >= lim * (1.0 - limits::kSaturationRelTol)) flags.saturated |= 1u << w;
-    m(w) = target;
-    omega(w) = lambda(w) * target;
+    bool rate = false, sat = false;
+    lanes::actuate_wheel<lanes::ScalarLane>(qdot(w), m(w), a.lagged, a.lag_gain(w), a.accel_limited,
+                                            a.max_accel_rad_s2(w) * dt_s, a.speed_limited, a.max_speed_rad_s(w),
+                                            1.0 - limits::kSaturationRelTol, rate, sat);
+    if (rate) flags.rate_limited |= 1u << w;
+    if (sat) flags.saturated |= 1u << w;
+    omega(w) = lambda(w) * m(w);
   }
   return omega;
 }

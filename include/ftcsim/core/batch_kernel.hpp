@@ -1,6 +1,6 @@
 // The batch kernel's interface (src/core/batch.cpp <-> src/core/batch_kernel.cpp; batch.hpp is the API): plain
-// data, no Eigen, because the kernel is compiled once per instruction set and must share no inline code with the
-// rest of the core.
+// data, no Eigen, because the kernel is compiled once per instruction set and shares no inline code with the rest
+// of the core but lanes.hpp's templates, which it instantiates on its own lane type.
 #pragma once
 #include <cstdint>
 

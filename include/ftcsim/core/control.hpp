@@ -18,7 +18,10 @@ namespace ftcsim {
   }
   v(0) += Kp(0) * (r.eta_d(0) - eta(0));
   v(1) += Kp(1) * (r.eta_d(1) - eta(1));
-  return {cpsi * v(0) + spsi * v(1), -spsi * v(0) + cpsi * v(1), v(2)};  // J(psi)^T v
+  Twist xi_c;
+  lanes::body_command<lanes::ScalarLane>(cpsi, spsi, v(0), v(1), xi_c(0), xi_c(1));  // J(psi)^T v
+  xi_c(2) = v(2);
+  return xi_c;
 }
 
 }  // namespace ftcsim

@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 
+#include "ftcsim/core/scalar_lane.hpp"
 #include "ftcsim/core/plant.hpp"
 
 namespace ftcsim {
@@ -22,10 +23,12 @@ inline constexpr const char* to_string(Hold v) { return name_of(kHoldNames, v); 
 // eta after one step of dt_s under the body twist xi held constant; cpsi/spsi are cos/sin of eta(2).
 template <Integrator kIntegrator>
 inline Pose step_held_twist(const Pose& eta, const Twist& xi, double dt_s, double cpsi, double spsi) {
-  const Vec3 k1 = pose_rate(xi, cpsi, spsi);
   if constexpr (kIntegrator == Integrator::euler) {
-    return Pose(eta + dt_s * k1);
+    Pose next = eta;
+    lanes::euler_step<lanes::ScalarLane>(next(0), next(1), next(2), xi(0), xi(1), xi(2), cpsi, spsi, dt_s);
+    return next;
   } else {
+    const Vec3 k1 = pose_rate(xi, cpsi, spsi);
     // Only the heading changes the rate: psi(t) = psi + r t. Classical RK4 on that ODE.
     const double r = xi(2);
     const double p2 = eta(2) + 0.5 * dt_s * r, p4 = eta(2) + dt_s * r;

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "ftcsim/core/constants.hpp"
+#include "ftcsim/core/scalar_lane.hpp"
 #include "ftcsim/core/types.hpp"
 
 namespace ftcsim {
@@ -36,18 +37,7 @@ struct ContactPoints {
 // (c, s) = (cos, sin) of eta's heading, contact point i moves by e_xy + R(psi) (R(e_psi) - I) p_i, whose norm is
 // |R(psi)^T e_xy + (R(e_psi) - I) p_i|. Small heading errors take the series of cos - 1 and sin (no libm call).
 [[gnu::always_inline]] inline double pose_error_m(const ContactPoints& p, const Vec3& e, double c, double s) {
-  const double ux = c * e(0) + s * e(1), uy = -s * e(0) + c * e(1);
-  const double a = e(2), a2 = a * a;
-  double cm1, sn;  // cos(a) - 1, sin(a)
-  if (std::abs(a) <= limits::kPoseSeriesBelow_rad) [[likely]] {
-    cm1 = a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 + a2 * (-1.0 / 3628800 + a2 * (1.0 / 479001600))))));
-    sn = a * (1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 + a2 * (-1.0 / 39916800))))));
-  } else {
-    cm1 = std::cos(a) - 1.0;
-    sn = std::sin(a);
-  }
-  const Eigen::Array4d dx = ux + cm1 * p.x_m - sn * p.y_m, dy = uy + sn * p.x_m + cm1 * p.y_m;
-  return 0.25 * (dx * dx + dy * dy).sqrt().sum();
+  return lanes::pose_error<lanes::ScalarLane>(e(0), e(1), e(2), c, s, p.x_m.data(), p.y_m.data(), limits::kPoseSeriesBelow_rad);
 }
 
 struct ErrorAccumulator {

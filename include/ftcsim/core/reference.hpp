@@ -5,6 +5,7 @@
 #include <iterator>
 #include <variant>
 
+#include "ftcsim/core/scalar_lane.hpp"
 #include "ftcsim/core/paths.hpp"
 #include "ftcsim/core/types.hpp"
 
@@ -121,11 +122,6 @@ inline Reference reference_at(const Trajectory& tr, double t) {
 }
 
 // Wraps an angle to (-pi, pi].
-inline double wrap_angle(double a) {
-  if (a > -kPi && a <= kPi) return a;    // the common case, without a libm call
-  double w = std::remainder(a, 2 * kPi);  // [-pi, pi]
-  if (w <= -kPi) w += 2 * kPi;
-  return w;
-}
+inline double wrap_angle(double a) { return lanes::wrap<lanes::ScalarLane>(a); }
 
 }  // namespace ftcsim
