@@ -73,6 +73,30 @@ TEST_CASE("CsvReader: quotes, escaped quotes, newlines in quotes, comments, reco
   CHECK_THROWS_WITH(rd2.next(r), Catch::Contains("line 2: a record longer than 1000 bytes"));
 }
 
+TEST_CASE("JsonText writes a string as ordered_json::dump does, whichever byte stands wherever") {
+  // The writer passes a string through unescaped when it holds only printable ASCII without quote and
+  // backslash: every byte value at every position of strings of 1 to 17 bytes, as a key and as a value.
+  std::size_t checked = 0;
+  for (std::size_t len = 1; len <= 17; ++len)
+    for (std::size_t pos = 0; pos < len; ++pos)
+      for (int b = 0; b < 256; ++b) {
+        std::string s(len, 'a');
+        s[pos] = static_cast<char>(b);
+        const std::string want = nlohmann::ordered_json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        ftcsim::io::JsonText v;
+        v.value(s);
+        ftcsim::io::JsonText k;
+        k.begin_object().key(s).value(1).end_object();
+        if (v.str() != want || k.str() != "{" + want + ":1}") {
+          INFO("length " << len << ", byte " << b << " at " << pos);
+          CHECK(v.str() == want);
+          CHECK(k.str() == "{" + want + ":1}");
+        }
+        ++checked;
+      }
+  CHECK(checked == 17 * 18 / 2 * 256);
+}
+
 TEST_CASE("JsonText writes the bytes of ordered_json::dump, JsonBuilder builds the same document") {
   using nlohmann::ordered_json;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
