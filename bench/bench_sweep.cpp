@@ -1,4 +1,5 @@
-// Sweep preparation and stepping apart: prepares every case of a sweep file as `ftcsim sweep` does and runs
+// Sweep preparation and stepping apart: prepares every case of a sweep file as `ftcsim sweep` does (in case
+// order, with a sweep worker's memos: SweepCasePreparer) and runs
 // each one alone, timing the two separately; then steps the same cases kBatchCases at a time with
 // simulate_batch (core/batch.hpp), as the sweep does by default (libm's sin and cos) and with --batch fast.
 // Prints one JSON object: the case count, the preparation time per case, and the step rates of exactly these
@@ -44,11 +45,12 @@ int main(int argc, char** argv) {
       double prep = 0, sim = 0;
       steps = 0;
       invalid = 0;
+      ftcsim::io::SweepCasePreparer preparer(sw);  // in case order, as a sweep worker prepares its chunks
       for (std::size_t i = 0; i < sw.case_count; ++i) {
         const auto t0 = clock::now();
         std::optional<ftcsim::io::PreparedRun> p;
         try {
-          p = ftcsim::io::prepare_sweep_case(sw, i);
+          p = preparer.prepare(i);
         } catch (const ftcsim::io::InputError&) {
           ++invalid;
         }

@@ -172,7 +172,7 @@ cases, steps = before["cases"], before["steps"]
 prep = statistics.mean([before["prepare_us_per_case"], after["prepare_us_per_case"]])
 rate = statistics.mean([before["step_rate_per_s"], after["step_rate_per_s"]])
 ideal = steps / (2 * rate)
-print(f"case preparation ({cases} cases of bench/sweep_10k.yaml, each read and planned as the sweep does, mean of two "
+print(f"case preparation ({cases} cases of bench/sweep_10k.yaml, each read and planned as the sweep does, in case order with a worker's memos, mean of two "
       f"medians of 3): {prep:.1f} us per case (target < 20); before and after the sweeps: "
       f"{before['prepare_us_per_case']:.1f}, {after['prepare_us_per_case']:.1f} us")
 print(f"--dry-run of the same sweep, whole process (load, preparation, listing), median: {dry:.3f} s, "

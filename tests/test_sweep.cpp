@@ -714,14 +714,22 @@ TEST_CASE("a model whose phases come from a PhaseMemo is the model made without 
     for (const auto& e : fs::directory_iterator(kSrc + "/" + dir)) {
       if (e.path().extension() != ".yaml" || slurp(e.path()).find("\ngrid:") == std::string::npos) continue;
       const Sweep sw = load_sweep(e.path().string(), {});
+      SweepCasePreparer preparer(sw);  // and a worker's memos as the public API gives them
       for (std::size_t i = 0; i < std::min<std::size_t>(sw.case_count, 400); ++i) {
-        ftcsim::Scenario s;
-        try {
-          s = prepare_sweep_case(sw, i).scenario;
-        } catch (const InputError&) {
-          continue;  // an invalid case: nothing to compare
-        }
         INFO(e.path().filename().string() << " case " << i);
+        PreparedRun alone;
+        try {
+          alone = prepare_sweep_case(sw, i);
+        } catch (const InputError&) {
+          CHECK_THROWS_AS(preparer.prepare(i), InputError);
+          continue;  // an invalid case: nothing more to compare
+        }
+        const PreparedRun kept_run = preparer.prepare(i);
+        CHECK(kept_run.resolved_yaml == alone.resolved_yaml);
+        CHECK(kept_run.sha256 == alone.sha256);
+        CHECK(kept_run.warnings == alone.warnings);
+        CHECK(kept_run.model.phases.size() == alone.model.phases.size());
+        const ftcsim::Scenario s = alone.scenario;
         const ftcsim::Model fresh = ftcsim::make_model(s);
         const ftcsim::Model kept = ftcsim::make_model(s, &memo);
         REQUIRE(kept.phases.size() == fresh.phases.size());

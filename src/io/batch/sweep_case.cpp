@@ -330,6 +330,15 @@ PreparedRun prepare_sweep_case(const Sweep& sw, std::size_t index) {
   return std::move(*p.run);
 }
 
+SweepCasePreparer::SweepCasePreparer(const Sweep& sweep) : sweep_(sweep), memo_(std::make_unique<detail::CaseMemo>()) {}
+SweepCasePreparer::~SweepCasePreparer() = default;
+
+PreparedRun SweepCasePreparer::prepare(std::size_t index) {
+  Prepared p = prepare_case(sweep_, sweep_.case_at(index), memo_.get());
+  if (!p.run) throw InputError(p.error);
+  return std::move(*p.run);
+}
+
 std::string dry_run_listing(const Sweep& sw, Shard shard) {
   std::string s = "case";
   for (const auto& c : kDescriptorColumns) s += "," + c;

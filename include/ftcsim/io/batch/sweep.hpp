@@ -84,6 +84,25 @@ bool write_groups_csv(const std::string& runs_csv, const std::function<void(std:
 // Case i of the grid, read and planned as the sweep runs it; InputError with its message when it is invalid.
 PreparedRun prepare_sweep_case(const Sweep& sweep, std::size_t index);
 
+namespace detail {
+struct CaseMemo;  // src/io/batch/sweep_internal.hpp
+}
+// Cases prepared one after another as a sweep worker prepares them: each copies what the one before shares with
+// it (the model, when only the seed differs; the phases made for the same inputs). The same PreparedRun as
+// prepare_sweep_case, bit for bit.
+class SweepCasePreparer {
+ public:
+  explicit SweepCasePreparer(const Sweep& sweep);
+  ~SweepCasePreparer();
+  SweepCasePreparer(const SweepCasePreparer&) = delete;
+  SweepCasePreparer& operator=(const SweepCasePreparer&) = delete;
+  PreparedRun prepare(std::size_t index);
+
+ private:
+  const Sweep& sweep_;
+  std::unique_ptr<detail::CaseMemo> memo_;
+};
+
 // The case list of a shard without running it (CSV: case, the varied parameters, status).
 std::string dry_run_listing(const Sweep& sweep, Shard shard);
 
