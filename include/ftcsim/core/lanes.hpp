@@ -1,6 +1,7 @@
-// The arithmetic of step()'s stages, written once over a lane type L: L = ScalarLane in step() (one case), and
-// the batch kernel's pack of four cases in SIMD lanes (src/core/batch_kernel.cpp; ScalarLane is in scalar_lane.hpp). Each function is its stage's
-// operations in step()'s order, so a lane equals step() bit for bit (docs/performance.md, "Batched simulation").
+// Part of the arithmetic of step()'s stages, written once over a lane type L: ScalarLane (scalar_lane.hpp) in
+// step(), one case, and the batch kernel's pack of four cases in SIMD lanes (src/core/batch_kernel.cpp). Each
+// function is its stage's operations in step()'s order, so a lane equals step() bit for bit; what the kernel
+// still writes out itself: docs/performance.md, "Batched simulation".
 // No Eigen and no other core header: the kernel is compiled once per instruction set. Its lane type lives in its
 // file's unnamed namespace, so each build's instantiations stay its own and never replace the core's.
 //
@@ -9,10 +10,11 @@
 // mean_contact_distance (below), whose four wheels one case computes as two pairs (as Eigen's packets do).
 #pragma once
 #include <cmath>
+#include <numbers>
 
 namespace ftcsim::lanes {
 
-inline constexpr double kPi = 3.141592653589793238462643383279502884;  // types.hpp's kPi
+inline constexpr double kPi = std::numbers::pi;  // types.hpp's kPi
 
 // wrap_angle (reference.hpp): inside (-pi, pi] unchanged, else libm's remainder, lane by lane.
 template <class L>

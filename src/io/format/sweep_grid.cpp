@@ -117,7 +117,7 @@ std::vector<std::vector<int>> read_wheel_item(const Document& doc, const YAML::N
   doc.fail(key, item, "wrong type", describe(item), "a fault set name, a wheel, or a list of wheels");
 }
 
-// A list of numbers, or of {uniform: [a, b]} draws; returned as YAML texts.
+// A list of numbers, or of {uniform: [a, b]} draws; returned as their YAML texts and values.
 std::vector<AxisNumber> read_value_list(const Document& doc, const YAML::Node& n, const std::string& key) {
   constexpr const char* kExpected = "a non-empty list of numbers or {uniform: [a, b]}";
   if (!n.IsSequence() || n.size() == 0) doc.fail(key, n, "wrong type", describe(n), kExpected);

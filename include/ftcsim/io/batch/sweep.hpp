@@ -89,7 +89,7 @@ struct CaseMemo;  // src/io/batch/sweep_internal.hpp
 }
 // Cases prepared one after another as a sweep worker prepares them: each copies what the one before shares with
 // it (the model, when only the seed differs; the phases made for the same inputs). The same PreparedRun as
-// prepare_sweep_case, bit for bit.
+// prepare_sweep_case, bit for bit. One per thread.
 class SweepCasePreparer {
  public:
   explicit SweepCasePreparer(const Sweep& sweep);
