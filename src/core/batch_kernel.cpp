@@ -70,8 +70,6 @@ struct PackLane {
   using M = vi;
   static constexpr int kLanes = L;
   [[gnu::always_inline]] static D abs(D x) { return vabs(x); }
-  [[gnu::always_inline]] static D sqrt(D x) { return vsqrt(x); }
-  [[gnu::always_inline]] static D max(D a, D b) { return vmax(a, b); }
   [[gnu::always_inline]] static D copysign(D mag, D sgn) {
     return (vd)(((vi)mag & (vi{} + INT64_MAX)) | ((vi)sgn & (vi{} + INT64_MIN)));
   }

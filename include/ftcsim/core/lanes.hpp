@@ -5,8 +5,8 @@
 // No Eigen and no other core header: the kernel is compiled once per instruction set. Its lane type lives in its
 // file's unnamed namespace, so each build's instantiations stay its own and never replace the core's.
 //
-// A lane type has D (values) and M (masks: bool, or an integer vector of -1 and 0), kLanes, and abs, sqrt, max
-// (std::max's), copysign, select(m, a, b) (m ? a : b), all(m), get/set of one lane's value, and
+// A lane type has D (values) and M (masks: bool, or an integer vector of -1 and 0), kLanes, and abs, copysign,
+// select(m, a, b) (m ? a : b), all(m), get/set of one lane's value, and
 // mean_contact_distance (below), whose four wheels one case computes as two pairs (as Eigen's packets do).
 #pragma once
 #include <cmath>

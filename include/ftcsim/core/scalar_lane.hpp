@@ -12,8 +12,6 @@ struct ScalarLane {
   using M = bool;
   static constexpr int kLanes = 1;
   static D abs(D x) { return std::abs(x); }
-  static D sqrt(D x) { return std::sqrt(x); }
-  static D max(D a, D b) { return a < b ? b : a; }
   static D copysign(D mag, D sgn) { return std::copysign(mag, sgn); }
   static D select(M m, D a, D b) { return m ? a : b; }
   static bool all(M m) { return m; }
