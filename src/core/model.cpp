@@ -288,14 +288,15 @@ void build_controller(const Scenario& s, Model& model) {
     const bool euler = model.integrator == Integrator::euler;
     const double unstable = euler ? limits::kEulerUnstableKpDt : limits::kRk4UnstableKpDt;
     auto g4 = [](double v) { return format_significant(v, 4); };
-    const std::string what = "Kp dt = " + g4(x) + " with " + to_string(model.integrator) + ": ";
+    // Built only for a warning: a sweep makes a model per case.
+    auto what = [&] { return "Kp dt = " + g4(x) + " with " + to_string(model.integrator) + ": "; };
     if (x >= unstable)
-      model.warnings.push_back({FieldId::controller_gain, what + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
+      model.warnings.push_back({FieldId::controller_gain, what() + "the integrator is unstable for the error dynamics e' = -Kp e (at Kp dt >= " +
                                                    format_number(unstable) + "); use dt < " +
                                                    g4(unstable / c.gain.maxCoeff()) + " s" +
                                                    (euler ? " or integrator rk4" : "")});
     else if (euler && x >= limits::kEulerOscillatesKpDt)
-      model.warnings.push_back({FieldId::controller_gain, what + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
+      model.warnings.push_back({FieldId::controller_gain, what() + "the Euler error factor 1 - Kp dt is negative, so the error changes sign "
                                                    "every step (at Kp dt >= 1); use dt < " +
                                                    g4(limits::kEulerOscillatesKpDt / c.gain.maxCoeff()) + " s"});
   }

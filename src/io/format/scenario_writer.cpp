@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -12,22 +11,51 @@
 namespace ftcsim::io {
 
 namespace {
-std::string num(double v) { return format_number(v); }
-std::string vec(const double* v, int n) {
-  std::string s = "[";
-  for (int i = 0; i < n; ++i) {
-    if (i) s += ", ";
-    append_number(s, v[i]);
+// The parts of a line, each appended where it stands (a part built as a string first cost an allocation).
+struct Num {
+  double v;
+};
+struct Vec {
+  const double* v;
+  int n;
+};
+struct Limit {  // a bound, "unlimited" when infinite
+  double v;
+};
+struct Wheels {  // one bound for all wheels, or a list
+  const PerWheel* p;
+};
+Num num(double v) { return {v}; }
+Vec vec(const double* v, int n) { return {v, n}; }
+void put(std::string& o, std::string_view s) { o.append(s); }
+void put(std::string& o, Num x) { append_number(o, x.v); }
+void put(std::string& o, Vec x) {
+  o += '[';
+  for (int i = 0; i < x.n; ++i) {
+    if (i) o += ", ";
+    append_number(o, x.v[i]);
   }
-  s += ']';
-  return s;
+  o += ']';
 }
-std::string limit(double v) { return std::isinf(v) ? std::string("unlimited") : num(v); }
-std::string per_wheel(const PerWheel& p) {
-  if (!p.per_wheel) return limit(p.value(0));
-  std::string s = "[";
-  for (int i = 0; i < 4; ++i) s += (i ? ", " : "") + limit(p.value(i));
-  return s + "]";
+void put(std::string& o, Limit x) {
+  if (std::isinf(x.v))
+    o += "unlimited";
+  else
+    append_number(o, x.v);
+}
+void put(std::string& o, Wheels w) {
+  if (!w.p->per_wheel) return put(o, Limit{w.p->value(0)});
+  o += '[';
+  for (int i = 0; i < 4; ++i) {
+    if (i) o += ", ";
+    put(o, Limit{w.p->value(i)});
+  }
+  o += ']';
+}
+template <class T, std::enable_if_t<std::is_integral_v<T>, int> = 0>
+void put(std::string& o, T v) {
+  static_assert(!std::is_same_v<T, bool> && !std::is_same_v<T, char>, "a flag or a character is not a count");
+  o += std::to_string(v);
 }
 }  // namespace
 
@@ -40,7 +68,7 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   o.reserve(4096);  // a resolved scenario is about 2 KB
   // Each part appended in turn: a line built by + first cost an allocation per part.
   auto line = [&o](const auto&... part) {
-    (o.append(std::string_view(part)), ...);
+    (put(o, part), ...);
     o += '\n';
   };
   line("# ftcsim resolved scenario: every default made explicit; running this file repeats the run exactly.");
@@ -50,41 +78,68 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   line("  half_length: ", num(s.robot.half_length_m), "  # L [m]");
   line("  half_width: ", num(s.robot.half_width_m), "  # d [m]");
   if (s.robot.configuration != 0)
-    line("  configuration: ", std::to_string(s.robot.configuration), "  # roller angles [deg] ",
+    line("  configuration: ", s.robot.configuration, "  # roller angles [deg] ",
          vec(s.robot.roller_angles_deg.data(), 4));
   else
     line("  roller_angles_deg: ", vec(s.robot.roller_angles_deg.data(), 4));
-  line("  max_wheel_speed: ", per_wheel(s.robot.max_wheel_speed_rad_s), "  # omega_max [rad/s]");
-  line("  max_wheel_acceleration: ", per_wheel(s.robot.max_wheel_acceleration_rad_s2), "  # [rad/s^2]");
-  line("  motor_time_constant: ", per_wheel(s.robot.motor_time_constant_s), "  # tau [s]; 0: no lag");
+  line("  max_wheel_speed: ", Wheels{&s.robot.max_wheel_speed_rad_s}, "  # omega_max [rad/s]");
+  line("  max_wheel_acceleration: ", Wheels{&s.robot.max_wheel_acceleration_rad_s2}, "  # [rad/s^2]");
+  line("  motor_time_constant: ", Wheels{&s.robot.motor_time_constant_s}, "  # tau [s]; 0: no lag");
   if (s.faults.empty()) {
     line("faults: []");
   } else {
     line("faults:");
     for (const auto& f : s.faults) {
-      std::string item = fmt::format("  - {{wheel: {}", kWheelNames[f.wheel]);
-      if (f.kind != FaultKind::step) item += std::string(", type: ") + to_string(f.kind);
-      auto uniform = [](const Vec2& ab) { return "{uniform: [" + num(ab.x()) + ", " + num(ab.y()) + "]}"; };
-      if (f.kind != FaultKind::free_rolling && has_health(f.kind)) item += ", health: " + (f.health_uniform ? uniform(*f.health_uniform) : num(f.health));
-      item += ", onset: " + (f.onset_uniform_s ? uniform(*f.onset_uniform_s) : num(f.onset_s));
-      if (f.kind == FaultKind::ramp) item += ", duration: " + num(f.duration_s);
-      if (f.kind == FaultKind::intermittent) item += ", period: " + num(f.period_s) + ", duty: " + num(f.duty);
-      if (f.kind == FaultKind::stuck) item += ", speed: " + num(f.stuck_speed_rad_s);
-      if (f.detection_delay_s) item += ", detection_delay: " + num(*f.detection_delay_s);
-      if (f.known_health) item += ", known_health: " + num(*f.known_health);
-      std::string units = "onset [s]";
-      const std::size_t ev = static_cast<std::size_t>(&f - s.faults.data());
-      std::string drawn;
-      if (f.onset_uniform_s || f.health_uniform)
-        drawn = "; drawn from the seed: " +
-                 (f.onset_uniform_s ? "onset " + num(model.events[ev].spec.onset_s) + " s" : std::string()) +
-                 (f.onset_uniform_s && f.health_uniform ? ", " : "") +
-                 (f.health_uniform ? "health " + num(model.events[ev].spec.health) : std::string());
-      if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) units += ", duration/period [s]";
-      if (f.kind == FaultKind::stuck) units += ", speed [rad/s]";
-      if (f.detection_delay_s) units += ", detection_delay [s]";
-      if (f.known_health) units += ", known_health: the health the controller is told";
-      line(item, fmt::format("}}  # wheel {}, {}{}", f.wheel + 1, units, drawn));
+      auto value = [&](const std::optional<Vec2>& ab, double v) {
+        if (ab) {
+          o += "{uniform: [";
+          append_number(o, ab->x());
+          o += ", ";
+          append_number(o, ab->y());
+          o += "]}";
+        } else {
+          append_number(o, v);
+        }
+      };
+      auto field = [&](std::string_view name, double v) {
+        o += name;
+        append_number(o, v);
+      };
+      o += "  - {wheel: ";
+      o += kWheelNames[f.wheel];
+      if (f.kind != FaultKind::step) (o += ", type: ") += to_string(f.kind);
+      if (f.kind != FaultKind::free_rolling && has_health(f.kind)) {
+        o += ", health: ";
+        value(f.health_uniform, f.health);
+      }
+      o += ", onset: ";
+      value(f.onset_uniform_s, f.onset_s);
+      if (f.kind == FaultKind::ramp) field(", duration: ", f.duration_s);
+      if (f.kind == FaultKind::intermittent) {
+        field(", period: ", f.period_s);
+        field(", duty: ", f.duty);
+      }
+      if (f.kind == FaultKind::stuck) field(", speed: ", f.stuck_speed_rad_s);
+      if (f.detection_delay_s) field(", detection_delay: ", *f.detection_delay_s);
+      if (f.known_health) field(", known_health: ", *f.known_health);
+      o += "}  # wheel ";
+      o += std::to_string(f.wheel + 1);
+      o += ", onset [s]";
+      if (f.kind == FaultKind::ramp || f.kind == FaultKind::intermittent) o += ", duration/period [s]";
+      if (f.kind == FaultKind::stuck) o += ", speed [rad/s]";
+      if (f.detection_delay_s) o += ", detection_delay [s]";
+      if (f.known_health) o += ", known_health: the health the controller is told";
+      if (f.onset_uniform_s || f.health_uniform) {
+        const std::size_t ev = static_cast<std::size_t>(&f - s.faults.data());
+        o += "; drawn from the seed: ";
+        if (f.onset_uniform_s) {
+          field("onset ", model.events[ev].spec.onset_s);
+          o += " s";
+        }
+        if (f.onset_uniform_s && f.health_uniform) o += ", ";
+        if (f.health_uniform) field("health ", model.events[ev].spec.health);
+      }
+      o += '\n';
     }
   }
   const ControllerSpec& c = s.controller;
@@ -93,12 +148,15 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   if (limit_aware(c.allocation)) {
     if (c.allocation == Allocation::wls)
       line("  wls: {gamma: ", num(model.allocation.wls.gamma), ", twist_weight: ",
-           vec(model.allocation.wls.twist_weight.data(), 3), ", max_iterations: ",
-           std::to_string(model.allocation.wls.max_iterations), "}");
+           vec(model.allocation.wls.twist_weight.data(), 3), ", max_iterations: ", model.allocation.wls.max_iterations,
+           "}");
   } else {
     line("  desaturation: ", to_string(c.desaturation));
   }
-  line("  gain: ", (c.gain_is_scalar ? num(c.gain(0)) : vec(c.gain.data(), 3)), "  # Kp [1/s]");
+  if (c.gain_is_scalar)
+    line("  gain: ", num(c.gain(0)), "  # Kp [1/s]");
+  else
+    line("  gain: ", vec(c.gain.data(), 3), "  # Kp [1/s]");
   line("  guidance: ", to_string(c.guidance));
   if (c.guidance == Guidance::automatic || c.guidance == Guidance::line_of_sight)
     line("  los_axis: ", to_string(model.los_axis));
@@ -194,9 +252,12 @@ std::string resolved_yaml(const Scenario& s, const Model& model) {
   if (s.sensors.present) {
     const SensorSpec& d = s.sensors;
     line("sensors:");
-    line("  encoders: {noise: ", num(d.encoder_noise_rad_s), ", ticks_per_revolution: ",
-         (d.encoder_ticks_per_rev > 0 ? num(d.encoder_ticks_per_rev) : std::string("none")),
-         "}  # sigma_enc [rad/s], counts per wheel revolution");
+    const char* units = "}  # sigma_enc [rad/s], counts per wheel revolution";
+    if (d.encoder_ticks_per_rev > 0)
+      line("  encoders: {noise: ", num(d.encoder_noise_rad_s), ", ticks_per_revolution: ", num(d.encoder_ticks_per_rev),
+           units);
+    else
+      line("  encoders: {noise: ", num(d.encoder_noise_rad_s), ", ticks_per_revolution: none", units);
     line("  pose: {noise_xy: ", num(d.pose_noise_m), ", noise_psi: ", num(d.pose_noise_rad), "}  # [m], [rad]");
     if (model.stages.current_sensor)
       line("  current: {noise: ", num(model.current_sigma_Nm),

@@ -1,6 +1,8 @@
 #include "ftcsim/io/output/json_text.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace ftcsim::io {
 
@@ -27,9 +29,49 @@ JsonText& JsonText::close(char bracket) {
   return *this;
 }
 
+namespace {
+constexpr std::uint64_t kOnes = 0x0101010101010101ULL, kHighs = 0x8080808080808080ULL;
+// Any byte of w below n (n <= 128), as a nonzero word: exact, no false positive.
+constexpr std::uint64_t any_below(std::uint64_t w, std::uint64_t n) { return (w - kOnes * n) & ~w & kHighs; }
+constexpr std::uint64_t any_zero(std::uint64_t w) { return any_below(w, 1); }
+bool plain_byte(unsigned char c) { return c >= 0x20 && c <= 0x7e && c != '"' && c != '\\'; }
+// Printable ASCII without quote or backslash: written between quotes as it is. Eight bytes at a time.
+bool plain(std::string_view v) {
+  const char* p = v.data();
+  std::size_t n = v.size();
+  for (; n >= 8; p += 8, n -= 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    if ((w & kHighs) | any_below(w, 0x20) | any_zero(w ^ (kOnes * 0x7f)) | any_zero(w ^ (kOnes * '"')) |
+        any_zero(w ^ (kOnes * '\\')))
+      return false;
+  }
+  for (; n > 0; ++p, --n)
+    if (!plain_byte(static_cast<unsigned char>(*p))) return false;
+  return true;
+}
+}  // namespace
+
+// `"k"` and a suffix in one append (a key's colon).
+void JsonText::quoted(std::string_view v, std::string_view suffix) {
+  if (!plain(v)) {
+    text_ += nlohmann::ordered_json(std::string(v)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    text_ += suffix;
+    return;
+  }
+  const std::size_t n = text_.size();
+  text_.resize(n + v.size() + 2 + suffix.size());
+  char* p = text_.data() + n;
+  *p++ = '"';
+  if (!v.empty()) std::memcpy(p, v.data(), v.size());
+  p += v.size();
+  *p++ = '"';
+  if (!suffix.empty()) std::memcpy(p, suffix.data(), suffix.size());
+}
+
 JsonText& JsonText::key(std::string_view k) {
-  value(k);
-  text_ += ':';
+  element();
+  quoted(k, ":");
   after_key_ = true;
   return *this;
 }
@@ -60,21 +102,7 @@ JsonText& JsonText::value(std::nullptr_t) {
 
 JsonText& JsonText::value(std::string_view v) {
   element();
-  bool plain = true;  // printable ASCII without quote or backslash: written as it is
-  for (const char ch : v) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
-      plain = false;
-      break;
-    }
-  }
-  if (plain) {
-    text_ += '"';
-    text_ += v;
-    text_ += '"';
-  } else {
-    text_ += nlohmann::ordered_json(std::string(v)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
+  quoted(v, {});
   return *this;
 }
 

@@ -1,6 +1,7 @@
 // JSON written as it is built, byte for byte what nlohmann::ordered_json::dump() gives for the same document
 // (compact, UTF-8 kept, invalid UTF-8 replaced), without building the tree: a sweep writes one line a case.
 #pragma once
+#include <charconv>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -28,7 +29,8 @@ class JsonText {
   template <class T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
   JsonText& value(T v) {
     element();
-    text_ += std::to_string(v);
+    char buf[24];
+    text_.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);  // std::to_string's digits
     return *this;
   }
   const std::string& str() const& { return text_; }
@@ -39,6 +41,7 @@ class JsonText {
   JsonText& open(char bracket);
   JsonText& close(char bracket);
   void element();  // the comma before an element, unless it follows a key or opens its container
+  void quoted(std::string_view v, std::string_view suffix);
   std::string text_;
   std::vector<bool> empty_;  // per open container: nothing written into it yet
   bool after_key_{false};
