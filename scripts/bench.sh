@@ -149,6 +149,9 @@ echo "## Sweep preparation and the lazy grid"
 # (bench/bench_sweep.cpp, median of 3 passes), spread over 2 cores; measured next to the real sweep.
 build/bench/ftcsim_bench_sweep bench/sweep_10k.yaml 3 >"$tmp/cases.json"
 hyperfine -N -w 1 -r 5 --export-json "$tmp/dry.json" "$bin sweep bench/sweep_10k.yaml --dry-run" >/dev/null 2>&1
+# The sweep's start: the process alone, and the whole process for a one-case shard (load, plan, one case, publish).
+hyperfine -N -w 2 -r 15 --export-json "$tmp/start.json" "$bin --version" \
+  "$bin sweep bench/sweep_10k.yaml -q --shard 1/12928 --out $tmp/shard1" >/dev/null 2>&1
 # The three modes, and the same cases with one step each (their faults never act: what the sweep costs beyond the
 # stepping), alternated over 7 rounds so that the machine's drift slows them alike (scripts/common/interleaved.py).
 python3 scripts/common/interleaved.py "$tmp/j10k.json" 7 "$bin sweep bench/sweep_10k.yaml -q --jobs 2 --out $tmp/s10k2" \
@@ -204,6 +207,14 @@ floor = statistics.mean([before["digits_us_per_case"] + before["sha256_us_per_ca
 print(f"of which the rows' least text (bench_sweep): their {before['figures_per_case']} run figures as digits twice "
       f"(std::to_chars, nlohmann) and the SHA-256 of the resolved scenario, {floor:.1f} us per case "
       f"({before['digits_us_per_case']:.1f} + {before['sha256_us_per_case']:.1f} us before the sweeps)")
+process, shard1 = (r["median"] for r in json.load(open(f"{sys.argv[7]}/start.json"))["results"])
+digits = statistics.mean([before["digits_us_per_case"], after["digits_us_per_case"]])
+floor_s = shard1 + cases * (prep + digits) * 1e-6 / 2  # the preparation hashes the resolved scenario
+print(f"the start: the process alone (--version) {process * 1e3:.1f} ms, a one-case shard of this sweep {shard1 * 1e3:.1f} ms. "
+      f"That start, the preparation (its SHA-256 included) and the run figures' digits alone take {floor_s:.3f} s of the "
+      f"2 cores' wall time; 0.9x of the ideal "
+      f"allows {ideal_b / 9:.3f} s beyond the stepping; with nothing else, --batch exact would be at most "
+      f"{ideal_b / (ideal_b + floor_s):.2f}x its ideal")
 print(f"10,000,000-case grid, --dry-run --shard 1/10000000: {float(wall):.2f} s, peak RSS {int(rss) / 1024:.1f} MiB (target < 1 s, < 50 MiB)")
 PY
 # The same ideal for 10,000 dynamic-plant cases (bench/sweep_dynamic_10k.yaml).
